@@ -1,0 +1,104 @@
+# qshade - the one entry point.  `make` | `make test` | `make demo` | `make check-freestanding`
+# Layout: firmware/ (freestanding core) <- hal/ <- sim/, tests/ (host).  Outputs in build/.
+
+.DEFAULT_GOAL := all
+SHELL := /bin/bash
+B := build
+CC ?= cc
+JOBS ?= 2
+
+# Debian packages the host build and the tests need (installed by `make deps` as root).
+DEB_PKGS := build-essential libcmocka-dev libpng-dev pkg-config gcc-arm-none-eabi \
+            binutils-arm-none-eabi libnewlib-arm-none-eabi valgrind
+
+WARN := -Wall -Wextra -Wshadow -Wconversion -Wno-sign-conversion -Wstrict-prototypes \
+        -Wmissing-prototypes -Wundef -Wcast-align -Wvla
+FW_INC := -Ifirmware/include -Ifirmware/config
+FW_SRC := $(sort $(wildcard firmware/src/*/*.c))
+FW_HDR := $(wildcard firmware/include/qshade/*.h firmware/config/*.h firmware/src/*/*.h)
+
+# Host library: optimized (tools, demo, bench) and sanitized (tests).
+HOST_CFLAGS := -std=c11 -O2 -g $(WARN) $(FW_INC)
+SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+SAN_CFLAGS := -std=c11 -O1 -g $(WARN) $(FW_INC) $(SAN_FLAGS)
+
+SIM_SRC := $(sort $(wildcard sim/*.c))
+SIM_HDR := $(wildcard sim/*.h)
+SIM_CFLAGS_EXTRA := -Isim $(shell pkg-config --cflags libpng 2>/dev/null)
+SIM_LIBS := $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng) -lm
+
+TOOLS := $(B)/qshade-sim
+TEST_SRC := $(sort $(wildcard tests/unit/test_*.c))
+TEST_BIN := $(patsubst tests/unit/%.c,$(B)/san/tests/%,$(TEST_SRC))
+
+.PHONY: all deps test unit-tests demo check-freestanding clean bench
+all: $(B)/libqshade.a $(B)/libqshade_sim.a $(TOOLS)
+
+# ---- dependencies --------------------------------------------------------------------
+deps:
+	@missing=""; for p in $(DEB_PKGS); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    echo "deps: installing$$missing"; \
+	    export DEBIAN_FRONTEND=noninteractive; \
+	    (apt-get update -qq && apt-get install -y -qq --no-install-recommends $$missing) >$(B).deps.log 2>&1 \
+	      || { tail -20 $(B).deps.log; echo "deps: apt-get failed"; exit 1; }; \
+	  else \
+	    echo "deps: missing Debian packages. Run:"; \
+	    echo "  sudo apt-get install -y$$missing"; exit 1; \
+	  fi; \
+	fi
+
+# ---- host libraries --------------------------------------------------------------------
+$(B)/obj/%.o: %.c $(FW_HDR) $(SIM_HDR)
+	@mkdir -p $(dir $@)
+	$(CC) $(HOST_CFLAGS) $(SIM_CFLAGS_EXTRA) -c $< -o $@
+$(B)/san/obj/%.o: %.c $(FW_HDR) $(SIM_HDR)
+	@mkdir -p $(dir $@)
+	$(CC) $(SAN_CFLAGS) $(SIM_CFLAGS_EXTRA) -c $< -o $@
+
+$(B)/libqshade.a: $(patsubst %.c,$(B)/obj/%.o,$(FW_SRC))
+	@rm -f $@; ar rcs $@ $^
+$(B)/libqshade_sim.a: $(patsubst %.c,$(B)/obj/%.o,$(SIM_SRC))
+	@rm -f $@; ar rcs $@ $^
+$(B)/san/libqshade.a: $(patsubst %.c,$(B)/san/obj/%.o,$(FW_SRC))
+	@rm -f $@; ar rcs $@ $^
+$(B)/san/libqshade_sim.a: $(patsubst %.c,$(B)/san/obj/%.o,$(SIM_SRC))
+	@rm -f $@; ar rcs $@ $^
+
+$(B)/qshade-sim: $(B)/obj/sim/tools/qshade_sim.o $(B)/libqshade_sim.a $(B)/libqshade.a
+	$(CC) -o $@ $^ $(SIM_LIBS)
+$(B)/san/qshade-sim: $(B)/san/obj/sim/tools/qshade_sim.o $(B)/san/libqshade_sim.a $(B)/san/libqshade.a
+	$(CC) $(SAN_FLAGS) -o $@ $^ $(SIM_LIBS)
+
+# ---- tests -------------------------------------------------------------------------------
+$(B)/san/tests/%: $(B)/san/obj/tests/unit/%.o $(B)/san/libqshade_sim.a $(B)/san/libqshade.a
+	@mkdir -p $(dir $@)
+	$(CC) $(SAN_FLAGS) -o $@ $^ -lcmocka $(SIM_LIBS)
+
+unit-tests: $(TEST_BIN) $(B)/san/qshade-sim
+	@fail=0; for t in $(TEST_BIN); do \
+	  echo "== $$t"; $$t || fail=1; \
+	done; exit $$fail
+
+test: deps
+	@$(MAKE) --no-print-directory -j$(JOBS) $(TEST_BIN) $(B)/san/qshade-sim $(TOOLS)
+	@$(MAKE) --no-print-directory unit-tests
+	@QS_SIM=$(B)/san/qshade-sim bash tests/cli/run.sh
+	@$(MAKE) --no-print-directory check-freestanding
+	@bash tests/freestanding/plant_test.sh
+	@echo "make test: all suites passed"
+
+# ---- freestanding proof ------------------------------------------------------------------
+check-freestanding: deps
+	@bash tests/freestanding/check.sh
+
+# ---- demo --------------------------------------------------------------------------------
+demo: deps
+	@$(MAKE) --no-print-directory -j$(JOBS) $(TOOLS)
+	$(B)/qshade-sim run sim/scenes/demo.qss -o $(B)/demo.png --metrics
+
+clean:
+	rm -rf $(B) $(B).deps.log

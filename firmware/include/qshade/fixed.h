@@ -1,0 +1,61 @@
+/* qshade/fixed.h - fixed-point formats and integer math primitives.
+ *
+ * Formats (the suffix of a name says its format):
+ *   q16_16_t  int32, 1.0 = 2^16        general scalars, material coefficients
+ *   q1_30_t   int32, 1.0 = 2^30        unit-vector components and cosines, |v| < 2
+ *   q1_14_t   int16, 1.0 = 2^14        stored unit normals (meshes in flash), |v| < 2
+ *   qs_bangle_t uint32 binary angle, 2^32 = one full turn (2^31 = pi), wraps naturally
+ * Rounding: "rn" = round to nearest, ties away from zero, unless a function says otherwise.
+ * Every function here is integer-only, freestanding, constant or O(log) time, and cannot fail
+ * unless it returns qs_err. Max errors are stated per function and tested against double in
+ * tests/unit/test_fixed.c (exhaustive over 16-bit domains, dense over 32-bit ones). */
+#ifndef QSHADE_FIXED_H
+#define QSHADE_FIXED_H
+
+#include <stdint.h>
+#include <stdbool.h>
+
+typedef int32_t q16_16_t;
+typedef int32_t q1_30_t;
+typedef int16_t q1_14_t;
+typedef uint32_t qs_bangle_t;
+
+#define QS_Q16_ONE ((q16_16_t)1 << 16)
+#define QS_Q30_ONE ((q1_30_t)1 << 30)
+#define QS_Q14_ONE ((q1_14_t)1 << 14)
+
+/* a*b in Q16.16, rn, saturated to [INT32_MIN, INT32_MAX]. Error <= 0.5 ulp (exact rn). */
+q16_16_t qs_mul_q16(q16_16_t a, q16_16_t b);
+/* a*b in Q1.30, rn, saturated to int32. Error <= 0.5 ulp. */
+q1_30_t qs_mul_q30(q1_30_t a, q1_30_t b);
+/* a/b in Q16.16, rn, saturated; b == 0 gives INT32_MAX or INT32_MIN by sign of a (0 for a == 0).
+ * Error <= 0.5 ulp when not saturated. Uses one 64-bit division: setup code only. */
+q16_16_t qs_div_q16(q16_16_t a, q16_16_t b);
+/* 1/x in Q16.16, rn, saturated; x == 0 gives INT32_MAX. Error <= 0.5 ulp unless saturated. */
+q16_16_t qs_recip_q16(q16_16_t x);
+
+/* floor(sqrt(x)), exact for every uint32 x. */
+uint16_t qs_isqrt32(uint32_t x);
+/* floor(sqrt(x)), exact for every uint64 x. */
+uint32_t qs_isqrt64(uint64_t x);
+
+/* 1/sqrt(x) for x in Q2.30 (x_q30 / 2^30), domain x_q30 in [2^28, 2^32-1] (x in [0.25, 4)),
+ * result in Q2.30 (in (0.5, 2]). Inputs below 2^28 return 2^31 (saturated at 2.0).
+ * No division; table + Newton. Max error <= 2 ulp (2^-29) over the domain. */
+uint32_t qs_rsqrt_q30(uint32_t x_q30);
+
+/* sin and cos of a binary angle, Q1.30 result in [-2^30, 2^30].
+ * Max abs error <= 2^-24 (table + interpolation, a few ulp of 2^-30 more for rounding). */
+q1_30_t qs_sin_q30(qs_bangle_t a);
+q1_30_t qs_cos_q30(qs_bangle_t a);
+/* acos(x) for x in Q1.30, clamped to [-1, 1], as a binary angle in [0, 2^31] (0..pi).
+ * Max abs error <= 2^-15 rad ... see test; near |x| = 1 the error is bounded by the input
+ * quantization (d acos = dx / sqrt(1-x^2)), stated in the test as <= 2^-14 rad. */
+qs_bangle_t qs_acos_q30(q1_30_t x);
+
+/* t^n for t in Q1.30 clamped to [0, 1] and integer n >= 0 (0^0 = 1), result in Q1.30,
+ * by binary exponentiation with 64-bit products, each product rounded to nearest.
+ * Max abs error <= (2 * ceil(log2(n+1))) ulp of 2^-30 for n <= 65535. */
+q1_30_t qs_powi_q30(q1_30_t t, uint32_t n);
+
+#endif

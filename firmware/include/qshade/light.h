@@ -1,0 +1,48 @@
+/* qshade/light.h - directional light, viewer at infinity, Blinn-Phong material.
+ *
+ * The one lighting formula of qshade, per channel c with base colour C (0..255):
+ *   out_c = clamp(C_c/255 * (ka + kd*max(0, N.L)) + ks*max(0, N.H)^n, 0, 1) * 255
+ * with H = normalize(L + V); white light, specular neither tinted nor gated by N.L.
+ * Results are Q16.16 in 0..255 (1 unit of the 8-bit output = 65536), unrounded, so that
+ * Gouraud planes keep the fraction; the pixel packer rounds. */
+#ifndef QSHADE_LIGHT_H
+#define QSHADE_LIGHT_H
+
+#include <stdint.h>
+#include "qshade/err.h"
+#include "qshade/fixed.h"
+#include "qshade/vec.h"
+
+#define QS_SHININESS_MAX 1000u
+
+typedef struct {
+    qs_vec3_q30 l; /* unit direction to the light */
+    qs_vec3_q30 v; /* unit direction to the viewer */
+    qs_vec3_q30 h; /* normalize(l + v) */
+} qs_light;
+
+typedef struct {
+    q16_16_t ka, kd, ks; /* each in [0, 1] (0..65536) */
+    uint16_t n;          /* shininess, 1..QS_SHININESS_MAX */
+    uint8_t rgb[3];      /* base colour C */
+} qs_material;
+
+/* Set l and v from any nonzero integer vectors (one common scale each, e.g. Q16.16) and
+ * derive h. QS_EDEGEN for a zero vector or for l = -v (h undefined); light unchanged then. */
+qs_err qs_light_set(qs_light *light, const int32_t l_dir[3], const int32_t v_dir[3]);
+
+/* Fill m after checking ranges: QS_ERANGE for k* outside [0, 65536] or n outside 1..1000. */
+qs_err qs_material_set(qs_material *m, q16_16_t ka, q16_16_t kd, q16_16_t ks, uint32_t n,
+                       const uint8_t rgb[3]);
+
+/* out[c] (Q16.16, 0..255<<16) from the cosines N.L and N.H (Q1.30, any sign) of a unit
+ * normal. Exact power t^n (qs_powi_q30). Error <= 2^-6 of an 8-bit step. Cannot fail. */
+void qs_light_from_dots(const qs_material *m, q1_30_t n_dot_l, q1_30_t n_dot_h,
+                        uint32_t out_q16[3]);
+
+/* out[c] (as above) for a normal given in any integer scale (Q1.14 mesh normals, Q1.30
+ * interpolated ones): normalizes first. A zero normal lights with ambient only. */
+void qs_light_normal(const qs_light *light, const qs_material *m, int32_t nx, int32_t ny,
+                     int32_t nz, uint32_t out_q16[3]);
+
+#endif

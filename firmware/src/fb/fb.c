@@ -1,0 +1,112 @@
+/* Framebuffer/band descriptors and the public pixel packer (see qshade/fb.h). */
+#include "qshade/fb.h"
+
+#include "pack.h"
+
+static bool format_available(qs_format f)
+{
+    switch (f) {
+    case QS_FMT_RGB888: return QS_CFG_FMT_RGB888;
+    case QS_FMT_RGB565_LE:
+    case QS_FMT_RGB565_BE: return QS_CFG_FMT_RGB565;
+    case QS_FMT_GRAY8: return QS_CFG_FMT_GRAY8;
+    default: return false;
+    }
+}
+
+uint32_t qs_fb_bytes_per_px(qs_format fmt)
+{
+    switch (fmt) {
+    case QS_FMT_RGB888: return 3;
+    case QS_FMT_RGB565_LE:
+    case QS_FMT_RGB565_BE: return 2;
+    case QS_FMT_GRAY8: return 1;
+    default: return 0;
+    }
+}
+
+qs_err qs_fb_init(qs_fb *fb, void *buf, size_t buf_bytes, qs_format fmt, uint16_t width_px,
+                  uint16_t height_px, uint16_t band_y0, uint16_t band_rows, uint32_t pitch_bytes)
+{
+    if (!fb || !buf) return QS_EINVAL;
+    uint32_t bpp = qs_fb_bytes_per_px(fmt);
+    if (bpp == 0) return QS_EINVAL;
+    if (!format_available(fmt)) return QS_ENOTSUP;
+    if (width_px == 0 || height_px == 0 || width_px > QS_FB_MAX_DIM || height_px > QS_FB_MAX_DIM ||
+        band_rows == 0 || (uint32_t)band_y0 + band_rows > height_px)
+        return QS_ERANGE;
+    uint32_t row_bytes = (uint32_t)width_px * bpp;
+    if (pitch_bytes == 0) pitch_bytes = row_bytes;
+    if (pitch_bytes < row_bytes) return QS_ERANGE;
+    /* pitch * rows < 2^32 * 2^11: computed in 64 bits, compared against size_t */
+    if ((uint64_t)pitch_bytes * (band_rows - 1u) + row_bytes > (uint64_t)buf_bytes) return QS_ENOSPC;
+    fb->pixels = (uint8_t *)buf;
+    fb->pitch_bytes = pitch_bytes;
+    fb->width_px = width_px;
+    fb->height_px = height_px;
+    fb->band_y0 = band_y0;
+    fb->band_rows = band_rows;
+    fb->format = fmt;
+    fb->dither = false;
+    fb->write_count = 0;
+    return QS_OK;
+}
+
+static bool fb_ok(const qs_fb *fb) { return fb && fb->pixels && qs_fb_bytes_per_px(fb->format) != 0; }
+
+qs_err qs_fb_clear(const qs_fb *fb, uint8_t r, uint8_t g, uint8_t b)
+{
+    if (!fb_ok(fb)) return QS_EINVAL;
+    uint8_t px[3];
+    uint32_t bpp = qs_fb_pack_rgb888(fb->format, r, g, b, px);
+    for (uint32_t y = 0; y < fb->band_rows; y++) {
+        uint8_t *p = fb->pixels + (size_t)y * fb->pitch_bytes;
+        for (uint32_t x = 0; x < fb->width_px; x++)
+            for (uint32_t k = 0; k < bpp; k++) *p++ = px[k];
+    }
+    return QS_OK;
+}
+
+uint32_t qs_fb_pack_rgb888(qs_format fmt, uint8_t r, uint8_t g, uint8_t b, uint8_t *dst)
+{
+    return qs_px_pack_q8(fmt, false, 0, 0, (uint32_t)r << 8, (uint32_t)g << 8, (uint32_t)b << 8, dst);
+}
+
+static uint8_t expand5(uint32_t c5) { return (uint8_t)((c5 * 255u + 15u) / 31u); }
+static uint8_t expand6(uint32_t c6) { return (uint8_t)((c6 * 255u + 31u) / 63u); }
+
+qs_err qs_fb_get_rgb888(const qs_fb *fb, uint16_t x, uint16_t y, uint8_t rgb[3])
+{
+    if (!fb_ok(fb) || !rgb) return QS_EINVAL;
+    if (x >= fb->width_px || y < fb->band_y0 || y >= fb->band_y0 + fb->band_rows) return QS_ERANGE;
+    const uint8_t *p = fb->pixels + (size_t)(y - fb->band_y0) * fb->pitch_bytes +
+                       (size_t)x * qs_fb_bytes_per_px(fb->format);
+    uint32_t v;
+    switch (fb->format) {
+    case QS_FMT_RGB888: rgb[0] = p[0]; rgb[1] = p[1]; rgb[2] = p[2]; return QS_OK;
+    case QS_FMT_GRAY8: rgb[0] = rgb[1] = rgb[2] = p[0]; return QS_OK;
+    case QS_FMT_RGB565_LE: v = p[0] | ((uint32_t)p[1] << 8); break;
+    default: v = ((uint32_t)p[0] << 8) | p[1]; break;
+    }
+    rgb[0] = expand5(v >> 11);
+    rgb[1] = expand6((v >> 5) & 63u);
+    rgb[2] = expand5(v & 31u);
+    return QS_OK;
+}
+
+uint32_t qs_px_pack_q8(qs_format fmt, bool dither, uint16_t x, uint16_t y, uint32_t r_q8,
+                       uint32_t g_q8, uint32_t b_q8, uint8_t *dst)
+{
+    /* clamp to the packer's precondition, then bias (see pack.h) */
+    r_q8 = (r_q8 > 65280u ? 65280u : r_q8) + QS_PACK_BIAS_Q8;
+    g_q8 = (g_q8 > 65280u ? 65280u : g_q8) + QS_PACK_BIAS_Q8;
+    b_q8 = (b_q8 > 65280u ? 65280u : b_q8) + QS_PACK_BIAS_Q8;
+    uint32_t half = dither ? qs_bayer_half(x, y) : (1u << 24);
+    switch (fmt) {
+    case QS_FMT_RGB888: qs_pack_888(dst, r_q8, g_q8, b_q8); return 3;
+    case QS_FMT_RGB565_LE: qs_put16_le(dst, qs_pack_565(r_q8, g_q8, b_q8, half)); return 2;
+    case QS_FMT_RGB565_BE: qs_put16_be(dst, qs_pack_565(r_q8, g_q8, b_q8, half)); return 2;
+    case QS_FMT_GRAY8: dst[0] = qs_pack_gray(r_q8, g_q8, b_q8); return 1;
+    default: return 0;
+    }
+}

@@ -1,0 +1,113 @@
+/* Exact plane fitting for linear attributes (see qs_plane in qshade/raster.h).
+ *
+ * With sorted vertices P0, P1, P2, e1 = P1 - P0, e2 = P2 - P0 (sub-pixel units),
+ * det = e1 x e2 and D1 = val1 - val0, D2 = val2 - val0:
+ *   V(p) = val0 + (gx * d.x + gy * d.y) / det,   d = p - P0,
+ *   gx = D1*e2.y - D2*e1.y,   gy = D2*e1.x - D1*e2.x.
+ * Bounds: |D| < 2^31, |e| < 2^21 -> |gx|, |gy| < 2^53; |d| < 2^21 -> the numerator can
+ * reach 2^75, so it is formed in 128 bits when it does not fit 62 (huge triangles only). */
+#include "qshade/raster.h"
+
+typedef struct { uint64_t hi, lo; } u128;
+
+static uint64_t abs64(int64_t v) { return v < 0 ? 0u - (uint64_t)v : (uint64_t)v; }
+
+static u128 mul64(uint64_t a, uint64_t b)
+{
+    uint64_t a0 = a & 0xffffffffu, a1 = a >> 32, b0 = b & 0xffffffffu, b1 = b >> 32;
+    uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
+    uint64_t mid = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu);
+    u128 r;
+    r.lo = (mid << 32) | (p00 & 0xffffffffu);
+    r.hi = p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
+    return r;
+}
+
+static u128 add128(u128 a, u128 b)
+{
+    u128 r = {a.hi + b.hi, a.lo + b.lo};
+    r.hi += r.lo < a.lo;
+    return r;
+}
+
+static u128 sub128(u128 a, u128 b) /* a >= b */
+{
+    u128 r = {a.hi - b.hi, a.lo - b.lo};
+    r.hi -= a.lo < b.lo;
+    return r;
+}
+
+static bool ge128(u128 a, u128 b) { return a.hi > b.hi || (a.hi == b.hi && a.lo >= b.lo); }
+
+/* Low 32 bits of rn(|n| / d) for d < 2^44: long division in 16-bit digits, rem < 2^44 so
+ * (rem << 16 | digit) < 2^60 stays in uint64. Ties round away from zero. */
+static uint32_t div128_rn_low32(u128 n, uint64_t d)
+{
+    uint64_t rem = 0, q = 0;
+    for (int k = 7; k >= 0; k--) {
+        uint64_t word = k >= 4 ? n.hi : n.lo;
+        uint64_t digit = (word >> ((k & 3) * 16)) & 0xffffu;
+        uint64_t cur = (rem << 16) | digit;
+        q = (q << 16) | (cur / d); /* only the low 64 bits of q are kept: enough */
+        rem = cur % d;
+    }
+    if (2 * rem >= d) q++;
+    return (uint32_t)q;
+}
+
+/* rn((a1*b1 + a2*b2) / d) modulo 2^32, d > 0, |a| < 2^63, |b| < 2^63. */
+static uint32_t lin2_div_rn_mod32(int64_t a1, int64_t b1, int64_t a2, int64_t b2, int64_t d)
+{
+    u128 p1 = mul64(abs64(a1), abs64(b1)), p2 = mul64(abs64(a2), abs64(b2));
+    bool neg1 = (a1 < 0) != (b1 < 0), neg2 = (a2 < 0) != (b2 < 0);
+    u128 mag;
+    bool neg;
+    if (neg1 == neg2) {
+        mag = add128(p1, p2);
+        neg = neg1;
+    } else if (ge128(p1, p2)) {
+        mag = sub128(p1, p2);
+        neg = neg1;
+    } else {
+        mag = sub128(p2, p1);
+        neg = neg2;
+    }
+    uint32_t q;
+    if (mag.hi == 0 && mag.lo < ((uint64_t)1 << 62)) {
+        /* fast path: every triangle that fits a 2048 px viewport lands here */
+        uint64_t qq = mag.lo / (uint64_t)d, r = mag.lo % (uint64_t)d;
+        q = (uint32_t)(qq + (2 * r >= (uint64_t)d));
+    } else {
+        q = div128_rn_low32(mag, (uint64_t)d);
+    }
+    return neg ? 0u - q : q;
+}
+
+static int32_t clamp32(int32_t v, int32_t lo, int32_t hi) { return v < lo ? lo : v > hi ? hi : v; }
+
+void qs_plane_setup(qs_plane *p, const qs_raster_tri *t, const int32_t val[3])
+{
+    const qs_pt_q4 *v = t->v;
+    int64_t v0 = val[t->order[0]];
+    int64_t d1 = (int64_t)val[t->order[1]] - v0, d2 = (int64_t)val[t->order[2]] - v0;
+    int64_t e1x = (int64_t)v[1].x_q4 - v[0].x_q4, e1y = (int64_t)v[1].y_q4 - v[0].y_q4;
+    int64_t e2x = (int64_t)v[2].x_q4 - v[0].x_q4, e2y = (int64_t)v[2].y_q4 - v[0].y_q4;
+    int64_t det = e1x * e2y - e1y * e2x;
+    int64_t gx = d1 * e2y - d2 * e1y, gy = d2 * e1x - d1 * e2x;
+    if (det < 0) { det = -det; gx = -gx; gy = -gy; }
+
+    /* reference pixel: the top vertex's pixel clamped into the clip, so every pixel drawn is
+     * within 2048 px of it on each axis (the error bound in raster.h) */
+    int32_t rx = v[0].x_q4 >> QS_SUBPIXEL_BITS, ry = v[0].y_q4 >> QS_SUBPIXEL_BITS;
+    rx = clamp32(rx, t->clip.x0, t->clip.x1 > t->clip.x0 ? t->clip.x1 - 1 : t->clip.x0);
+    ry = clamp32(ry, t->clip.y0, t->clip.y1 > t->clip.y0 ? t->clip.y1 - 1 : t->clip.y0);
+    int64_t dx = (int64_t)rx * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2 - v[0].x_q4;
+    int64_t dy = (int64_t)ry * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2 - v[0].y_q4;
+
+    p->ref_x = rx;
+    p->ref_y = ry;
+    p->v_ref = (uint32_t)v0 + lin2_div_rn_mod32(gx, dx, gy, dy, det);
+    /* per-pixel gradients: 16 * g < 2^57, one rounded division each */
+    p->dx = lin2_div_rn_mod32(gx, QS_SUBPIXEL_ONE, 0, 0, det);
+    p->dy = lin2_div_rn_mod32(gy, QS_SUBPIXEL_ONE, 0, 0, det);
+}

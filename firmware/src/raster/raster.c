@@ -1,0 +1,153 @@
+/* Triangle setup and exact scanline walking (see qshade/raster.h). */
+#include "qshade/raster.h"
+
+#include "qshade/fb.h"
+
+/* Bounds used throughout (coordinates within +-QS_COORD_MAX_Q4 = +-524272 < 2^19):
+ *   dx, dy of an edge      |.| < 2^20
+ *   den = 16 * dy          < 2^24, fits int32
+ *   numerators             < 2^41 in int64 (x*dy < 2^39, (yc - ya)*dx < 2^40)        */
+
+int64_t qs_edge_q8(const qs_pt_q4 *a, const qs_pt_q4 *b, const qs_pt_q4 *c)
+{
+    /* each difference < 2^20, each product < 2^40: exact in int64 */
+    return (int64_t)(b->x_q4 - a->x_q4) * (c->y_q4 - a->y_q4) -
+           (int64_t)(b->y_q4 - a->y_q4) * (c->x_q4 - a->x_q4);
+}
+
+/* ceil(n / d) for d > 0, exact for any int64 n. */
+static int64_t ceil_div64(int64_t n, int64_t d)
+{
+    int64_t q = n / d;
+    return (n % d > 0) ? q + 1 : q;
+}
+
+/* floor(n / d) for d > 0. */
+static int64_t floor_div64(int64_t n, int64_t d)
+{
+    int64_t q = n / d;
+    return (n % d < 0) ? q - 1 : q;
+}
+
+/* First pixel row whose centre (16j + 8) is >= y_q4. */
+static int32_t row_at_or_below(int32_t y_q4)
+{
+    return (int32_t)ceil_div64((int64_t)y_q4 - QS_SUBPIXEL_ONE / 2, QS_SUBPIXEL_ONE);
+}
+
+/* Start the DDA of edge a->b (a->y_q4 < b->y_q4) at row j:
+ * px = ceil((x_cross(yc) - 8) / 16) = ceil(N / den) with
+ * N = xa*dy + (yc - ya)*dx - 8*dy, den = 16*dy; row j+1 adds 16*dx to N. */
+static void edge_start(qs_edge_dda *e, const qs_pt_q4 *a, const qs_pt_q4 *b, int32_t j)
+{
+    int64_t dx = (int64_t)b->x_q4 - a->x_q4;
+    int64_t dy = (int64_t)b->y_q4 - a->y_q4;
+    int64_t yc = (int64_t)j * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2;
+    int64_t den = dy * QS_SUBPIXEL_ONE;
+    int64_t n = (int64_t)a->x_q4 * dy + (yc - a->y_q4) * dx - (QS_SUBPIXEL_ONE / 2) * dy;
+    int64_t px = ceil_div64(n, den);
+    int64_t step = floor_div64(dx * QS_SUBPIXEL_ONE, den);
+    e->px = (int32_t)px;
+    e->err = (int32_t)(px * den - n);
+    e->step_px = (int32_t)step;
+    e->step_err = (int32_t)(dx * QS_SUBPIXEL_ONE - step * den);
+    e->den = (int32_t)den;
+}
+
+/* Next row: N += step_px*den + step_err, keep err = px*den - N in [0, den). */
+static inline void edge_step(qs_edge_dda *e)
+{
+    e->px += e->step_px;
+    e->err -= e->step_err;
+    if (e->err < 0) {
+        e->px += 1;
+        e->err += e->den;
+    }
+}
+
+static bool pt_below(const qs_pt_q4 *a, const qs_pt_q4 *b)
+{
+    return a->y_q4 > b->y_q4 || (a->y_q4 == b->y_q4 && a->x_q4 > b->x_q4);
+}
+
+static bool coord_ok(const qs_pt_q4 *p)
+{
+    return p->x_q4 >= -QS_COORD_MAX_Q4 && p->x_q4 <= QS_COORD_MAX_Q4 &&
+           p->y_q4 >= -QS_COORD_MAX_Q4 && p->y_q4 <= QS_COORD_MAX_Q4;
+}
+
+qs_err qs_raster_setup(qs_raster_tri *t, const qs_pt_q4 v[3], const qs_rect *clip)
+{
+    if (!t || !v || !clip) return QS_EINVAL;
+    for (int k = 0; k < 3; k++)
+        if (!coord_ok(&v[k])) return QS_ERANGE;
+    if (clip->x0 < 0 || clip->y0 < 0 || clip->x1 > QS_FB_MAX_DIM || clip->y1 > QS_FB_MAX_DIM ||
+        clip->x0 > clip->x1 || clip->y0 > clip->y1)
+        return QS_ERANGE;
+
+    uint8_t o[3];
+    o[0] = 0, o[1] = 1, o[2] = 2; /* not an initializer: gcc may turn that into memcpy */
+    /* three-element sort by (y, x): deterministic order, so shared edges walk identically */
+    if (pt_below(&v[o[0]], &v[o[1]])) { uint8_t s = o[0]; o[0] = o[1]; o[1] = s; }
+    if (pt_below(&v[o[1]], &v[o[2]])) { uint8_t s = o[1]; o[1] = o[2]; o[2] = s; }
+    if (pt_below(&v[o[0]], &v[o[1]])) { uint8_t s = o[0]; o[0] = o[1]; o[1] = s; }
+    /* field by field: a struct copy may become a memcpy call, which freestanding code lacks */
+    for (int k = 0; k < 3; k++) {
+        t->order[k] = o[k];
+        t->v[k].x_q4 = v[o[k]].x_q4;
+        t->v[k].y_q4 = v[o[k]].y_q4;
+    }
+    t->clip.x0 = clip->x0;
+    t->clip.y0 = clip->y0;
+    t->clip.x1 = clip->x1;
+    t->clip.y1 = clip->y1;
+    t->det_q8 = qs_edge_q8(&t->v[0], &t->v[1], &t->v[2]);
+    /* det > 0: v1 lies right of the long edge v0->v2 (y down), so that edge is the left one */
+    t->long_edge_left = t->det_q8 > 0;
+    t->row0 = row_at_or_below(t->v[0].y_q4);
+    t->row1 = row_at_or_below(t->v[2].y_q4);
+    t->row_mid = row_at_or_below(t->v[1].y_q4);
+    if (t->row0 < clip->y0) t->row0 = clip->y0;
+    if (t->row1 > clip->y1) t->row1 = clip->y1;
+    t->empty = t->det_q8 == 0 || t->row0 >= t->row1 || clip->x0 >= clip->x1;
+    return QS_OK;
+}
+
+/* Walk rows [j0, j1) between edges l and r, emitting clipped, non-empty spans. */
+static void walk_part(const qs_raster_tri *t, qs_edge_dda *l, qs_edge_dda *r, int32_t j0,
+                      int32_t j1, qs_span_fn fn, void *user)
+{
+    qs_span s;
+    for (int32_t j = j0; j < j1; j++) {
+        s.x0 = l->px < t->clip.x0 ? t->clip.x0 : l->px;
+        s.x1 = r->px > t->clip.x1 ? t->clip.x1 : r->px;
+        if (s.x0 < s.x1) {
+            s.y = j;
+            fn(user, &s);
+        }
+        edge_step(l);
+        edge_step(r);
+    }
+}
+
+void qs_raster_walk(const qs_raster_tri *t, qs_span_fn fn, void *user)
+{
+    if (!t || t->empty || !fn) return;
+    const qs_pt_q4 *v = t->v;
+    int32_t mid = t->row_mid;
+    if (mid < t->row0) mid = t->row0;
+    if (mid > t->row1) mid = t->row1;
+
+    qs_edge_dda lng, shrt;
+    edge_start(&lng, &v[0], &v[2], t->row0);
+    qs_edge_dda *l = t->long_edge_left ? &lng : &shrt;
+    qs_edge_dda *r = t->long_edge_left ? &shrt : &lng;
+    if (t->row0 < mid) {
+        edge_start(&shrt, &v[0], &v[1], t->row0);
+        walk_part(t, l, r, t->row0, mid, fn, user);
+    }
+    if (mid < t->row1) {
+        edge_start(&shrt, &v[1], &v[2], mid);
+        walk_part(t, l, r, mid, t->row1, fn, user);
+    }
+}

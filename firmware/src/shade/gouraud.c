@@ -1,0 +1,93 @@
+/* gouraud: the classic baseline. Colours are interpolated down both edges (one slope per edge
+ * and channel, fixed per triangle), then along each span with one division per span and
+ * channel. Error <= 1/32 of an 8-bit step plus edge rounding (truncated slopes, 2^-16). */
+#include "qshade/config.h"
+#if QS_CFG_METHOD_GOURAUD
+#include "span.h"
+
+/* one edge a->b with ya < yb: x and colour as functions of the row centre */
+typedef struct {
+    int64_t x0_q20, dxdy_q16; /* x in sub-pixel * 2^16; slope per sub-pixel row */
+    int64_t i0[3], didy_q16[3];
+    int32_t y0_q4;
+} edge_interp;
+
+typedef struct {
+    const qs_fb *fb;
+    const qs_raster_tri *t;
+    edge_interp e[3]; /* 0: v0-v2 (long), 1: v0-v1, 2: v1-v2 */
+    uint32_t v[3];
+    int32_t dv[3];
+} gouraud_st;
+
+static void edge_interp_setup(edge_interp *e, const qs_pt_q4 *a, const qs_pt_q4 *b,
+                              const uint32_t ia[3], const uint32_t ib[3])
+{
+    int64_t dy = b->y_q4 - a->y_q4;
+    if (dy <= 0) dy = 1; /* horizontal edges are never walked: any slope will do */
+    e->y0_q4 = a->y_q4;
+    e->x0_q20 = (int64_t)a->x_q4 * 65536;
+    e->dxdy_q16 = ((int64_t)(b->x_q4 - a->x_q4) * 65536) / dy; /* |.| < 2^36 */
+    for (int k = 0; k < 3; k++) {
+        e->i0[k] = ia[k];
+        e->didy_q16[k] = (((int64_t)ib[k] - ia[k]) * 65536) / dy; /* |.| < 2^41 */
+    }
+}
+
+/* x (q20) and colours (biased Q16) where the edge crosses row centre yc (q4) */
+static int64_t edge_at(const edge_interp *e, int32_t yc_q4, int64_t col[3])
+{
+    int64_t t = yc_q4 - e->y0_q4; /* in [0, dy): products below 2^41 * 2^20 stay exact */
+    for (int k = 0; k < 3; k++) col[k] = e->i0[k] + ((e->didy_q16[k] * t) >> 16);
+    return e->x0_q20 + e->dxdy_q16 * t;
+}
+
+QS_INLINE void gouraud_start(void *st, const qs_span *s)
+{
+    gouraud_st *g = st;
+    const qs_raster_tri *t = g->t;
+    int32_t yc = s->y * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2;
+    const edge_interp *shrt = yc < t->v[1].y_q4 ? &g->e[1] : &g->e[2];
+    const edge_interp *el = t->long_edge_left ? &g->e[0] : shrt;
+    const edge_interp *er = t->long_edge_left ? shrt : &g->e[0];
+    int64_t cl[3], cr[3];
+    int64_t xl = edge_at(el, yc, cl), xr = edge_at(er, yc, cr);
+    int64_t w = xr - xl > 0 ? xr - xl : 1; /* > 0 whenever the span is non-empty */
+    int64_t off = ((int64_t)s->x0 * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2) * 65536 - xl;
+    for (int k = 0; k < 3; k++) {
+        int64_t slope = ((cr[k] - cl[k]) * (1 << 20)) / w; /* the division per span */
+        g->dv[k] = (int32_t)slope;
+        g->v[k] = (uint32_t)(cl[k] + ((slope * off) >> 20));
+    }
+}
+
+QS_INLINE void gouraud_next(void *st, uint32_t c[3])
+{
+    gouraud_st *g = st;
+    for (int k = 0; k < 3; k++) {
+        c[k] = g->v[k] >> 8;
+        g->v[k] += (uint32_t)g->dv[k];
+    }
+}
+
+static void gouraud_span(void *user, const qs_span *s)
+{
+    gouraud_st *g = user;
+    qs_span_emit(g->fb, s, g, gouraud_start, gouraud_next);
+}
+
+void qs_shade_gouraud(const qs_tri_job *job, const uint32_t rgb_q16[3][3])
+{
+    gouraud_st g;
+    const qs_raster_tri *t = job->t;
+    uint32_t c[3][3];
+    for (int i = 0; i < 3; i++)
+        for (int k = 0; k < 3; k++) c[i][k] = rgb_q16[t->order[i]][k] + QS_PLANE_BIAS_Q16;
+    g.fb = job->fb;
+    g.t = t;
+    edge_interp_setup(&g.e[0], &t->v[0], &t->v[2], c[0], c[2]);
+    edge_interp_setup(&g.e[1], &t->v[0], &t->v[1], c[0], c[1]);
+    edge_interp_setup(&g.e[2], &t->v[1], &t->v[2], c[1], c[2]);
+    qs_raster_walk(t, gouraud_span, &g);
+}
+#endif

@@ -1,0 +1,47 @@
+/* gouraud-incr (method G1): per channel one plane, constant increments dI/dx, dI/dy fixed once
+ * per triangle; a span starts at an exact plane value (two multiplies) and adds dI/dx per
+ * pixel. No division after setup. Error <= 1/32 of an 8-bit step inside a 2048 px clip
+ * (raster.h plane bound: 0.5 + 2048 units of 2^-16). */
+#include "qshade/config.h"
+#if QS_CFG_METHOD_GOURAUD_INCR
+#include "span.h"
+
+typedef struct {
+    const qs_fb *fb;
+    qs_plane pl[3];
+    uint32_t v[3]; /* running plane values, biased Q8.16 */
+} incr_st;
+
+QS_INLINE void incr_start(void *st, const qs_span *s)
+{
+    incr_st *g = st;
+    for (int k = 0; k < 3; k++) g->v[k] = qs_plane_at(&g->pl[k], s->x0, s->y);
+}
+
+QS_INLINE void incr_next(void *st, uint32_t c[3])
+{
+    incr_st *g = st;
+    for (int k = 0; k < 3; k++) {
+        c[k] = g->v[k] >> 8;
+        g->v[k] += g->pl[k].dx;
+    }
+}
+
+static void incr_span(void *user, const qs_span *s)
+{
+    incr_st *g = user;
+    qs_span_emit(g->fb, s, g, incr_start, incr_next);
+}
+
+void qs_shade_gouraud_incr(const qs_tri_job *job, const uint32_t rgb_q16[3][3])
+{
+    incr_st g;
+    g.fb = job->fb;
+    for (int k = 0; k < 3; k++) {
+        int32_t val[3];
+        for (int i = 0; i < 3; i++) val[i] = (int32_t)(rgb_q16[i][k] + QS_PLANE_BIAS_Q16);
+        qs_plane_setup(&g.pl[k], job->t, val);
+    }
+    qs_raster_walk(job->t, incr_span, &g);
+}
+#endif
