@@ -40,22 +40,30 @@ uint16_t qs_isqrt32(uint32_t x);
 uint32_t qs_isqrt64(uint64_t x);
 
 /* 1/sqrt(x) for x in Q2.30 (x_q30 / 2^30), domain x_q30 in [2^28, 2^32-1] (x in [0.25, 4)),
- * result in Q2.30 (in (0.5, 2]). Inputs below 2^28 return 2^31 (saturated at 2.0).
- * No division; table + Newton. Max error <= 2 ulp (2^-29) over the domain. */
+ * result in Q2.30 (in (0.5, 2]), rn. Inputs below 2^28 return 2^31 (saturated at 2.0).
+ * No division: 193-entry Q0.16 seed table, linear interpolation, one second-order Newton step
+ * in 64-bit. Max error <= 0.51 ulp (2^-30.97 abs, relative <= 2^-29.97); measured 0.5001 ulp,
+ * i.e. correctly rounded except within ~0.01 ulp of a tie. */
 uint32_t qs_rsqrt_q30(uint32_t x_q30);
 
-/* sin and cos of a binary angle, Q1.30 result in [-2^30, 2^30].
- * Max abs error <= 2^-24 (table + interpolation, a few ulp of 2^-30 more for rounding). */
+/* sin and cos of a binary angle, Q1.30 result in [-2^30, 2^30], rn.
+ * 65-entry quarter-wave table plus Taylor terms of the offset (no interpolation loss), so tiny
+ * angles are as accurate as any: max abs error <= 1 ulp (2^-30) everywhere; measured 0.764 ulp
+ * (2^-30.39), and 0.508 ulp for |angle| < 1.5e-3 rad. Exact at multiples of pi/2. */
 q1_30_t qs_sin_q30(qs_bangle_t a);
 q1_30_t qs_cos_q30(qs_bangle_t a);
-/* acos(x) for x in Q1.30, clamped to [-1, 1], as a binary angle in [0, 2^31] (0..pi).
- * Max abs error <= 2^-15 rad ... see test; near |x| = 1 the error is bounded by the input
- * quantization (d acos = dx / sqrt(1-x^2)), stated in the test as <= 2^-14 rad. */
+/* acos(x) for x in Q1.30, clamped to [-1, 1], as a binary angle in [0, 2^31] (0..pi), rn.
+ * Max abs error <= 2.0e-9 rad (1.4 binary-angle units of 2pi/2^32 = 1.46e-9 rad) for the exact
+ * input value, also next to |x| = 1; measured 1.23e-9 rad (0.84 units). Monotone
+ * non-increasing. Uses qs_isqrt64 and the sin table; no division. acos(0) = 2^30 exactly. */
 qs_bangle_t qs_acos_q30(q1_30_t x);
 
 /* t^n for t in Q1.30 clamped to [0, 1] and integer n >= 0 (0^0 = 1), result in Q1.30,
- * by binary exponentiation with 64-bit products, each product rounded to nearest.
- * Max abs error <= (2 * ceil(log2(n+1))) ulp of 2^-30 for n <= 65535. */
+ * by binary exponentiation in Q0.32 with 64-bit products, each product rounded to nearest,
+ * final rounding to Q1.30; t = 1 returns exactly 1. Cost: <= 2 * log2(n) 32x32->64 multiplies.
+ * Max abs error <= ((n - 1) / 8 + 1/2) ulp of 2^-30 for any n >= 1 (n = 1000: 125 ulp = 1.2e-7);
+ * measured over n <= 1000: 84 ulp (7.8e-8), n = 100: 9.2 ulp, n = 8: 1.3 ulp. Results below
+ * about 2^-31 flush to 0. */
 q1_30_t qs_powi_q30(q1_30_t t, uint32_t n);
 
 #endif

@@ -7,7 +7,7 @@
 
 /* one edge a->b with ya < yb: x and colour as functions of the row centre */
 typedef struct {
-    int64_t x0_q20, dxdy_q16; /* x in sub-pixel * 2^16; slope per sub-pixel row */
+    int64_t x0_q28, dxdy_q24; /* x in sub-pixel * 2^24; slope per sub-pixel row */
     int64_t i0[3], didy_q16[3];
     int32_t y0_q4;
 } edge_interp;
@@ -26,20 +26,20 @@ static void edge_interp_setup(edge_interp *e, const qs_pt_q4 *a, const qs_pt_q4 
     int64_t dy = b->y_q4 - a->y_q4;
     if (dy <= 0) dy = 1; /* horizontal edges are never walked: any slope will do */
     e->y0_q4 = a->y_q4;
-    e->x0_q20 = (int64_t)a->x_q4 * 65536;
-    e->dxdy_q16 = ((int64_t)(b->x_q4 - a->x_q4) * 65536) / dy; /* |.| < 2^36 */
+    e->x0_q28 = (int64_t)a->x_q4 * (1 << 24);
+    e->dxdy_q24 = ((int64_t)(b->x_q4 - a->x_q4) * (1 << 24)) / dy; /* |.| < 2^45 */
     for (int k = 0; k < 3; k++) {
         e->i0[k] = ia[k];
         e->didy_q16[k] = (((int64_t)ib[k] - ia[k]) * 65536) / dy; /* |.| < 2^41 */
     }
 }
 
-/* x (q20) and colours (biased Q16) where the edge crosses row centre yc (q4) */
+/* x (q28) and colours (biased Q16) where the edge crosses row centre yc (q4) */
 static int64_t edge_at(const edge_interp *e, int32_t yc_q4, int64_t col[3])
 {
-    int64_t t = yc_q4 - e->y0_q4; /* in [0, dy): products below 2^41 * 2^20 stay exact */
+    int64_t t = yc_q4 - e->y0_q4; /* in [0, dy): slope * t <= |b - a| * 2^24 < 2^45 */
     for (int k = 0; k < 3; k++) col[k] = e->i0[k] + ((e->didy_q16[k] * t) >> 16);
-    return e->x0_q20 + e->dxdy_q16 * t;
+    return e->x0_q28 + e->dxdy_q24 * t;
 }
 
 QS_INLINE void gouraud_start(void *st, const qs_span *s)
@@ -53,11 +53,13 @@ QS_INLINE void gouraud_start(void *st, const qs_span *s)
     int64_t cl[3], cr[3];
     int64_t xl = edge_at(el, yc, cl), xr = edge_at(er, yc, cr);
     int64_t w = xr - xl > 0 ? xr - xl : 1; /* > 0 whenever the span is non-empty */
-    int64_t off = ((int64_t)s->x0 * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2) * 65536 - xl;
+    int64_t off = ((int64_t)s->x0 * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2) * (1 << 24) - xl;
     for (int k = 0; k < 3; k++) {
-        int64_t slope = ((cr[k] - cl[k]) * (1 << 20)) / w; /* the division per span */
+        /* the division per span: Q16 per pixel (1 px = 2^28 q28 units); |dI| * 2^28 < 2^53,
+         * and slope * off <= |dI| * 2^28 since 0 <= off <= w */
+        int64_t slope = ((cr[k] - cl[k]) * ((int64_t)1 << 28)) / w;
         g->dv[k] = (int32_t)slope;
-        g->v[k] = (uint32_t)(cl[k] + ((slope * off) >> 20));
+        g->v[k] = (uint32_t)(cl[k] + ((slope * off) >> 28));
     }
 }
 
