@@ -27,11 +27,11 @@ SIM_HDR := $(wildcard sim/*.h)
 SIM_CFLAGS_EXTRA := -Isim $(shell pkg-config --cflags libpng 2>/dev/null)
 SIM_LIBS := $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng) -lm
 
-TOOLS := $(B)/qshade-sim
+TOOLS := $(B)/qshade-sim $(if $(wildcard sim/tools/qshade_bench.c),$(B)/qshade-bench)
 TEST_SRC := $(sort $(wildcard tests/unit/test_*.c))
 TEST_BIN := $(patsubst tests/unit/%.c,$(B)/san/tests/%,$(TEST_SRC))
 
-.PHONY: all deps test unit-tests demo check-freestanding clean bench
+.PHONY: all deps test unit-tests demo check-freestanding clean bench-foundation
 all: $(B)/libqshade.a $(B)/libqshade_sim.a $(TOOLS)
 
 # ---- dependencies --------------------------------------------------------------------
@@ -70,6 +70,8 @@ $(B)/san/libqshade_sim.a: $(patsubst %.c,$(B)/san/obj/%.o,$(SIM_SRC))
 
 $(B)/qshade-sim: $(B)/obj/sim/tools/qshade_sim.o $(B)/libqshade_sim.a $(B)/libqshade.a
 	$(CC) -o $@ $^ $(SIM_LIBS)
+$(B)/qshade-bench: $(B)/obj/sim/tools/qshade_bench.o $(B)/libqshade_sim.a $(B)/libqshade.a
+	$(CC) -o $@ $^ $(SIM_LIBS)
 $(B)/san/qshade-sim: $(B)/san/obj/sim/tools/qshade_sim.o $(B)/san/libqshade_sim.a $(B)/san/libqshade.a
 	$(CC) $(SAN_FLAGS) -o $@ $^ $(SIM_LIBS)
 
@@ -99,6 +101,11 @@ check-freestanding: deps
 demo: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) $(TOOLS)
 	$(B)/qshade-sim run sim/scenes/demo.qss -o $(B)/demo.png --metrics
+
+# instructions per shaded pixel (callgrind) for the foundation methods; prints a table
+bench-foundation: deps
+	@$(MAKE) --no-print-directory -j$(JOBS) $(B)/qshade-bench
+	@bash sim/bench/callgrind_foundation.sh $(B)/qshade-bench
 
 clean:
 	rm -rf $(B) $(B).deps.log
