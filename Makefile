@@ -31,7 +31,7 @@ TOOLS := $(B)/qshade-sim $(if $(wildcard sim/tools/qshade_bench.c),$(B)/qshade-b
 TEST_SRC := $(sort $(wildcard tests/unit/test_*.c))
 TEST_BIN := $(patsubst tests/unit/%.c,$(B)/san/tests/%,$(TEST_SRC))
 
-.PHONY: all deps test unit-tests demo check-freestanding clean bench-foundation
+.PHONY: all deps test unit-tests demo check-freestanding clean bench-foundation fuzz
 all: $(B)/libqshade.a $(B)/libqshade_sim.a $(TOOLS)
 
 # ---- dependencies --------------------------------------------------------------------
@@ -106,6 +106,17 @@ demo: deps
 bench-foundation: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) $(B)/qshade-bench
 	@bash sim/bench/callgrind_foundation.sh $(B)/qshade-bench
+
+# libFuzzer targets (clang): build them and run each for FUZZ_SECONDS
+FUZZ_SECONDS ?= 60
+FUZZ_CC := clang -std=c11 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all $(FW_INC) -Isim
+fuzz:
+	@mkdir -p $(B)/fuzz
+	$(FUZZ_CC) -o $(B)/fuzz/fuzz_raster tests/fuzz/fuzz_raster.c $(FW_SRC)
+	$(FUZZ_CC) -o $(B)/fuzz/fuzz_script tests/fuzz/fuzz_script.c sim/script.c $(FW_SRC) -lm
+	@mkdir -p $(B)/fuzz/corpus_raster
+	$(B)/fuzz/fuzz_raster -max_total_time=$(FUZZ_SECONDS) $(B)/fuzz/corpus_raster
+	$(B)/fuzz/fuzz_script -max_total_time=$(FUZZ_SECONDS) tests/fuzz/corpus_script
 
 clean:
 	rm -rf $(B) $(B).deps.log
