@@ -96,6 +96,8 @@ test: deps
 # ---- freestanding proof ------------------------------------------------------------------
 check-freestanding: deps
 	@bash tests/freestanding/check.sh
+	@echo "check-freestanding: profile gouraud_only:"
+	@QS_CONFIG_FILE=profiles/gouraud_only.h OUT=$(B)/freestanding-gouraud bash tests/freestanding/check.sh
 
 # ---- demo --------------------------------------------------------------------------------
 demo: deps

@@ -107,9 +107,9 @@ qs_err qs_draw_ptri(const qs_fb *fb, qs_method m, const qs_light *light, const q
     qs_err e = begin(fb, m, p, &t);
     if (e != QS_OK) return e;
     if (t.empty) return QS_OK;
-    qs_tri_job job = {fb, &t};
     if (qs_method_is_phong_family(m)) {
 #if QS_CFG_METHOD_PHONG
+        qs_tri_job job = {fb, &t};
         int32_t n[3][3];
         for (int i = 0; i < 3; i++)
             for (int k = 0; k < 3; k++) n[i][k] = (int32_t)v[i].n[k] * (1 << 15);
