@@ -11,7 +11,8 @@
  * so the mesh is bit-identical on every host.
  *
  * Work: build the mesh, count covered pixels in one extra frame with fb.write_count set
- * (count_frame), then call render_frame N times: clear + qs_draw_ptri for every triangle.
+ * (count_frame; it also walks the spans through qs_raster_walk to count them and to cross-check
+ * the pixel count), then call render_frame N times: clear + qs_draw_ptri for every triangle.
  * Measure with callgrind --toggle-collect=render_frame (sim/bench/callgrind_foundation.sh):
  * inclusive cost of render_frame = the whole frame, of the method's *_span = the span loop.
  * No clock is read; output is a few key=value lines. */
@@ -148,9 +149,18 @@ BENCH_NOINLINE int render_frame(const bench_scene *sc)
     return draw_all(sc, sc->fb);
 }
 
-/* Not measured: the same frame with the write counter, to count covered pixels exactly. */
-long count_frame(const bench_scene *sc, uint8_t *counts, long *overdraw);
-BENCH_NOINLINE long count_frame(const bench_scene *sc, uint8_t *counts, long *overdraw)
+static void count_span(void *user, const qs_span *s)
+{
+    long *acc = user; /* spans, pixels */
+    acc[0]++;
+    acc[1] += s->x1 - s->x0;
+}
+
+/* Not measured: the same frame with the write counter, to count covered pixels exactly, and
+ * the spans through the public rasterizer (cross-check of the pixel count). */
+long count_frame(const bench_scene *sc, uint8_t *counts, long *overdraw, long *spans);
+BENCH_NOINLINE long count_frame(const bench_scene *sc, uint8_t *counts, long *overdraw,
+                                long *spans)
 {
     qs_fb fb = *sc->fb;
     memset(counts, 0, (size_t)FB_W * FB_H);
@@ -162,7 +172,17 @@ BENCH_NOINLINE long count_frame(const bench_scene *sc, uint8_t *counts, long *ov
         covered += counts[i] != 0;
         if (counts[i] > 1) over += counts[i] - 1;
     }
+    long acc[2] = {0, 0};
+    const qs_rect clip = {0, 0, FB_W, FB_H};
+    for (int i = 0; i < sc->ntri; i++) {
+        qs_raster_tri t;
+        const qs_pt_q4 p[3] = {sc->tri[i].v[0].p, sc->tri[i].v[1].p, sc->tri[i].v[2].p};
+        if (qs_raster_setup(&t, p, &clip) != QS_OK) return -1;
+        qs_raster_walk(&t, count_span, acc);
+    }
+    if (acc[1] != covered + over) return -1; /* write counter and rasterizer disagree */
     *overdraw = over;
+    *spans = acc[0];
     return covered;
 }
 
@@ -214,10 +234,10 @@ int main(int argc, char **argv)
     build_mesh(tri);
     bench_scene sc = {&fb, m, &light, &mat, tri, NTRI};
 
-    long overdraw = 0;
-    long covered = count_frame(&sc, counts, &overdraw);
+    long overdraw = 0, spans = 0;
+    long covered = count_frame(&sc, counts, &overdraw, &spans);
     if (covered < 0) {
-        fprintf(stderr, "qshade-bench: a draw failed\n");
+        fprintf(stderr, "qshade-bench: a draw failed or the pixel counts disagree\n");
         return 1;
     }
     int fails = 0;
@@ -241,6 +261,7 @@ int main(int argc, char **argv)
     printf("covered_px_per_frame=%ld\n", covered);
     printf("overdraw_px_per_frame=%ld\n", overdraw);
     printf("triangles_per_frame=%d\n", NTRI);
+    printf("spans_per_frame=%ld\n", spans);
     printf("frame_fnv1a=%08x\n", sum);
     return 0;
 }

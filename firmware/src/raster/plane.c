@@ -58,6 +58,14 @@ static uint32_t div128_rn_low32(u128 n, uint64_t d)
 /* rn((a1*b1 + a2*b2) / d) modulo 2^32, d > 0, |a| < 2^63, |b| < 2^63. */
 static uint32_t lin2_div_rn_mod32(int64_t a1, int64_t b1, int64_t a2, int64_t b2, int64_t d)
 {
+    const int64_t A = (int64_t)1 << 40, B = (int64_t)1 << 21;
+    if (a1 > -A && a1 < A && a2 > -A && a2 < A && b1 > -B && b1 < B && b2 > -B && b2 < B) {
+        /* common case (any triangle within a 2048 px viewport): products < 2^61, sum < 2^62 */
+        int64_t n = a1 * b1 + a2 * b2;
+        uint64_t mag = abs64(n), q = mag / (uint64_t)d, r = mag % (uint64_t)d;
+        uint32_t qq = (uint32_t)(q + (2 * r >= (uint64_t)d));
+        return n < 0 ? 0u - qq : qq;
+    }
     u128 p1 = mul64(abs64(a1), abs64(b1)), p2 = mul64(abs64(a2), abs64(b2));
     bool neg1 = (a1 < 0) != (b1 < 0), neg2 = (a2 < 0) != (b2 < 0);
     u128 mag;

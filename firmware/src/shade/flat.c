@@ -5,19 +5,21 @@
 
 typedef struct { const qs_fb *fb; uint32_t c[3]; } flat_st;
 
-QS_INLINE void flat_start(void *st, const qs_span *s) { (void)st; (void)s; }
-QS_INLINE void flat_next(void *st, uint32_t c[3])
+typedef struct { uint32_t r, g, b; } flat_run;
+
+QS_INLINE void flat_next(void *run, uint32_t c[3])
 {
-    const flat_st *f = st;
-    c[0] = f->c[0];
-    c[1] = f->c[1];
-    c[2] = f->c[2];
+    const flat_run *f = run;
+    c[0] = f->r;
+    c[1] = f->g;
+    c[2] = f->b;
 }
 
 static void flat_span(void *user, const qs_span *s)
 {
-    flat_st *f = user;
-    qs_span_emit(f->fb, s, f, flat_start, flat_next);
+    const flat_st *f = user;
+    flat_run run = {f->c[0], f->c[1], f->c[2]};
+    qs_span_emit(f->fb, s, &run, flat_next);
 }
 
 void qs_shade_flat(const qs_tri_job *job, const uint32_t rgb_q16[3])

@@ -16,9 +16,9 @@ typedef struct {
     const qs_fb *fb;
     const qs_raster_tri *t;
     edge_interp e[3]; /* 0: v0-v2 (long), 1: v0-v1, 2: v1-v2 */
-    uint32_t v[3];
-    int32_t dv[3];
 } gouraud_st;
+
+typedef struct { uint32_t r, g, b, dr, dg, db; } gouraud_run;
 
 static void edge_interp_setup(edge_interp *e, const qs_pt_q4 *a, const qs_pt_q4 *b,
                               const uint32_t ia[3], const uint32_t ib[3])
@@ -42,9 +42,9 @@ static int64_t edge_at(const edge_interp *e, int32_t yc_q4, int64_t col[3])
     return e->x0_q28 + e->dxdy_q24 * t;
 }
 
-QS_INLINE void gouraud_start(void *st, const qs_span *s)
+/* Span start values and slopes from the edge crossings of row s->y. */
+static void gouraud_start(const gouraud_st *g, const qs_span *s, gouraud_run *run)
 {
-    gouraud_st *g = st;
     const qs_raster_tri *t = g->t;
     int32_t yc = s->y * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2;
     const edge_interp *shrt = yc < t->v[1].y_q4 ? &g->e[1] : &g->e[2];
@@ -54,28 +54,31 @@ QS_INLINE void gouraud_start(void *st, const qs_span *s)
     int64_t xl = edge_at(el, yc, cl), xr = edge_at(er, yc, cr);
     int64_t w = xr - xl > 0 ? xr - xl : 1; /* > 0 whenever the span is non-empty */
     int64_t off = ((int64_t)s->x0 * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2) * (1 << 24) - xl;
+    uint32_t v[3], dv[3];
     for (int k = 0; k < 3; k++) {
         /* the division per span: Q16 per pixel (1 px = 2^28 q28 units); |dI| * 2^28 < 2^53,
          * and slope * off <= |dI| * 2^28 since 0 <= off <= w */
         int64_t slope = ((cr[k] - cl[k]) * ((int64_t)1 << 28)) / w;
-        g->dv[k] = (int32_t)slope;
-        g->v[k] = (uint32_t)(cl[k] + ((slope * off) >> 28));
+        dv[k] = (uint32_t)slope;
+        v[k] = (uint32_t)(cl[k] + ((slope * off) >> 28));
     }
+    run->r = v[0], run->g = v[1], run->b = v[2];
+    run->dr = dv[0], run->dg = dv[1], run->db = dv[2];
 }
 
-QS_INLINE void gouraud_next(void *st, uint32_t c[3])
+QS_INLINE void gouraud_next(void *run, uint32_t c[3])
 {
-    gouraud_st *g = st;
-    for (int k = 0; k < 3; k++) {
-        c[k] = g->v[k] >> 8;
-        g->v[k] += (uint32_t)g->dv[k];
-    }
+    gouraud_run *u = run;
+    c[0] = u->r >> 8, c[1] = u->g >> 8, c[2] = u->b >> 8;
+    u->r += u->dr, u->g += u->dg, u->b += u->db;
 }
 
 static void gouraud_span(void *user, const qs_span *s)
 {
-    gouraud_st *g = user;
-    qs_span_emit(g->fb, s, g, gouraud_start, gouraud_next);
+    const gouraud_st *g = user;
+    gouraud_run run;
+    gouraud_start(g, s, &run);
+    qs_span_emit(g->fb, s, &run, gouraud_next);
 }
 
 void qs_shade_gouraud(const qs_tri_job *job, const uint32_t rgb_q16[3][3])

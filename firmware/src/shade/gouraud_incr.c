@@ -9,28 +9,24 @@
 typedef struct {
     const qs_fb *fb;
     qs_plane pl[3];
-    uint32_t v[3]; /* running plane values, biased Q8.16 */
 } incr_st;
 
-QS_INLINE void incr_start(void *st, const qs_span *s)
-{
-    incr_st *g = st;
-    for (int k = 0; k < 3; k++) g->v[k] = qs_plane_at(&g->pl[k], s->x0, s->y);
-}
+/* running plane values (biased Q8.16) and their per-pixel increments */
+typedef struct { uint32_t r, g, b, dr, dg, db; } incr_run;
 
-QS_INLINE void incr_next(void *st, uint32_t c[3])
+QS_INLINE void incr_next(void *run, uint32_t c[3])
 {
-    incr_st *g = st;
-    for (int k = 0; k < 3; k++) {
-        c[k] = g->v[k] >> 8;
-        g->v[k] += g->pl[k].dx;
-    }
+    incr_run *u = run;
+    c[0] = u->r >> 8, c[1] = u->g >> 8, c[2] = u->b >> 8;
+    u->r += u->dr, u->g += u->dg, u->b += u->db;
 }
 
 static void incr_span(void *user, const qs_span *s)
 {
-    incr_st *g = user;
-    qs_span_emit(g->fb, s, g, incr_start, incr_next);
+    const incr_st *g = user;
+    incr_run run = {qs_plane_at(&g->pl[0], s->x0, s->y), qs_plane_at(&g->pl[1], s->x0, s->y),
+                    qs_plane_at(&g->pl[2], s->x0, s->y), g->pl[0].dx, g->pl[1].dx, g->pl[2].dx};
+    qs_span_emit(g->fb, s, &run, incr_next);
 }
 
 void qs_shade_gouraud_incr(const qs_tri_job *job, const uint32_t rgb_q16[3][3])

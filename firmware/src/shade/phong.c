@@ -11,30 +11,31 @@ typedef struct {
     const qs_light *light;
     const qs_material *mat;
     qs_plane pl[3];
-    uint32_t n[3]; /* running normal, Q2.29 modulo 2^32 (scale is irrelevant: normalized) */
 } phong_st;
 
-QS_INLINE void phong_start(void *st, const qs_span *s)
-{
-    phong_st *p = st;
-    for (int k = 0; k < 3; k++) p->n[k] = qs_plane_at(&p->pl[k], s->x0, s->y);
-}
+/* running normal, Q2.29 modulo 2^32 (its scale is irrelevant: normalized per pixel) */
+typedef struct {
+    const qs_light *light;
+    const qs_material *mat;
+    uint32_t nx, ny, nz, dnx, dny, dnz;
+} phong_run;
 
-QS_INLINE void phong_next(void *st, uint32_t c[3])
+QS_INLINE void phong_next(void *run, uint32_t c[3])
 {
-    phong_st *p = st;
+    phong_run *u = run;
     uint32_t out[3];
-    qs_light_normal(p->light, p->mat, qs_u2s(p->n[0]), qs_u2s(p->n[1]), qs_u2s(p->n[2]), out);
-    for (int k = 0; k < 3; k++) {
-        c[k] = ((out[k] + 128u) >> 8) + QS_PACK_BIAS_Q8; /* <= 255 << 16: within the packer's range */
-        p->n[k] += p->pl[k].dx;
-    }
+    qs_light_normal(u->light, u->mat, qs_u2s(u->nx), qs_u2s(u->ny), qs_u2s(u->nz), out);
+    for (int k = 0; k < 3; k++) c[k] = ((out[k] + 128u) >> 8) + QS_PACK_BIAS_Q8; /* out <= 255 << 16 */
+    u->nx += u->dnx, u->ny += u->dny, u->nz += u->dnz;
 }
 
 static void phong_span(void *user, const qs_span *s)
 {
-    phong_st *p = user;
-    qs_span_emit(p->fb, s, p, phong_start, phong_next);
+    const phong_st *p = user;
+    phong_run run = {p->light, p->mat, qs_plane_at(&p->pl[0], s->x0, s->y),
+                     qs_plane_at(&p->pl[1], s->x0, s->y), qs_plane_at(&p->pl[2], s->x0, s->y),
+                     p->pl[0].dx, p->pl[1].dx, p->pl[2].dx};
+    qs_span_emit(p->fb, s, &run, phong_next);
 }
 
 void qs_shade_phong(const qs_tri_job *job, const qs_light *light, const qs_material *mat,

@@ -1,10 +1,11 @@
 /* Internal: the span loop every method composes with its colour source.
  *
- * A method provides two small inline functions over its own state:
- *   start(st, span)  - per span: set up the source at pixel (x0, y)
- *   next(st, c)      - per pixel: write the pixel's biased Q8.8 channels (fb/pack.h) to c
- * qs_span_emit() is force-inlined with those as constants, so gcc inlines both into one
- * loop per pixel format; the hot loop is the three lines inside each case. */
+ * Per span, a method fills a small LOCAL run state (start values, increments) and calls
+ * qs_span_emit() with an inline `next(run, c)` that writes the pixel's biased Q8.8 channels
+ * (fb/pack.h) to c and steps the run. emit is force-inlined with `next` as a constant, so gcc
+ * inlines both into one loop per pixel format and keeps the local run in registers (a run
+ * inside the method's triangle state would be reloaded per pixel: the pixel stores through
+ * uint8_t * may alias it). The hot loop is the two lines inside each case. */
 #ifndef QSHADE_SRC_SHADE_SPAN_H
 #define QSHADE_SRC_SHADE_SPAN_H
 
@@ -18,8 +19,7 @@
 
 #define QS_INLINE static inline __attribute__((always_inline))
 
-typedef void (*qs_src_start_fn)(void *st, const qs_span *s);
-typedef void (*qs_src_next_fn)(void *st, uint32_t c[3]);
+typedef void (*qs_src_next_fn)(void *run, uint32_t c[3]);
 
 /* uint32 plane value to int32 without implementation-defined conversion (compiles to nothing) */
 QS_INLINE int32_t qs_u2s(uint32_t v)
@@ -41,18 +41,17 @@ QS_INLINE void qs_count_writes(const qs_fb *fb, const qs_span *s)
 #endif
 }
 
-QS_INLINE void qs_span_emit(const qs_fb *fb, const qs_span *s, void *st, qs_src_start_fn start,
-                            qs_src_next_fn next)
+QS_INLINE void qs_span_emit(const qs_fb *fb, const qs_span *s, void *run, qs_src_next_fn next)
 {
     uint8_t *p = fb->pixels + (size_t)(s->y - fb->band_y0) * fb->pitch_bytes;
     uint32_t c[3];
     int32_t x = s->x0;
-    start(st, s);
+    const int32_t x1 = s->x1;
     switch (fb->format) {
 #if QS_CFG_FMT_RGB888
     case QS_FMT_RGB888:
-        for (p += (size_t)x * 3u; x < s->x1; x++, p += 3) {
-            next(st, c);
+        for (p += (size_t)x * 3u; x < x1; x++, p += 3) {
+            next(run, c);
             qs_pack_888(p, c[0], c[1], c[2]);
         }
         break;
@@ -60,15 +59,16 @@ QS_INLINE void qs_span_emit(const qs_fb *fb, const qs_span *s, void *st, qs_src_
 #if QS_CFG_FMT_RGB565
     case QS_FMT_RGB565_LE:
     case QS_FMT_RGB565_BE: {
-        bool be = fb->format == QS_FMT_RGB565_BE;
-        for (p += (size_t)x * 2u; x < s->x1; x++, p += 2) {
-            next(st, c);
+        const bool be = fb->format == QS_FMT_RGB565_BE;
+        const uint32_t y = (uint32_t)s->y;
 #if QS_CFG_DITHER
-            uint32_t half = fb->dither ? qs_bayer_half((uint32_t)x, (uint32_t)s->y) : (1u << 24);
+        const bool dither = fb->dither;
 #else
-            uint32_t half = 1u << 24;
+        const bool dither = false;
 #endif
-            uint32_t v = qs_pack_565(c[0], c[1], c[2], half);
+        for (p += (size_t)x * 2u; x < x1; x++, p += 2) {
+            next(run, c);
+            uint32_t v = qs_pack_565(c[0], c[1], c[2], dither ? qs_bayer_half((uint32_t)x, y) : (1u << 24));
             if (be) qs_put16_be(p, v);
             else qs_put16_le(p, v);
         }
@@ -77,8 +77,8 @@ QS_INLINE void qs_span_emit(const qs_fb *fb, const qs_span *s, void *st, qs_src_
 #endif
 #if QS_CFG_FMT_GRAY8
     case QS_FMT_GRAY8:
-        for (p += (size_t)x; x < s->x1; x++, p++) {
-            next(st, c);
+        for (p += (size_t)x; x < x1; x++, p++) {
+            next(run, c);
             *p = qs_pack_gray(c[0], c[1], c[2]);
         }
         break;
