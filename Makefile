@@ -96,6 +96,8 @@ test: deps
 # ---- freestanding proof ------------------------------------------------------------------
 check-freestanding: deps
 	@bash tests/freestanding/check.sh
+	@echo "check-freestanding: again at -Os (struct copies may become memcpy calls there):"
+	@M0_OPT=-Os OUT=$(B)/freestanding-os bash tests/freestanding/check.sh
 	@echo "check-freestanding: profile gouraud_only:"
 	@QS_CONFIG_FILE=profiles/gouraud_only.h OUT=$(B)/freestanding-gouraud bash tests/freestanding/check.sh
 

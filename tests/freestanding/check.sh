@@ -6,7 +6,7 @@
 #      (an undefined symbol = a libc or heap dependency), and the image holds no soft-float
 #      helper (__aeabi_f*, __aeabi_d*, __*sf*, __*df*) and no malloc/free/calloc/realloc/sbrk.
 # Usage: check.sh [EXTRA_SOURCE...]   (extra sources: used by plant_test.sh)
-# Env: SKIP_HOST=1 skips (a); QS_CONFIG_FILE (optional profile header), OUT (work dir, default build/freestanding).
+# Env: M0_OPT (default -O2), SKIP_HOST=1 skips (a); QS_CONFIG_FILE (optional profile header), OUT (work dir, default build/freestanding).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 out=${OUT:-build/freestanding}
@@ -26,7 +26,7 @@ for s in "${srcs[@]}"; do
       -c "$s" -o "$o" 2>"$o.log" || { echo "check-freestanding: host build failed: $s"; cat "$o.log"; fail=1; }
 done
 
-m0=(-mcpu=cortex-m0plus -mthumb -mfloat-abi=soft -std=c11 -Os -ffreestanding -nostdlib
+m0=(-mcpu=cortex-m0plus -mthumb -mfloat-abi=soft -std=c11 ${M0_OPT:--O2} -ffreestanding -nostdlib
     -ffunction-sections -fdata-sections)
 objs=()
 for s in "${srcs[@]}" linker/cortex-m/startup.c tests/freestanding/image_main.c; do
