@@ -14,6 +14,7 @@
 #include "metrics.h"
 #include "qshade/exec.h"
 #include "ref.h"
+#include "../../firmware/src/fb/pack.h" /* internal quantizer, tested at its limits */
 
 static uint64_t rng_state = 0x243f6a8885a308d3u;
 static uint64_t rnd(void)
@@ -286,6 +287,24 @@ static void test_formats_and_dither(void **state)
     assert_int_equal(qs_fb_init(&fb, buf, sizeof buf, QS_FMT_RGB888, 16, 4, 3, 2, 0), QS_ERANGE);
 }
 
+/* The unclamped RGB565 rounding equals the clamped one over the packer's whole input range
+ * (biased Q8.8 up to 255.4 * 256 + bias), and 8-bit rounding never exceeds 255 there. */
+static void test_pack_limits_exhaustive(void **state)
+{
+    (void)state;
+    const uint32_t cmax = (uint32_t)(255.4 * 256) + QS_PACK_BIAS_Q8;
+    for (uint32_t c = 0; c <= cmax; c++) {
+        uint32_t a = qs_pack_565_round(c, c, c), b = qs_pack_565(c, c, c, 1u << 24);
+        if (a != b) fail_msg("c = %u: %04x != %04x", c, a, b);
+        assert_true(qs_pack_c8(c) <= 255);
+        for (uint32_t k = 0; k < 16; k++) /* dithered values stay in their fields too */
+            assert_true(qs_pack_565(c, c, c, ((2 * k + 1) << 20)) <= 0xffffu);
+    }
+    /* rounding is to nearest: v = 4.5 steps of 31/255 lands on 5 */
+    uint32_t c45 = (uint32_t)(4.5 * 255.0 / 31.0 * 256.0 + 0.5) + QS_PACK_BIAS_Q8 + 1;
+    assert_int_equal(qs_pack_565_round(c45, 0, 0) >> 11, 5);
+}
+
 /* A command that fails changes nothing: state and pixels are byte-identical afterwards. */
 static void test_exec_atomic(void **state)
 {
@@ -333,6 +352,7 @@ int main(void)
         cmocka_unit_test(test_gouraud_tri_accuracy), cmocka_unit_test(test_ptri_accuracy),
         cmocka_unit_test(test_extremes),             cmocka_unit_test(test_bands_equal_full_frame),
         cmocka_unit_test(test_formats_and_dither),   cmocka_unit_test(test_exec_atomic),
+        cmocka_unit_test(test_pack_limits_exhaustive),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -54,15 +54,29 @@ qs_err qs_fb_init(qs_fb *fb, void *buf, size_t buf_bytes, qs_format fmt, uint16_
 
 static bool fb_ok(const qs_fb *fb) { return fb && fb->pixels && qs_fb_bytes_per_px(fb->format) != 0; }
 
-qs_err qs_fb_clear(const qs_fb *fb, uint8_t r, uint8_t g, uint8_t b)
+/* gcc would turn these fill loops into memset/memcpy calls, which freestanding code lacks */
+#if defined(__GNUC__) && !defined(__clang__)
+#define QS_NO_LIBC_IDIOMS __attribute__((optimize("no-tree-loop-distribute-patterns")))
+#else
+#define QS_NO_LIBC_IDIOMS
+#endif
+
+QS_NO_LIBC_IDIOMS qs_err qs_fb_clear(const qs_fb *fb, uint8_t r, uint8_t g, uint8_t b)
 {
     if (!fb_ok(fb)) return QS_EINVAL;
     uint8_t px[3];
     uint32_t bpp = qs_fb_pack_rgb888(fb->format, r, g, b, px);
-    for (uint32_t y = 0; y < fb->band_rows; y++) {
+    uint32_t row_bytes = fb->width_px * bpp;
+    uint8_t *row0 = fb->pixels;
+    /* first row pixel by pixel, the others copied from it */
+    for (uint32_t i = 0; i < row_bytes; i += bpp) {
+        row0[i] = px[0];
+        if (bpp > 1) row0[i + 1] = px[1];
+        if (bpp > 2) row0[i + 2] = px[2];
+    }
+    for (uint32_t y = 1; y < fb->band_rows; y++) {
         uint8_t *p = fb->pixels + (size_t)y * fb->pitch_bytes;
-        for (uint32_t x = 0; x < fb->width_px; x++)
-            for (uint32_t k = 0; k < bpp; k++) *p++ = px[k];
+        for (uint32_t i = 0; i < row_bytes; i++) p[i] = row0[i];
     }
     return QS_OK;
 }

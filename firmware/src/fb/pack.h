@@ -50,6 +50,15 @@ static inline uint32_t qs_pack_565(uint32_t r, uint32_t g, uint32_t b, uint32_t 
     return (qs_pack_c5(r, half) << 11) | (qs_pack_c6(g, half) << 5) | qs_pack_c5(b, half);
 }
 
+/* As qs_pack_565 with the rounding threshold: c <= 255.4 * 256 + bias gives r <= 31.55 and
+ * g <= 63.6, so the floor never exceeds the field and no clamp is needed. */
+static inline uint32_t qs_pack_565_round(uint32_t r, uint32_t g, uint32_t b)
+{
+    const uint32_t k5 = (1u << 24) - QS_PACK_BIAS_Q8 * QS_K5_Q17, k6 = (1u << 24) - QS_PACK_BIAS_Q8 * QS_K6_Q17;
+    return (((r * QS_K5_Q17 + k5) >> 25) << 11) | (((g * QS_K6_Q17 + k6) >> 25) << 5) |
+           ((b * QS_K5_Q17 + k5) >> 25);
+}
+
 static inline void qs_put16_le(uint8_t *p, uint32_t v)
 {
     p[0] = (uint8_t)v;

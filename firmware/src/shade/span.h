@@ -41,16 +41,31 @@ QS_INLINE void qs_count_writes(const qs_fb *fb, const qs_span *s)
 #endif
 }
 
+/* RGB565 pixels [x, x1) of row y; be and dither are constants at every call site. Without
+ * dither the rounded 5/6-bit values cannot exceed 31/63 (pack.h precondition): no clamp. */
+QS_INLINE void qs_span_565(uint8_t *p, int32_t x, int32_t x1, uint32_t y, void *run,
+                           qs_src_next_fn next, bool be, bool dither)
+{
+    uint32_t c[3];
+    for (; x < x1; x++, p += 2) {
+        next(run, c);
+        uint32_t v = dither ? qs_pack_565(c[0], c[1], c[2], qs_bayer_half((uint32_t)x, y))
+                            : qs_pack_565_round(c[0], c[1], c[2]);
+        if (be) qs_put16_be(p, v);
+        else qs_put16_le(p, v);
+    }
+}
+
 QS_INLINE void qs_span_emit(const qs_fb *fb, const qs_span *s, void *run, qs_src_next_fn next)
 {
     uint8_t *p = fb->pixels + (size_t)(s->y - fb->band_y0) * fb->pitch_bytes;
-    uint32_t c[3];
     int32_t x = s->x0;
     const int32_t x1 = s->x1;
     switch (fb->format) {
 #if QS_CFG_FMT_RGB888
     case QS_FMT_RGB888:
         for (p += (size_t)x * 3u; x < x1; x++, p += 3) {
+            uint32_t c[3];
             next(run, c);
             qs_pack_888(p, c[0], c[1], c[2]);
         }
@@ -59,18 +74,15 @@ QS_INLINE void qs_span_emit(const qs_fb *fb, const qs_span *s, void *run, qs_src
 #if QS_CFG_FMT_RGB565
     case QS_FMT_RGB565_LE:
     case QS_FMT_RGB565_BE: {
+        /* four loops with constant flags, so each has no per-pixel test */
         const bool be = fb->format == QS_FMT_RGB565_BE;
-        const uint32_t y = (uint32_t)s->y;
-#if QS_CFG_DITHER
-        const bool dither = fb->dither;
-#else
-        const bool dither = false;
-#endif
-        for (p += (size_t)x * 2u; x < x1; x++, p += 2) {
-            next(run, c);
-            uint32_t v = qs_pack_565(c[0], c[1], c[2], dither ? qs_bayer_half((uint32_t)x, y) : (1u << 24));
-            if (be) qs_put16_be(p, v);
-            else qs_put16_le(p, v);
+        p += (size_t)x * 2u;
+        if (QS_CFG_DITHER && fb->dither) {
+            if (be) qs_span_565(p, x, x1, (uint32_t)s->y, run, next, true, true);
+            else qs_span_565(p, x, x1, (uint32_t)s->y, run, next, false, true);
+        } else {
+            if (be) qs_span_565(p, x, x1, 0, run, next, true, false);
+            else qs_span_565(p, x, x1, 0, run, next, false, false);
         }
         break;
     }
@@ -78,6 +90,7 @@ QS_INLINE void qs_span_emit(const qs_fb *fb, const qs_span *s, void *run, qs_src
 #if QS_CFG_FMT_GRAY8
     case QS_FMT_GRAY8:
         for (p += (size_t)x; x < x1; x++, p++) {
+            uint32_t c[3];
             next(run, c);
             *p = qs_pack_gray(c[0], c[1], c[2]);
         }
