@@ -38,6 +38,11 @@
 #define QS_CFG_DITHER 1
 #endif
 
+/* 16-bit z-buffer support in the span loops (qs_target.zbuf). */
+#ifndef QS_CFG_ZBUF
+#define QS_CFG_ZBUF 1
+#endif
+
 /* Per-pixel write counter (qs_fb.write_count): one pointer test per span when on. */
 #ifndef QS_CFG_WRITE_COUNT
 #define QS_CFG_WRITE_COUNT 1

@@ -13,8 +13,7 @@ typedef struct {
 } edge_interp;
 
 typedef struct {
-    const qs_fb *fb;
-    const qs_raster_tri *t;
+    const qs_tri_job *job;
     edge_interp e[3]; /* 0: v0-v2 (long), 1: v0-v1, 2: v1-v2 */
 } gouraud_st;
 
@@ -45,7 +44,7 @@ static int64_t edge_at(const edge_interp *e, int32_t yc_q4, int64_t col[3])
 /* Span start values and slopes from the edge crossings of row s->y. */
 static void gouraud_start(const gouraud_st *g, const qs_span *s, gouraud_run *run)
 {
-    const qs_raster_tri *t = g->t;
+    const qs_raster_tri *t = g->job->t;
     int32_t yc = s->y * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2;
     const edge_interp *shrt = yc < t->v[1].y_q4 ? &g->e[1] : &g->e[2];
     const edge_interp *el = t->long_edge_left ? &g->e[0] : shrt;
@@ -66,10 +65,14 @@ static void gouraud_start(const gouraud_st *g, const qs_span *s, gouraud_run *ru
     run->dr = dv[0], run->dg = dv[1], run->db = dv[2];
 }
 
-QS_INLINE void gouraud_next(void *run, uint32_t c[3])
+QS_INLINE void gouraud_colour(void *run, uint32_t c[3])
+{
+    const gouraud_run *u = run;
+    c[0] = u->r >> 8, c[1] = u->g >> 8, c[2] = u->b >> 8;
+}
+QS_INLINE void gouraud_advance(void *run)
 {
     gouraud_run *u = run;
-    c[0] = u->r >> 8, c[1] = u->g >> 8, c[2] = u->b >> 8;
     u->r += u->dr, u->g += u->dg, u->b += u->db;
 }
 
@@ -78,7 +81,7 @@ static void gouraud_span(void *user, const qs_span *s)
     const gouraud_st *g = user;
     gouraud_run run;
     gouraud_start(g, s, &run);
-    qs_span_emit(g->fb, s, &run, gouraud_next);
+    qs_span_emit(g->job, s, &run, gouraud_colour, gouraud_advance);
 }
 
 void qs_shade_gouraud(const qs_tri_job *job, const uint32_t rgb_q16[3][3])
@@ -88,8 +91,7 @@ void qs_shade_gouraud(const qs_tri_job *job, const uint32_t rgb_q16[3][3])
     uint32_t c[3][3];
     for (int i = 0; i < 3; i++)
         for (int k = 0; k < 3; k++) c[i][k] = rgb_q16[t->order[i]][k] + QS_PLANE_BIAS_Q16;
-    g.fb = job->fb;
-    g.t = t;
+    g.job = job;
     edge_interp_setup(&g.e[0], &t->v[0], &t->v[2], c[0], c[2]);
     edge_interp_setup(&g.e[1], &t->v[0], &t->v[1], c[0], c[1]);
     edge_interp_setup(&g.e[2], &t->v[1], &t->v[2], c[1], c[2]);

@@ -7,17 +7,21 @@
 #include "span.h"
 
 typedef struct {
-    const qs_fb *fb;
+    const qs_tri_job *job;
     qs_plane pl[3];
 } incr_st;
 
 /* running plane values (biased Q8.16) and their per-pixel increments */
 typedef struct { uint32_t r, g, b, dr, dg, db; } incr_run;
 
-QS_INLINE void incr_next(void *run, uint32_t c[3])
+QS_INLINE void incr_colour(void *run, uint32_t c[3])
+{
+    const incr_run *u = run;
+    c[0] = u->r >> 8, c[1] = u->g >> 8, c[2] = u->b >> 8;
+}
+QS_INLINE void incr_advance(void *run)
 {
     incr_run *u = run;
-    c[0] = u->r >> 8, c[1] = u->g >> 8, c[2] = u->b >> 8;
     u->r += u->dr, u->g += u->dg, u->b += u->db;
 }
 
@@ -26,13 +30,13 @@ static void incr_span(void *user, const qs_span *s)
     const incr_st *g = user;
     incr_run run = {qs_plane_at(&g->pl[0], s->x0, s->y), qs_plane_at(&g->pl[1], s->x0, s->y),
                     qs_plane_at(&g->pl[2], s->x0, s->y), g->pl[0].dx, g->pl[1].dx, g->pl[2].dx};
-    qs_span_emit(g->fb, s, &run, incr_next);
+    qs_span_emit(g->job, s, &run, incr_colour, incr_advance);
 }
 
 void qs_shade_gouraud_incr(const qs_tri_job *job, const uint32_t rgb_q16[3][3])
 {
     incr_st g;
-    g.fb = job->fb;
+    g.job = job;
     for (int k = 0; k < 3; k++) {
         int32_t val[3];
         for (int i = 0; i < 3; i++) val[i] = (int32_t)(rgb_q16[i][k] + QS_PLANE_BIAS_Q16);

@@ -7,7 +7,7 @@
 #include "qshade/light.h"
 
 typedef struct {
-    const qs_fb *fb;
+    const qs_tri_job *job;
     const qs_light *light;
     const qs_material *mat;
     qs_plane pl[3];
@@ -20,12 +20,16 @@ typedef struct {
     uint32_t nx, ny, nz, dnx, dny, dnz;
 } phong_run;
 
-QS_INLINE void phong_next(void *run, uint32_t c[3])
+QS_INLINE void phong_colour(void *run, uint32_t c[3])
 {
-    phong_run *u = run;
+    const phong_run *u = run;
     uint32_t out[3];
     qs_light_normal(u->light, u->mat, qs_u2s(u->nx), qs_u2s(u->ny), qs_u2s(u->nz), out);
     for (int k = 0; k < 3; k++) c[k] = ((out[k] + 128u) >> 8) + QS_PACK_BIAS_Q8; /* out <= 255 << 16 */
+}
+QS_INLINE void phong_advance(void *run)
+{
+    phong_run *u = run;
     u->nx += u->dnx, u->ny += u->dny, u->nz += u->dnz;
 }
 
@@ -35,14 +39,14 @@ static void phong_span(void *user, const qs_span *s)
     phong_run run = {p->light, p->mat, qs_plane_at(&p->pl[0], s->x0, s->y),
                      qs_plane_at(&p->pl[1], s->x0, s->y), qs_plane_at(&p->pl[2], s->x0, s->y),
                      p->pl[0].dx, p->pl[1].dx, p->pl[2].dx};
-    qs_span_emit(p->fb, s, &run, phong_next);
+    qs_span_emit(p->job, s, &run, phong_colour, phong_advance);
 }
 
 void qs_shade_phong(const qs_tri_job *job, const qs_light *light, const qs_material *mat,
                     const int32_t n_q29[3][3])
 {
     phong_st p;
-    p.fb = job->fb;
+    p.job = job;
     p.light = light;
     p.mat = mat;
     for (int k = 0; k < 3; k++) {

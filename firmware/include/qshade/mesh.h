@@ -1,0 +1,49 @@
+/* qshade/mesh.h - meshes as const data (flash) and the versioned binary mesh blob.
+ *
+ * Vertex positions are int16 steps times a per-mesh scale (model units, Q16.16 per step),
+ * normals Q1.14 (unit), optional per-vertex colours, uint16 indices (3 per triangle, counter-
+ * clockwise = front, as OpenGL). A mesh never owns memory: it points at const arrays, e.g.
+ * a header made by `qshade-mesh IN -o OUT.h`, or into a blob held in caller storage. */
+#ifndef QSHADE_MESH_H
+#define QSHADE_MESH_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+#include "qshade/err.h"
+#include "qshade/fixed.h"
+
+typedef struct {
+    const int16_t *pos;   /* 3 per vertex: model position = pos * scale */
+    const q1_14_t *nrm;   /* 3 per vertex: unit normal, Q1.14 */
+    const uint8_t *rgb;   /* 3 per vertex, or NULL: the material colour is used */
+    const uint16_t *idx;  /* 3 per triangle, each < n_vert */
+    uint16_t n_vert;      /* 1..65535 */
+    uint16_t n_tri;       /* 0..65535 */
+    q16_16_t scale;       /* model units per position step, > 0; |pos * scale| < 2^31 */
+} qs_mesh;
+
+/* Blob format (docs/mesh-blob.md), little-endian, no padding:
+ *   magic "QSM1" | u16 version (1) | u16 flags (bit0: has rgb) | u16 n_vert | u16 n_tri |
+ *   i32 scale (Q16.16) | i16 pos[3 n_vert] | i16 nrm[3 n_vert] | u8 rgb[3 n_vert] (if flag) |
+ *   u16 idx[3 n_tri] | u32 CRC-32 (IEEE, reflected, as zlib) of every byte before it.     */
+#define QS_MESH_BLOB_VERSION 1u
+#define QS_MESH_BLOB_HEADER_BYTES 16u
+
+/* Exact blob size for the given counts (header + arrays + CRC). Cannot fail. */
+size_t qs_mesh_blob_bytes(uint16_t n_vert, uint16_t n_tri, bool has_rgb);
+
+/* Point *m into blob (kept by the caller, 2-byte aligned) after checking it whole: magic,
+ * version, size, CRC, scale > 0, every index < n_vert. QS_EPROTO for a bad magic/version/CRC
+ * or inconsistent size, QS_ERANGE for a bad index or scale, QS_EINVAL for NULL or a
+ * misaligned blob. On error *m is untouched. Time O(len). */
+qs_err qs_mesh_from_blob(qs_mesh *m, const uint8_t *blob, size_t len);
+
+/* Check a mesh (pointers, counts, scale, indices < n_vert): QS_EINVAL / QS_ERANGE. O(n_tri). */
+qs_err qs_mesh_check(const qs_mesh *m);
+
+/* CRC-32 (IEEE 802.3, reflected, init and xorout 0xFFFFFFFF) of len bytes: the blob's check.
+ * Bitwise, no table (small flash); O(len). Cannot fail. */
+uint32_t qs_crc32(const uint8_t *p, size_t len);
+
+#endif

@@ -1,0 +1,91 @@
+/* qshade/scene.h - the 3-D pipeline: transform, light, cull, clip, project, draw.
+ *
+ * Eye space is right-handed, camera at the origin looking down -z, y up. A model-view
+ * transform maps model to eye space: p_eye = R * p_model + t, n_eye = R * n_model (R a
+ * rotation in Q1.30, t in Q16.16 eye units). Projection (focal_px = (H/2) / tan(fovy/2)):
+ *   x_px = W/2 + focal_px * x / -z,   y_px = H/2 - focal_px * y / -z     (28.4 results)
+ *   depth = 65535 * near / -z (16-bit, larger = nearer; z-buffer cleared to 0, a pixel is
+ *   written when its depth is greater than the stored one).
+ * One reciprocal per vertex. Triangles are clipped (Sutherland-Hodgman, attributes linear in
+ * eye space) against the near and far planes and a guard band that keeps projected vertices
+ * within +-16384 px of the centre, so nothing is dropped that is partly visible. Back faces
+ * (clockwise on screen as seen by the camera, front = counter-clockwise in the model) are culled.
+ * Attributes are interpolated linearly in screen space, as Gouraud and Phong are. Lighting is in
+ * eye space with qs_light's L and V given in eye space.
+ *
+ * Two steps, so a frame rendered in bands transforms and lights each vertex once:
+ *   qs_scene_prepare()  vertex pass into caller scratch (QS_SCENE_VTX_BYTES per vertex)
+ *   qs_scene_draw()     triangles into one band (call once per band, same scratch)
+ * Bit-exactness: the same prepared mesh drawn into bands of any height equals the full frame. */
+#ifndef QSHADE_SCENE_H
+#define QSHADE_SCENE_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "qshade/err.h"
+#include "qshade/fb.h"
+#include "qshade/fixed.h"
+#include "qshade/light.h"
+#include "qshade/mesh.h"
+#include "qshade/shade.h"
+
+typedef struct {
+    q1_30_t r[3][3]; /* rotation rows, |r| <= 1 */
+    q16_16_t t[3];   /* translation, eye units */
+} qs_xform;
+
+typedef struct {
+    q16_16_t near_q16, far_q16; /* 0 < near < far, eye units */
+    q16_16_t focal_px_q16;      /* (H/2) / tan(fovy/2), pixels */
+    uint16_t width_px, height_px;
+} qs_camera;
+
+typedef enum { QS_CULL_BACK = 0, QS_CULL_NONE = 1, QS_CULL_FRONT = 2 } qs_cull;
+
+/* Per-vertex scratch of qs_scene_prepare, in bytes per vertex. */
+#define QS_SCENE_VTX_BYTES 64u
+
+typedef struct {
+    uint32_t tris_in, tris_culled, tris_clipped, tris_outside, tris_drawn;
+} qs_scene_stats;
+
+/* Identity transform. Cannot fail. */
+void qs_xform_identity(qs_xform *x);
+/* x = rotation about axis (0 = X, 1 = Y, 2 = Z) by angle, applied after x (x = R * x), the
+ * translation rotated too. QS_EINVAL for a bad axis. */
+qs_err qs_xform_rotate(qs_xform *x, int axis, qs_bangle_t angle);
+/* x.t += d (eye units, Q16.16). QS_ERANGE on overflow. */
+qs_err qs_xform_translate(qs_xform *x, const q16_16_t d[3]);
+
+/* Perspective camera for a w x h viewport. QS_ERANGE unless 0 < near < far < 32768 units and
+ * fovy in (0, pi) (binary angle in (0, 2^31)), w, h in 1..2048. */
+qs_err qs_camera_perspective(qs_camera *c, qs_bangle_t fovy, q16_16_t near_q16, q16_16_t far_q16,
+                             uint16_t w, uint16_t h);
+
+/* Everything a draw needs besides the mesh and scratch. */
+typedef struct {
+    const qs_camera *cam;
+    const qs_xform *mv;
+    const qs_light *light; /* eye space */
+    const qs_material *mat;
+    qs_method method;
+    qs_cull cull;
+} qs_scene_params;
+
+/* Vertex pass: transform, project and light (Gouraud family) or pass normals (Phong family)
+ * every vertex of m once. scratch: caller memory of at least m->n_vert * QS_SCENE_VTX_BYTES
+ * bytes, 4-byte aligned. QS_ENOSPC if smaller, QS_EINVAL for NULL/misaligned, errors of
+ * qs_mesh_check, QS_ENOTSUP for a compiled-out method. O(n_vert). */
+qs_err qs_scene_prepare(const qs_scene_params *sp, const qs_mesh *m, void *scratch,
+                        size_t scratch_bytes);
+
+/* Draw every triangle of m (prepared with the same sp into scratch) into tg's band: cull,
+ * clip, rasterize with sp->method, depth test if tg->zbuf. stats (optional) accumulates.
+ * O(n_tri + pixels). Errors as qs_scene_prepare; nothing is drawn on error. */
+qs_err qs_scene_draw(const qs_target *tg, const qs_scene_params *sp, const qs_mesh *m,
+                     const void *scratch, size_t scratch_bytes, qs_scene_stats *stats);
+
+/* Fill a z-buffer band with 0 (farthest). Cannot fail for a non-NULL zbuf. */
+void qs_zbuf_clear(uint16_t *zbuf, size_t n_px);
+
+#endif
