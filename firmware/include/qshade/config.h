@@ -48,4 +48,12 @@
 #define QS_CFG_WRITE_COUNT 1
 #endif
 
+/* Internal: gcc turns fill/copy loops into memset/memcpy calls, which freestanding code
+ * lacks; functions with such loops carry this attribute. */
+#if defined(__GNUC__) && !defined(__clang__)
+#define QS_NO_LIBC_IDIOMS __attribute__((optimize("no-tree-loop-distribute-patterns")))
+#else
+#define QS_NO_LIBC_IDIOMS
+#endif
+
 #endif

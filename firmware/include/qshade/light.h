@@ -35,6 +35,20 @@ qs_err qs_light_set(qs_light *light, const int32_t l_dir[3], const int32_t v_dir
 qs_err qs_material_set(qs_material *m, q16_16_t ka, q16_16_t kd, q16_16_t ks, uint32_t n,
                        const uint8_t rgb[3]);
 
+/* The formula's two terms for the cosines N.L and N.H of a unit normal: diffuse factor
+ * ka + kd max(0, N.L) and specular ks max(0, N.H)^n, both Q8.24 (<= 2^25). Cannot fail. */
+void qs_light_terms(const qs_material *m, q1_30_t n_dot_l, q1_30_t n_dot_h, int32_t *diff_q24,
+                    int32_t *spec_q24);
+
+/* As qs_light_terms for a normal in any integer scale (normalized here; zero: ambient only). */
+void qs_light_normal_terms(const qs_light *light, const qs_material *m, int32_t nx, int32_t ny,
+                           int32_t nz, int32_t *diff_q24, int32_t *spec_q24);
+
+/* out[c] = clamp(C_c * diff + 255 * spec) in Q16.16 (0..255 << 16) for base colour C in
+ * Q16.16 (0..255 << 16, e.g. interpolated per pixel). Cannot fail. */
+void qs_light_combine(const uint32_t c_q16[3], int32_t diff_q24, int32_t spec_q24,
+                      uint32_t out_q16[3]);
+
 /* out[c] (Q16.16, 0..255<<16) from the cosines N.L and N.H (Q1.30, any sign) of a unit
  * normal. Exact power t^n (qs_powi_q30). Error <= 2^-6 of an 8-bit step. Cannot fail. */
 void qs_light_from_dots(const qs_material *m, q1_30_t n_dot_l, q1_30_t n_dot_h,

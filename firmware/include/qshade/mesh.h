@@ -23,10 +23,13 @@ typedef struct {
     q16_16_t scale;       /* model units per position step, > 0; |pos * scale| < 2^31 */
 } qs_mesh;
 
-/* Blob format (docs/mesh-blob.md), little-endian, no padding:
- *   magic "QSM1" | u16 version (1) | u16 flags (bit0: has rgb) | u16 n_vert | u16 n_tri |
- *   i32 scale (Q16.16) | i16 pos[3 n_vert] | i16 nrm[3 n_vert] | u8 rgb[3 n_vert] (if flag) |
- *   u16 idx[3 n_tri] | u32 CRC-32 (IEEE, reflected, as zlib) of every byte before it.     */
+/* Blob format (docs/mesh-blob.md), little-endian, every array on an even offset:
+ *   magic "QSM1" | u16 version (1) | u16 flags (bit0: has rgb; others 0) | u16 n_vert |
+ *   u16 n_tri | i32 scale (Q16.16) | i16 pos[3 n_vert] | i16 nrm[3 n_vert] |
+ *   u8 rgb[3 n_vert] (if flag) + one zero pad byte if the flag is set and n_vert is odd |
+ *   u16 idx[3 n_tri] | u32 CRC-32 (IEEE, reflected, as zlib) of every byte before it.
+ * Header 16 bytes, so pos at 16, nrm at 16 + 6 n_vert, rgb at 16 + 12 n_vert, idx at
+ * 16 + 12 n_vert (+ 3 n_vert + (n_vert & 1) with rgb). The blob's length must be exact. */
 #define QS_MESH_BLOB_VERSION 1u
 #define QS_MESH_BLOB_HEADER_BYTES 16u
 
@@ -34,12 +37,17 @@ typedef struct {
 size_t qs_mesh_blob_bytes(uint16_t n_vert, uint16_t n_tri, bool has_rgb);
 
 /* Point *m into blob (kept by the caller, 2-byte aligned) after checking it whole: magic,
- * version, size, CRC, scale > 0, every index < n_vert. QS_EPROTO for a bad magic/version/CRC
- * or inconsistent size, QS_ERANGE for a bad index or scale, QS_EINVAL for NULL or a
- * misaligned blob. On error *m is untouched. Time O(len). */
+ * version, flags, size, CRC, pad byte, n_vert > 0, scale > 0, |pos * scale| < 2^31, every
+ * index < n_vert. QS_EPROTO for a bad magic/version/flags/CRC/pad byte or a len other than
+ * qs_mesh_blob_bytes() of its header, QS_ERANGE for a bad index, scale, position or
+ * n_vert == 0, QS_EINVAL for NULL or a misaligned blob, QS_ENOTSUP on a big-endian target
+ * (the arrays are used in place). Never reads outside blob[0..len-1]. n_tri == 0 gives
+ * m->idx = NULL. On error *m is untouched. Time O(len). */
 qs_err qs_mesh_from_blob(qs_mesh *m, const uint8_t *blob, size_t len);
 
-/* Check a mesh (pointers, counts, scale, indices < n_vert): QS_EINVAL / QS_ERANGE. O(n_tri). */
+/* Check a mesh: QS_EINVAL for NULL m/pos/nrm, NULL idx with n_tri > 0, or a pos/nrm/idx not
+ * 2-byte aligned; QS_ERANGE for n_vert == 0, scale <= 0, |pos * scale| >= 2^31 for some
+ * component, or an index >= n_vert. rgb may be NULL. O(n_vert + n_tri). */
 qs_err qs_mesh_check(const qs_mesh *m);
 
 /* CRC-32 (IEEE 802.3, reflected, init and xorout 0xFFFFFFFF) of len bytes: the blob's check.

@@ -36,8 +36,10 @@ typedef struct {
 } qs_target;
 
 /* A fully prepared vertex (the pipeline's output): position 28.4; depth in Q16.8 (0..65535.996,
- * larger = nearer; linear in screen space, e.g. 65535 * near / -z); colour for the Gouraud
- * family and flat (Q16.16, 0..255 << 16); normal for the Phong family (any length, Q2.29). */
+ * larger = nearer; linear in screen space, e.g. 65535 * near / -z); colour (Q16.16,
+ * 0..255 << 16): the lit colour for the Gouraud family and flat, the base colour C of the
+ * lighting formula for the Phong family (interpolated per pixel, so per-vertex colours work);
+ * normal for the Phong family (any length, Q2.29). */
 typedef struct {
     qs_pt_q4 p;
     uint32_t depth_q8;
@@ -66,8 +68,8 @@ qs_err qs_draw_tri_q16(const qs_fb *fb, qs_method m, const qs_pt_q4 p[3],
                        const uint32_t rgb_q16[3][3]);
 
 /* Draw a prepared triangle into tg: Gouraud family interpolates rgb_q16, flat uses their
- * mean, the Phong family lights the interpolated n_q29 per pixel with light and mat (which may
- * be NULL for the others). Depth-tested when tg->zbuf. QS_ERANGE for a colour above 255 << 16,
+ * mean, the Phong family lights the interpolated n_q29 per pixel with light and mat's ka, kd,
+ * ks, n and the interpolated base colour rgb_q16 (light and mat may be NULL for the others). Depth-tested when tg->zbuf. QS_ERANGE for a colour above 255 << 16,
  * a depth >= 2^24 or coordinates beyond 32767 px; QS_EINVAL for NULLs; nothing drawn then. */
 qs_err qs_draw_vtx(const qs_target *tg, qs_method m, const qs_light *light, const qs_material *mat,
                    const qs_vtx v[3]);

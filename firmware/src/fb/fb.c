@@ -54,13 +54,6 @@ qs_err qs_fb_init(qs_fb *fb, void *buf, size_t buf_bytes, qs_format fmt, uint16_
 
 static bool fb_ok(const qs_fb *fb) { return fb && fb->pixels && qs_fb_bytes_per_px(fb->format) != 0; }
 
-/* gcc would turn these fill loops into memset/memcpy calls, which freestanding code lacks */
-#if defined(__GNUC__) && !defined(__clang__)
-#define QS_NO_LIBC_IDIOMS __attribute__((optimize("no-tree-loop-distribute-patterns")))
-#else
-#define QS_NO_LIBC_IDIOMS
-#endif
-
 QS_NO_LIBC_IDIOMS qs_err qs_fb_clear(const qs_fb *fb, uint8_t r, uint8_t g, uint8_t b)
 {
     if (!fb_ok(fb)) return QS_EINVAL;

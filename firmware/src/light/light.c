@@ -34,28 +34,53 @@ qs_err qs_material_set(qs_material *m, q16_16_t ka, q16_16_t kd, q16_16_t ks, ui
     return QS_OK;
 }
 
-void qs_light_from_dots(const qs_material *m, q1_30_t n_dot_l, q1_30_t n_dot_h,
-                        uint32_t out_q16[3])
+void qs_light_terms(const qs_material *m, q1_30_t n_dot_l, q1_30_t n_dot_h, int32_t *diff_q24,
+                    int32_t *spec_q24)
 {
     int64_t nl = n_dot_l > 0 ? n_dot_l : 0;
     q1_30_t nh = n_dot_h > 0 ? n_dot_h : 0;
-    /* Q24 intermediates: kd (<= 2^16) * nl (<= 2^31) < 2^47; diffuse <= 2^25 */
-    int64_t diff_q24 = ((int64_t)m->ka << 8) + ((m->kd * nl + (1 << 21)) >> 22);
-    int64_t spec_q24 = ((int64_t)m->ks * qs_powi_q30(nh, m->n) + (1 << 21)) >> 22;
+    /* kd (<= 2^16) * nl (<= 2^30) < 2^47; ka + kd <= 2: diffuse <= 2^25 */
+    *diff_q24 = (int32_t)(((int64_t)m->ka << 8) + ((m->kd * nl + (1 << 21)) >> 22));
+    *spec_q24 = (int32_t)(((int64_t)m->ks * qs_powi_q30(nh, m->n) + (1 << 21)) >> 22);
+}
+
+void qs_light_combine(const uint32_t c_q16[3], int32_t diff_q24, int32_t spec_q24,
+                      uint32_t out_q16[3])
+{
     for (int c = 0; c < 3; c++) {
-        /* C (<= 255) * diff (<= 2^25) + 255 * spec (<= 2^25): < 2^34, Q24 -> Q16 rn */
-        int64_t v = ((int64_t)m->rgb[c] * diff_q24 + 255 * spec_q24 + (1 << 7)) >> 8;
+        /* C (<= 2^24, Q16) * diff (<= 2^25, Q24) < 2^49 -> Q16; 255 * spec < 2^33 */
+        int64_t v = (((int64_t)c_q16[c] * diff_q24 + ((int64_t)1 << 23)) >> 24) +
+                    ((255 * (int64_t)spec_q24 + (1 << 7)) >> 8);
         out_q16[c] = v > (255 << 16) ? (255u << 16) : (uint32_t)v;
     }
+}
+
+void qs_light_from_dots(const qs_material *m, q1_30_t n_dot_l, q1_30_t n_dot_h,
+                        uint32_t out_q16[3])
+{
+    int32_t diff, spec;
+    qs_light_terms(m, n_dot_l, n_dot_h, &diff, &spec);
+    uint32_t c[3] = {(uint32_t)m->rgb[0] << 16, (uint32_t)m->rgb[1] << 16, (uint32_t)m->rgb[2] << 16};
+    qs_light_combine(c, diff, spec, out_q16);
+}
+
+void qs_light_normal_terms(const qs_light *light, const qs_material *m, int32_t nx, int32_t ny,
+                           int32_t nz, int32_t *diff_q24, int32_t *spec_q24)
+{
+    qs_vec3_q30 n;
+    if (qs_vec3_normalize_q30(nx, ny, nz, &n) != QS_OK) {
+        qs_light_terms(m, 0, 0, diff_q24, spec_q24);
+        return;
+    }
+    qs_light_terms(m, qs_vec3_dot_q30(&n, &light->l), qs_vec3_dot_q30(&n, &light->h), diff_q24,
+                   spec_q24);
 }
 
 void qs_light_normal(const qs_light *light, const qs_material *m, int32_t nx, int32_t ny,
                      int32_t nz, uint32_t out_q16[3])
 {
-    qs_vec3_q30 n;
-    if (qs_vec3_normalize_q30(nx, ny, nz, &n) != QS_OK) {
-        qs_light_from_dots(m, 0, 0, out_q16);
-        return;
-    }
-    qs_light_from_dots(m, qs_vec3_dot_q30(&n, &light->l), qs_vec3_dot_q30(&n, &light->h), out_q16);
+    int32_t diff, spec;
+    qs_light_normal_terms(light, m, nx, ny, nz, &diff, &spec);
+    uint32_t c[3] = {(uint32_t)m->rgb[0] << 16, (uint32_t)m->rgb[1] << 16, (uint32_t)m->rgb[2] << 16};
+    qs_light_combine(c, diff, spec, out_q16);
 }

@@ -63,7 +63,7 @@ qs_err qs_draw_vtx(const qs_target *tg, qs_method m, const qs_light *light, cons
         p[i].x_q4 = v[i].p.x_q4;
         p[i].y_q4 = v[i].p.y_q4;
         if (tg->zbuf && v[i].depth_q8 >= QS_DEPTH_Q8_LIMIT) return QS_ERANGE;
-        for (int k = 0; k < 3 && !phong; k++)
+        for (int k = 0; k < 3; k++)
             if (v[i].rgb_q16[k] > (255u << 16)) return QS_ERANGE;
     }
     qs_raster_tri t;
@@ -103,7 +103,7 @@ qs_err qs_draw_vtx(const qs_target *tg, qs_method m, const qs_light *light, cons
         int32_t n[3][3];
         for (int i = 0; i < 3; i++)
             for (int k = 0; k < 3; k++) n[i][k] = v[i].n_q29[k];
-        qs_shade_phong(&job, light, mat, n);
+        qs_shade_phong(&job, light, mat, n, c);
         break;
     }
 #endif
@@ -153,7 +153,10 @@ qs_err qs_draw_ptri(const qs_fb *fb, qs_method m, const qs_light *light, const q
     qs_vtx q[3];
     for (int i = 0; i < 3; i++) {
         vtx_at(&q[i], &v[i].p);
-        for (int k = 0; k < 3; k++) q[i].n_q29[k] = (int32_t)v[i].n[k] * (1 << 15);
+        for (int k = 0; k < 3; k++) {
+            q[i].n_q29[k] = (int32_t)v[i].n[k] * (1 << 15);
+            q[i].rgb_q16[k] = (uint32_t)mat->rgb[k] << 16; /* Phong family: the base colour */
+        }
     }
     if (m == QS_METHOD_FLAT) {
         /* light the normalized mean of the normalized vertex normals; quarters keep the sum

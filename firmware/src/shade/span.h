@@ -162,6 +162,6 @@ void qs_shade_flat(const qs_tri_job *job, const uint32_t rgb_q16[3]);
 void qs_shade_gouraud(const qs_tri_job *job, const uint32_t rgb_q16[3][3]);
 void qs_shade_gouraud_incr(const qs_tri_job *job, const uint32_t rgb_q16[3][3]);
 void qs_shade_phong(const qs_tri_job *job, const qs_light *light, const qs_material *mat,
-                    const int32_t n_q29[3][3]);
+                    const int32_t n_q29[3][3], const uint32_t rgb_q16[3][3]);
 
 #endif
