@@ -8,6 +8,8 @@
  * reach 2^75, so it is formed in 128 bits when it does not fit 62 (huge triangles only). */
 #include "qshade/raster.h"
 
+#include "qshade/fb.h"
+
 typedef struct { uint64_t hi, lo; } u128;
 
 static uint64_t abs64(int64_t v) { return v < 0 ? 0u - (uint64_t)v : (uint64_t)v; }
@@ -104,11 +106,11 @@ void qs_plane_setup(qs_plane *p, const qs_raster_tri *t, const int32_t val[3])
     int64_t gx = d1 * e2y - d2 * e1y, gy = d2 * e1x - d1 * e2x;
     if (det < 0) { det = -det; gx = -gx; gy = -gy; }
 
-    /* reference pixel: the top vertex's pixel clamped into the clip, so every pixel drawn is
-     * within 2048 px of it on each axis (the error bound in raster.h) */
-    int32_t rx = v[0].x_q4 >> QS_SUBPIXEL_BITS, ry = v[0].y_q4 >> QS_SUBPIXEL_BITS;
-    rx = clamp32(rx, t->clip.x0, t->clip.x1 > t->clip.x0 ? t->clip.x1 - 1 : t->clip.x0);
-    ry = clamp32(ry, t->clip.y0, t->clip.y1 > t->clip.y0 ? t->clip.y1 - 1 : t->clip.y0);
+    /* reference pixel: the top vertex's pixel clamped into [0, 2048)^2. Not into the clip: the
+     * values must not depend on the band, or banded frames would differ from full ones. Every
+     * pixel of any viewport is then within 2047 px of it on each axis (the bound in raster.h). */
+    int32_t rx = clamp32(v[0].x_q4 >> QS_SUBPIXEL_BITS, 0, QS_FB_MAX_DIM - 1);
+    int32_t ry = clamp32(v[0].y_q4 >> QS_SUBPIXEL_BITS, 0, QS_FB_MAX_DIM - 1);
     int64_t dx = (int64_t)rx * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2 - v[0].x_q4;
     int64_t dy = (int64_t)ry * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2 - v[0].y_q4;
 
