@@ -43,7 +43,7 @@ typedef struct {
 typedef enum { QS_CULL_BACK = 0, QS_CULL_NONE = 1, QS_CULL_FRONT = 2 } qs_cull;
 
 /* Per-vertex scratch of qs_scene_prepare, in bytes per vertex. */
-#define QS_SCENE_VTX_BYTES 64u
+#define QS_SCENE_VTX_BYTES 44u
 
 typedef struct {
     uint32_t tris_in, tris_culled, tris_clipped, tris_outside, tris_drawn;

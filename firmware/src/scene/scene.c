@@ -12,17 +12,19 @@ enum { OUT_NEAR = 1, OUT_FAR = 2, OUT_XP = 4, OUT_XN = 8, OUT_YP = 16, OUT_YN = 
 #define QS_CLIP_PLANES 6
 #define QS_CLIP_MAX_VERTS (3 + QS_CLIP_PLANES)
 
-/* One prepared vertex (QS_SCENE_VTX_BYTES bound: 52 bytes). */
+/* One prepared vertex: 44 bytes (QS_SCENE_VTX_BYTES). Colours are kept in Q8.8 (1/512 of an
+ * 8-bit step of rounding) to save 6 bytes a vertex. */
 typedef struct {
     int32_t eye[3];       /* Q16.16 eye position, |.| < 2^31 */
     int32_t n_q29[3];     /* eye normal (R * n): Q2.29, |.| < 2^31 */
-    uint32_t rgb_q16[3];  /* Gouraud family: lit colour; flat, Phong: base colour; 0..255 << 16 */
     int32_t x_q4, y_q4;   /* projection (valid when out == 0) */
     uint32_t depth_q8;    /* 65535 * near / -z in Q16.8, < 2^24 */
-    uint32_t out;         /* OUT_* planes this vertex violates */
+    uint16_t rgb_q8[3];   /* Gouraud family: lit colour; flat, Phong: base colour; <= 255 << 8 */
+    uint8_t out;          /* OUT_* planes this vertex violates */
 } scene_vtx;
 
 typedef char scene_vtx_fits[sizeof(scene_vtx) <= QS_SCENE_VTX_BYTES ? 1 : -1];
+typedef char scene_vtx_keeps_alignment[QS_SCENE_VTX_BYTES % 4 == 0 ? 1 : -1];
 
 /* ---- transforms and camera ------------------------------------------------------------ */
 
@@ -113,13 +115,13 @@ static int64_t div_w(int64_t m, recip_w r, int e)
     return m < 0 ? -(int64_t)q : (int64_t)q;
 }
 
-static uint32_t outcode(const qs_camera *cam, const int32_t eye[3])
+static uint8_t outcode(const qs_camera *cam, const int32_t eye[3])
 {
     int64_t w = -(int64_t)eye[2];
     int64_t g = (int64_t)QS_GUARD_PX * w;                       /* < 2^46 */
     int64_t fx = ((int64_t)cam->focal_px_q16 * eye[0]) >> 16;   /* px * units, < 2^46 */
     int64_t fy = ((int64_t)cam->focal_px_q16 * eye[1]) >> 16;
-    uint32_t o = 0;
+    uint8_t o = 0;
     if (w < cam->near_q16) o |= OUT_NEAR;
     if (w > cam->far_q16) o |= OUT_FAR;
     if (fx > g) o |= OUT_XP;
@@ -200,10 +202,13 @@ qs_err qs_scene_prepare(const qs_scene_params *sp, const qs_mesh *m, void *scrat
             if (o->out == 0) project(sp->cam, o);
             qs_material mv;
             material_with(&mv, sp->mat, m->rgb ? &m->rgb[3 * i] : 0);
-            if (flat || phong) /* base colour: flat lights per triangle, Phong per pixel */
-                for (int k = 0; k < 3; k++) o->rgb_q16[k] = (uint32_t)mv.rgb[k] << 16;
-            else
-                qs_light_normal(sp->light, &mv, o->n_q29[0], o->n_q29[1], o->n_q29[2], o->rgb_q16);
+            if (flat || phong) { /* base colour: flat lights per triangle, Phong per pixel */
+                for (int k = 0; k < 3; k++) o->rgb_q8[k] = (uint16_t)(mv.rgb[k] << 8);
+            } else {
+                uint32_t lit[3]; /* <= 255 << 16: rn to Q8.8 stays <= 255 << 8 */
+                qs_light_normal(sp->light, &mv, o->n_q29[0], o->n_q29[1], o->n_q29[2], lit);
+                for (int k = 0; k < 3; k++) o->rgb_q8[k] = (uint16_t)((lit[k] + 128u) >> 8);
+            }
         }
     }
     return QS_OK;
@@ -245,13 +250,13 @@ static void clip_point(const scene_vtx *a, const scene_vtx *b, int64_t da, int64
     for (int k = 0; k < 3; k++) {
         o->eye[k] = lerp32(a->eye[k], b->eye[k], t);
         o->n_q29[k] = lerp32(a->n_q29[k], b->n_q29[k], t);
-        o->rgb_q16[k] = (uint32_t)lerp32((int32_t)a->rgb_q16[k], (int32_t)b->rgb_q16[k], t);
+        o->rgb_q8[k] = (uint16_t)lerp32(a->rgb_q8[k], b->rgb_q8[k], t); /* between the two */
     }
 }
 
 static void copy_vtx(scene_vtx *d, const scene_vtx *s)
 {
-    for (int k = 0; k < 3; k++) d->eye[k] = s->eye[k], d->n_q29[k] = s->n_q29[k], d->rgb_q16[k] = s->rgb_q16[k];
+    for (int k = 0; k < 3; k++) d->eye[k] = s->eye[k], d->n_q29[k] = s->n_q29[k], d->rgb_q8[k] = s->rgb_q8[k];
     d->x_q4 = s->x_q4, d->y_q4 = s->y_q4, d->depth_q8 = s->depth_q8, d->out = s->out;
 }
 
@@ -290,7 +295,7 @@ static void to_vtx(const scene_vtx *s, qs_vtx *d)
     d->p.x_q4 = s->x_q4;
     d->p.y_q4 = s->y_q4;
     d->depth_q8 = s->depth_q8;
-    for (int k = 0; k < 3; k++) d->rgb_q16[k] = s->rgb_q16[k], d->n_q29[k] = s->n_q29[k];
+    for (int k = 0; k < 3; k++) d->rgb_q16[k] = (uint32_t)s->rgb_q8[k] << 8, d->n_q29[k] = s->n_q29[k];
 }
 
 /* flat: lighting of the normalized mean of the normalized vertex normals, with the mean base
