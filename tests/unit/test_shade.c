@@ -305,6 +305,33 @@ static void test_pack_limits_exhaustive(void **state)
     assert_int_equal(qs_pack_565_round(c45, 0, 0) >> 11, 5);
 }
 
+/* qs_fb_clear: every pixel of every format, any width, padded pitch, unaligned buffers; the
+ * padding between rows and the bytes around the band stay untouched. */
+static void test_clear_patterns(void **state)
+{
+    (void)state;
+    static uint8_t mem[64 * 7 * 3 + 64];
+    for (int f = 0; f < QS_FMT_COUNT; f++)
+        for (int w = 1; w <= 40; w++)
+            for (int off = 0; off < 4; off++) {
+                uint32_t bpp = qs_fb_bytes_per_px((qs_format)f), pitch = (uint32_t)w * bpp + (uint32_t)(w % 3);
+                memset(mem, 0xEE, sizeof mem);
+                qs_fb fb;
+                assert_int_equal(qs_fb_init(&fb, mem + 8 + off, pitch * 7, (qs_format)f, (uint16_t)w, 9, 2, 7, pitch), QS_OK);
+                assert_int_equal(qs_fb_clear(&fb, 200, 100, 50), QS_OK);
+                uint8_t want[3], got[3];
+                qs_fb_pack_rgb888((qs_format)f, 200, 100, 50, want);
+                for (uint32_t y = 0; y < 7; y++) {
+                    const uint8_t *row = mem + 8 + off + y * pitch;
+                    for (uint32_t i = 0; i < (uint32_t)w * bpp; i++) assert_int_equal(row[i], want[i % bpp]);
+                    for (uint32_t i = (uint32_t)w * bpp; i < pitch; i++) assert_int_equal(row[i], 0xEE);
+                    assert_int_equal(qs_fb_get_rgb888(&fb, (uint16_t)(w - 1), (uint16_t)(y + 2), got), QS_OK);
+                }
+                for (int i = 0; i < 8 + off; i++) assert_int_equal(mem[i], 0xEE);
+                for (size_t i = 8 + (size_t)off + pitch * 7; i < sizeof mem; i++) assert_int_equal(mem[i], 0xEE);
+            }
+}
+
 /* A command that fails changes nothing: state and pixels are byte-identical afterwards. */
 static void test_exec_atomic(void **state)
 {
@@ -352,7 +379,7 @@ int main(void)
         cmocka_unit_test(test_gouraud_tri_accuracy), cmocka_unit_test(test_ptri_accuracy),
         cmocka_unit_test(test_extremes),             cmocka_unit_test(test_bands_equal_full_frame),
         cmocka_unit_test(test_formats_and_dither),   cmocka_unit_test(test_exec_atomic),
-        cmocka_unit_test(test_pack_limits_exhaustive),
+        cmocka_unit_test(test_pack_limits_exhaustive), cmocka_unit_test(test_clear_patterns),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

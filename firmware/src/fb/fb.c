@@ -54,23 +54,34 @@ qs_err qs_fb_init(qs_fb *fb, void *buf, size_t buf_bytes, qs_format fmt, uint16_
 
 static bool fb_ok(const qs_fb *fb) { return fb && fb->pixels && qs_fb_bytes_per_px(fb->format) != 0; }
 
-QS_NO_LIBC_IDIOMS qs_err qs_fb_clear(const qs_fb *fb, uint8_t r, uint8_t g, uint8_t b)
+/* 32-bit stores into the caller's byte buffer: may_alias makes that defined for gcc/clang */
+typedef uint32_t __attribute__((may_alias)) qs_word_alias;
+
+/* Fill n bytes at p with the pattern pat[0..plen) repeated (plen 1, 2 or 3). Words of 12
+ * bytes' period when p is 4-byte aligned (the usual case), bytes otherwise: ~1 store a word. */
+static QS_NO_LIBC_IDIOMS void fill_pattern(uint8_t *p, size_t n, const uint8_t *pat, uint32_t plen)
+{
+    size_t i = 0;
+    if (((uintptr_t)p & 3u) == 0 && n >= 12) {
+        uint8_t b[12];
+        for (uint32_t k = 0; k < 12; k++) b[k] = pat[k % plen];
+        qs_word_alias w[3];
+        for (uint32_t k = 0; k < 3; k++) /* byte order as in memory, either endianness */
+            w[k] = *(const qs_word_alias *)(const void *)&b[4 * k];
+        qs_word_alias *d = (qs_word_alias *)(void *)p;
+        for (; i + 12 <= n; i += 12, d += 3) d[0] = w[0], d[1] = w[1], d[2] = w[2];
+    }
+    for (; i < n; i++) p[i] = pat[i % plen];
+}
+
+qs_err qs_fb_clear(const qs_fb *fb, uint8_t r, uint8_t g, uint8_t b)
 {
     if (!fb_ok(fb)) return QS_EINVAL;
     uint8_t px[3];
     uint32_t bpp = qs_fb_pack_rgb888(fb->format, r, g, b, px);
-    uint32_t row_bytes = fb->width_px * bpp;
-    uint8_t *row0 = fb->pixels;
-    /* first row pixel by pixel, the others copied from it */
-    for (uint32_t i = 0; i < row_bytes; i += bpp) {
-        row0[i] = px[0];
-        if (bpp > 1) row0[i + 1] = px[1];
-        if (bpp > 2) row0[i + 2] = px[2];
-    }
-    for (uint32_t y = 1; y < fb->band_rows; y++) {
-        uint8_t *p = fb->pixels + (size_t)y * fb->pitch_bytes;
-        for (uint32_t i = 0; i < row_bytes; i++) p[i] = row0[i];
-    }
+    size_t row_bytes = (size_t)fb->width_px * bpp;
+    for (uint32_t y = 0; y < fb->band_rows; y++)
+        fill_pattern(fb->pixels + (size_t)y * fb->pitch_bytes, row_bytes, px, bpp);
     return QS_OK;
 }
 
