@@ -68,7 +68,8 @@ q16_16_t qs_recip_q16(q16_16_t x)
     return qs_div_q16(QS_Q16_ONE, x);
 }
 
-/* Bit-by-bit square root (two bits of x per step): 16 steps, no multiply, no divide.
+/* Bit-by-bit square root (two bits of x per step): 16 steps, no multiply, no divide. Kept
+ * apart from qs_isqrt64 on purpose: 32-bit operations only, cheap on Cortex-M0+.
  * Invariant: res + bit <= 2^17 and op <= x, so nothing overflows. */
 uint16_t qs_isqrt32(uint32_t x)
 {
