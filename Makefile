@@ -9,7 +9,7 @@ JOBS ?= 2
 
 # Debian packages the host build and the tests need (installed by `make deps` as root).
 DEB_PKGS := build-essential libcmocka-dev libpng-dev pkg-config gcc-arm-none-eabi \
-            binutils-arm-none-eabi libnewlib-arm-none-eabi valgrind
+            binutils-arm-none-eabi libnewlib-arm-none-eabi valgrind libassimp-dev assimp-testmodels
 
 WARN := -Wall -Wextra -Wshadow -Wconversion -Wno-sign-conversion -Wstrict-prototypes \
         -Wmissing-prototypes -Wundef -Wcast-align -Wvla
@@ -25,9 +25,10 @@ SAN_CFLAGS := -std=c11 -O1 -g $(WARN) $(FW_INC) $(SAN_FLAGS)
 SIM_SRC := $(sort $(wildcard sim/*.c))
 SIM_HDR := $(wildcard sim/*.h)
 SIM_CFLAGS_EXTRA := -Isim $(shell pkg-config --cflags libpng 2>/dev/null)
-SIM_LIBS := $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng) -lm
+SIM_LIBS := $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng) -lassimp -lm
 
-TOOLS := $(B)/qshade-sim $(if $(wildcard sim/tools/qshade_bench.c),$(B)/qshade-bench)
+TOOLS := $(B)/qshade-sim $(if $(wildcard sim/tools/qshade_bench.c),$(B)/qshade-bench) \
+         $(if $(wildcard sim/tools/qshade_mesh.c),$(B)/qshade-mesh)
 TEST_SRC := $(sort $(wildcard tests/unit/test_*.c))
 TEST_BIN := $(patsubst tests/unit/%.c,$(B)/san/tests/%,$(TEST_SRC))
 
@@ -72,6 +73,8 @@ $(B)/qshade-sim: $(B)/obj/sim/tools/qshade_sim.o $(B)/libqshade_sim.a $(B)/libqs
 	$(CC) -o $@ $^ $(SIM_LIBS)
 $(B)/qshade-bench: $(B)/obj/sim/tools/qshade_bench.o $(B)/libqshade_sim.a $(B)/libqshade.a
 	$(CC) -o $@ $^ $(SIM_LIBS)
+$(B)/qshade-mesh: $(B)/obj/sim/tools/qshade_mesh.o $(B)/libqshade_sim.a $(B)/libqshade.a
+	$(CC) -o $@ $^ $(SIM_LIBS)
 $(B)/san/qshade-sim: $(B)/san/obj/sim/tools/qshade_sim.o $(B)/san/libqshade_sim.a $(B)/san/libqshade.a
 	$(CC) $(SAN_FLAGS) -o $@ $^ $(SIM_LIBS)
 
@@ -89,6 +92,7 @@ test: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) $(TEST_BIN) $(B)/san/qshade-sim $(TOOLS)
 	@$(MAKE) --no-print-directory unit-tests
 	@QS_SIM=$(B)/san/qshade-sim bash tests/cli/run.sh
+	@QS_SIM=$(B)/san/qshade-sim bash tests/cli/render.sh
 	@$(MAKE) --no-print-directory check-freestanding
 	@bash tests/freestanding/plant_test.sh
 	@echo "make test: all suites passed"
@@ -104,7 +108,7 @@ check-freestanding: deps
 # ---- demo --------------------------------------------------------------------------------
 demo: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) $(TOOLS)
-	$(B)/qshade-sim run sim/scenes/demo.qss -o $(B)/demo.png --metrics
+	$(B)/qshade-sim demo -o $(B)/demo.png
 
 # instructions per shaded pixel (callgrind) for the foundation methods; prints a table
 bench-foundation: deps

@@ -201,6 +201,13 @@ int qsim_ref_dirs(const int32_t l_dir[3], const int32_t v_dir[3], double l[3], d
 void qsim_ref_shade(const qsim_ref_material *m, const double l[3], const double h[3],
                     const double n[3], double out[3])
 {
+    const double base[3] = {(double)m->rgb[0], (double)m->rgb[1], (double)m->rgb[2]};
+    qsim_ref_shade_rgb(m, base, l, h, n, out);
+}
+
+void qsim_ref_shade_rgb(const qsim_ref_material *m, const double base[3], const double l[3],
+                        const double h[3], const double n[3], double out[3])
+{
     double len = sqrt(dot3(n, n));
     double ndl = 0.0, ndh = 0.0;
     if (len >= 1e-9) {
@@ -213,7 +220,7 @@ void qsim_ref_shade(const qsim_ref_material *m, const double l[3], const double 
     double diff = m->ka + m->kd * ndl;
     double spec = m->ks * pow(ndh, (double)m->n);
     for (int c = 0; c < 3; c++) {
-        double x = (double)m->rgb[c] / 255.0 * diff + spec;
+        double x = base[c] / 255.0 * diff + spec;
         if (x < 0.0) x = 0.0;
         if (x > 1.0) x = 1.0;
         out[c] = x * 255.0;
@@ -243,6 +250,25 @@ static int image_alloc(qsim_ref_image *img, int w, int h, qs_format fmt)
     img->fmt = fmt;
     img->rgb = rgb;
     img->cover = cover;
+    img->depth = NULL;
+    return 0;
+}
+
+int qsim_ref_image_alloc(qsim_ref_image *img, int w, int h, qs_format fmt, bool with_depth)
+{
+    if (!img)
+        return -1;
+    memset(img, 0, sizeof *img);
+    if (w < 1 || h < 1 || w > QS_FB_MAX_DIM || h > QS_FB_MAX_DIM ||
+        image_alloc(img, w, h, fmt) != 0)
+        return -1;
+    if (with_depth) {
+        img->depth = calloc((size_t)w * (size_t)h, sizeof *img->depth);
+        if (!img->depth) {
+            qsim_ref_free(img);
+            return -1;
+        }
+    }
     return 0;
 }
 
@@ -252,6 +278,7 @@ void qsim_ref_free(qsim_ref_image *img)
         return;
     free(img->rgb);
     free(img->cover);
+    free(img->depth);
     memset(img, 0, sizeof *img);
 }
 
@@ -310,18 +337,9 @@ int qsim_ref_init(qsim_ref_state *st, qsim_ref_model model, char *err, size_t er
     return 0;
 }
 
-/* How a triangle's pixels get their value. */
-typedef enum { SH_CONST, SH_COLOR, SH_NORMAL } shade_kind;
-
-typedef struct {
-    shade_kind kind;
-    double k[3];      /* SH_CONST: the colour */
-    double a[3][3];   /* SH_COLOR: colours, SH_NORMAL: normals, per input vertex */
-} tri_shader;
-
 static const uint8_t zero3[3] = {0, 0, 0};
 
-/* Fill with an 8-bit colour and reset the coverage counters. */
+/* Fill with an 8-bit colour and reset the coverage counters (and depth). */
 static void image_fill(qsim_ref_image *img, const uint8_t rgb[3])
 {
     size_t n = (size_t)img->w * (size_t)img->h;
@@ -329,11 +347,19 @@ static void image_fill(qsim_ref_image *img, const uint8_t rgb[3])
         for (int c = 0; c < 3; c++)
             img->rgb[i * 3 + (size_t)c] = (double)rgb[c];
     memset(img->cover, 0, n * sizeof *img->cover);
+    if (img->depth)
+        for (size_t i = 0; i < n; i++)
+            img->depth[i] = 0.0;
 }
 
-static void put_px(qsim_ref_image *img, int i, int j, const double c[3])
+void qsim_ref_image_clear(qsim_ref_image *img, const uint8_t rgb[3])
 {
-    size_t idx = (size_t)j * (size_t)img->w + (size_t)i;
+    if (img && img->rgb && img->cover && rgb)
+        image_fill(img, rgb);
+}
+
+static void put_px(qsim_ref_image *img, size_t idx, const double c[3])
+{
     for (int ch = 0; ch < 3; ch++) {
         double x = c[ch];
         if (!(x >= 0.0)) x = 0.0;
@@ -344,38 +370,89 @@ static void put_px(qsim_ref_image *img, int i, int j, const double c[3])
         img->cover[idx]++;
 }
 
-static void draw(qsim_ref_state *st, const qs_pt_q4 p[3], const tri_shader *sh)
+long qsim_ref_draw_vtx(qsim_ref_image *img, const qsim_ref_vtx v[3], const qsim_ref_shader *sh)
 {
     rtri t;
     int i0, i1, j0, j1;
-    if (tri_setup(p, &t) != 1 || !tri_bbox(&t, st->img.w, st->img.h, &i0, &i1, &j0, &j1))
-        return;
+    qs_pt_q4 p[3];
+    if (!img || !img->rgb || !img->cover || !v || !sh ||
+        (sh->kind == QSIM_REF_SHADE_NORMAL && (!sh->mat || !sh->l || !sh->h)))
+        return -1;
+    for (int k = 0; k < 3; k++)
+        p[k] = v[k].p;
+    int r = tri_setup(p, &t);
+    if (r < 0)
+        return -1;
+    if (r == 0 || !tri_bbox(&t, img->w, img->h, &i0, &i1, &j0, &j1))
+        return 0;
     double area = (double)t.area;
+    long n = 0;
     for (int j = j0; j < j1; j++)
         for (int i = i0; i < i1; i++) {
             int64_t e[3];
             if (!tri_covers(&t, i, j, e))
                 continue;
-            double b[3], out[3], acc[3];
+            double b[3], out[3], acc[3], base[3];
             for (int k = 0; k < 3; k++)
                 b[t.perm[k]] = (double)e[k] / area; /* weight of input vertex perm[k] */
+            size_t idx = (size_t)j * (size_t)img->w + (size_t)i;
+            if (img->depth) {
+                double d = b[0] * v[0].depth + b[1] * v[1].depth + b[2] * v[2].depth;
+                if (!(d > img->depth[idx]))
+                    continue;
+                img->depth[idx] = d;
+            }
             switch (sh->kind) {
-            case SH_CONST:
-                put_px(&st->img, i, j, sh->k);
+            case QSIM_REF_SHADE_CONST:
+                put_px(img, idx, sh->k);
                 break;
-            case SH_COLOR:
-            case SH_NORMAL:
+            case QSIM_REF_SHADE_COLOR:
                 for (int c = 0; c < 3; c++)
-                    acc[c] = b[0] * sh->a[0][c] + b[1] * sh->a[1][c] + b[2] * sh->a[2][c];
-                if (sh->kind == SH_NORMAL) {
-                    qsim_ref_shade(&st->mat, st->l, st->h, acc, out);
-                    put_px(&st->img, i, j, out);
+                    acc[c] = b[0] * v[0].rgb[c] + b[1] * v[1].rgb[c] + b[2] * v[2].rgb[c];
+                put_px(img, idx, acc);
+                break;
+            case QSIM_REF_SHADE_NORMAL:
+            default:
+                for (int c = 0; c < 3; c++)
+                    acc[c] = b[0] * v[0].n[c] + b[1] * v[1].n[c] + b[2] * v[2].n[c];
+                if (sh->vertex_rgb) {
+                    for (int c = 0; c < 3; c++)
+                        base[c] = b[0] * v[0].rgb[c] + b[1] * v[1].rgb[c] + b[2] * v[2].rgb[c];
+                    qsim_ref_shade_rgb(sh->mat, base, sh->l, sh->h, acc, out);
                 } else {
-                    put_px(&st->img, i, j, acc);
+                    qsim_ref_shade(sh->mat, sh->l, sh->h, acc, out);
                 }
+                put_px(img, idx, out);
                 break;
             }
+            n++;
         }
+    return n;
+}
+
+/* A 2-D command triangle: positions p, per-vertex values a (colours or normals). */
+typedef struct {
+    qsim_ref_shading kind;
+    double k[3];      /* CONST: the colour */
+    double a[3][3];   /* COLOR: colours, NORMAL: normals, per input vertex */
+} tri_shader;
+
+static void draw(qsim_ref_state *st, const qs_pt_q4 p[3], const tri_shader *ts)
+{
+    qsim_ref_vtx v[3];
+    qsim_ref_shader sh;
+    memset(v, 0, sizeof v);
+    memset(&sh, 0, sizeof sh);
+    sh.kind = ts->kind;
+    memcpy(sh.k, ts->k, sizeof sh.k);
+    sh.mat = &st->mat;
+    sh.l = st->l;
+    sh.h = st->h;
+    for (int k = 0; k < 3; k++) {
+        v[k].p = p[k];
+        memcpy(ts->kind == QSIM_REF_SHADE_NORMAL ? v[k].n : v[k].rgb, ts->a[k], sizeof v[k].n);
+    }
+    (void)qsim_ref_draw_vtx(&st->img, v, &sh);
 }
 
 static void do_tri(qsim_ref_state *st, const qs_cvtx v[3])
@@ -389,11 +466,11 @@ static void do_tri(qsim_ref_state *st, const qs_cvtx v[3])
             sh.a[k][c] = (double)v[k].rgb[c];
     }
     if (st->model == QSIM_REF_METHOD && st->method == QS_METHOD_FLAT) {
-        sh.kind = SH_CONST;
+        sh.kind = QSIM_REF_SHADE_CONST;
         for (int c = 0; c < 3; c++)
             sh.k[c] = (sh.a[0][c] + sh.a[1][c] + sh.a[2][c]) / 3.0;
     } else {
-        sh.kind = SH_COLOR;
+        sh.kind = QSIM_REF_SHADE_COLOR;
     }
     draw(st, p, &sh);
 }
@@ -410,7 +487,7 @@ static void do_ptri(qsim_ref_state *st, const qs_nvtx v[3])
             n[k][c] = (double)v[k].n[c] / 16384.0;
     }
     if (st->model == QSIM_REF_TRUTH || qs_method_is_phong_family(st->method)) {
-        sh.kind = SH_NORMAL; /* raw normals interpolated, normalized per pixel */
+        sh.kind = QSIM_REF_SHADE_NORMAL; /* raw normals interpolated, normalized per pixel */
         memcpy(sh.a, n, sizeof n);
     } else if (st->method == QS_METHOD_FLAT) {
         double mean[3] = {0, 0, 0};
@@ -420,10 +497,10 @@ static void do_ptri(qsim_ref_state *st, const qs_nvtx v[3])
                 for (int c = 0; c < 3; c++)
                     mean[c] += u[c] / 3.0;
         }
-        sh.kind = SH_CONST;
+        sh.kind = QSIM_REF_SHADE_CONST;
         qsim_ref_shade(&st->mat, st->l, st->h, mean, sh.k);
     } else {
-        sh.kind = SH_COLOR; /* Gouraud family: exact (clamped) vertex colours interpolated */
+        sh.kind = QSIM_REF_SHADE_COLOR; /* Gouraud family: exact (clamped) vertex colours interpolated */
         for (int k = 0; k < 3; k++)
             qsim_ref_shade(&st->mat, st->l, st->h, n[k], sh.a[k]);
     }

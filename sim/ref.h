@@ -27,13 +27,17 @@ typedef enum {
 } qsim_ref_model;
 
 /* Reference image: rgb[(y*w + x)*3 + c] in [0, 255]; cover[y*w + x] = how many triangles
- * covered the pixel since the last VIEWPORT, FORMAT or CLEAR (saturating at 65535); 0 means
- * the pixel holds the clear colour. Later triangles overwrite earlier ones (no depth). */
+ * wrote the pixel since the last VIEWPORT, FORMAT or CLEAR (saturating at 65535); 0 means
+ * the pixel holds the clear colour. Without depth (the 2-D renderer) later triangles
+ * overwrite earlier ones; with depth (depth != NULL, qsim_ref_image_alloc(..., true), the 3-D
+ * reference) a pixel is written only where the interpolated depth is greater than the stored
+ * one (cleared to 0), as the firmware z-buffer does. */
 typedef struct {
     int w, h;
     qs_format fmt;
     double *rgb;
     uint16_t *cover;
+    double *depth; /* w*h, larger = nearer; NULL: no depth test */
 } qsim_ref_image;
 
 /* Material in double: ka, kd, ks in [0, 1], shininess n >= 1, base colour rgb. */
@@ -77,6 +81,51 @@ int qsim_ref_render(const qs_cmd *cmds, size_t n, qsim_ref_model model, qsim_ref
 
 /* Free img's buffers and zero it. NULL is allowed. */
 void qsim_ref_free(qsim_ref_image *img);
+
+/* Allocate a w x h image (1..QS_FB_MAX_DIM) cleared black, with a depth buffer (cleared to 0)
+ * if with_depth. Returns 0, or -1 for a bad size / out of memory (img zeroed then). */
+int qsim_ref_image_alloc(qsim_ref_image *img, int w, int h, qs_format fmt, bool with_depth);
+
+/* Fill img with rgb, reset cover and (if present) depth to 0. Cannot fail for a valid img. */
+void qsim_ref_image_clear(qsim_ref_image *img, const uint8_t rgb[3]);
+
+/* ---- triangle entry for the 3-D reference (sim/ref_scene.c) -------------------------------- */
+
+/* How a triangle's pixels get their value. */
+typedef enum {
+    QSIM_REF_SHADE_CONST = 0,  /* sh->k everywhere */
+    QSIM_REF_SHADE_COLOR = 1,  /* vertex colours v[k].rgb interpolated (screen barycentric) */
+    QSIM_REF_SHADE_NORMAL = 2  /* normals v[k].n interpolated, normalized and lit per pixel with
+                                  sh->mat, sh->l, sh->h; base colour v[k].rgb interpolated when
+                                  sh->vertex_rgb, else sh->mat->rgb */
+} qsim_ref_shading;
+
+typedef struct {
+    qsim_ref_shading kind;
+    double k[3];                   /* CONST: colour 0..255 */
+    const qsim_ref_material *mat;  /* NORMAL */
+    const double *l, *h;           /* NORMAL: unit light and half vectors (3 each) */
+    bool vertex_rgb;               /* NORMAL: per-vertex base colours */
+} qsim_ref_shader;
+
+/* A window-space vertex: position already on the 1/16 px grid, depth, attributes. */
+typedef struct {
+    qs_pt_q4 p;
+    double depth;  /* larger = nearer; used when the image has depth */
+    double rgb[3]; /* COLOR: colour 0..255; NORMAL: base colour 0..255 */
+    double n[3];   /* NORMAL: normal, any length */
+} qsim_ref_vtx;
+
+/* Rasterize triangle v (any winding) into img with the exact coverage of qsim_ref_cover_tri;
+ * per covered pixel the barycentric weights (in screen space, from the 1/16 px positions)
+ * interpolate depth and attributes; with depth the pixel is written only if its depth is
+ * greater than the stored one (which it then replaces). Returns the number of pixels written,
+ * or -1 for NULL / a coordinate beyond QS_COORD_MAX_Q4 (nothing drawn). */
+long qsim_ref_draw_vtx(qsim_ref_image *img, const qsim_ref_vtx v[3], const qsim_ref_shader *sh);
+
+/* qsim_ref_shade with a per-pixel base colour (0..255, double) instead of m->rgb. */
+void qsim_ref_shade_rgb(const qsim_ref_material *m, const double base[3], const double l[3],
+                        const double h[3], const double n[3], double out[3]);
 
 /* Quantize img into the caller-initialized fb (same width, height and format as img; any band
  * and pitch): Q8.8 = lround(v * 256) clamped to [0, 65535], packed by qs_px_pack_q8 with

@@ -1,0 +1,1188 @@
+/* sim/mesh.c - host-side meshes: assimp import with validation and repair, procedural meshes,
+ * C header and blob output (sim/mesh.h, docs/mesh-blob.md). */
+#define _POSIX_C_SOURCE 200809L /* stat, strdup-free; fileno */
+#include "mesh.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include <assimp/cimport.h>
+#include <assimp/config.h>
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#define QSIM_PI 3.14159265358979323846
+#define STEPS 16384.0      /* position and normal steps per unit (Q1.14 / scale 4 in Q16.16) */
+#define SCALE_Q16 4        /* 1/16384 model units per position step, in Q16.16 */
+#define MAX_FILE_BYTES (1024L * 1024L * 1024L) /* refuse bigger inputs (1 GiB) */
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+static void msg(char *err, size_t errlen, const char *fmt, ...)
+{
+    if (!err || !errlen)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, errlen, fmt, ap);
+    va_end(ap);
+}
+
+void qsim_mesh_free(qsim_mesh *m)
+{
+    if (!m)
+        return;
+    free(m->pos);
+    free(m->nrm);
+    free(m->rgb);
+    free(m->idx);
+    memset(m, 0, sizeof *m);
+}
+
+static void set_name(qsim_mesh *m, const char *name)
+{
+    snprintf(m->name, sizeof m->name, "%s", name);
+}
+
+static int16_t quant(double v)
+{
+    long q = lround(v * STEPS);
+    if (q > 32767)
+        q = 32767;
+    if (q < -32767)
+        q = -32767;
+    return (int16_t)q;
+}
+
+static uint8_t quant8(double c)
+{
+    if (!(c > 0.0)) /* also NaN */
+        return 0;
+    if (c >= 1.0)
+        return 255;
+    return (uint8_t)lround(c * 255.0);
+}
+
+/* Allocate the owned arrays of out (zeroed) and point out->m at them. */
+static int alloc_mesh(qsim_mesh *out, size_t nv, size_t nt, bool rgb)
+{
+    memset(out, 0, sizeof *out);
+    out->pos = calloc(3 * nv, sizeof *out->pos);
+    out->nrm = calloc(3 * nv, sizeof *out->nrm);
+    out->rgb = rgb ? calloc(3 * nv, 1) : NULL;
+    out->idx = calloc(3 * nt + 1, sizeof *out->idx);
+    if (!out->pos || !out->nrm || (rgb && !out->rgb) || !out->idx) {
+        qsim_mesh_free(out);
+        return -1;
+    }
+    out->m.pos = out->pos;
+    out->m.nrm = out->nrm;
+    out->m.rgb = out->rgb;
+    out->m.idx = nt ? out->idx : NULL;
+    out->m.n_vert = (uint16_t)nv;
+    out->m.n_tri = (uint16_t)nt;
+    out->m.scale = SCALE_Q16;
+    return 0;
+}
+
+/* Store unit normal n (any nonzero length) as Q1.14. */
+static void put_normal(q1_14_t *dst, const double n[3])
+{
+    double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (int k = 0; k < 3; k++)
+        dst[k] = quant(n[k] / l);
+}
+
+static void finish_radius(qsim_mesh *out)
+{
+    double r2 = 0;
+    for (size_t i = 0; i < out->m.n_vert; i++) {
+        double s = 0;
+        for (int k = 0; k < 3; k++) {
+            double v = out->pos[3 * i + k] / STEPS;
+            s += v * v;
+        }
+        if (s > r2)
+            r2 = s;
+    }
+    out->radius = sqrt(r2);
+}
+
+/* ---- procedural ------------------------------------------------------------------------- */
+
+static void colour_of(uint8_t *dst, const double p[3])
+{
+    for (int k = 0; k < 3; k++)
+        dst[k] = quant8(0.6 + 0.4 * p[k]);
+}
+
+/* A (rows+1) x (cols+1) grid of vertices, vertex (i, j) at i * (cols + 1) + j; quad (i, j) =
+ * a (i,j), b (i+1,j), c (i+1,j+1), d (i,j+1) -> triangles abc, acd (counter-clockwise seen from
+ * outside for the parametrizations below). skip_abc_row / skip_acd_row: a row whose abc / acd
+ * triangle is degenerate (sphere poles), -1 for none. */
+typedef void (*grid_fn)(double u, double v, const double *par, double p[3], double n[3]);
+
+static int make_grid(int rows, int cols, grid_fn fn, const double *par, int skip_abc_row,
+                     int skip_acd_row, bool colour, const char *name, qsim_mesh *out)
+{
+    size_t nv = (size_t)(rows + 1) * (size_t)(cols + 1);
+    size_t nt = 2 * (size_t)rows * (size_t)cols - (skip_abc_row >= 0 ? (size_t)cols : 0) -
+                (skip_acd_row >= 0 ? (size_t)cols : 0);
+    if (nv > 65535 || nt > 65535) {
+        memset(out, 0, sizeof *out);
+        return -1;
+    }
+    if (alloc_mesh(out, nv, nt, colour) != 0)
+        return -1;
+    for (int i = 0; i <= rows; i++)
+        for (int j = 0; j <= cols; j++) {
+            size_t vi = (size_t)i * (size_t)(cols + 1) + (size_t)j;
+            double p[3], n[3];
+            fn((double)i / rows, (double)j / cols, par, p, n);
+            for (int k = 0; k < 3; k++)
+                out->pos[3 * vi + k] = quant(p[k]);
+            put_normal(out->nrm + 3 * vi, n);
+            if (colour)
+                colour_of(out->rgb + 3 * vi, p);
+        }
+    size_t t = 0;
+    for (int i = 0; i < rows; i++)
+        for (int j = 0; j < cols; j++) {
+            uint16_t a = (uint16_t)(i * (cols + 1) + j), b = (uint16_t)(a + cols + 1);
+            uint16_t c = (uint16_t)(b + 1), d = (uint16_t)(a + 1);
+            if (i != skip_abc_row) {
+                out->idx[3 * t] = a, out->idx[3 * t + 1] = b, out->idx[3 * t + 2] = c;
+                t++;
+            }
+            if (i != skip_acd_row) {
+                out->idx[3 * t] = a, out->idx[3 * t + 1] = c, out->idx[3 * t + 2] = d;
+                t++;
+            }
+        }
+    set_name(out, name);
+    finish_radius(out);
+    return 0;
+}
+
+/* u = theta / pi (0 = +y pole), v = phi / 2pi */
+static void sphere_fn(double u, double v, const double *par, double p[3], double n[3])
+{
+    (void)par;
+    double th = QSIM_PI * u, ph = 2 * QSIM_PI * v;
+    /* exact poles and seam: sin(pi) is not 0 in double */
+    double st = (u == 0 || u == 1) ? 0 : sin(th), ct = u == 0 ? 1 : u == 1 ? -1 : cos(th);
+    double sp = (v == 0 || v == 1) ? 0 : sin(ph), cp = (v == 0 || v == 1) ? 1 : cos(ph);
+    p[0] = st * cp, p[1] = ct, p[2] = -st * sp;
+    n[0] = p[0], n[1] = p[1], n[2] = p[2];
+}
+
+int qsim_mesh_sphere(int stacks, int slices, bool colour_by_pos, qsim_mesh *out)
+{
+    if (!out)
+        return -1;
+    memset(out, 0, sizeof *out);
+    if (stacks < 3 || stacks > 255 || slices < 3 || slices > 255)
+        return -1;
+    char name[64];
+    snprintf(name, sizeof name, "sphere_%d_%d", stacks, slices);
+    return make_grid(stacks, slices, sphere_fn, NULL, stacks - 1, 0, colour_by_pos, name, out);
+}
+
+/* u = ring angle / 2pi, v = side angle / 2pi; par = {R, r} already scaled */
+static void torus_fn(double u, double v, const double *par, double p[3], double n[3])
+{
+    double a = 2 * QSIM_PI * u, b = 2 * QSIM_PI * v;
+    double ca = (u == 0 || u == 1) ? 1 : cos(a), sa = (u == 0 || u == 1) ? 0 : sin(a);
+    double cb = (v == 0 || v == 1) ? 1 : cos(b), sb = (v == 0 || v == 1) ? 0 : sin(b);
+    double w = par[0] + par[1] * cb;
+    p[0] = w * ca, p[1] = par[1] * sb, p[2] = -w * sa;
+    n[0] = cb * ca, n[1] = sb, n[2] = -cb * sa;
+}
+
+int qsim_mesh_torus(int rings, int sides, double minor_r, bool colour_by_pos, qsim_mesh *out)
+{
+    if (!out)
+        return -1;
+    memset(out, 0, sizeof *out);
+    if (rings < 3 || rings > 255 || sides < 3 || sides > 255 || !(minor_r > 0.0) ||
+        !(minor_r < 1.0))
+        return -1;
+    double par[2] = {1.0 / (1.0 + minor_r), minor_r / (1.0 + minor_r)};
+    char name[64];
+    snprintf(name, sizeof name, "torus_%d_%d", rings, sides);
+    return make_grid(rings, sides, torus_fn, par, -1, -1, colour_by_pos, name, out);
+}
+
+int qsim_mesh_cube(bool colour_by_pos, qsim_mesh *out)
+{
+    /* face normal n, tangents u, v with u x v = n: corners n + (-u-v), (u-v), (u+v), (-u+v) */
+    static const int F[6][3][3] = {
+        {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}},  {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
+        {{0, 1, 0}, {0, 0, 1}, {1, 0, 0}},  {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
+        {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},  {{0, 0, -1}, {0, 1, 0}, {1, 0, 0}}};
+    static const int SU[4] = {-1, 1, 1, -1}, SV[4] = {-1, -1, 1, 1};
+    if (!out)
+        return -1;
+    if (alloc_mesh(out, 24, 12, colour_by_pos) != 0)
+        return -1;
+    const double s = 1.0 / sqrt(3.0);
+    for (int f = 0; f < 6; f++) {
+        for (int c = 0; c < 4; c++) {
+            size_t vi = (size_t)(4 * f + c);
+            double p[3], n[3];
+            for (int k = 0; k < 3; k++) {
+                p[k] = s * (F[f][0][k] + SU[c] * F[f][1][k] + SV[c] * F[f][2][k]);
+                n[k] = F[f][0][k];
+            }
+            for (int k = 0; k < 3; k++)
+                out->pos[3 * vi + k] = quant(p[k]);
+            put_normal(out->nrm + 3 * vi, n);
+            if (colour_by_pos)
+                colour_of(out->rgb + 3 * vi, p);
+        }
+        uint16_t b = (uint16_t)(4 * f);
+        uint16_t *t = out->idx + 6 * f;
+        t[0] = b, t[1] = (uint16_t)(b + 1), t[2] = (uint16_t)(b + 2);
+        t[3] = b, t[4] = (uint16_t)(b + 2), t[5] = (uint16_t)(b + 3);
+    }
+    set_name(out, "cube");
+    finish_radius(out);
+    return 0;
+}
+
+/* ---- import ----------------------------------------------------------------------------- */
+
+static bool finite3(const double *p)
+{
+    return isfinite(p[0]) && isfinite(p[1]) && isfinite(p[2]);
+}
+
+static void cross3(const double *a, const double *b, const double *c, double out[3])
+{
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    out[0] = u[1] * v[2] - u[2] * v[1];
+    out[1] = u[2] * v[0] - u[0] * v[2];
+    out[2] = u[0] * v[1] - u[1] * v[0];
+}
+
+/* Staging data of an import: every vertex of every mesh in double, faces as global indices. */
+typedef struct {
+    size_t nv, nf;
+    double *p;    /* 3 nv positions */
+    double *n;    /* 3 nv file normals (NaN where absent) */
+    double *c;    /* 3 nv colours 0..1, or NULL */
+    size_t *f;    /* 3 nf face vertex indices */
+    size_t *map;  /* nv: new index + 1, 0 = unused */
+    double *acc;  /* 3 nv accumulated face normals */
+    double *fpn;  /* 3 nv a face normal of some face using the vertex */
+    int16_t *q;   /* 3 nv quantized positions */
+    int16_t *qn;  /* 3 nv quantized normals */
+    uint8_t *qc;  /* 3 nv quantized colours, or NULL */
+    size_t *ht;   /* hash table (position groups, then join): old vertex + 1, 0 = empty */
+    size_t *grp;  /* nv: first vertex at the same quantized position */
+} staging;
+
+/* hash and equality of a vertex's quantized position, and with all, its normal and colour */
+static size_t vkey_hash(const staging *s, size_t v, bool all)
+{
+    uint64_t h = 1469598103934665603ull; /* FNV-1a over the 16-bit values */
+    for (int k = 0; k < 3; k++) {
+        h = (h ^ (uint16_t)s->q[3 * v + k]) * 1099511628211ull;
+        if (all)
+            h = (h ^ (uint16_t)s->qn[3 * v + k]) * 1099511628211ull;
+        if (all && s->qc)
+            h = (h ^ s->qc[3 * v + k]) * 1099511628211ull;
+    }
+    return (size_t)(h ^ (h >> 29));
+}
+
+static bool vkey_same(const staging *s, size_t a, size_t b, bool all)
+{
+    for (int k = 0; k < 3; k++)
+        if (s->q[3 * a + k] != s->q[3 * b + k] ||
+            (all && s->qn[3 * a + k] != s->qn[3 * b + k]) ||
+            (all && s->qc && s->qc[3 * a + k] != s->qc[3 * b + k]))
+            return false;
+    return true;
+}
+
+static void staging_free(staging *s)
+{
+    free(s->p), free(s->n), free(s->c), free(s->f), free(s->map), free(s->acc), free(s->fpn);
+    free(s->q), free(s->qn), free(s->qc), free(s->ht), free(s->grp);
+}
+
+static void base_name(const char *path, char *dst, size_t n)
+{
+    const char *b = strrchr(path, '/');
+    b = b ? b + 1 : path;
+    snprintf(dst, n, "%s", b);
+    char *dot = strrchr(dst, '.');
+    if (dot && dot != dst)
+        *dot = 0;
+}
+
+static int load_scene(const struct aiScene *sc, const char *path, qsim_mesh *out, char *err,
+                      size_t errlen)
+{
+    staging s;
+    memset(&s, 0, sizeof s);
+    int rc = -1;
+    bool any_rgb = false;
+    size_t bad_idx = 0, bad_val = 0, non_tri = 0, degen = 0;
+
+    if (!sc->mMeshes || sc->mNumMeshes == 0) {
+        msg(err, errlen, "%s: no meshes in the file", path);
+        return -1;
+    }
+    for (unsigned mi = 0; mi < sc->mNumMeshes; mi++) {
+        const struct aiMesh *am = sc->mMeshes[mi];
+        if (!am || !am->mVertices || !am->mFaces)
+            continue;
+        s.nv += am->mNumVertices;
+        s.nf += am->mNumFaces;
+        if (am->mColors[0])
+            any_rgb = true;
+    }
+    if (s.nv == 0 || s.nf == 0) {
+        msg(err, errlen, "%s: no triangles in the file", path);
+        return -1;
+    }
+    s.p = malloc(3 * s.nv * sizeof *s.p);
+    s.n = malloc(3 * s.nv * sizeof *s.n);
+    s.c = any_rgb ? malloc(3 * s.nv * sizeof *s.c) : NULL;
+    s.f = malloc(3 * s.nf * sizeof *s.f);
+    s.map = calloc(s.nv, sizeof *s.map);
+    s.acc = calloc(3 * s.nv, sizeof *s.acc);
+    s.fpn = calloc(3 * s.nv, sizeof *s.fpn);
+    s.q = calloc(3 * s.nv, sizeof *s.q);
+    s.qn = calloc(3 * s.nv, sizeof *s.qn);
+    s.qc = any_rgb ? calloc(3 * s.nv, 1) : NULL;
+    if (!s.p || !s.n || (any_rgb && !s.c) || !s.f || !s.map || !s.acc || !s.fpn || !s.q ||
+        !s.qn || (any_rgb && !s.qc)) {
+        msg(err, errlen, "%s: out of memory", path);
+        goto done;
+    }
+
+    /* 1. gather vertices and valid triangles */
+    size_t base = 0, nf = 0;
+    for (unsigned mi = 0; mi < sc->mNumMeshes; mi++) {
+        const struct aiMesh *am = sc->mMeshes[mi];
+        if (!am || !am->mVertices || !am->mFaces)
+            continue;
+        double mat_rgb[3] = {1, 1, 1};
+        if (any_rgb && !am->mColors[0] && sc->mMaterials && am->mMaterialIndex < sc->mNumMaterials &&
+            sc->mMaterials[am->mMaterialIndex]) {
+            struct aiColor4D d;
+            if (aiGetMaterialColor(sc->mMaterials[am->mMaterialIndex], AI_MATKEY_COLOR_DIFFUSE,
+                                   &d) == aiReturn_SUCCESS)
+                mat_rgb[0] = d.r, mat_rgb[1] = d.g, mat_rgb[2] = d.b;
+        }
+        for (unsigned v = 0; v < am->mNumVertices; v++) {
+            double *p = s.p + 3 * (base + v), *n = s.n + 3 * (base + v);
+            p[0] = am->mVertices[v].x, p[1] = am->mVertices[v].y, p[2] = am->mVertices[v].z;
+            if (am->mNormals)
+                n[0] = am->mNormals[v].x, n[1] = am->mNormals[v].y, n[2] = am->mNormals[v].z;
+            else
+                n[0] = n[1] = n[2] = NAN;
+            if (s.c) {
+                double *c = s.c + 3 * (base + v);
+                if (am->mColors[0])
+                    c[0] = am->mColors[0][v].r, c[1] = am->mColors[0][v].g,
+                    c[2] = am->mColors[0][v].b;
+                else
+                    c[0] = mat_rgb[0], c[1] = mat_rgb[1], c[2] = mat_rgb[2];
+            }
+        }
+        for (unsigned fi = 0; fi < am->mNumFaces; fi++) {
+            const struct aiFace *fc = &am->mFaces[fi];
+            if (fc->mNumIndices != 3 || !fc->mIndices) {
+                non_tri++;
+                continue;
+            }
+            const unsigned *ix = fc->mIndices;
+            if (ix[0] >= am->mNumVertices || ix[1] >= am->mNumVertices ||
+                ix[2] >= am->mNumVertices) {
+                bad_idx++;
+                continue;
+            }
+            if (ix[0] == ix[1] || ix[1] == ix[2] || ix[0] == ix[2]) {
+                degen++;
+                continue;
+            }
+            size_t g[3] = {base + ix[0], base + ix[1], base + ix[2]};
+            if (!finite3(s.p + 3 * g[0]) || !finite3(s.p + 3 * g[1]) || !finite3(s.p + 3 * g[2])) {
+                bad_val++;
+                continue;
+            }
+            double cr[3];
+            cross3(s.p + 3 * g[0], s.p + 3 * g[1], s.p + 3 * g[2], cr);
+            if (!finite3(cr) || (cr[0] == 0 && cr[1] == 0 && cr[2] == 0)) {
+                degen++; /* zero area (or overflow, impossible for float input) */
+                continue;
+            }
+            s.f[3 * nf] = g[0], s.f[3 * nf + 1] = g[1], s.f[3 * nf + 2] = g[2];
+            nf++;
+        }
+        base += am->mNumVertices;
+    }
+    if (nf == 0) {
+        msg(err, errlen,
+            "%s: no usable triangles (%zu non-triangles, %zu with a bad index, %zu non-finite, "
+            "%zu of zero area)", path, non_tri, bad_idx, bad_val, degen);
+        goto done;
+    }
+
+    /* 2. bounding box of the used vertices -> centre and radius 1 */
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t i = 0; i < 3 * nf; i++) {
+        const double *p = s.p + 3 * s.f[i];
+        for (int k = 0; k < 3; k++) {
+            if (p[k] < lo[k])
+                lo[k] = p[k];
+            if (p[k] > hi[k])
+                hi[k] = p[k];
+        }
+    }
+    double ctr[3], r2 = 0;
+    for (int k = 0; k < 3; k++)
+        ctr[k] = lo[k] / 2 + hi[k] / 2;
+    for (size_t i = 0; i < 3 * nf; i++) {
+        const double *p = s.p + 3 * s.f[i];
+        double d0 = p[0] - ctr[0], d1 = p[1] - ctr[1], d2 = p[2] - ctr[2];
+        double d = d0 * d0 + d1 * d1 + d2 * d2;
+        if (d > r2)
+            r2 = d;
+    }
+    double rad = sqrt(r2);
+    if (!(rad > 0) || !isfinite(rad)) {
+        msg(err, errlen, "%s: degenerate geometry (bounding radius %g)", path, rad);
+        goto done;
+    }
+
+    /* 3. quantize used vertices, drop triangles of zero area after quantization */
+    for (size_t i = 0; i < 3 * nf; i++) {
+        size_t v = s.f[i];
+        for (int k = 0; k < 3; k++)
+            s.q[3 * v + k] = quant((s.p[3 * v + k] - ctr[k]) / rad);
+    }
+    size_t nt = 0;
+    for (size_t t = 0; t < nf; t++) {
+        const int16_t *a = s.q + 3 * s.f[3 * t], *b = s.q + 3 * s.f[3 * t + 1],
+                      *c = s.q + 3 * s.f[3 * t + 2];
+        int64_t u[3], w[3];
+        for (int k = 0; k < 3; k++)
+            u[k] = b[k] - a[k], w[k] = c[k] - a[k];
+        int64_t x = u[1] * w[2] - u[2] * w[1], y = u[2] * w[0] - u[0] * w[2],
+                z = u[0] * w[1] - u[1] * w[0];
+        if (x == 0 && y == 0 && z == 0)
+            continue;
+        double fn[3] = {(double)x, (double)y, (double)z};
+        for (int j = 0; j < 3; j++) {
+            size_t v = s.f[3 * t + j];
+            for (int k = 0; k < 3; k++)
+                s.acc[3 * v + k] += fn[k]; /* |cross| = 2 * area: area-weighted */
+            if (s.fpn[3 * v] == 0 && s.fpn[3 * v + 1] == 0 && s.fpn[3 * v + 2] == 0)
+                s.fpn[3 * v] = fn[0], s.fpn[3 * v + 1] = fn[1], s.fpn[3 * v + 2] = fn[2];
+        }
+        for (int j = 0; j < 3; j++)
+            s.f[3 * nt + j] = s.f[3 * t + j];
+        nt++;
+    }
+    if (nt == 0) {
+        msg(err, errlen, "%s: every triangle has zero area after quantization", path);
+        goto done;
+    }
+    if (nt > 65535) {
+        msg(err, errlen, "%s: %zu triangles (at most 65535)", path, nt);
+        goto done;
+    }
+
+    /* 4. final attributes of every vertex of a kept triangle: quantized position, normal, colour.
+     * map[v]: 0 = unused, SIZE_MAX = used, not yet numbered, else new index + 1. */
+    for (size_t i = 0; i < 3 * nt; i++)
+        s.map[s.f[i]] = SIZE_MAX;
+    size_t nused = 0;
+    for (size_t v = 0; v < s.nv; v++)
+        nused += s.map[v] != 0;
+    size_t hs = 16;
+    while (hs < 2 * nused)
+        hs <<= 1;
+    s.ht = calloc(hs, sizeof *s.ht);
+    s.grp = malloc(s.nv * sizeof *s.grp);
+    if (!s.ht || !s.grp) {
+        msg(err, errlen, "%s: out of memory", path);
+        goto done;
+    }
+    /* smooth normals where the file has none: face normals summed over every vertex at the same
+     * quantized position (STL and split meshes have no shared vertices), as GenSmoothNormals */
+    for (size_t v = 0; v < s.nv; v++) {
+        if (!s.map[v])
+            continue;
+        size_t h = vkey_hash(&s, v, false) & (hs - 1);
+        while (s.ht[h] && !vkey_same(&s, s.ht[h] - 1, v, false))
+            h = (h + 1) & (hs - 1);
+        if (!s.ht[h])
+            s.ht[h] = v + 1;
+        size_t g = s.ht[h] - 1;
+        s.grp[v] = g;
+        if (g != v)
+            for (int k = 0; k < 3; k++)
+                s.acc[3 * g + k] += s.acc[3 * v + k];
+    }
+    for (size_t v = 0; v < s.nv; v++) {
+        if (!s.map[v])
+            continue;
+        /* normal: the file's if finite and nonzero, else the area-weighted face normal, else
+         * the normal of one face using the vertex (always nonzero: zero-area faces are gone) */
+        const double *n = s.n + 3 * v;
+        double l2 = finite3(n) ? n[0] * n[0] + n[1] * n[1] + n[2] * n[2] : 0;
+        if (!(l2 > 1e-20) || !isfinite(l2)) {
+            n = s.acc + 3 * s.grp[v];
+            l2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+            /* cancelling faces (a two-sided sheet): small against the faces themselves */
+            double f2 = s.fpn[3 * v] * s.fpn[3 * v] + s.fpn[3 * v + 1] * s.fpn[3 * v + 1] +
+                        s.fpn[3 * v + 2] * s.fpn[3 * v + 2];
+            if (!(l2 > 1e-12 * f2))
+                n = s.fpn + 3 * v;
+        }
+        put_normal(s.qn + 3 * v, n);
+        if (s.c)
+            for (int k = 0; k < 3; k++)
+                s.qc[3 * v + k] = quant8(s.c[3 * v + k]);
+    }
+    /* 5. join vertices whose quantized position, normal and colour are all equal (exactly, also
+     * across meshes; assimp's JoinIdenticalVertices uses an absolute 1e-5 epsilon, wrong for
+     * small-unit models), number them in first-use order. Open-addressing hash, load <= 1/2. */
+    memset(s.ht, 0, hs * sizeof *s.ht);
+    size_t nvo = 0;
+    for (size_t i = 0; i < 3 * nt; i++) {
+        size_t v = s.f[i];
+        if (s.map[v] != SIZE_MAX)
+            continue;
+        size_t h = vkey_hash(&s, v, true) & (hs - 1);
+        while (s.ht[h] && !vkey_same(&s, s.ht[h] - 1, v, true))
+            h = (h + 1) & (hs - 1);
+        if (s.ht[h]) {
+            s.map[v] = s.map[s.ht[h] - 1];
+        } else {
+            s.ht[h] = v + 1;
+            s.map[v] = ++nvo;
+        }
+    }
+    if (nvo > 65535) {
+        msg(err, errlen, "%s: %zu vertices (at most 65535)", path, nvo);
+        goto done;
+    }
+    if (alloc_mesh(out, nvo, nt, s.c != NULL) != 0) {
+        msg(err, errlen, "%s: out of memory", path);
+        goto done;
+    }
+    for (size_t i = 0; i < 3 * nt; i++)
+        out->idx[i] = (uint16_t)(s.map[s.f[i]] - 1);
+    for (size_t v = 0; v < s.nv; v++) {
+        if (!s.map[v])
+            continue;
+        size_t o = s.map[v] - 1;
+        for (int k = 0; k < 3; k++) {
+            out->pos[3 * o + k] = s.q[3 * v + k];
+            out->nrm[3 * o + k] = s.qn[3 * v + k];
+            if (s.c)
+                out->rgb[3 * o + k] = s.qc[3 * v + k];
+        }
+    }
+    char nm[64];
+    base_name(path, nm, sizeof nm);
+    set_name(out, nm);
+    finish_radius(out);
+    if (qs_mesh_check(&out->m) != QS_OK) { /* cannot happen; keep the promise anyway */
+        qsim_mesh_free(out);
+        msg(err, errlen, "%s: internal error: mesh check failed", path);
+        goto done;
+    }
+    rc = 0;
+done:
+    staging_free(&s);
+    return rc;
+}
+
+/* Formats that declare element counts up front make assimp allocate them before reading
+ * (invalid/OutOfMemory.off: 3.5e11 faces, minutes and gigabytes): refuse an OFF or PLY file
+ * whose declared counts exceed its size in bytes (every element takes at least one byte).
+ * Also refuse a PLY header without end_header (assimp 5.2 loops forever on one). Only the
+ * first 64 KiB are read. 0 = plausible or another format, -1 = refused with a message. */
+static bool tok_ieq(const char *a, size_t n, const char *b)
+{
+    if (strlen(b) != n)
+        return false;
+    for (size_t i = 0; i < n; i++)
+        if (tolower((unsigned char)a[i]) != tolower((unsigned char)b[i]))
+            return false;
+    return true;
+}
+
+#define PRECHECK_BYTES 65536
+
+static int precheck_counts_buf(const char *path, long long size, char *buf, size_t n, char *err,
+                               size_t errlen);
+
+static int precheck_counts(const char *path, long long size, char *err, size_t errlen)
+{
+    char *buf = malloc(PRECHECK_BYTES + 1);
+    if (!buf) {
+        msg(err, errlen, "%s: out of memory", path);
+        return -1;
+    }
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        msg(err, errlen, "%s: %s", path, strerror(errno));
+        free(buf);
+        return -1;
+    }
+    size_t n = fread(buf, 1, PRECHECK_BYTES, f);
+    fclose(f);
+    int rc = precheck_counts_buf(path, size, buf, n, err, errlen);
+    free(buf);
+    return rc;
+}
+
+static int precheck_counts_buf(const char *path, long long size, char *buf, size_t n, char *err,
+                               size_t errlen)
+{
+    buf[n] = 0;
+    for (size_t i = 0; i < n; i++)
+        if (buf[i] == 0)
+            buf[i] = ' '; /* binary bodies: keep strto* inside the text */
+    const char *p = buf;
+    while (isspace((unsigned char)*p))
+        p++;
+    const char *t = p;
+    while (*p && !isspace((unsigned char)*p))
+        p++;
+    size_t tl = (size_t)(p - t);
+    const char *dot = strrchr(path, '.');
+    bool off_ext = dot && tok_ieq(dot, strlen(dot), ".off");
+    unsigned long long cnt[2] = {0, 0};
+    if (tok_ieq(t, tl, "ply")) {
+        /* "element NAME COUNT" lines up to end_header */
+        bool hdr_end = false;
+        for (const char *l = p; *l;) {
+            while (*l == '\r' || *l == '\n' || *l == ' ' || *l == '\t')
+                l++;
+            if (strncmp(l, "end_header", 10) == 0) {
+                hdr_end = true;
+                break;
+            }
+            if (strncmp(l, "element", 7) == 0 && isspace((unsigned char)l[7])) {
+                const char *q = l + 7;
+                while (*q == ' ' || *q == '\t')
+                    q++;
+                while (*q && !isspace((unsigned char)*q))
+                    q++;
+                char *end;
+                errno = 0;
+                unsigned long long c = strtoull(q, &end, 10);
+                if (errno || c > (unsigned long long)size) {
+                    msg(err, errlen, "%s: PLY header declares %s elements in a %lld-byte file",
+                        path, errno ? "too many" : "more", size);
+                    return -1;
+                }
+            }
+            while (*l && *l != '\n')
+                l++;
+        }
+        if (!hdr_end) {
+            msg(err, errlen, "%s: PLY header without end_header (truncated?)", path);
+            return -1;
+        }
+        return 0;
+    }
+    size_t kl = strlen("OFF");
+    if (off_ext || (tl >= kl && tl <= kl + 3 && tok_ieq(t + tl - kl, kl, "OFF"))) {
+        if (!(tl >= kl && tok_ieq(t + tl - kl, kl, "OFF")))
+            p = t; /* no keyword: counts first */
+        for (int k = 0; k < 2; k++) {
+            for (;;) { /* skip blanks and # comments */
+                while (isspace((unsigned char)*p))
+                    p++;
+                if (*p != '#')
+                    break;
+                while (*p && *p != '\n')
+                    p++;
+            }
+            if (!isdigit((unsigned char)*p))
+                return 0; /* let assimp report it */
+            errno = 0;
+            char *end;
+            cnt[k] = strtoull(p, &end, 10);
+            if (errno)
+                cnt[k] = ~0ull;
+            p = end;
+        }
+        if (cnt[0] > (unsigned long long)size || cnt[1] > (unsigned long long)size) {
+            msg(err, errlen, "%s: OFF header declares %llu vertices and %llu faces in a "
+                "%lld-byte file", path, cnt[0], cnt[1], size);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* Loader errors that mean a face of the file was damaged and silently skipped by assimp
+ * (invalid/malformed2.obj: an empty "f" line): the import is refused. Other logged errors
+ * (a missing material, an unsupported chunk) are harmless for geometry and ignored. */
+static const char *const DAMAGE[] = {"empty face", "invalid face", "face index", "vertex index",
+                                     "index out of range", "indices out of range"};
+
+typedef struct {
+    bool damaged;
+    char what[200];
+} log_ctx;
+
+static bool contains_ci(const char *h, const char *n)
+{
+    size_t ln = strlen(n);
+    for (; *h; h++) {
+        size_t i = 0;
+        while (i < ln && h[i] && tolower((unsigned char)h[i]) == tolower((unsigned char)n[i]))
+            i++;
+        if (i == ln)
+            return true;
+    }
+    return false;
+}
+
+static void log_cb(const char *m, char *user)
+{
+    log_ctx *c = (log_ctx *)(void *)user;
+    if (!m || !c || c->damaged || strncmp(m, "Error", 5) != 0)
+        return;
+    for (size_t i = 0; i < sizeof DAMAGE / sizeof *DAMAGE; i++)
+        if (contains_ci(m, DAMAGE[i])) {
+            const char *t = strstr(m, ": ");
+            snprintf(c->what, sizeof c->what, "%s", t ? t + 2 : m);
+            size_t l = strlen(c->what);
+            while (l && (c->what[l - 1] == '\n' || c->what[l - 1] == '\r'))
+                c->what[--l] = 0;
+            c->damaged = true;
+            return;
+        }
+}
+
+int qsim_mesh_load(const char *path, qsim_mesh *out, char *err, size_t errlen)
+{
+    if (!out) {
+        msg(err, errlen, "mesh: NULL argument");
+        return -1;
+    }
+    memset(out, 0, sizeof *out);
+    if (!path) {
+        msg(err, errlen, "mesh: NULL argument");
+        return -1;
+    }
+    struct stat st;
+    if (stat(path, &st) != 0) {
+        msg(err, errlen, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        msg(err, errlen, "%s: not a regular file", path);
+        return -1;
+    }
+    if (st.st_size == 0) {
+        msg(err, errlen, "%s: empty file", path);
+        return -1;
+    }
+    if (st.st_size > MAX_FILE_BYTES) {
+        msg(err, errlen, "%s: file too large (%lld bytes, at most %ld)", path,
+            (long long)st.st_size, MAX_FILE_BYTES);
+        return -1;
+    }
+    if (precheck_counts(path, (long long)st.st_size, err, errlen) != 0)
+        return -1;
+
+    struct aiPropertyStore *props = aiCreatePropertyStore();
+    if (!props) {
+        msg(err, errlen, "%s: out of memory", path);
+        return -1;
+    }
+    aiSetImportPropertyInteger(props, AI_CONFIG_PP_SBP_REMOVE,
+                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+    aiSetImportPropertyInteger(props, AI_CONFIG_PP_FD_REMOVE, 1);
+    /* the area check uses an absolute 1e-6: it would drop every face of a small-unit model */
+    aiSetImportPropertyInteger(props, AI_CONFIG_PP_FD_CHECKAREA, 0);
+    /* no aiProcess_JoinIdenticalVertices: load_scene joins exactly after quantization */
+    unsigned flags = aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                     aiProcess_GenSmoothNormals |
+                     aiProcess_FindDegenerates | aiProcess_SortByPType |
+                     aiProcess_PreTransformVertices;
+    log_ctx lc;
+    memset(&lc, 0, sizeof lc);
+    struct aiLogStream ls = {log_cb, (char *)(void *)&lc};
+    aiAttachLogStream(&ls);
+    const struct aiScene *sc = aiImportFileExWithProperties(path, flags, NULL, props);
+    aiDetachLogStream(&ls);
+    aiReleasePropertyStore(props);
+    if (sc && lc.damaged) {
+        msg(err, errlen, "%s: malformed: %s", path, lc.what);
+        aiReleaseImport(sc);
+        return -1;
+    }
+    if (!sc) {
+        const char *e = aiGetErrorString();
+        msg(err, errlen, "%s: cannot import: %s", path, e && *e ? e : "unknown assimp error");
+        return -1;
+    }
+    int rc = load_scene(sc, path, out, err, errlen);
+    aiReleaseImport(sc);
+    return rc;
+}
+
+/* ---- blob ------------------------------------------------------------------------------- */
+
+static void wr16(uint8_t *p, uint16_t v)
+{
+    p[0] = (uint8_t)v, p[1] = (uint8_t)(v >> 8);
+}
+
+static void wr32(uint8_t *p, uint32_t v)
+{
+    for (int k = 0; k < 4; k++)
+        p[k] = (uint8_t)(v >> (8 * k));
+}
+
+int qsim_mesh_encode_blob(const qs_mesh *m, uint8_t **blob, size_t *len, char *err,
+                          size_t errlen)
+{
+    if (!m || !blob || !len) {
+        msg(err, errlen, "mesh: NULL argument");
+        return -1;
+    }
+    *blob = NULL, *len = 0;
+    qs_err e = qs_mesh_check(m);
+    if (e != QS_OK) {
+        msg(err, errlen, "mesh: invalid mesh: %s", qs_err_name(e));
+        return -1;
+    }
+    bool rgb = m->rgb != NULL;
+    size_t n = qs_mesh_blob_bytes(m->n_vert, m->n_tri, rgb);
+    uint8_t *b = calloc(n, 1); /* malloc alignment >= 2: qs_mesh_from_blob can use it */
+    if (!b) {
+        msg(err, errlen, "mesh: out of memory");
+        return -1;
+    }
+    memcpy(b, "QSM1", 4);
+    wr16(b + 4, QS_MESH_BLOB_VERSION);
+    wr16(b + 6, rgb ? 1u : 0u);
+    wr16(b + 8, m->n_vert);
+    wr16(b + 10, m->n_tri);
+    wr32(b + 12, (uint32_t)m->scale);
+    uint8_t *p = b + QS_MESH_BLOB_HEADER_BYTES;
+    for (size_t i = 0; i < 3u * m->n_vert; i++, p += 2)
+        wr16(p, (uint16_t)m->pos[i]);
+    for (size_t i = 0; i < 3u * m->n_vert; i++, p += 2)
+        wr16(p, (uint16_t)m->nrm[i]);
+    if (rgb) {
+        for (size_t i = 0; i < 3u * m->n_vert; i++)
+            *p++ = m->rgb[i];
+        if (m->n_vert & 1u)
+            *p++ = 0; /* padding: idx on an even offset */
+    }
+    for (size_t i = 0; i < 3u * m->n_tri; i++, p += 2)
+        wr16(p, m->idx[i]);
+    wr32(p, qs_crc32(b, (size_t)(p - b)));
+    *blob = b;
+    *len = n;
+    return 0;
+}
+
+int qsim_mesh_write_blob(const qsim_mesh *m, const char *path, char *err, size_t errlen)
+{
+    if (!m || !path) {
+        msg(err, errlen, "mesh: NULL argument");
+        return -1;
+    }
+    uint8_t *b;
+    size_t n;
+    if (qsim_mesh_encode_blob(&m->m, &b, &n, err, errlen) != 0)
+        return -1;
+    FILE *f = fopen(path, "wb");
+    if (!f) {
+        msg(err, errlen, "%s: cannot open for writing: %s", path, strerror(errno));
+        free(b);
+        return -1;
+    }
+    bool ok = fwrite(b, 1, n, f) == n;
+    ok = (fclose(f) == 0) && ok;
+    free(b);
+    if (!ok) {
+        msg(err, errlen, "%s: write error: %s", path, strerror(errno));
+        remove(path);
+        return -1;
+    }
+    return 0;
+}
+
+int qsim_mesh_read_blob(const char *path, qsim_mesh *out, char *err, size_t errlen)
+{
+    if (!out || !path) {
+        msg(err, errlen, "mesh: NULL argument");
+        if (out)
+            memset(out, 0, sizeof *out);
+        return -1;
+    }
+    memset(out, 0, sizeof *out);
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        msg(err, errlen, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    size_t cap = qs_mesh_blob_bytes(65535, 65535, true) + 1, n = 0;
+    uint8_t *b = malloc(cap);
+    if (!b) {
+        fclose(f);
+        msg(err, errlen, "%s: out of memory", path);
+        return -1;
+    }
+    n = fread(b, 1, cap, f);
+    bool rerr = ferror(f) != 0;
+    fclose(f);
+    qs_mesh m;
+    qs_err e = rerr ? QS_EIO : qs_mesh_from_blob(&m, b, n);
+    if (e != QS_OK) {
+        msg(err, errlen, "%s: not a valid mesh blob (%s)", path, rerr ? "read error" : qs_err_name(e));
+        free(b);
+        return -1;
+    }
+    if (alloc_mesh(out, m.n_vert, m.n_tri, m.rgb != NULL) != 0) {
+        free(b);
+        msg(err, errlen, "%s: out of memory", path);
+        return -1;
+    }
+    memcpy(out->pos, m.pos, 6u * m.n_vert);
+    memcpy(out->nrm, m.nrm, 6u * m.n_vert);
+    if (m.rgb)
+        memcpy(out->rgb, m.rgb, 3u * m.n_vert);
+    if (m.n_tri)
+        memcpy(out->idx, m.idx, 6u * m.n_tri);
+    out->m.scale = m.scale;
+    free(b);
+    char nm[64];
+    base_name(path, nm, sizeof nm);
+    set_name(out, nm);
+    double r2 = 0, sc = m.scale / 65536.0;
+    for (size_t i = 0; i < m.n_vert; i++) {
+        double s2 = 0;
+        for (int k = 0; k < 3; k++)
+            s2 += (out->pos[3 * i + k] * sc) * (out->pos[3 * i + k] * sc);
+        if (s2 > r2)
+            r2 = s2;
+    }
+    out->radius = sqrt(r2);
+    return 0;
+}
+
+/* ---- C header --------------------------------------------------------------------------- */
+
+static bool is_ident(const char *s)
+{
+    if (!s || !(isalpha((unsigned char)*s) || *s == '_'))
+        return false;
+    size_t n = 0;
+    for (; *s; s++, n++)
+        if (!(isalnum((unsigned char)*s) || *s == '_'))
+            return false;
+    return n <= 48;
+}
+
+static void write_i16s(FILE *f, const int16_t *v, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        fprintf(f, "%s%d,%s", i % 12 == 0 ? "    " : "", v[i], i % 12 == 11 || i + 1 == n ? "\n" : " ");
+}
+
+int qsim_mesh_write_header(const qsim_mesh *m, const char *path, const char *symbol, char *err,
+                           size_t errlen)
+{
+    if (!m || !path || !symbol) {
+        msg(err, errlen, "mesh: NULL argument");
+        return -1;
+    }
+    if (!is_ident(symbol)) {
+        msg(err, errlen, "mesh: '%s' is not a C identifier (at most 48 characters)", symbol);
+        return -1;
+    }
+    qs_err e = qs_mesh_check(&m->m);
+    if (e != QS_OK) {
+        msg(err, errlen, "mesh: invalid mesh: %s", qs_err_name(e));
+        return -1;
+    }
+    const qs_mesh *q = &m->m;
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        msg(err, errlen, "%s: cannot open for writing: %s", path, strerror(errno));
+        return -1;
+    }
+    char safe[64], fname[64]; /* for the comment: no "*" + "/" from file names */
+    snprintf(safe, sizeof safe, "%s", m->name);
+    const char *bn = strrchr(path, '/');
+    snprintf(fname, sizeof fname, "%s", bn ? bn + 1 : path);
+    for (char *c = safe; *c; c++)
+        if (*c == '*' || !isprint((unsigned char)*c))
+            *c = '_';
+    for (char *c = fname; *c; c++)
+        if (*c == '*' || !isprint((unsigned char)*c))
+            *c = '_';
+    char guard[64];
+    size_t gi = 0;
+    for (const char *s = symbol; *s && gi + 1 < sizeof guard - 6; s++)
+        guard[gi++] = (char)toupper((unsigned char)*s);
+    guard[gi] = 0;
+    fprintf(f,
+            "/* %s - mesh \"%s\" for qshade, generated by qshade-mesh: %u vertices, %u "
+            "triangles.\n"
+            " * Positions int16 * scale %ld/65536 model units, normals Q1.14, %s, counter-"
+            "clockwise front.\n"
+            " * Defines static arrays and `const qs_mesh %s`: include it in one .c file; elsewhere\n"
+            " * define QSM_DECLARE_ONLY before including it to get just the declaration. */\n"
+            "#ifndef QSM_%s_H\n#define QSM_%s_H\n\n#include <stddef.h>\n#include <stdint.h>\n"
+            "#include \"qshade/mesh.h\"\n\nextern const qs_mesh %s;\n\n#ifndef QSM_DECLARE_ONLY\n",
+            fname, safe, q->n_vert, q->n_tri, (long)q->scale,
+            q->rgb ? "per-vertex rgb" : "no colours", symbol, guard, guard, symbol);
+    fprintf(f, "static const int16_t %s_pos[%u] = {\n", symbol, 3u * q->n_vert);
+    write_i16s(f, q->pos, 3u * q->n_vert);
+    fprintf(f, "};\nstatic const q1_14_t %s_nrm[%u] = {\n", symbol, 3u * q->n_vert);
+    write_i16s(f, q->nrm, 3u * q->n_vert);
+    fprintf(f, "};\n");
+    if (q->rgb) {
+        fprintf(f, "static const uint8_t %s_rgb[%u] = {\n", symbol, 3u * q->n_vert);
+        for (size_t i = 0; i < 3u * q->n_vert; i++)
+            fprintf(f, "%s%u,%s", i % 16 == 0 ? "    " : "", q->rgb[i],
+                    i % 16 == 15 || i + 1 == 3u * q->n_vert ? "\n" : " ");
+        fprintf(f, "};\n");
+    }
+    if (q->n_tri) {
+        fprintf(f, "static const uint16_t %s_idx[%u] = {\n", symbol, 3u * q->n_tri);
+        for (size_t i = 0; i < 3u * q->n_tri; i++)
+            fprintf(f, "%s%u,%s", i % 12 == 0 ? "    " : "", q->idx[i],
+                    i % 12 == 11 || i + 1 == 3u * q->n_tri ? "\n" : " ");
+        fprintf(f, "};\n");
+    }
+    fprintf(f,
+            "const qs_mesh %s = {\n    .pos = %s_pos,\n    .nrm = %s_nrm,\n",
+            symbol, symbol, symbol);
+    if (q->rgb)
+        fprintf(f, "    .rgb = %s_rgb,\n", symbol);
+    else
+        fprintf(f, "    .rgb = NULL,\n");
+    if (q->n_tri)
+        fprintf(f, "    .idx = %s_idx,\n", symbol);
+    else
+        fprintf(f, "    .idx = NULL,\n");
+    fprintf(f, "    .n_vert = %u,\n    .n_tri = %u,\n    .scale = %ld,\n};\n#endif\n\n#endif\n",
+            q->n_vert, q->n_tri, (long)q->scale);
+    bool ok = !ferror(f);
+    ok = (fclose(f) == 0) && ok;
+    if (!ok) {
+        msg(err, errlen, "%s: write error: %s", path, strerror(errno));
+        remove(path);
+        return -1;
+    }
+    return 0;
+}
+
+/* ---- spec ------------------------------------------------------------------------------- */
+
+/* Parse ":a:b" style integer fields; returns the number of fields parsed, -1 on junk. */
+static int parse_ints(const char *s, long *v, int max, bool *rgb, double *r)
+{
+    int n = 0;
+    *rgb = false;
+    while (*s) {
+        if (*s != ':')
+            return -1;
+        s++;
+        if (strncmp(s, "rgb", 3) == 0 && (s[3] == 0 || s[3] == ':')) {
+            *rgb = true;
+            s += 3;
+            continue;
+        }
+        char *end;
+        errno = 0;
+        if (n < max) {
+            v[n] = strtol(s, &end, 10);
+            if (end == s || errno)
+                return -1;
+            n++;
+        } else if (r && n == max) {
+            *r = strtod(s, &end);
+            if (end == s || errno)
+                return -1;
+            n++;
+        } else {
+            return -1;
+        }
+        s = end;
+    }
+    return n;
+}
+
+int qsim_mesh_from_spec(const char *spec, qsim_mesh *out, char *err, size_t errlen)
+{
+    if (!out || !spec) {
+        msg(err, errlen, "mesh: NULL argument");
+        if (out)
+            memset(out, 0, sizeof *out);
+        return -1;
+    }
+    memset(out, 0, sizeof *out);
+    struct stat st;
+    bool exists = stat(spec, &st) == 0;
+    long v[2];
+    bool rgb;
+    double r = 0.4;
+    if (!exists && strncmp(spec, "sphere", 6) == 0 && (spec[6] == 0 || spec[6] == ':')) {
+        int n = parse_ints(spec + 6, v, 2, &rgb, NULL);
+        if (n == 0)
+            v[0] = v[1] = 32;
+        if ((n != 0 && n != 2) || v[0] < 3 || v[0] > 255 || v[1] < 3 || v[1] > 255 ||
+            qsim_mesh_sphere((int)v[0], (int)v[1], rgb, out) != 0) {
+            msg(err, errlen, "%s: bad sphere spec (sphere[:STACKS:SLICES][:rgb], 3..255, at "
+                "most 65535 vertices/triangles)", spec);
+            return -1;
+        }
+        return 0;
+    }
+    if (!exists && strncmp(spec, "torus", 5) == 0 && (spec[5] == 0 || spec[5] == ':')) {
+        int n = parse_ints(spec + 5, v, 2, &rgb, &r);
+        if (n == 0)
+            v[0] = 48, v[1] = 24;
+        if ((n != 0 && n != 2 && n != 3) || v[0] < 3 || v[0] > 255 || v[1] < 3 || v[1] > 255 ||
+            qsim_mesh_torus((int)v[0], (int)v[1], r, rgb, out) != 0) {
+            msg(err, errlen, "%s: bad torus spec (torus[:RINGS:SIDES[:MINOR]][:rgb], 3..255, "
+                "0 < MINOR < 1, at most 65535 vertices/triangles)", spec);
+            return -1;
+        }
+        return 0;
+    }
+    if (!exists && strncmp(spec, "cube", 4) == 0 && (spec[4] == 0 || spec[4] == ':')) {
+        if (parse_ints(spec + 4, v, 0, &rgb, NULL) != 0 || qsim_mesh_cube(rgb, out) != 0) {
+            msg(err, errlen, "%s: bad cube spec (cube[:rgb])", spec);
+            return -1;
+        }
+        return 0;
+    }
+    size_t l = strlen(spec);
+    if (l > 4 && strcmp(spec + l - 4, ".qsm") == 0)
+        return qsim_mesh_read_blob(spec, out, err, errlen);
+    return qsim_mesh_load(spec, out, err, errlen);
+}

@@ -1,0 +1,75 @@
+/* sim/mesh.h - host-side meshes: import (assimp), procedural meshes, C header and blob output.
+ * A qsim_mesh owns its arrays (malloc) and exposes them as a firmware qs_mesh. */
+#ifndef QSIM_MESH_H
+#define QSIM_MESH_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+#include "qshade/mesh.h"
+
+typedef struct {
+    qs_mesh m;        /* points into the arrays below */
+    int16_t *pos;     /* 3 * n_vert */
+    q1_14_t *nrm;     /* 3 * n_vert */
+    uint8_t *rgb;     /* 3 * n_vert or NULL */
+    uint16_t *idx;    /* 3 * n_tri */
+    double radius;    /* max distance of a vertex from the origin, model units, from the quantized
+                         positions (about 1 for imports and procedural meshes) */
+    char name[64];
+} qsim_mesh;
+
+/* Import a file with assimp (OBJ, PLY, STL, OFF, Collada, ...): all meshes of the scene
+ * merged (node transforms applied), triangulated, centred on the bounding-box centre of the
+ * used vertices and scaled so the farthest vertex is at distance 1 (documented repair), then
+ * positions quantized pos = lround(p * 16384) (|pos| <= 16384, scale 4 in Q16.16). Repairs,
+ * silently: points, lines and faces with a bad index, a repeated index, a NaN/inf vertex or
+ * zero area (before or after quantization) are dropped, unused vertices removed; a normal that
+ * is missing, NaN/inf or zero is replaced by the area-weighted normal of the vertex's faces
+ * (or, if those cancel, by one face's normal); normals stored lround(n/|n| * 16384). Colours:
+ * the first colour set if any mesh has one (meshes without use their material's diffuse
+ * colour, or white), else rgb = NULL. Refuses (-1 with a message) missing, non-regular,
+ * empty or > 1 GiB files, files assimp cannot read, no usable triangle, more than 65535
+ * vertices or triangles after repair. On error *out is zeroed (qsim_mesh_free is harmless). */
+int qsim_mesh_load(const char *path, qsim_mesh *out, char *err, size_t errlen);
+
+/* Procedural meshes, radius 1 (unit model units, scale 1/16384 per step, m.scale = 4), y up,
+ * counter-clockwise seen from outside, analytic unit normals:
+ * UV sphere with stacks x slices quads (poles collapse: 2*slices*(stacks-1) triangles,
+ * (stacks+1)*(slices+1) vertices incl. seam duplicates; 32 x 32: 1089 / 1984); torus around
+ * y with rings x sides quads, 2*rings*sides triangles, (rings+1)*(sides+1) vertices, minor
+ * radius minor_r in (0, 1) relative to major radius 1, the whole scaled by 1/(1 + minor_r)
+ * so its outer radius is 1; cube (24 vertices, 12 triangles, flat normals, corners at
+ * radius 1). Optional per-vertex colour rgb = lround((0.6 + 0.4 p) * 255) per axis.
+ * Return 0, or -1 (and *out zeroed) for bad parameters: counts outside 3..255, or more than
+ * 65535 vertices or triangles (e.g. sphere 255 x 255). */
+int qsim_mesh_sphere(int stacks, int slices, bool colour_by_pos, qsim_mesh *out);
+int qsim_mesh_torus(int rings, int sides, double minor_r, bool colour_by_pos, qsim_mesh *out);
+int qsim_mesh_cube(bool colour_by_pos, qsim_mesh *out);
+
+/* "sphere" (= sphere:32:32), "sphere:STACKS:SLICES", "torus" (= torus:48:24:0.4),
+ * "torus:RINGS:SIDES[:MINOR]", "cube", each optionally followed by ":rgb" (colour_by_pos),
+ * a blob file "*.qsm" (qsim_mesh_read_blob), or any other file path (qsim_mesh_load). An
+ * existing file wins over a procedural name. */
+int qsim_mesh_from_spec(const char *spec, qsim_mesh *out, char *err, size_t errlen);
+
+/* Write m as a C header (static const arrays SYMBOL_pos/_nrm/_rgb/_idx + a `const qs_mesh
+ * SYMBOL` with external linkage; with QSM_DECLARE_ONLY defined before the include only the
+ * extern declaration, for other .c files), or as a blob (qshade/mesh.h format); 0 or -1 with
+ * a message. symbol: a C identifier of at most 48 characters. */
+int qsim_mesh_write_header(const qsim_mesh *m, const char *path, const char *symbol, char *err,
+                           size_t errlen);
+int qsim_mesh_write_blob(const qsim_mesh *m, const char *path, char *err, size_t errlen);
+
+/* Encode any valid qs_mesh (qs_mesh_check) as a blob in memory: *blob malloc'ed (free() it,
+ * 2-byte aligned), *len = qs_mesh_blob_bytes(). 0 or -1 with a message. */
+int qsim_mesh_encode_blob(const qs_mesh *m, uint8_t **blob, size_t *len, char *err,
+                          size_t errlen);
+
+/* Read a blob file (qs_mesh_from_blob checks it) into an owned mesh; radius computed from the
+ * positions, name from the file name. 0 or -1 with a message (*out zeroed). */
+int qsim_mesh_read_blob(const char *path, qsim_mesh *out, char *err, size_t errlen);
+
+void qsim_mesh_free(qsim_mesh *m);
+
+#endif
