@@ -9,7 +9,12 @@ JOBS ?= 2
 
 # Debian packages the host build and the tests need (installed by `make deps` as root).
 DEB_PKGS := build-essential libcmocka-dev libpng-dev pkg-config gcc-arm-none-eabi \
-            binutils-arm-none-eabi libnewlib-arm-none-eabi valgrind libassimp-dev assimp-testmodels
+            binutils-arm-none-eabi libnewlib-arm-none-eabi valgrind libassimp-dev assimp-testmodels \
+            gnuplot-nox
+# firmware targets (tests/firmware/firmware.mk): cross compilers and QEMU
+DEB_PKGS += gcc-riscv64-unknown-elf binutils-riscv64-unknown-elf qemu-system-arm qemu-system-misc
+# hal/linux GPIO backend (libgpiod 1.6, v1 API)
+DEB_PKGS += libgpiod-dev
 
 WARN := -Wall -Wextra -Wshadow -Wconversion -Wno-sign-conversion -Wstrict-prototypes \
         -Wmissing-prototypes -Wundef -Wcast-align -Wvla
@@ -22,13 +27,17 @@ HOST_CFLAGS := -std=c11 -O2 -g $(WARN) $(FW_INC)
 SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 SAN_CFLAGS := -std=c11 -O1 -g $(WARN) $(FW_INC) $(SAN_FLAGS)
 
-SIM_SRC := $(sort $(wildcard sim/*.c))
-SIM_HDR := $(wildcard sim/*.h)
-SIM_CFLAGS_EXTRA := -Isim $(shell pkg-config --cflags libpng 2>/dev/null)
+# hal backends for the host (sim bus, spidev, libgpiod, POSIX time) live in libqshade_sim.a
+HAL_SRC := $(sort $(wildcard hal/sim/*.c hal/linux/*.c))
+SIM_SRC := $(sort $(wildcard sim/*.c)) $(HAL_SRC)
+SIM_HDR := $(wildcard sim/*.h hal/*/*.h)
+SIM_CFLAGS_EXTRA := -Isim -Ihal/sim -Ihal/linux $(shell pkg-config --cflags libpng 2>/dev/null)
 SIM_LIBS := $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng) -lassimp -lm
 
 TOOLS := $(B)/qshade-sim $(if $(wildcard sim/tools/qshade_bench.c),$(B)/qshade-bench) \
-         $(if $(wildcard sim/tools/qshade_mesh.c),$(B)/qshade-mesh)
+         $(if $(wildcard sim/tools/qshade_mesh.c),$(B)/qshade-mesh) \
+         $(if $(wildcard sim/tools/qshade_spec.c),$(B)/qshade-spec) \
+         $(if $(wildcard sim/tools/qshade_panel.c),$(B)/qshade-panel)
 TEST_SRC := $(sort $(wildcard tests/unit/test_*.c))
 TEST_BIN := $(patsubst tests/unit/%.c,$(B)/san/tests/%,$(TEST_SRC))
 
@@ -75,8 +84,14 @@ $(B)/qshade-bench: $(B)/obj/sim/tools/qshade_bench.o $(B)/libqshade_sim.a $(B)/l
 	$(CC) -o $@ $^ $(SIM_LIBS)
 $(B)/qshade-mesh: $(B)/obj/sim/tools/qshade_mesh.o $(B)/libqshade_sim.a $(B)/libqshade.a
 	$(CC) -o $@ $^ $(SIM_LIBS)
+$(B)/qshade-spec: $(B)/obj/sim/tools/qshade_spec.o $(B)/libqshade_sim.a $(B)/libqshade.a
+	$(CC) -o $@ $^ $(SIM_LIBS)
 $(B)/san/qshade-sim: $(B)/san/obj/sim/tools/qshade_sim.o $(B)/san/libqshade_sim.a $(B)/san/libqshade.a
 	$(CC) $(SAN_FLAGS) -o $@ $^ $(SIM_LIBS)
+$(B)/qshade-panel: $(B)/obj/sim/tools/qshade_panel.o $(B)/libqshade_sim.a $(B)/libqshade.a
+	$(CC) -o $@ $^ $(SIM_LIBS) -lgpiod
+$(B)/san/qshade-panel: $(B)/san/obj/sim/tools/qshade_panel.o $(B)/san/libqshade_sim.a $(B)/san/libqshade.a
+	$(CC) $(SAN_FLAGS) -o $@ $^ $(SIM_LIBS) -lgpiod
 
 # ---- tests -------------------------------------------------------------------------------
 $(B)/san/tests/%: $(B)/san/obj/tests/unit/%.o $(B)/san/libqshade_sim.a $(B)/san/libqshade.a
@@ -93,8 +108,12 @@ test: deps
 	@$(MAKE) --no-print-directory unit-tests
 	@QS_SIM=$(B)/san/qshade-sim bash tests/cli/run.sh
 	@QS_SIM=$(B)/san/qshade-sim bash tests/cli/render.sh
+	@$(MAKE) --no-print-directory $(B)/san/qshade-panel && QS_PANEL=$(B)/san/qshade-panel bash tests/cli/panel.sh
 	@$(MAKE) --no-print-directory check-freestanding
 	@bash tests/freestanding/plant_test.sh
+	@$(MAKE) --no-print-directory fuzz-short
+	@$(MAKE) --no-print-directory firmware-test
+	@$(MAKE) --no-print-directory test-kernel   # skips (says why) unless root or the packages are there
 	@echo "make test: all suites passed"
 
 # ---- freestanding proof ------------------------------------------------------------------
@@ -115,6 +134,17 @@ bench-foundation: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) $(B)/qshade-bench
 	@bash sim/bench/callgrind_foundation.sh $(B)/qshade-bench
 
+# specular implementations (issue 5): fit, measure every n = 1..1000 (errors + callgrind costs);
+# spec-table regenerates firmware/src/spec/spec_{fit,table}.h, spec-report also docs/specular.md
+SPEC_FIT := firmware/src/spec/spec_fit.h
+.PHONY: spec-table spec-report
+spec-table spec-report: deps
+	@$(MAKE) --no-print-directory -j$(JOBS) $(B)/qshade-spec
+	@$(B)/qshade-spec fit $(SPEC_FIT)
+	@$(MAKE) --no-print-directory -j$(JOBS) $(B)/qshade-spec
+	@$(B)/qshade-spec report --jobs $(JOBS) --table firmware/src/spec/spec_table.h \
+	  $(if $(filter spec-report,$@),--docs docs/specular.md --plots docs/specular)
+
 # libFuzzer targets (clang): build them and run each for FUZZ_SECONDS
 FUZZ_SECONDS ?= 60
 FUZZ_CC := clang -std=c11 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all $(FW_INC) -Isim
@@ -125,6 +155,35 @@ fuzz:
 	@mkdir -p $(B)/fuzz/corpus_raster
 	$(B)/fuzz/fuzz_raster -max_total_time=$(FUZZ_SECONDS) $(B)/fuzz/corpus_raster
 	$(B)/fuzz/fuzz_script -max_total_time=$(FUZZ_SECONDS) tests/fuzz/corpus_script
+	$(FUZZ_CC) -o $(B)/fuzz/fuzz_isotp tests/fuzz/fuzz_isotp.c $(FW_SRC)
+	$(FUZZ_CC) -o $(B)/fuzz/fuzz_proto tests/fuzz/fuzz_proto.c $(FW_SRC)
+	@mkdir -p $(B)/fuzz/corpus_isotp $(B)/fuzz/corpus_proto
+	$(B)/fuzz/fuzz_isotp -max_total_time=$(FUZZ_SECONDS) $(B)/fuzz/corpus_isotp tests/fuzz/corpus_isotp
+	$(B)/fuzz/fuzz_proto -max_total_time=$(FUZZ_SECONDS) $(B)/fuzz/corpus_proto tests/fuzz/corpus_proto
+
+# A short bounded run of the ISO-TP and protocol fuzzers (part of `make test`): the seed corpus
+# (with the regression inputs) and then FUZZ_SHORT_RUNS new inputs or 20 s each, whichever
+# comes first; skipped with a message if clang is absent.
+FUZZ_SHORT_RUNS ?= 300000
+.PHONY: fuzz-short
+fuzz-short:
+	@if ! command -v clang >/dev/null 2>&1; then \
+	  echo "fuzz-short: skipped: clang not installed (apt-get install clang)"; exit 0; fi; \
+	mkdir -p $(B)/fuzz/short_isotp $(B)/fuzz/short_proto && \
+	$(FUZZ_CC) -o $(B)/fuzz/fuzz_isotp tests/fuzz/fuzz_isotp.c $(FW_SRC) && \
+	$(FUZZ_CC) -o $(B)/fuzz/fuzz_proto tests/fuzz/fuzz_proto.c $(FW_SRC) && \
+	for f in isotp proto; do \
+	  $(B)/fuzz/fuzz_$$f -runs=$(FUZZ_SHORT_RUNS) -max_total_time=20 -print_final_stats=1 \
+	    $(B)/fuzz/short_$$f tests/fuzz/corpus_$$f 2>$(B)/fuzz/short_$$f.log \
+	    || { tail -40 $(B)/fuzz/short_$$f.log; echo "fuzz-short: fuzz_$$f FAILED"; exit 1; }; \
+	  echo "fuzz-short: fuzz_$$f $$(grep -o 'stat::number_of_executed_units: *[0-9]*' $(B)/fuzz/short_$$f.log | grep -o '[0-9]*$$') runs, no crash"; \
+	done
 
 clean:
 	rm -rf $(B) $(B).deps.log
+
+# firmware on real targets: `make firmware | firmware-test | size | count-arm`
+include tests/firmware/firmware.mk
+
+# Linux backends on Debian's kernel under QEMU: `make test-kernel` (docs/kernel-tests.md)
+include tests/kernel/kernel.mk

@@ -7,6 +7,7 @@
  * Bounds: |coord| <= 2^19 (QS_COORD_MAX_Q4 + sample offsets), differences <= 2^21, products
  * <= 2^42: exact in int64 and also exact when converted to double (< 2^53). */
 #include "ref.h"
+#include "ref_gouraud.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -376,7 +377,8 @@ long qsim_ref_draw_vtx(qsim_ref_image *img, const qsim_ref_vtx v[3], const qsim_
     int i0, i1, j0, j1;
     qs_pt_q4 p[3];
     if (!img || !img->rgb || !img->cover || !v || !sh ||
-        (sh->kind == QSIM_REF_SHADE_NORMAL && (!sh->mat || !sh->l || !sh->h)))
+        ((sh->kind == QSIM_REF_SHADE_NORMAL || sh->kind == QSIM_REF_SHADE_HIGHLIGHT) &&
+         (!sh->mat || !sh->l || !sh->h)))
         return -1;
     for (int k = 0; k < 3; k++)
         p[k] = v[k].p;
@@ -387,6 +389,14 @@ long qsim_ref_draw_vtx(qsim_ref_image *img, const qsim_ref_vtx v[3], const qsim_
         return 0;
     double area = (double)t.area;
     long n = 0;
+    qsim_hl_model hm;
+    if (sh->kind == QSIM_REF_SHADE_HIGHLIGHT) {
+        double nn[3][3], base[3][3];
+        for (int k = 0; k < 3; k++)
+            for (int c = 0; c < 3; c++)
+                nn[k][c] = v[k].n[c], base[k][c] = sh->vertex_rgb ? v[k].rgb[c] : (double)sh->mat->rgb[c];
+        qsim_hl_model_make(&hm, sh->mat, sh->l, sh->h, p, nn, base);
+    }
     for (int j = j0; j < j1; j++)
         for (int i = i0; i < i1; i++) {
             int64_t e[3];
@@ -410,6 +420,10 @@ long qsim_ref_draw_vtx(qsim_ref_image *img, const qsim_ref_vtx v[3], const qsim_
                 for (int c = 0; c < 3; c++)
                     acc[c] = b[0] * v[0].rgb[c] + b[1] * v[1].rgb[c] + b[2] * v[2].rgb[c];
                 put_px(img, idx, acc);
+                break;
+            case QSIM_REF_SHADE_HIGHLIGHT:
+                qsim_hl_model_at(&hm, (double)(16 * i + 8), (double)(16 * j + 8), out);
+                put_px(img, idx, out);
                 break;
             case QSIM_REF_SHADE_NORMAL:
             default:
@@ -450,7 +464,8 @@ static void draw(qsim_ref_state *st, const qs_pt_q4 p[3], const tri_shader *ts)
     sh.h = st->h;
     for (int k = 0; k < 3; k++) {
         v[k].p = p[k];
-        memcpy(ts->kind == QSIM_REF_SHADE_NORMAL ? v[k].n : v[k].rgb, ts->a[k], sizeof v[k].n);
+        bool normals = ts->kind == QSIM_REF_SHADE_NORMAL || ts->kind == QSIM_REF_SHADE_HIGHLIGHT;
+        memcpy(normals ? v[k].n : v[k].rgb, ts->a[k], sizeof v[k].n);
     }
     (void)qsim_ref_draw_vtx(&st->img, v, &sh);
 }
@@ -486,7 +501,19 @@ static void do_ptri(qsim_ref_state *st, const qs_nvtx v[3])
         for (int c = 0; c < 3; c++)
             n[k][c] = (double)v[k].n[c] / 16384.0;
     }
-    if (st->model == QSIM_REF_TRUTH || qs_method_is_phong_family(st->method)) {
+    bool adaptive = st->model == QSIM_REF_METHOD && st->method == QS_METHOD_ADAPTIVE;
+    bool spec = adaptive && qsim_ref_adaptive_specular(&st->mat, st->h, (const double(*)[3])n);
+    if (st->model == QSIM_REF_METHOD && (st->method == QS_METHOD_GOURAUD_HIGHLIGHT ||
+                                         (spec && QS_CFG_METHOD_ADAPTIVE_HIGHLIGHT))) {
+        sh.kind = QSIM_REF_SHADE_HIGHLIGHT;
+        memcpy(sh.a, n, sizeof n);
+    } else if (adaptive && !spec) { /* diffuse-only vertex lighting interpolated */
+        qsim_ref_material d = st->mat;
+        d.ks = 0.0;
+        sh.kind = QSIM_REF_SHADE_COLOR;
+        for (int k = 0; k < 3; k++)
+            qsim_ref_shade(&d, st->l, st->h, n[k], sh.a[k]);
+    } else if (st->model == QSIM_REF_TRUTH || qs_method_is_phong_family(st->method) || adaptive) {
         sh.kind = QSIM_REF_SHADE_NORMAL; /* raw normals interpolated, normalized per pixel */
         memcpy(sh.a, n, sizeof n);
     } else if (st->method == QS_METHOD_FLAT) {

@@ -95,9 +95,11 @@ void qsim_ref_image_clear(qsim_ref_image *img, const uint8_t rgb[3]);
 typedef enum {
     QSIM_REF_SHADE_CONST = 0,  /* sh->k everywhere */
     QSIM_REF_SHADE_COLOR = 1,  /* vertex colours v[k].rgb interpolated (screen barycentric) */
-    QSIM_REF_SHADE_NORMAL = 2  /* normals v[k].n interpolated, normalized and lit per pixel with
+    QSIM_REF_SHADE_NORMAL = 2, /* normals v[k].n interpolated, normalized and lit per pixel with
                                   sh->mat, sh->l, sh->h; base colour v[k].rgb interpolated when
                                   sh->vertex_rgb, else sh->mat->rgb */
+    QSIM_REF_SHADE_HIGHLIGHT = 3 /* gouraud-highlight's model (ref_gouraud.h) of the normals
+                                    v[k].n and base colours (as NORMAL) */
 } qsim_ref_shading;
 
 typedef struct {

@@ -5,6 +5,7 @@
  * and, through ref.c, the pixel packer. Everything else is double arithmetic on the same
  * fixed-point inputs the firmware gets. */
 #include "ref_scene.h"
+#include "ref_gouraud.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -110,7 +111,26 @@ static long draw_piece(qsim_ref_image *img, const ctx *c, const cvert *cv[3],
     sh.mat = &c->mat;
     sh.l = c->l;
     sh.h = c->h;
-    if (c->model == QSIM_REF_TRUTH || qs_method_is_phong_family(c->method)) {
+    bool method = c->model == QSIM_REF_METHOD, adaptive = method && c->method == QS_METHOD_ADAPTIVE;
+    double nn[3][3];
+    for (int k = 0; k < 3; k++)
+        memcpy(nn[k], cv[k]->n, sizeof nn[k]);
+    bool spec = adaptive && qsim_ref_adaptive_specular(&c->mat, c->h, (const double(*)[3])nn);
+    if (method && (c->method == QS_METHOD_GOURAUD_HIGHLIGHT || (spec && QS_CFG_METHOD_ADAPTIVE_HIGHLIGHT))) {
+        sh.kind = QSIM_REF_SHADE_HIGHLIGHT; /* G4's model of the normals and base colours */
+        sh.vertex_rgb = true;
+        for (int k = 0; k < 3; k++)
+            for (int ch = 0; ch < 3; ch++) {
+                v[k].n[ch] = cv[k]->n[ch];
+                v[k].rgb[ch] = cv[k]->base[ch];
+            }
+    } else if (adaptive && !spec) { /* G5 diffuse-only: vertex lighting without ks */
+        qsim_ref_material d = c->mat;
+        d.ks = 0.0;
+        sh.kind = QSIM_REF_SHADE_COLOR;
+        for (int k = 0; k < 3; k++)
+            qsim_ref_shade_rgb(&d, cv[k]->base, c->l, c->h, cv[k]->n, v[k].rgb);
+    } else if (c->model == QSIM_REF_TRUTH || qs_method_is_phong_family(c->method) || adaptive) {
         sh.kind = QSIM_REF_SHADE_NORMAL;
         sh.vertex_rgb = true;
         for (int k = 0; k < 3; k++)

@@ -15,17 +15,39 @@
  * the pixel count), then call render_frame N times: clear + qs_draw_ptri for every triangle.
  * Measure with callgrind --toggle-collect=render_frame (sim/bench/callgrind_foundation.sh):
  * inclusive cost of render_frame = the whole frame, of the method's *_span = the span loop.
- * No clock is read; output is a few key=value lines. */
+ * No clock is read; output is a few key=value lines. --grid GXxGY changes the cell count
+ * (G2's size sweep).
+ *
+ * The other modes (docs/gouraud-family.md) go through the 3-D pipeline (qs_scene_prepare +
+ * qs_scene_draw, sim/scene_defs.h scenes):
+ *   sphere    N frames of sphere-bench in render_frame3d (noinline: callgrind
+ *             --toggle-collect=render_frame3d); covered pixels counted outside it, per frame
+ *   walltime  every method on the same frames, interleaved frame by frame (so drift and
+ *             caches hit all alike), median ms per frame and the ratio to gouraud-incr
+ *   paths     per drawn triangle: adaptive's path, gouraud-highlight's splits, whether G2
+ *             splits (sphere-bench frames and meshes); the triangles are rebuilt from the mesh
+ *             with the pipeline's fixed-point normals and the reference's projection
+ *   quality   max / mean error against the per-pixel double Phong reference, n = 1..1000,
+ *             scenes with highlights on edges and inside triangles; PNG strips */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include <time.h>
+
 #include "qshade/fb.h"
 #include "qshade/light.h"
+#include "qshade/scene.h"
 #include "qshade/shade.h"
 #include "image.h"
+#include "mesh.h"
+#include "metrics.h"
+#include "ref_scene.h"
+#include "scene_defs.h"
+#include "../../firmware/src/shade/span.h" /* qs_sierpinski_splits: G2's size rule */
 
 #if defined(__GNUC__) && !defined(__clang__)
 #define BENCH_NOINLINE __attribute__((noinline, noipa))
@@ -35,10 +57,10 @@
 
 #define FB_W 320
 #define FB_H 240
-#define GRID_X 40
-#define GRID_Y 25
-#define NVTX ((GRID_X + 1) * (GRID_Y + 1))
-#define NTRI (GRID_X * GRID_Y * 2)
+#define GRID_MAX 80 /* --grid GXxGY, default 40x25; cells of FB_W/GX x FB_H/GY px */
+#define NVTX_MAX ((GRID_MAX + 1) * (GRID_MAX + 1))
+#define NTRI_MAX (GRID_MAX * GRID_MAX * 2)
+static int GRID_X = 40, GRID_Y = 25;
 #define JITTER_Q4 40 /* +-2.5 px */
 #define SEED 0x5ade5eedu
 
@@ -87,7 +109,7 @@ static void height_grad(double x, double y, double *gx, double *gy)
 
 static void build_mesh(bench_tri *tri)
 {
-    static qs_nvtx vtx[NVTX];
+    static qs_nvtx vtx[NVTX_MAX];
     lcg_state = SEED;
     /* one big dome over the frame centre plus smaller bumps and dents at random places */
     bumps[0] = (bump){160.0, 120.0, 190.0, 110.0};
@@ -188,17 +210,28 @@ BENCH_NOINLINE long count_frame(const bench_scene *sc, uint8_t *counts, long *ov
 
 static int usage(void)
 {
-    fprintf(stderr, "usage: qshade-bench --method flat|gouraud|gouraud-incr|phong "
-                    "--format rgb888|rgb565 --frames N [--png FILE]\n");
+    fprintf(stderr,
+            "usage: qshade-bench --method M --format rgb888|rgb565 --frames N [--grid GXxGY] [--png FILE]\n"
+            "         (height field, callgrind: sim/bench/callgrind_foundation.sh)\n"
+            "       qshade-bench sphere --method M --format F --frames N   (sphere-bench, callgrind:\n"
+            "         sim/bench/callgrind_gouraud.sh)\n"
+            "       qshade-bench walltime [--frames N] [--format F]   (interleaved, ratio to gouraud-incr)\n"
+            "       qshade-bench paths [--frames N] [MESH...]          (adaptive / highlight / lanes per triangle)\n"
+            "       qshade-bench quality [--png DIR]                   (G4, G5 error vs per-pixel Phong)\n");
     return 2;
 }
 
-int main(int argc, char **argv)
+static int height_field_main(int argc, char **argv)
 {
     const char *mname = "gouraud-incr", *fname = "rgb888", *png = NULL;
     long frames = 3;
     for (int i = 1; i < argc; i++) {
-        if (i + 1 < argc && !strcmp(argv[i], "--method")) mname = argv[++i];
+        if (i + 1 < argc && !strcmp(argv[i], "--grid")) {
+            char x, extra;
+            if (sscanf(argv[++i], "%d%c%d%c", &GRID_X, &x, &GRID_Y, &extra) != 3 || x != 'x' || GRID_X < 1 ||
+                GRID_Y < 1 || GRID_X > GRID_MAX || GRID_Y > GRID_MAX)
+                return usage();
+        } else if (i + 1 < argc && !strcmp(argv[i], "--method")) mname = argv[++i];
         else if (i + 1 < argc && !strcmp(argv[i], "--format")) fname = argv[++i];
         else if (i + 1 < argc && !strcmp(argv[i], "--png")) png = argv[++i];
         else if (i + 1 < argc && !strcmp(argv[i], "--frames")) {
@@ -219,7 +252,7 @@ int main(int argc, char **argv)
 
     static uint8_t pixels[FB_W * FB_H * 3];
     static uint8_t counts[FB_W * FB_H];
-    static bench_tri tri[NTRI];
+    static bench_tri tri[NTRI_MAX];
     qs_fb fb;
     qs_light light;
     qs_material mat;
@@ -232,7 +265,7 @@ int main(int argc, char **argv)
         return 1;
     }
     build_mesh(tri);
-    bench_scene sc = {&fb, m, &light, &mat, tri, NTRI};
+    bench_scene sc = {&fb, m, &light, &mat, tri, GRID_X * GRID_Y * 2};
 
     long overdraw = 0, spans = 0;
     long covered = count_frame(&sc, counts, &overdraw, &spans);
@@ -260,8 +293,371 @@ int main(int argc, char **argv)
     printf("method=%s format=%s frames=%ld\n", qs_method_name(m), fname, frames);
     printf("covered_px_per_frame=%ld\n", covered);
     printf("overdraw_px_per_frame=%ld\n", overdraw);
-    printf("triangles_per_frame=%d\n", NTRI);
+    printf("triangles_per_frame=%d\n", GRID_X * GRID_Y * 2);
     printf("spans_per_frame=%ld\n", spans);
     printf("frame_fnv1a=%08x\n", sum);
     return 0;
+}
+
+/* ---- the 3-D pipeline modes ------------------------------------------------------------------ */
+
+typedef struct {
+    qsim_scene sc;
+    qsim_mesh mesh;
+    qs_format fmt;
+    int w, h;
+    uint8_t *px, *wc;
+    uint16_t *z;
+    void *scratch;
+    size_t scratch_bytes;
+} pipe3d;
+
+static int pipe_open(pipe3d *p, const char *spec, unsigned shininess, double tilt, qs_format fmt)
+{
+    char err[256] = "";
+    memset(p, 0, sizeof *p);
+    p->fmt = fmt;
+    if (!strcmp(spec, "sphere-bench")) {
+        if (qsim_scene_sphere_bench(&p->sc, err, sizeof err) != 0 || qsim_scene_sphere_bench_mesh(&p->mesh) != 0)
+            goto fail;
+    } else if (qsim_mesh_from_spec(spec, &p->mesh, err, sizeof err) != 0 ||
+               qsim_scene_for_mesh(&p->sc, 320, 240, p->mesh.radius, 360.0 / 512.0, tilt, shininess, err, sizeof err) !=
+                   0)
+        goto fail;
+    if (shininess && strcmp(spec, "sphere-bench") != 0) p->sc.mat.n = (uint16_t)shininess;
+    p->w = p->sc.cam.width_px, p->h = p->sc.cam.height_px;
+    size_t n = (size_t)p->w * (size_t)p->h;
+    p->px = calloc(n, 3), p->wc = calloc(n, 1), p->z = calloc(n, 2);
+    p->scratch_bytes = (size_t)p->mesh.m.n_vert * QS_SCENE_VTX_BYTES;
+    p->scratch = malloc(p->scratch_bytes);
+    if (p->px && p->wc && p->z && p->scratch) return 0;
+    snprintf(err, sizeof err, "out of memory");
+fail:
+    fprintf(stderr, "qshade-bench: %s: %s\n", spec, err);
+    qsim_mesh_free(&p->mesh);
+    return -1;
+}
+
+static void pipe_close(pipe3d *p)
+{
+    free(p->px), free(p->wc), free(p->z), free(p->scratch);
+    qsim_mesh_free(&p->mesh);
+}
+
+static int pipe_fb(const pipe3d *p, qs_fb *fb, bool count)
+{
+    if (qs_fb_init(fb, p->px, (size_t)p->w * (size_t)p->h * 3, p->fmt, (uint16_t)p->w, (uint16_t)p->h, 0,
+                   (uint16_t)p->h, 0) != QS_OK)
+        return -1;
+    fb->write_count = count ? p->wc : NULL;
+    return 0;
+}
+
+/* One frame through the pipeline: prepare, clears, draw. */
+static int frame3d(const pipe3d *p, qs_method m, uint32_t k, bool count, qs_scene_stats *st)
+{
+    qs_xform mv;
+    qs_scene_params sp;
+    qs_fb fb;
+    if (qsim_scene_xform(&p->sc, k, &mv) != 0 || pipe_fb(p, &fb, count) != 0) return -1;
+    qsim_scene_params(&p->sc, &mv, m, &sp);
+    if (qs_scene_prepare(&sp, &p->mesh.m, p->scratch, p->scratch_bytes) != QS_OK) return -1;
+    qs_target tg = {&fb, p->sc.zbuf ? p->z : NULL};
+    (void)qs_fb_clear(&fb, 0, 0, 0);
+    if (tg.zbuf) qs_zbuf_clear(tg.zbuf, (size_t)p->w * (size_t)p->h);
+    return qs_scene_draw(&tg, &sp, &p->mesh.m, p->scratch, p->scratch_bytes, st) == QS_OK ? 0 : -1;
+}
+
+/* The unit callgrind measures (--toggle-collect=render_frame3d): frame3d, nothing else. */
+int render_frame3d(const pipe3d *p, qs_method m, uint32_t k);
+BENCH_NOINLINE int render_frame3d(const pipe3d *p, qs_method m, uint32_t k)
+{
+    return frame3d(p, m, k, false, NULL);
+}
+
+/* Covered pixels of frame k (not measured: outside render_frame3d's own frames). */
+static long covered_px(const pipe3d *p, qs_method m, uint32_t k)
+{
+    memset(p->wc, 0, (size_t)p->w * (size_t)p->h);
+    if (frame3d(p, m, k, true, NULL) != 0) return -1;
+    long n = 0;
+    for (size_t i = 0; i < (size_t)p->w * (size_t)p->h; i++) n += p->wc[i] != 0;
+    return n;
+}
+
+static bool parse_fmt(const char *s, qs_format *f)
+{
+    if (!strcmp(s, "rgb888")) *f = QS_FMT_RGB888;
+    else if (!strcmp(s, "rgb565")) *f = QS_FMT_RGB565_LE;
+    else return false;
+    return true;
+}
+
+/* sphere: frames 0..N-1 in render_frame3d, then their covered pixels (outside it) */
+static int sphere_main(int argc, char **argv)
+{
+    const char *mname = "gouraud-incr", *fname = "rgb888";
+    long frames = 3;
+    for (int i = 0; i < argc; i++) {
+        if (i + 1 < argc && !strcmp(argv[i], "--method")) mname = argv[++i];
+        else if (i + 1 < argc && !strcmp(argv[i], "--format")) fname = argv[++i];
+        else if (i + 1 < argc && !strcmp(argv[i], "--frames")) frames = strtol(argv[++i], NULL, 10);
+        else return usage();
+    }
+    qs_method m;
+    qs_format fmt;
+    pipe3d p;
+    if (qs_method_parse(mname, &m) != QS_OK || !parse_fmt(fname, &fmt) || frames < 1 || frames > 1000) return usage();
+    if (pipe_open(&p, "sphere-bench", 0, 0, fmt) != 0) return 1;
+    for (long k = 0; k < frames; k++)
+        if (render_frame3d(&p, m, (uint32_t)k) != 0) return 1;
+    long cov = 0;
+    for (long k = 0; k < frames; k++) cov += covered_px(&p, m, (uint32_t)k);
+    printf("method=%s format=%s frames=%ld\ncovered_px_total=%ld\n", qs_method_name(m), fname, frames, cov);
+    pipe_close(&p);
+    return 0;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static int cmp_d(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+static const qs_method bench_methods[] = {
+    QS_METHOD_GOURAUD, QS_METHOD_GOURAUD_INCR, QS_METHOD_GOURAUD_SIERPINSKI, QS_METHOD_GOURAUD_EVENODD,
+    QS_METHOD_GOURAUD_PACKED565, QS_METHOD_GOURAUD_HIGHLIGHT, QS_METHOD_ADAPTIVE, QS_METHOD_PHONG};
+#define N_BENCH_METHODS (sizeof bench_methods / sizeof bench_methods[0])
+
+/* walltime: frame k of every method, then frame k + 1 ...: median per method */
+static int walltime_main(int argc, char **argv)
+{
+    long frames = 200;
+    const char *fname = "rgb888";
+    for (int i = 0; i < argc; i++) {
+        if (i + 1 < argc && !strcmp(argv[i], "--frames")) frames = strtol(argv[++i], NULL, 10);
+        else if (i + 1 < argc && !strcmp(argv[i], "--format")) fname = argv[++i];
+        else return usage();
+    }
+    qs_format fmt;
+    pipe3d p;
+    if (frames < 1 || frames > 100000 || !parse_fmt(fname, &fmt)) return usage();
+    if (pipe_open(&p, "sphere-bench", 0, 0, fmt) != 0) return 1;
+    double *t = calloc(N_BENCH_METHODS * (size_t)frames, sizeof *t);
+    if (!t) return 1;
+    for (long k = 0; k < frames; k++)
+        for (size_t mi = 0; mi < N_BENCH_METHODS; mi++) {
+            double t0 = now_s();
+            if (render_frame3d(&p, bench_methods[mi], (uint32_t)(k % 512)) != 0) return 1;
+            t[mi * (size_t)frames + (size_t)k] = now_s() - t0;
+        }
+    double med[N_BENCH_METHODS];
+    for (size_t mi = 0; mi < N_BENCH_METHODS; mi++) {
+        qsort(t + mi * (size_t)frames, (size_t)frames, sizeof *t, cmp_d);
+        med[mi] = t[mi * (size_t)frames + (size_t)frames / 2];
+    }
+    printf("| method | %s ms/frame (median of %ld, interleaved) | ratio to gouraud-incr |\n|---|---:|---:|\n", fname,
+           frames);
+    for (size_t mi = 0; mi < N_BENCH_METHODS; mi++)
+        printf("| %s | %.4f | %.3f |\n", qs_method_name(bench_methods[mi]), med[mi] * 1e3, med[mi] / med[1]);
+    free(t);
+    pipe_close(&p);
+    return 0;
+}
+
+/* The drawn triangles of frame k, rebuilt: eye normals exactly as the vertex pass forms them
+ * (R n rounded to Q2.29), screen positions and culling as the double reference (no scene
+ * here is clipped: all of the mesh lies inside the view). */
+typedef void (*tri_visit)(void *user, const qs_vtx v[3], const qs_light *light, const qs_material *mat);
+
+static long visit_frame(const pipe3d *p, uint32_t k, tri_visit fn, void *user)
+{
+    qs_xform mv;
+    if (qsim_scene_xform(&p->sc, k, &mv) != 0) return -1;
+    const qs_mesh *m = &p->mesh.m;
+    long drawn = 0;
+    for (uint32_t t = 0; t < m->n_tri; t++) {
+        qs_vtx v[3];
+        for (int c = 0; c < 3; c++) {
+            uint32_t i = m->idx[3 * t + (uint32_t)c];
+            double e[3], x, y, d;
+            for (int r = 0; r < 3; r++) {
+                e[r] = mv.t[r] / 65536.0;
+                int64_t s = 0;
+                for (int q = 0; q < 3; q++) {
+                    e[r] += mv.r[r][q] / 1073741824.0 * m->pos[3 * i + (uint32_t)q] * (m->scale / 65536.0);
+                    s += (int64_t)mv.r[r][q] * m->nrm[3 * i + (uint32_t)q];
+                }
+                v[c].n_q29[r] = (int32_t)((s + (1 << 14)) >> 15);
+            }
+            qsim_ref_project(&p->sc.cam, e, &x, &y, &d);
+            v[c].p.x_q4 = (int32_t)lround(x * 16), v[c].p.y_q4 = (int32_t)lround(y * 16);
+            v[c].depth_q8 = 0;
+            for (int q = 0; q < 3; q++)
+                v[c].rgb_q16[q] = (uint32_t)(m->rgb ? m->rgb[3 * i + (uint32_t)q] : p->sc.mat.rgb[q]) << 16;
+        }
+        int64_t det = qs_edge_q8(&v[0].p, &v[1].p, &v[2].p);
+        if (det == 0 || (p->sc.cull == QS_CULL_BACK && det > 0)) continue;
+        drawn++;
+        fn(user, v, &p->sc.light, &p->sc.mat);
+    }
+    return drawn;
+}
+
+typedef struct { long tris, spec, split[4], lanes; } path_count;
+
+static void count_paths(void *user, const qs_vtx v[3], const qs_light *light, const qs_material *mat)
+{
+    path_count *c = user;
+    c->tris++;
+    c->spec += qs_adaptive_needs_specular(light, mat, v);
+    c->split[qs_highlight_split_count(light, mat, v)]++;
+    qs_raster_tri t;
+    const qs_pt_q4 p[3] = {v[0].p, v[1].p, v[2].p};
+    const qs_rect clip = {0, 0, QS_FB_MAX_DIM, QS_FB_MAX_DIM};
+    c->lanes += qs_raster_setup(&t, p, &clip) == QS_OK && !t.empty && qs_sierpinski_splits(&t);
+}
+
+static int paths_main(int argc, char **argv)
+{
+    long frames = 200;
+    const char *specs[16] = {"sphere-bench", "/usr/share/assimp/models/OBJ/spider.obj",
+                             "/usr/share/assimp/models/BLEND/Suzanne_248.blend", "torus", "sphere:8:6"};
+    int n_specs = 5, given = 0;
+    for (int i = 0; i < argc; i++) {
+        if (i + 1 < argc && !strcmp(argv[i], "--frames")) frames = strtol(argv[++i], NULL, 10);
+        else if (given < 16) specs[given++] = argv[i];
+    }
+    if (given) n_specs = given;
+    if (frames < 1 || frames > 512) return usage();
+    printf("| scene | n | triangles drawn (all frames) | adaptive: diffuse-only | adaptive: specular | highlight: "
+           "0 / 1 / 2 / 3 splits | sierpinski: split |\n|---|---:|---:|---:|---:|---|---:|\n");
+    for (int s = 0; s < n_specs; s++) {
+        const unsigned ns[] = {32, 1, 10, 100, 1000};
+        for (size_t ni = 0; ni < (s == 0 ? 1u : sizeof ns / sizeof ns[0]); ni++) {
+            pipe3d p;
+            /* Blender is Z-up: tilt -90 stands Suzanne up facing the camera */
+            if (pipe_open(&p, specs[s], ns[ni], strstr(specs[s], ".blend") ? -90.0 : 20.0, QS_FMT_RGB888) != 0)
+                continue;
+            path_count c;
+            memset(&c, 0, sizeof c);
+            long nf = strcmp(specs[s], "sphere-bench") ? (frames < 16 ? frames : 16) : frames;
+            for (long k = 0; k < nf; k++) visit_frame(&p, (uint32_t)(k * (512 / nf)), count_paths, &c);
+            const char *base = strrchr(specs[s], '/') ? strrchr(specs[s], '/') + 1 : specs[s];
+            double tt = c.tris ? (double)c.tris : 1.0;
+            printf("| %s (%ld frames) | %u | %ld | %.1f%% | %.1f%% | %.1f / %.1f / %.1f / %.1f %% | %.1f%% |\n", base, nf,
+                   p.sc.mat.n, c.tris, 100.0 * (double)(c.tris - c.spec) / tt, 100.0 * (double)c.spec / tt,
+                   100.0 * (double)c.split[0] / tt, 100.0 * (double)c.split[1] / tt, 100.0 * (double)c.split[2] / tt,
+                   100.0 * (double)c.split[3] / tt, 100.0 * (double)c.lanes / tt);
+            pipe_close(&p);
+        }
+    }
+    return 0;
+}
+
+/* ---- quality: G4 / G5 against per-pixel Phong -------------------------------------------------- */
+
+/* Error of method m's frame against the per-pixel double reference (RGB888). */
+static int frame_error(const pipe3d *p, qs_method m, uint32_t k, qsim_metrics *out, uint8_t *rgb_fw, uint8_t *rgb_ref)
+{
+    qs_fb fb, rfb;
+    memset(p->wc, 0, (size_t)p->w * (size_t)p->h);
+    if (frame3d(p, m, k, true, NULL) != 0 || pipe_fb(p, &fb, false) != 0) return -1;
+    if (qsim_fb_to_rgb8(&fb, rgb_fw) != 0) return -1;
+    qs_xform mv;
+    qs_scene_params sp;
+    qsim_ref_image ref;
+    char err[200];
+    if (qsim_scene_xform(&p->sc, k, &mv) != 0) return -1;
+    qsim_scene_params(&p->sc, &mv, m, &sp);
+    if (qsim_ref_scene_render(&ref, &sp, &p->mesh.m, p->sc.zbuf, QS_FMT_RGB888, QSIM_REF_TRUTH, NULL, err, sizeof err) != 0)
+        return -1;
+    size_t n = (size_t)p->w * (size_t)p->h;
+    uint8_t *buf = malloc(n * 3);
+    int rc = -1;
+    if (buf && qs_fb_init(&rfb, buf, n * 3, QS_FMT_RGB888, (uint16_t)p->w, (uint16_t)p->h, 0, (uint16_t)p->h, 0) == QS_OK &&
+        qsim_ref_to_fb(&ref, false, &rfb) == 0 && qsim_fb_to_rgb8(&rfb, rgb_ref) == 0) {
+        /* over the pixels both cover (coverage is measured elsewhere) */
+        uint16_t *both = calloc(n, sizeof *both);
+        for (size_t i = 0; both && i < n; i++) both[i] = (uint16_t)(ref.cover[i] && p->wc[i]);
+        rc = both ? qsim_metrics_rgb8(rgb_fw, rgb_ref, p->w, p->h, both, out) : -1;
+        free(both);
+    }
+    free(buf);
+    qsim_ref_free(&ref);
+    return rc;
+}
+
+static int quality_main(int argc, char **argv)
+{
+    const char *dir = NULL;
+    for (int i = 0; i < argc; i++) {
+        if (i + 1 < argc && !strcmp(argv[i], "--png")) dir = argv[++i];
+        else return usage();
+    }
+    /* coarse spheres: the highlight falls inside big triangles and across their edges as the
+     * mesh turns; sphere-bench's 32x32 and a torus for the usual case */
+    static const char *const specs[] = {"sphere:6:6", "sphere:10:10", "sphere-bench", "torus:24:12"};
+    static const unsigned ns[] = {1, 10, 100, 1000};
+    static const qs_method ms[] = {QS_METHOD_GOURAUD, QS_METHOD_GOURAUD_HIGHLIGHT, QS_METHOD_ADAPTIVE, QS_METHOD_PHONG};
+    const uint32_t frames[] = {0, 21, 43};
+    printf("max / mean error against per-pixel Blinn-Phong (1/255, RGB888, pixels both cover; worst and mean over "
+           "frames 0, 21, 43)\n\n");
+    printf("| scene | n | gouraud | gouraud-highlight | adaptive | phong |\n|---|---:|---|---|---|---|\n");
+    for (size_t s = 0; s < sizeof specs / sizeof specs[0]; s++)
+        for (size_t ni = 0; ni < 4; ni++) {
+            pipe3d p;
+            if (pipe_open(&p, specs[s], ns[ni], 20.0, QS_FMT_RGB888) != 0) return 1;
+            p.sc.mat.n = (uint16_t)ns[ni];
+            size_t n = (size_t)p.w * (size_t)p.h;
+            uint8_t *fw = malloc(n * 3), *rf = malloc(n * 3), *strip = malloc(n * 3 * 5);
+            printf("| %s | %u |", specs[s], ns[ni]);
+            for (size_t mi = 0; mi < 4; mi++) {
+                int worst = 0;
+                double mean = 0;
+                for (size_t f = 0; f < 3; f++) {
+                    qsim_metrics mt;
+                    if (frame_error(&p, ms[mi], frames[f], &mt, fw, rf) != 0) return 1;
+                    worst = mt.covered.max_abs > worst ? mt.covered.max_abs : worst;
+                    mean += mt.covered.mean_abs / 3.0;
+                    if (f == 0 && strip) /* the strip: gouraud | highlight | adaptive | phong | reference */
+                        for (int y = 0; y < p.h; y++) {
+                            memcpy(strip + ((size_t)y * (size_t)p.w * 5 + mi * (size_t)p.w) * 3, fw + (size_t)y * p.w * 3,
+                                   (size_t)p.w * 3);
+                            if (mi == 3)
+                                memcpy(strip + ((size_t)y * (size_t)p.w * 5 + 4 * (size_t)p.w) * 3,
+                                       rf + (size_t)y * p.w * 3, (size_t)p.w * 3);
+                        }
+                }
+                printf(" %d / %.3f |", worst, mean);
+            }
+            printf("\n");
+            if (dir && strip) {
+                char path[512], err[256];
+                snprintf(path, sizeof path, "%s/quality_%s_n%u.png", dir, specs[s], ns[ni]);
+                for (char *c = path + strlen(dir) + 1; *c; c++)
+                    if (*c == ':') *c = '-';
+                if (qsim_image_write_rgb8(path, strip, p.w * 5, p.h, err, sizeof err) != 0)
+                    fprintf(stderr, "qshade-bench: %s\n", err);
+            }
+            free(fw), free(rf), free(strip);
+            pipe_close(&p);
+        }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc >= 2 && !strcmp(argv[1], "sphere")) return sphere_main(argc - 2, argv + 2);
+    if (argc >= 2 && !strcmp(argv[1], "walltime")) return walltime_main(argc - 2, argv + 2);
+    if (argc >= 2 && !strcmp(argv[1], "paths")) return paths_main(argc - 2, argv + 2);
+    if (argc >= 2 && !strcmp(argv[1], "quality")) return quality_main(argc - 2, argv + 2);
+    return height_field_main(argc, argv);
 }

@@ -1,7 +1,8 @@
 /* qshade-sim: host front end. `run` renders a text script (.qss) through the firmware
  * executor, optionally with the double reference, and reports error metrics. `render` renders
  * a mesh or a named 3-D scene through the firmware pipeline (qs_scene_prepare/qs_scene_draw),
- * full frame or in bands, times it, and compares with the double reference (sim/ref_scene). */
+ * full frame or in bands, times it, and compares with the double reference (sim/ref_scene).
+ * `demo` streams four viewports through the ILI9341 driver, hal/sim and the simulated panel. */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include <errno.h>
 #include <math.h>
@@ -13,8 +14,11 @@
 #include "image.h"
 #include "mesh.h"
 #include "metrics.h"
+#include "panel_sim.h"
 #include "qshade/exec.h"
+#include "qshade/panel.h"
 #include "qshade/scene.h"
+#include "qshade_hal_sim.h"
 #include "ref.h"
 #include "ref_scene.h"
 #include "scene_defs.h"
@@ -585,6 +589,21 @@ typedef struct {
     uint8_t rgb[3];
 } demo_panel;
 
+/* band callback of the demo: one viewport's last frame, band by band */
+typedef struct {
+    const render_ctx *r;
+    qs_scene_params sp;
+} demo_band;
+
+static qs_err demo_band_cb(void *user, const qs_fb *band)
+{
+    const demo_band *d = user;
+    qs_target tg = {band, d->r->sc->zbuf ? d->r->zbuf : NULL};
+    (void)qs_fb_clear(band, 0, 0, 0);
+    if (tg.zbuf) qs_zbuf_clear(tg.zbuf, (size_t)band->width_px * band->band_rows);
+    return qs_scene_draw(&tg, &d->sp, d->r->mesh, d->r->scratch, d->r->scratch_bytes, NULL);
+}
+
 static int cmd_demo(int argc, char **argv)
 {
     const char *out = "build/demo.png";
@@ -605,11 +624,35 @@ static int cmd_demo(int argc, char **argv)
         {"torus", "torus", QS_METHOD_GOURAUD, 35, 5.625, 16, {90, 210, 110}},
         {"/usr/share/assimp/models/OBJ/spider.obj", "cube", QS_METHOD_FLAT, 25, 5.625, 8, {200, 120, 230}},
     };
-    enum { PW = 160, PH = 120 };
-    static uint8_t panel_px[320 * 240 * 2];
-    qs_fb panel;
-    if (qs_fb_init(&panel, panel_px, sizeof panel_px, QS_FMT_RGB565_BE, 320, 240, 0, 240, 0) != QS_OK)
+    enum { PW = 160, PH = 120, BAND = 16 };
+    /* the panel: an ILI9341 240x320 module turned 90 degrees (320x240), driven by the firmware
+     * driver through hal/sim (62.5 MHz, double-buffered async bands) into the simulated panel */
+    qsim_panel glass;
+    const qs_panel_module *pm = qs_panel_module_find("ili9341:240x320");
+    qsim_glass g = {QSIM_CTRL_ILI9341, 240, 320, 0, 0, false, false, false, false};
+    if (!pm) return 1;
+    g.mirror_x = pm->mirror_x, g.mirror_y = pm->mirror_y, g.bgr = pm->bgr, g.inverting = pm->invert;
+    if (qsim_panel_init(&glass, &g) != 0) return 1;
+    qs_sim_sink sink = qsim_panel_sink(&glass);
+    static qs_sim_hal hal;
+    qs_sim_hal_init(&hal, &sink, QS_SIM_ALL_LINES & ~(1u << QS_GPIO_CS), 62500000);
+    qs_sim_hal_set_async(&hal, QS_SIM_ASYNC_DEFERRED);
+    hal.chunk_bytes = 4096;
+    qs_panel_config cfg;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.module = *pm, cfg.rotation = QS_PANEL_ROT_90, cfg.spi_hz = 62500000;
+    static qs_panel lcd;
+    static uint8_t band_buf[2][PW * BAND * 2];
+    if (qs_panel_setup(&lcd, &cfg, &hal.spi, &hal.gpio, &hal.time) != QS_OK || qs_panel_init(&lcd) != QS_OK ||
+        lcd.width_px != 320 || lcd.height_px != 240) {
+        fprintf(stderr, "demo: panel init failed\n");
+        qsim_panel_free(&glass);
         return 1;
+    }
+    qs_panel_stats st0 = lcd.stats;
+    uint64_t chunks0 = hal.chunks, t0_ns = hal.now_ns;
+    /* the same frames composed directly in memory, to check the glass against */
+    static uint8_t panel_px[320 * 240 * 2];
     printf("qshade demo: 320x240 RGB565 (big-endian, as sent to an SPI panel), %ld frames per "
            "viewport, error of the last frame against the per-pixel double reference\n", frames);
     printf("%-26s %-13s %6s %8s %9s %5s %7s %7s\n", "mesh", "method", "tris", "covered", "ms/frame",
@@ -627,6 +670,7 @@ static int cmd_demo(int argc, char **argv)
             fprintf(stderr, "demo: %s (using %s)\n", err, name);
             if (qsim_mesh_from_spec(name, &mesh, err, sizeof err) != 0) {
                 fprintf(stderr, "demo: %s\n", err);
+                qsim_panel_free(&glass);
                 return 1;
             }
         }
@@ -660,6 +704,19 @@ static int cmd_demo(int argc, char **argv)
                         render_metrics(&r, (uint32_t)(frames - 1), &view, NULL, QSIM_REF_TRUTH,
                                        &cov_diff, &m) != 0))
             rc = 1;
+        /* the viewport on the panel: the last frame, streamed in 16-row bands of its own
+         * 160x120 frame (the scratch still holds that frame's prepared vertices) */
+        int ox = (p % 2) * PW, oy = (p / 2) * PH;
+        demo_band db;
+        db.r = &r;
+        qs_xform mv;
+        if (rc == 0 && qsim_scene_xform(&sc, (uint32_t)(frames - 1), &mv) != 0) rc = 1;
+        if (rc == 0) {
+            qsim_scene_params(&sc, &mv, d->method, &db.sp);
+            qs_panel_rect area = {(uint16_t)ox, (uint16_t)oy, PW, PH};
+            qs_panel_bands bands = {{band_buf[0], band_buf[1]}, sizeof band_buf[0], BAND, QS_PANEL_BANDS_AREA, false};
+            if (qs_panel_stream(&lcd, &area, &bands, demo_band_cb, &db) != QS_OK) rc = 1;
+        }
         if (rc == 0) {
             for (size_t i = 0; i < (size_t)PW * PH; i++) covered += r.writes[i] != 0;
             qsort(times, (size_t)frames, sizeof *times, cmp_double);
@@ -667,8 +724,6 @@ static int cmd_demo(int argc, char **argv)
             printf("%-26s %-13s %6u %8ld %9.3f %5d %7.3f %7.2f\n", base, qs_method_name(d->method),
                    (unsigned)mesh.m.n_tri, covered, times[frames / 2] * 1e3, m.covered.max_abs,
                    m.covered.mean_abs, m.covered.psnr_db);
-            /* copy the viewport into its quadrant of the panel */
-            int ox = (p % 2) * PW, oy = (p / 2) * PH;
             for (int y = 0; y < PH; y++)
                 memcpy(panel_px + ((size_t)(oy + y) * 320 + (size_t)ox) * 2, r.frame + (size_t)y * PW * 2,
                        (size_t)PW * 2);
@@ -678,12 +733,31 @@ static int cmd_demo(int argc, char **argv)
         free(times), free(r.frame), free(r.zbuf), free(r.writes), free(r.scratch);
         qsim_mesh_free(&mesh);
     }
+    (void)qs_panel_backlight(&lcd, true);
+    qsim_panel_finish(&glass);
+    if (rc == 0) {
+        /* the glass must show exactly what the framebuffer holds */
+        static uint16_t seen[320 * 240];
+        qsim_panel_view565(&glass, QS_PANEL_ROT_90, seen);
+        long diff = 0;
+        for (size_t i = 0; i < 320u * 240u; i++) diff += seen[i] != (uint16_t)(panel_px[2 * i] << 8 | panel_px[2 * i + 1]);
+        uint32_t bytes = lcd.stats.bytes - st0.bytes, writes = lcd.stats.writes - st0.writes;
+        printf("panel: ili9341:240x320 rotated 90, driver -> hal/sim (62.5 MHz, 2 x %d-row async bands, %zu B "
+               "each) -> simulated ILI9341: %u bytes, %u HAL writes (%llu spidev transfers), %.2f ms on the "
+               "link; %u protocol errors; glass %s the framebuffer (%ld px differ)\n",
+               BAND, sizeof band_buf[0], (unsigned)bytes, (unsigned)writes,
+               (unsigned long long)(hal.chunks - chunks0), (double)(hal.now_ns - t0_ns) * 1e-6,
+               (unsigned)glass.n_errors, diff ? "DIFFERS FROM" : "equals", diff);
+        if (glass.n_errors) qsim_panel_print_errors(&glass, stderr, 10);
+        if (diff || glass.n_errors || hal.misuse) rc = 1;
+    }
     char err[256];
-    if (rc == 0 && qsim_image_write_fb(out, &panel, err, sizeof err) != 0) {
+    if (rc == 0 && qsim_panel_write_image(&glass, QS_PANEL_ROT_90, out, err, sizeof err) != 0) {
         fprintf(stderr, "demo: %s\n", err);
         rc = 1;
     }
     if (rc == 0) printf("wrote %s\n", out);
+    qsim_panel_free(&glass);
     return rc;
 }
 

@@ -20,7 +20,8 @@ typedef struct {
     /* Send len bytes (any len >= 1; the backend chunks to its own limits). Blocking. */
     qs_err (*write)(void *ctx, const uint8_t *buf, size_t len);
     /* Optional (NULL if absent): start sending and return; done(user, result) is called once
-     * when buf may be reused. At most one transfer in flight. */
+     * when buf may be reused (possibly before write_async returns, possibly from an interrupt;
+     * not at all if write_async returns an error). At most one transfer in flight. */
     qs_err (*write_async)(void *ctx, const uint8_t *buf, size_t len, qs_spi_done_fn done, void *user);
     /* Optional: wait until the async transfer in flight (if any) has completed. */
     qs_err (*flush)(void *ctx);

@@ -42,6 +42,7 @@ typedef struct {
     int32_t row_mid;      /* first row whose centre is at or below v[1] */
     qs_rect clip;
     bool empty;           /* nothing to draw (zero area or outside the clip) */
+    uint8_t sub_bits;     /* coordinates in 2^-sub_bits px: 4 (qs_raster_setup) or 5 */
 } qs_raster_tri;
 
 /* A span: pixels [x0, x1) of row y, x0 < x1, inside the clip. */
@@ -53,6 +54,14 @@ typedef void (*qs_span_fn)(void *user, const qs_span *s);
  * [0, 2048)^2). QS_ERANGE if a coordinate exceeds QS_COORD_MAX_Q4 or the clip is out of
  * range, QS_EINVAL for NULL. Zero area or no row inside the clip gives QS_OK, t->empty. */
 qs_err qs_raster_setup(qs_raster_tri *t, const qs_pt_q4 v[3], const qs_rect *clip);
+
+/* As qs_raster_setup for vertices with one more sub-pixel bit (sub_bits = 5: 2^-5 px,
+ * |coordinate| <= 2 * QS_COORD_MAX_Q4; sub_bits = 4 is qs_raster_setup), e.g. the exact edge
+ * midpoints of a 28.4 triangle: same rule, so sub-triangles that partition a triangle cover
+ * exactly its pixels, each once. det_q8 is then in 2^-10 px^2. Such a t walks with
+ * qs_raster_walk but must not feed qs_plane_setup (planes are fitted on 28.4 triangles).
+ * QS_EINVAL for another sub_bits, else as qs_raster_setup. */
+qs_err qs_raster_setup_fine(qs_raster_tri *t, const qs_pt_q4 v[3], int sub_bits, const qs_rect *clip);
 
 /* Call fn once per non-empty span, rows top to bottom. Work: O(rows) + callbacks; at most
  * clip height rows. Cannot fail; does nothing for an empty t. */

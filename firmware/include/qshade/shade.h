@@ -18,6 +18,17 @@ typedef enum {
     QS_METHOD_GOURAUD = 1,      /* classic: edge interpolation, one division per span */
     QS_METHOD_GOURAUD_INCR = 2, /* G1: constant plane increments, no division per span */
     QS_METHOD_PHONG = 3,        /* per pixel: interpolated normal, normalized, exact t^n */
+    /* the paper's Gouraud methods (docs/gouraud-family.md); numbers above stay as they are */
+    QS_METHOD_GOURAUD_SIERPINSKI = 4, /* G2: four half-size lanes at the edge midpoints, values
+                                         bit-identical to gouraud-incr */
+    QS_METHOD_GOURAUD_EVENODD = 5,    /* G3: even and odd pixels in two 16-bit fields of one
+                                         32-bit add per channel */
+    QS_METHOD_GOURAUD_PACKED565 = 6,  /* G3 variant: R, G, B of an RGB565 pixel in one 32-bit
+                                         accumulator, one add per pixel (RGB565 targets) */
+    QS_METHOD_GOURAUD_HIGHLIGHT = 7,  /* G4: split at the specular peak of each edge (t*), exact
+                                         lighting there, Gouraud on the parts */
+    QS_METHOD_ADAPTIVE = 8,           /* G5: per triangle diffuse-only gouraud-incr where the
+                                         specular term stays below a threshold, else phong */
     QS_METHOD_COUNT
 } qs_method;
 
@@ -56,10 +67,15 @@ qs_err qs_method_parse(const char *name, qs_method *out);
 bool qs_method_available(qs_method m);
 /* true if m interpolates normals per pixel (it cannot draw qs_draw_tri colours). */
 bool qs_method_is_phong_family(qs_method m);
+/* true if m lights the triangle itself from the vertex normals and base colours (the Phong
+ * family, gouraud-highlight, adaptive): qs_vtx then carries the base colour in rgb_q16 and the
+ * normal in n_q29, and qs_scene_prepare passes both instead of a lit colour. Those of them
+ * outside the Phong family draw qs_draw_tri colours as gouraud-incr (no normal, no highlight). */
+bool qs_method_needs_normals(qs_method m);
 
-/* Draw a triangle with per-vertex colours (flat: their mean). QS_EINVAL for a Phong-family
- * method, QS_ENOTSUP if compiled out, QS_ERANGE for coordinates beyond 32767 px. Clips to
- * the fb band; writes nothing on error. */
+/* Draw a triangle with per-vertex colours (flat: their mean; gouraud-highlight and adaptive:
+ * as gouraud-incr). QS_EINVAL for a Phong-family method, QS_ENOTSUP if compiled out,
+ * QS_ERANGE for coordinates beyond 32767 px. Clips to the fb band; writes nothing on error. */
 qs_err qs_draw_tri(const qs_fb *fb, qs_method m, const qs_cvtx v[3]);
 
 /* As qs_draw_tri but colours in Q16.16 0..255 (<= 255 << 16), e.g. from per-vertex lighting.
@@ -68,15 +84,31 @@ qs_err qs_draw_tri_q16(const qs_fb *fb, qs_method m, const qs_pt_q4 p[3],
                        const uint32_t rgb_q16[3][3]);
 
 /* Draw a prepared triangle into tg: Gouraud family interpolates rgb_q16, flat uses their
- * mean, the Phong family lights the interpolated n_q29 per pixel with light and mat's ka, kd,
- * ks, n and the interpolated base colour rgb_q16 (light and mat may be NULL for the others). Depth-tested when tg->zbuf. QS_ERANGE for a colour above 255 << 16,
- * a depth >= 2^24 or coordinates beyond 32767 px; QS_EINVAL for NULLs; nothing drawn then. */
+ * mean; the methods of qs_method_needs_normals light with light and mat's ka, kd, ks, n the
+ * normals n_q29 and the base colours rgb_q16 (the Phong family per pixel, gouraud-highlight at
+ * the vertices and the edge peaks, adaptive by its rule); light and mat may be NULL for the
+ * others. Depth-tested when tg->zbuf. QS_ERANGE for a colour above 255 << 16, a depth >= 2^24
+ * or coordinates beyond 32767 px; QS_EINVAL for NULLs; nothing drawn then. */
 qs_err qs_draw_vtx(const qs_target *tg, qs_method m, const qs_light *light, const qs_material *mat,
                    const qs_vtx v[3]);
 
 /* Draw a lit triangle: Gouraud-family methods light each vertex, Phong-family methods light
- * each pixel, flat lights the normalized mean normal. Errors as qs_draw_tri. */
+ * each pixel, flat lights the normalized mean normal, gouraud-highlight and adaptive as in
+ * qs_draw_vtx (base colour mat->rgb). Errors as qs_draw_tri. */
 qs_err qs_draw_ptri(const qs_fb *fb, qs_method m, const qs_light *light, const qs_material *mat,
                     const qs_nvtx v[3]);
+
+/* ---- what the per-triangle rules of G4 and G5 decide (for profiling and tests) ---------- */
+
+/* Number of edges (0..3) gouraud-highlight splits for the prepared triangle v (base colours
+ * and normals as for qs_draw_vtx), with the configured threshold; 0 for NULLs, a zero-area or
+ * an out-of-range triangle. Cannot fail. Cost: 3 normalizations and the lighting of up to 3
+ * edge points. */
+int qs_highlight_split_count(const qs_light *light, const qs_material *mat, const qs_vtx v[3]);
+
+/* true if adaptive shades v with its specular method (phong, or gouraud-highlight when
+ * QS_CFG_METHOD_ADAPTIVE_HIGHLIGHT), false if diffuse-only gouraud-incr; false for NULLs.
+ * Cannot fail. Cost: 3 normalizations, a cone test and up to 3 edge maxima. */
+bool qs_adaptive_needs_specular(const qs_light *light, const qs_material *mat, const qs_vtx v[3]);
 
 #endif

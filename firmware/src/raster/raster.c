@@ -6,7 +6,9 @@
 /* Bounds used throughout (coordinates within +-QS_COORD_MAX_Q4 = +-524272 < 2^19):
  *   dx, dy of an edge      |.| < 2^20
  *   den = 16 * dy          < 2^24, fits int32
- *   numerators             < 2^41 in int64 (x*dy < 2^39, (yc - ya)*dx < 2^40)        */
+ *   numerators             < 2^41 in int64 (x*dy < 2^39, (yc - ya)*dx < 2^40)
+ * With one more sub-pixel bit (qs_raster_setup_fine, 2^-5 px: coordinates < 2^20):
+ *   dx, dy < 2^21, den = 32 * dy < 2^26, numerators < 2^43 (yc < 2^16 inside the clip).  */
 
 int64_t qs_edge_q8(const qs_pt_q4 *a, const qs_pt_q4 *b, const qs_pt_q4 *c)
 {
@@ -29,28 +31,28 @@ static int64_t floor_div64(int64_t n, int64_t d)
     return (n % d < 0) ? q - 1 : q;
 }
 
-/* First pixel row whose centre (16j + 8) is >= y_q4. */
-static int32_t row_at_or_below(int32_t y_q4)
+/* First pixel row whose centre (one * (j + 1/2), one = 2^sub_bits) is >= y. */
+static int32_t row_at_or_below(int32_t y, int32_t one)
 {
-    return (int32_t)ceil_div64((int64_t)y_q4 - QS_SUBPIXEL_ONE / 2, QS_SUBPIXEL_ONE);
+    return (int32_t)ceil_div64((int64_t)y - one / 2, one);
 }
 
-/* Start the DDA of edge a->b (a->y_q4 < b->y_q4) at row j:
- * px = ceil((x_cross(yc) - 8) / 16) = ceil(N / den) with
- * N = xa*dy + (yc - ya)*dx - 8*dy, den = 16*dy; row j+1 adds 16*dx to N. */
-static void edge_start(qs_edge_dda *e, const qs_pt_q4 *a, const qs_pt_q4 *b, int32_t j)
+/* Start the DDA of edge a->b (a->y < b->y) at row j, coordinates in 1/one px:
+ * px = ceil((x_cross(yc) - one/2) / one) = ceil(N / den) with
+ * N = xa*dy + (yc - ya)*dx - (one/2)*dy, den = one*dy; row j+1 adds one*dx to N. */
+static void edge_start(qs_edge_dda *e, const qs_pt_q4 *a, const qs_pt_q4 *b, int32_t j, int32_t one)
 {
     int64_t dx = (int64_t)b->x_q4 - a->x_q4;
     int64_t dy = (int64_t)b->y_q4 - a->y_q4;
-    int64_t yc = (int64_t)j * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2;
-    int64_t den = dy * QS_SUBPIXEL_ONE;
-    int64_t n = (int64_t)a->x_q4 * dy + (yc - a->y_q4) * dx - (QS_SUBPIXEL_ONE / 2) * dy;
+    int64_t yc = (int64_t)j * one + one / 2;
+    int64_t den = dy * one;
+    int64_t n = (int64_t)a->x_q4 * dy + (yc - a->y_q4) * dx - (one / 2) * dy;
     int64_t px = ceil_div64(n, den);
-    int64_t step = floor_div64(dx * QS_SUBPIXEL_ONE, den);
+    int64_t step = floor_div64(dx * one, den);
     e->px = (int32_t)px;
     e->err = (int32_t)(px * den - n);
     e->step_px = (int32_t)step;
-    e->step_err = (int32_t)(dx * QS_SUBPIXEL_ONE - step * den);
+    e->step_err = (int32_t)(dx * one - step * den);
     e->den = (int32_t)den;
 }
 
@@ -70,17 +72,23 @@ static bool pt_below(const qs_pt_q4 *a, const qs_pt_q4 *b)
     return a->y_q4 > b->y_q4 || (a->y_q4 == b->y_q4 && a->x_q4 > b->x_q4);
 }
 
-static bool coord_ok(const qs_pt_q4 *p)
+static bool coord_ok(const qs_pt_q4 *p, int32_t max)
 {
-    return p->x_q4 >= -QS_COORD_MAX_Q4 && p->x_q4 <= QS_COORD_MAX_Q4 &&
-           p->y_q4 >= -QS_COORD_MAX_Q4 && p->y_q4 <= QS_COORD_MAX_Q4;
+    return p->x_q4 >= -max && p->x_q4 <= max && p->y_q4 >= -max && p->y_q4 <= max;
 }
 
 qs_err qs_raster_setup(qs_raster_tri *t, const qs_pt_q4 v[3], const qs_rect *clip)
 {
+    return qs_raster_setup_fine(t, v, QS_SUBPIXEL_BITS, clip);
+}
+
+qs_err qs_raster_setup_fine(qs_raster_tri *t, const qs_pt_q4 v[3], int sub_bits, const qs_rect *clip)
+{
     if (!t || !v || !clip) return QS_EINVAL;
+    if (sub_bits < QS_SUBPIXEL_BITS || sub_bits > QS_SUBPIXEL_BITS + 1) return QS_EINVAL;
+    const int32_t one = (int32_t)1 << sub_bits, max = QS_COORD_MAX_Q4 << (sub_bits - QS_SUBPIXEL_BITS);
     for (int k = 0; k < 3; k++)
-        if (!coord_ok(&v[k])) return QS_ERANGE;
+        if (!coord_ok(&v[k], max)) return QS_ERANGE;
     if (clip->x0 < 0 || clip->y0 < 0 || clip->x1 > QS_FB_MAX_DIM || clip->y1 > QS_FB_MAX_DIM ||
         clip->x0 > clip->x1 || clip->y0 > clip->y1)
         return QS_ERANGE;
@@ -101,12 +109,13 @@ qs_err qs_raster_setup(qs_raster_tri *t, const qs_pt_q4 v[3], const qs_rect *cli
     t->clip.y0 = clip->y0;
     t->clip.x1 = clip->x1;
     t->clip.y1 = clip->y1;
+    t->sub_bits = (uint8_t)sub_bits;
     t->det_q8 = qs_edge_q8(&t->v[0], &t->v[1], &t->v[2]);
     /* det > 0: v1 lies right of the long edge v0->v2 (y down), so that edge is the left one */
     t->long_edge_left = t->det_q8 > 0;
-    t->row0 = row_at_or_below(t->v[0].y_q4);
-    t->row1 = row_at_or_below(t->v[2].y_q4);
-    t->row_mid = row_at_or_below(t->v[1].y_q4);
+    t->row0 = row_at_or_below(t->v[0].y_q4, one);
+    t->row1 = row_at_or_below(t->v[2].y_q4, one);
+    t->row_mid = row_at_or_below(t->v[1].y_q4, one);
     if (t->row0 < clip->y0) t->row0 = clip->y0;
     if (t->row1 > clip->y1) t->row1 = clip->y1;
     t->empty = t->det_q8 == 0 || t->row0 >= t->row1 || clip->x0 >= clip->x1;
@@ -138,16 +147,17 @@ void qs_raster_walk(const qs_raster_tri *t, qs_span_fn fn, void *user)
     if (mid < t->row0) mid = t->row0;
     if (mid > t->row1) mid = t->row1;
 
+    const int32_t one = (int32_t)1 << t->sub_bits;
     qs_edge_dda lng, shrt;
-    edge_start(&lng, &v[0], &v[2], t->row0);
+    edge_start(&lng, &v[0], &v[2], t->row0, one);
     qs_edge_dda *l = t->long_edge_left ? &lng : &shrt;
     qs_edge_dda *r = t->long_edge_left ? &shrt : &lng;
     if (t->row0 < mid) {
-        edge_start(&shrt, &v[0], &v[1], t->row0);
+        edge_start(&shrt, &v[0], &v[1], t->row0, one);
         walk_part(t, l, r, t->row0, mid, fn, user);
     }
     if (mid < t->row1) {
-        edge_start(&shrt, &v[1], &v[2], mid);
+        edge_start(&shrt, &v[1], &v[2], mid, one);
         walk_part(t, l, r, mid, t->row1, fn, user);
     }
 }

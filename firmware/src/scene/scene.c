@@ -171,7 +171,9 @@ qs_err qs_scene_prepare(const qs_scene_params *sp, const qs_mesh *m, void *scrat
     qs_err e = check_params(sp, m, scratch, scratch_bytes);
     if (e != QS_OK) return e;
     const qs_xform *x = sp->mv;
-    bool phong = qs_method_is_phong_family(sp->method), flat = sp->method == QS_METHOD_FLAT;
+    /* a lit colour per vertex, or the base colour (with the normal, always kept) for flat and
+     * the methods that light the triangle themselves (Phong family, G4, G5) */
+    bool base = qs_method_needs_normals(sp->method) || sp->method == QS_METHOD_FLAT;
     scene_vtx *out = (scene_vtx *)scratch;
     /* first pass only checks the eye range, so an error leaves the scratch untouched */
     for (int pass = 0; pass < 2; pass++) {
@@ -202,7 +204,7 @@ qs_err qs_scene_prepare(const qs_scene_params *sp, const qs_mesh *m, void *scrat
             if (o->out == 0) project(sp->cam, o);
             qs_material mv;
             material_with(&mv, sp->mat, m->rgb ? &m->rgb[3 * i] : 0);
-            if (flat || phong) { /* base colour: flat lights per triangle, Phong per pixel */
+            if (base) { /* base colour: flat lights per triangle, the others as they need */
                 for (int k = 0; k < 3; k++) o->rgb_q8[k] = (uint16_t)(mv.rgb[k] << 8);
             } else {
                 uint32_t lit[3]; /* <= 255 << 16: rn to Q8.8 stays <= 255 << 8 */

@@ -1,15 +1,11 @@
 /* gouraud-incr (method G1): per channel one plane, constant increments dI/dx, dI/dy fixed once
  * per triangle; a span starts at an exact plane value (two multiplies) and adds dI/dx per
  * pixel. No division after setup. Error <= 1/32 of an 8-bit step inside a 2048 px clip
- * (raster.h plane bound: 0.5 + 2048 units of 2^-16). */
+ * (raster.h plane bound: 0.5 + 2048 units of 2^-16). The state and span are shared with the
+ * methods built on G1 (span.h: qs_incr_st). */
 #include "qshade/config.h"
-#if QS_CFG_METHOD_GOURAUD_INCR
 #include "span.h"
-
-typedef struct {
-    const qs_tri_job *job;
-    qs_plane pl[3];
-} incr_st;
+#if QS_NEED_INCR
 
 /* running plane values (biased Q8.16) and their per-pixel increments */
 typedef struct { uint32_t r, g, b, dr, dg, db; } incr_run;
@@ -25,23 +21,28 @@ QS_INLINE void incr_advance(void *run)
     u->r += u->dr, u->g += u->dg, u->b += u->db;
 }
 
-static void incr_span(void *user, const qs_span *s)
+void qs_incr_span(void *user, const qs_span *s)
 {
-    const incr_st *g = user;
+    const qs_incr_st *g = user;
     incr_run run = {qs_plane_at(&g->pl[0], s->x0, s->y), qs_plane_at(&g->pl[1], s->x0, s->y),
                     qs_plane_at(&g->pl[2], s->x0, s->y), g->pl[0].dx, g->pl[1].dx, g->pl[2].dx};
     qs_span_emit(g->job, s, &run, incr_colour, incr_advance);
 }
 
-void qs_shade_gouraud_incr(const qs_tri_job *job, const uint32_t rgb_q16[3][3])
+void qs_incr_setup(qs_incr_st *g, const qs_tri_job *job, const uint32_t rgb_q16[3][3])
 {
-    incr_st g;
-    g.job = job;
+    g->job = job;
     for (int k = 0; k < 3; k++) {
         int32_t val[3];
         for (int i = 0; i < 3; i++) val[i] = (int32_t)(rgb_q16[i][k] + QS_PLANE_BIAS_Q16);
-        qs_plane_setup(&g.pl[k], job->t, val);
+        qs_plane_setup(&g->pl[k], job->t, val);
     }
-    qs_raster_walk(job->t, incr_span, &g);
+}
+
+void qs_shade_gouraud_incr(const qs_tri_job *job, const uint32_t rgb_q16[3][3])
+{
+    qs_incr_st g;
+    qs_incr_setup(&g, job, rgb_q16);
+    qs_raster_walk(job->t, qs_incr_span, &g);
 }
 #endif

@@ -3,8 +3,8 @@
  * formula with the base colour interpolated (per-vertex colours). Everything the faster Phong
  * methods are measured against. */
 #include "qshade/config.h"
-#if QS_CFG_METHOD_PHONG
 #include "span.h"
+#if QS_NEED_PHONG
 #include "qshade/light.h"
 
 typedef struct {

@@ -3,8 +3,13 @@
 #include "qshade/shade.h"
 
 #include "span.h"
+#if QS_NEED_PEAK
+#include "highlight.h"
+#endif
 
-static const char *const method_names[QS_METHOD_COUNT] = {"flat", "gouraud", "gouraud-incr", "phong"};
+static const char *const method_names[QS_METHOD_COUNT] = {
+    "flat", "gouraud", "gouraud-incr", "phong", "gouraud-sierpinski", "gouraud-evenodd",
+    "gouraud-packed565", "gouraud-highlight", "adaptive"};
 
 const char *qs_method_name(qs_method m)
 {
@@ -18,11 +23,21 @@ bool qs_method_available(qs_method m)
     case QS_METHOD_GOURAUD: return QS_CFG_METHOD_GOURAUD;
     case QS_METHOD_GOURAUD_INCR: return QS_CFG_METHOD_GOURAUD_INCR;
     case QS_METHOD_PHONG: return QS_CFG_METHOD_PHONG;
+    case QS_METHOD_GOURAUD_SIERPINSKI: return QS_CFG_METHOD_GOURAUD_SIERPINSKI;
+    case QS_METHOD_GOURAUD_EVENODD: return QS_CFG_METHOD_GOURAUD_EVENODD;
+    case QS_METHOD_GOURAUD_PACKED565: return QS_CFG_METHOD_GOURAUD_PACKED565;
+    case QS_METHOD_GOURAUD_HIGHLIGHT: return QS_CFG_METHOD_GOURAUD_HIGHLIGHT;
+    case QS_METHOD_ADAPTIVE: return QS_CFG_METHOD_ADAPTIVE;
     default: return false;
     }
 }
 
 bool qs_method_is_phong_family(qs_method m) { return m == QS_METHOD_PHONG; }
+
+bool qs_method_needs_normals(qs_method m)
+{
+    return qs_method_is_phong_family(m) || m == QS_METHOD_GOURAUD_HIGHLIGHT || m == QS_METHOD_ADAPTIVE;
+}
 
 static bool str_eq(const char *a, const char *b)
 {
@@ -45,16 +60,18 @@ qs_err qs_method_parse(const char *name, qs_method *out)
 
 #define QS_DEPTH_Q8_LIMIT (1u << 24)
 
-qs_err qs_draw_vtx(const qs_target *tg, qs_method m, const qs_light *light, const qs_material *mat,
-                   const qs_vtx v[3])
+/* Validate, set up the raster and hand v to the method; lit: the colours are final (a
+ * qs_draw_tri colour triangle), so the lighting methods shade them as gouraud-incr. */
+static qs_err draw(const qs_target *tg, qs_method m, const qs_light *light, const qs_material *mat,
+                   const qs_vtx v[3], bool lit)
 {
     if (!tg || !v) return QS_EINVAL;
     const qs_fb *fb = tg->fb;
     if (!fb || !fb->pixels || qs_fb_bytes_per_px(fb->format) == 0) return QS_EINVAL;
     if ((unsigned)m >= QS_METHOD_COUNT) return QS_EINVAL;
     if (!qs_method_available(m)) return QS_ENOTSUP;
-    bool phong = qs_method_is_phong_family(m);
-    if (phong && (!light || !mat)) return QS_EINVAL;
+    bool normals = qs_method_needs_normals(m) && !lit;
+    if (normals && (!light || !mat)) return QS_EINVAL;
 #if !QS_CFG_ZBUF
     if (tg->zbuf) return QS_ENOTSUP;
 #endif
@@ -80,8 +97,15 @@ qs_err qs_draw_vtx(const qs_target *tg, qs_method m, const qs_light *light, cons
         qs_plane_setup(&job.depth, &t, d);
     }
     uint32_t c[3][3];
+    int32_t n[3][3];
     for (int i = 0; i < 3; i++)
-        for (int k = 0; k < 3; k++) c[i][k] = v[i].rgb_q16[k];
+        for (int k = 0; k < 3; k++) c[i][k] = v[i].rgb_q16[k], n[i][k] = v[i].n_q29[k];
+#if QS_NEED_INCR
+    if (lit && qs_method_needs_normals(m)) { /* colours without normals: nothing to light */
+        qs_shade_gouraud_incr(&job, c);
+        return QS_OK;
+    }
+#endif
     switch (m) {
 #if QS_CFG_METHOD_FLAT
     case QS_METHOD_FLAT: {
@@ -99,17 +123,32 @@ qs_err qs_draw_vtx(const qs_target *tg, qs_method m, const qs_light *light, cons
     case QS_METHOD_GOURAUD_INCR: qs_shade_gouraud_incr(&job, c); break;
 #endif
 #if QS_CFG_METHOD_PHONG
-    case QS_METHOD_PHONG: {
-        int32_t n[3][3];
-        for (int i = 0; i < 3; i++)
-            for (int k = 0; k < 3; k++) n[i][k] = v[i].n_q29[k];
-        qs_shade_phong(&job, light, mat, n, c);
-        break;
-    }
+    case QS_METHOD_PHONG: qs_shade_phong(&job, light, mat, n, c); break;
+#endif
+#if QS_CFG_METHOD_GOURAUD_SIERPINSKI
+    case QS_METHOD_GOURAUD_SIERPINSKI: qs_shade_gouraud_sierpinski(&job, c); break;
+#endif
+#if QS_CFG_METHOD_GOURAUD_EVENODD
+    case QS_METHOD_GOURAUD_EVENODD: qs_shade_gouraud_evenodd(&job, c); break;
+#endif
+#if QS_CFG_METHOD_GOURAUD_PACKED565
+    case QS_METHOD_GOURAUD_PACKED565: qs_shade_gouraud_packed565(&job, c); break;
+#endif
+#if QS_CFG_METHOD_GOURAUD_HIGHLIGHT
+    case QS_METHOD_GOURAUD_HIGHLIGHT: qs_shade_gouraud_highlight(&job, light, mat, n, c); break;
+#endif
+#if QS_CFG_METHOD_ADAPTIVE
+    case QS_METHOD_ADAPTIVE: qs_shade_adaptive(&job, light, mat, n, c); break;
 #endif
     default: return QS_ENOTSUP;
     }
     return QS_OK;
+}
+
+qs_err qs_draw_vtx(const qs_target *tg, qs_method m, const qs_light *light, const qs_material *mat,
+                   const qs_vtx v[3])
+{
+    return draw(tg, m, light, mat, v, false);
 }
 
 static void vtx_at(qs_vtx *o, const qs_pt_q4 *p)
@@ -131,7 +170,7 @@ qs_err qs_draw_tri_q16(const qs_fb *fb, qs_method m, const qs_pt_q4 p[3],
         for (int k = 0; k < 3; k++) v[i].rgb_q16[k] = rgb_q16[i][k];
     }
     qs_target tg = {fb, 0};
-    return qs_draw_vtx(&tg, m, 0, 0, v);
+    return draw(&tg, m, 0, 0, v, true);
 }
 
 qs_err qs_draw_tri(const qs_fb *fb, qs_method m, const qs_cvtx v[3])
@@ -172,10 +211,60 @@ qs_err qs_draw_ptri(const qs_fb *fb, qs_method m, const qs_light *light, const q
         qs_light_normal(light, mat, s[0], s[1], s[2], q[0].rgb_q16);
         for (int i = 1; i < 3; i++)
             for (int k = 0; k < 3; k++) q[i].rgb_q16[k] = q[0].rgb_q16[k];
-    } else if (!qs_method_is_phong_family(m)) {
+    } else if (!qs_method_needs_normals(m)) {
         for (int i = 0; i < 3; i++)
             qs_light_normal(light, mat, v[i].n[0], v[i].n[1], v[i].n[2], q[i].rgb_q16);
     }
     qs_target tg = {fb, 0};
     return qs_draw_vtx(&tg, m, light, mat, q);
+}
+
+#if QS_NEED_PEAK
+/* Positions, normals and base colours of v, or false for a triangle the methods never see
+ * (NULLs, coordinates beyond the raster's range, zero area). */
+static bool vtx_split(const qs_vtx v[3], qs_pt_q4 p[3], int32_t n[3][3], uint32_t c[3][3])
+{
+    if (!v) return false;
+    for (int i = 0; i < 3; i++) {
+        p[i].x_q4 = v[i].p.x_q4, p[i].y_q4 = v[i].p.y_q4;
+        if (p[i].x_q4 < -QS_COORD_MAX_Q4 || p[i].x_q4 > QS_COORD_MAX_Q4 || p[i].y_q4 < -QS_COORD_MAX_Q4 ||
+            p[i].y_q4 > QS_COORD_MAX_Q4)
+            return false;
+        for (int k = 0; k < 3; k++) {
+            n[i][k] = v[i].n_q29[k], c[i][k] = v[i].rgb_q16[k];
+            if (c[i][k] > (255u << 16)) return false;
+        }
+    }
+    return qs_edge_q8(&p[0], &p[1], &p[2]) != 0;
+}
+#endif
+
+int qs_highlight_split_count(const qs_light *light, const qs_material *mat, const qs_vtx v[3])
+{
+#if QS_NEED_PEAK
+    qs_pt_q4 p[3];
+    int32_t n[3][3];
+    uint32_t c[3][3];
+    if (!light || !mat || !vtx_split(v, p, n, c)) return 0;
+    qs_hl_plan pl;
+    qs_hl_plan_make(light, mat, p, n, c, QS_CFG_METHOD_HIGHLIGHT_SPLIT_Q16, &pl);
+    return pl.n_split;
+#else
+    (void)light, (void)mat, (void)v;
+    return 0;
+#endif
+}
+
+bool qs_adaptive_needs_specular(const qs_light *light, const qs_material *mat, const qs_vtx v[3])
+{
+#if QS_CFG_METHOD_ADAPTIVE
+    qs_pt_q4 p[3];
+    int32_t n[3][3];
+    uint32_t c[3][3];
+    if (!light || !mat || !vtx_split(v, p, n, c)) return false;
+    return qs_adaptive_specular(light, mat, n);
+#else
+    (void)light, (void)mat, (void)v;
+    return false;
+#endif
 }

@@ -1,0 +1,21 @@
+/* Cortex-M sections shared by every memory map in this directory (INCLUDEd after MEMORY).
+ * Needs regions FLASH and RAM. Link from the repository root (INCLUDE paths are relative to
+ * the current directory) or pass -L to it.
+ *   .vectors  first word of FLASH (initial SP, reset handler, exceptions, IRQs)
+ *   .text/.rodata in FLASH; .data in RAM with its load image in FLASH (copied by the reset
+ *   handler); .bss NOLOAD in RAM: no flash load address, so a loader (QEMU's among them) does
+ *   not zero-fill flash; the reset handler zeroes it. The stack grows down from the top of RAM
+ *   to _bss_end (_stack_limit); at least QS_MIN_STACK bytes must remain. */
+QS_MIN_STACK = DEFINED(QS_MIN_STACK) ? QS_MIN_STACK : 2048;
+_stack_top = ORIGIN(RAM) + LENGTH(RAM);
+SECTIONS
+{
+  .vectors : { KEEP(*(.vectors)) } > FLASH
+  .text : { *(.text .text.*) *(.rodata .rodata.*) . = ALIGN(4); } > FLASH
+  .ARM.exidx : { *(.ARM.exidx*) } > FLASH
+  _data_load = LOADADDR(.data);
+  .data : { _data_start = .; *(.data .data.*) . = ALIGN(4); _data_end = .; } > RAM AT > FLASH
+  .bss (NOLOAD) : { _bss_start = .; *(.bss .bss.*) *(COMMON) . = ALIGN(4); _bss_end = .; } > RAM
+  _stack_limit = _bss_end;
+  ASSERT(_stack_top - _stack_limit >= QS_MIN_STACK, "qshade: less than QS_MIN_STACK bytes of RAM left for the stack")
+}

@@ -1,0 +1,11 @@
+/* STM32F411xE (Cortex-M4F, e.g. the "Black Pill" and NUCLEO-F411RE boards): 512 KB flash at
+ * 0x08000000 (aliased at 0 when booting from flash), 128 KB SRAM at 0x20000000. Built, not
+ * run (QEMU 7.2 has no STM32F4 board). The image runs with the reset clock (16 MHz HSI);
+ * clock tree, flash wait states and the panel's SPI are the application's. */
+ENTRY(qs_reset_handler)
+MEMORY
+{
+  FLASH (rx)  : ORIGIN = 0x08000000, LENGTH = 512K
+  RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 128K
+}
+INCLUDE linker/cortex-m/sections.ld

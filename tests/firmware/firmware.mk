@@ -1,0 +1,162 @@
+# tests/firmware/firmware.mk - firmware on real targets (issue 6), included by the Makefile.
+#
+#   make firmware       library (-O2, every method and format) + test, count and fault images
+#                       for every target, the board image, the host program, the count plugin
+#   make firmware-test  runs the test images under QEMU and compares their checksums with the
+#                       host program's (part of `make test`); checks every image's symbols
+#   make size           flash / RAM per target and per profile (-Os): build/fw/size-table.md
+#   make count-arm      exact instruction counts (QEMU plugin) on Cortex-M4 and M0+:
+#                       build/fw/count/count-table.md (FWT_COUNT_TARGETS to choose)
+#
+# Targets: m0plus (Cortex-M0+: run on mps2-an385, an ARMv6-M binary on the M3 model, and,
+# as m0plus-mb, the 16 KB set on QEMU's micro:bit, a Cortex-M0 = ARMv6-M core), m3
+# (mps2-an385), m4 (mps2-an386), m7 (mps2-an500), rv32 (virt), stm32f411 (Cortex-M4 board
+# memory map, built, not run). Outputs under build/fw/. Uses the Makefile's B, FW_SRC,
+# FW_HDR, FW_INC, WARN, CC, HOST_CFLAGS, SIM_CFLAGS_EXTRA, SIM_LIBS.
+
+FWT := $(B)/fw
+FWT_DIR := tests/firmware
+FWT_CPUS := m0plus m3 m4 m7 rv32
+FWT_COUNT_TARGETS ?= m4 m0plus
+
+FWT_m0plus_TC := arm-none-eabi-
+FWT_m0plus_ARCH := -mcpu=cortex-m0plus -mthumb -mfloat-abi=soft
+FWT_m3_TC := arm-none-eabi-
+FWT_m3_ARCH := -mcpu=cortex-m3 -mthumb -mfloat-abi=soft
+FWT_m4_TC := arm-none-eabi-
+FWT_m4_ARCH := -mcpu=cortex-m4 -mthumb -mfloat-abi=soft
+FWT_m7_TC := arm-none-eabi-
+FWT_m7_ARCH := -mcpu=cortex-m7 -mthumb -mfloat-abi=soft
+FWT_rv32_TC := riscv64-unknown-elf-
+FWT_rv32_ARCH := -march=rv32imac_zicsr -mabi=ilp32 -mcmodel=medany
+
+# link: ARM picks its libgcc multilib from the flags; the riscv multilib list has no
+# rv32imac_zicsr, so take rv32imac/ilp32's libgcc by name (at recipe time: after `make deps`)
+FWT_ARM_START := linker/cortex-m/startup.c
+FWT_ARM_LIBGCC := -lgcc
+FWT_RV_START := linker/riscv/start.S linker/riscv/trap.c
+FWT_RV_LIBGCC := `riscv64-unknown-elf-gcc -march=rv32imac -mabi=ilp32 -print-libgcc-file-name`
+FWT_m0plus_START := $(FWT_ARM_START)
+FWT_m3_START := $(FWT_ARM_START)
+FWT_m4_START := $(FWT_ARM_START)
+FWT_m7_START := $(FWT_ARM_START)
+FWT_rv32_START := $(FWT_RV_START)
+FWT_m0plus_LIBGCC := $(FWT_ARM_LIBGCC)
+FWT_m3_LIBGCC := $(FWT_ARM_LIBGCC)
+FWT_m4_LIBGCC := $(FWT_ARM_LIBGCC)
+FWT_m7_LIBGCC := $(FWT_ARM_LIBGCC)
+FWT_rv32_LIBGCC := $(FWT_RV_LIBGCC)
+FWT_ARM_LD := linker/cortex-m/generic.ld
+FWT_m0plus_LD := $(FWT_ARM_LD)
+FWT_m3_LD := $(FWT_ARM_LD)
+FWT_m4_LD := $(FWT_ARM_LD)
+FWT_m7_LD := $(FWT_ARM_LD)
+FWT_rv32_LD := linker/riscv/virt.ld
+
+FWT_PROF_all :=
+FWT_PROF_gouraud := -DQS_CONFIG_FILE='"profiles/gouraud_only.h"'
+FWT_PROF_phong := -DQS_CONFIG_FILE='"profiles/phong.h"'
+FWT_PROFILES := all gouraud phong
+
+FWT_CFLAGS := -std=c11 -g -ffreestanding -nostdlib -ffunction-sections -fdata-sections $(WARN) $(FW_INC)
+FWT_LDFLAGS := -nostdlib -Wl,--gc-sections
+FWT_IMG_INC := -I$(FWT)/gen -I$(FWT_DIR)
+FWT_COMMON_SRC := $(FWT_DIR)/fwt.c $(FWT_DIR)/sb_mesh.c $(FWT_DIR)/semihost.c $(FWT_DIR)/libc_support.c
+FWT_HDRS := $(FW_HDR) $(wildcard $(FWT_DIR)/*.h) $(FWT)/gen/sphere_bench_mesh.h
+FWT_LDS := $(wildcard linker/*/*.ld)
+FWT_LIB_HDR := $(FW_HDR) $(wildcard firmware/config/profiles/*.h)
+
+# ---- libraries: $(FWT)/CPU/lib-PROFILE-OPT/libqshade.a -------------------------------------
+# $(1) cpu, $(2) profile, $(3) optimization (-O2, -Os)
+define FWT_LIB
+$(FWT)/$(1)/lib-$(2)$(3)/%.o: %.c $(FWT_LIB_HDR)
+	@mkdir -p $$(dir $$@)
+	$(FWT_$(1)_TC)gcc $(FWT_$(1)_ARCH) $(3) $(FWT_CFLAGS) $(FWT_PROF_$(2)) -c $$< -o $$@
+$(FWT)/$(1)/lib-$(2)$(3)/libqshade.a: $(patsubst %.c,$(FWT)/$(1)/lib-$(2)$(3)/%.o,$(FW_SRC))
+	@rm -f $$@; $(FWT_$(1)_TC)ar rcs $$@ $$^
+endef
+$(foreach c,$(FWT_CPUS),$(foreach p,$(FWT_PROFILES),$(eval $(call FWT_LIB,$(c),$(p),-O2))$(eval $(call FWT_LIB,$(c),$(p),-Os))))
+
+# ---- images --------------------------------------------------------------------------------
+# $(1) image path, $(2) cpu, $(3) link script, $(4) sources, $(5) extra flags, $(6) library
+define FWT_IMAGE
+$(1): $(4) $(FWT_$(2)_START) $(6) $(FWT_HDRS) $(FWT_LDS)
+	@mkdir -p $$(dir $$@)
+	$(FWT_$(2)_TC)gcc $(FWT_$(2)_ARCH) -O2 $(FWT_CFLAGS) $(FWT_IMG_INC) $(5) $(FWT_LDFLAGS) \
+	  -T $(3) -Wl,-Map=$$@.map -o $$@ $(FWT_$(2)_START) $(4) $(6) $(FWT_$(2)_LIBGCC)
+endef
+FWT_LIB_O2 = $(FWT)/$(1)/lib-all-O2/libqshade.a
+# test images: every cpu with the generic map; the micro:bit set; the board image
+$(foreach c,$(FWT_CPUS),$(eval $(call FWT_IMAGE,$(FWT)/$(c)/test.elf,$(c),$(FWT_$(c)_LD),$(FWT_COMMON_SRC) $(FWT_DIR)/image_test.c,,$(call FWT_LIB_O2,$(c)))))
+$(eval $(call FWT_IMAGE,$(FWT)/m0plus/test-microbit.elf,m0plus,linker/cortex-m/microbit.ld,$(FWT_COMMON_SRC) $(FWT_DIR)/image_test.c,-DFWT_NO_SPHERE_BENCH -DFWT_IMAGE_FLAGS=FWT_SET_SMALL,$(call FWT_LIB_O2,m0plus)))
+$(eval $(call FWT_IMAGE,$(FWT)/stm32f411/test.elf,m4,linker/cortex-m/stm32f411.ld,$(FWT_COMMON_SRC) $(FWT_DIR)/image_test.c,,$(call FWT_LIB_O2,m4)))
+# count images and fault images
+$(foreach c,$(FWT_CPUS),$(eval $(call FWT_IMAGE,$(FWT)/$(c)/count.elf,$(c),$(FWT_$(c)_LD),$(FWT_COMMON_SRC) $(FWT_DIR)/image_count.c,,$(call FWT_LIB_O2,$(c)))))
+FWT_FAULT_LD_m0plus := linker/cortex-m/microbit.ld
+$(foreach c,m0plus m3 rv32,$(eval $(call FWT_IMAGE,$(FWT)/$(c)/fault.elf,$(c),$(or $(FWT_FAULT_LD_$(c)),$(FWT_$(c)_LD)),$(FWT_COMMON_SRC) $(FWT_DIR)/image_fault.c,-DFWT_NO_SPHERE_BENCH,$(call FWT_LIB_O2,$(c)))))
+
+# size images (-Os): $(FWT)/CPU/size-PROFILE-{3d,2d}.elf
+define FWT_SIZE_IMAGE
+# (libc_support.c: only linked where the library calls memcpy/memset, see check_images.sh)
+$(FWT)/$(1)/size-$(2)-$(3).elf: $(FWT_DIR)/image_size.c $(FWT_DIR)/libc_support.c $(FWT_$(1)_START) $(FWT)/$(1)/lib-$(2)-Os/libqshade.a $(FW_HDR) $(FWT_LDS)
+	@mkdir -p $$(dir $$@)
+	$(FWT_$(1)_TC)gcc $(FWT_$(1)_ARCH) -Os $(FWT_CFLAGS) $(FWT_PROF_$(2)) $(if $(filter 2d,$(3)),-DSIZE_2D) \
+	  $(FWT_LDFLAGS) -T $(FWT_$(1)_LD) -Wl,-Map=$$@.map -o $$@ $(FWT_$(1)_START) $(FWT_DIR)/image_size.c \
+	  $(FWT_DIR)/libc_support.c $(FWT)/$(1)/lib-$(2)-Os/libqshade.a $(FWT_$(1)_LIBGCC)
+endef
+$(foreach c,$(FWT_CPUS),$(foreach p,$(FWT_PROFILES),$(foreach k,3d 2d,$(eval $(call FWT_SIZE_IMAGE,$(c),$(p),$(k))))))
+
+# ---- host side -------------------------------------------------------------------------------
+$(FWT)/gen/sphere_bench_mesh.h: $(B)/qshade-mesh
+	@mkdir -p $(dir $@)
+	$(B)/qshade-mesh sphere:32:32:rgb --symbol fwt_sphere_bench -o $@ >/dev/null
+$(FWT)/qshade-fwt-host: $(FWT_DIR)/host_main.c $(FWT_DIR)/fwt.c $(FWT_DIR)/sb_mesh.c $(FWT_HDRS) $(B)/libqshade_sim.a $(B)/libqshade.a
+	@mkdir -p $(dir $@)
+	$(CC) $(HOST_CFLAGS) $(SIM_CFLAGS_EXTRA) $(FWT_IMG_INC) -o $@ $(FWT_DIR)/host_main.c $(FWT_DIR)/fwt.c \
+	  $(FWT_DIR)/sb_mesh.c $(B)/libqshade_sim.a $(B)/libqshade.a $(SIM_LIBS)
+$(FWT)/qshade-count.so: $(FWT_DIR)/count_plugin.c
+	@mkdir -p $(dir $@)
+	$(CC) -std=c11 -O2 -Wall -Wextra -fPIC -shared -o $@ $<
+
+FWT_TEST_IMAGES := $(foreach c,$(FWT_CPUS),$(FWT)/$(c)/test.elf) $(FWT)/m0plus/test-microbit.elf \
+                   $(FWT)/stm32f411/test.elf
+FWT_COUNT_IMAGES := $(foreach c,$(FWT_CPUS),$(FWT)/$(c)/count.elf)
+FWT_FAULT_IMAGES := $(foreach c,m0plus m3 rv32,$(FWT)/$(c)/fault.elf)
+FWT_SIZE_IMAGES := $(foreach c,$(FWT_CPUS),$(foreach p,$(FWT_PROFILES),$(foreach k,3d 2d,$(FWT)/$(c)/size-$(p)-$(k).elf)))
+
+.PHONY: firmware firmware-test size count-arm fwt-images fwt-size-images
+fwt-images: $(FWT_TEST_IMAGES) $(FWT_COUNT_IMAGES) $(FWT_FAULT_IMAGES) $(FWT)/qshade-fwt-host $(FWT)/qshade-count.so
+fwt-size-images: $(FWT_SIZE_IMAGES) $(FWT)/stm32f411/test.elf
+firmware: deps
+	@$(MAKE) --no-print-directory -j$(JOBS) fwt-images
+
+# name:elf:qemu:machine:set (set: full | small | fault)
+FWT_RUNS := m0plus:$(FWT)/m0plus/test.elf:qemu-system-arm:mps2-an385:full \
+            m0plus-microbit:$(FWT)/m0plus/test-microbit.elf:qemu-system-arm:microbit:small \
+            m3:$(FWT)/m3/test.elf:qemu-system-arm:mps2-an385:full \
+            m4:$(FWT)/m4/test.elf:qemu-system-arm:mps2-an386:full \
+            m7:$(FWT)/m7/test.elf:qemu-system-arm:mps2-an500:full \
+            rv32:$(FWT)/rv32/test.elf:qemu-system-riscv32:virt:full \
+            m0plus-microbit-fault:$(FWT)/m0plus/fault.elf:qemu-system-arm:microbit:fault \
+            m3-fault:$(FWT)/m3/fault.elf:qemu-system-arm:mps2-an385:fault \
+            rv32-fault:$(FWT)/rv32/fault.elf:qemu-system-riscv32:virt:fault
+firmware-test: firmware
+	@bash $(FWT_DIR)/check_images.sh $(FWT_TEST_IMAGES) $(FWT_COUNT_IMAGES) \
+	  $(foreach c,$(FWT_CPUS),$(FWT)/$(c)/lib-all-O2/libqshade.a)
+	@bash $(FWT_DIR)/run.sh $(FWT) $(FWT)/qshade-fwt-host $(FWT_RUNS)
+
+size: deps
+	@$(MAKE) --no-print-directory -j$(JOBS) fwt-size-images
+	@bash $(FWT_DIR)/check_images.sh $(FWT_SIZE_IMAGES) \
+	  $(foreach c,$(FWT_CPUS),$(foreach p,$(FWT_PROFILES),$(FWT)/$(c)/lib-$(p)-Os/libqshade.a)) \
+	  || echo "size: (a report: the sizes follow anyway)"
+	@bash $(FWT_DIR)/size.sh $(FWT) "$(FWT_CPUS)" "$(FWT_PROFILES)"
+
+FWT_QEMU_m0plus := qemu-system-arm:mps2-an385
+FWT_QEMU_m3 := qemu-system-arm:mps2-an385
+FWT_QEMU_m4 := qemu-system-arm:mps2-an386
+FWT_QEMU_m7 := qemu-system-arm:mps2-an500
+FWT_QEMU_rv32 := qemu-system-riscv32:virt
+count-arm: firmware
+	@bash $(FWT_DIR)/count.sh $(FWT)/count $(FWT)/qshade-count.so \
+	  $(foreach t,$(FWT_COUNT_TARGETS),$(t):$(FWT)/$(t)/count.elf:$(FWT_QEMU_$(t)))

@@ -1,0 +1,3 @@
+#!/bin/sh
+# Baseline: the simulated hardware through raw spidev ioctls and libgpiod (no qshade code).
+exec kt_raw
