@@ -11,9 +11,10 @@ qs_err qs_light_set(qs_light *light, const int32_t l_dir[3], const int32_t v_dir
     if (qs_vec3_normalize_q30((l.x >> 1) + (v.x >> 1), (l.y >> 1) + (v.y >> 1),
                               (l.z >> 1) + (v.z >> 1), &h) != QS_OK)
         return QS_EDEGEN;
-    light->l = l;
-    light->v = v;
-    light->h = h;
+    /* field by field: gcc -Os for RV32 turns these struct copies into memcpy calls */
+    light->l.x = l.x, light->l.y = l.y, light->l.z = l.z;
+    light->v.x = v.x, light->v.y = v.y, light->v.z = v.z;
+    light->h.x = h.x, light->h.y = h.y, light->h.z = h.z;
     return QS_OK;
 }
 
