@@ -13,6 +13,8 @@ DEB_PKGS := build-essential libcmocka-dev libpng-dev pkg-config gcc-arm-none-eab
             gnuplot-nox
 # firmware targets (tests/firmware/firmware.mk): cross compilers and QEMU
 DEB_PKGS += gcc-riscv64-unknown-elf binutils-riscv64-unknown-elf qemu-system-arm qemu-system-misc
+# real-kernel tests (tests/kernel/kernel.mk): QEMU and what goes into the guest
+DEB_PKGS += qemu-system-x86 busybox-static can-utils gpiod libgpiod-dev cpio
 # hal/linux GPIO backend (libgpiod 1.6, v1 API)
 DEB_PKGS += libgpiod-dev
 

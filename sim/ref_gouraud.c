@@ -184,3 +184,25 @@ bool qsim_ref_adaptive_specular(const qsim_ref_material *m, const double h[3], c
     else best = fmax(arc_max(u[0], u[1], h), fmax(arc_max(u[1], u[2], h), arc_max(u[2], u[0], h)));
     return m->ks * pow(fmax(best, 0.0), (double)m->n) * 255.0 >= QS_CFG_METHOD_ADAPTIVE_SPEC_Q16 / 65536.0;
 }
+
+int qsim_ref_ptri_truth(qsim_ref_image *img, const qs_light *l, const qs_material *mat, const qs_nvtx (*t)[3],
+                        int n)
+{
+    qsim_ref_material rm = {mat->ka / 65536.0, mat->kd / 65536.0, mat->ks / 65536.0, mat->n,
+                            {mat->rgb[0], mat->rgb[1], mat->rgb[2]}};
+    double L[3] = {l->l.x / 1073741824.0, l->l.y / 1073741824.0, l->l.z / 1073741824.0};
+    double H[3] = {l->h.x / 1073741824.0, l->h.y / 1073741824.0, l->h.z / 1073741824.0};
+    qsim_ref_shader sh;
+    memset(&sh, 0, sizeof sh);
+    sh.kind = QSIM_REF_SHADE_NORMAL, sh.mat = &rm, sh.l = L, sh.h = H;
+    for (int i = 0; i < n; i++) {
+        qsim_ref_vtx v[3];
+        memset(v, 0, sizeof v);
+        for (int k = 0; k < 3; k++) {
+            v[k].p = t[i][k].p;
+            for (int c = 0; c < 3; c++) v[k].n[c] = t[i][k].n[c] / 16384.0;
+        }
+        if (qsim_ref_draw_vtx(img, v, &sh) < 0) return -1;
+    }
+    return 0;
+}

@@ -17,6 +17,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 #include "qshade/config.h"
+#include "qshade/shade.h"
 #include "ref.h"
 
 typedef struct {
@@ -34,6 +35,12 @@ void qsim_hl_model_make(qsim_hl_model *hm, const qsim_ref_material *m, const dou
 
 /* The model's colour at the point (x, y) (q4 units, a pixel centre of the triangle). */
 void qsim_hl_model_at(const qsim_hl_model *hm, double x, double y, double out[3]);
+
+/* Per-pixel Blinn-Phong (QSIM_REF_SHADE_NORMAL) of n lit triangles t (as qs_draw_ptri gets
+ * them: Q1.14 normals, base colour mat->rgb) under the firmware light l, drawn into img (the
+ * caller allocates and clears it). Returns 0, or -1 for a triangle out of range. */
+int qsim_ref_ptri_truth(qsim_ref_image *img, const qs_light *l, const qs_material *mat, const qs_nvtx (*t)[3],
+                        int n);
 
 /* adaptive's rule: true for the specular path. */
 bool qsim_ref_adaptive_specular(const qsim_ref_material *m, const double h[3], const double n[3][3]);

@@ -31,7 +31,7 @@ fi
 mkdir -p "$out"
 methods=(flat gouraud gouraud-incr phong)
 formats=(rgb888 rgb565)
-declare -A span_fn=([flat]=flat_span [gouraud]=gouraud_span [gouraud-incr]=incr_span
+declare -A span_fn=([flat]=flat_span [gouraud]=gouraud_span [gouraud-incr]=qs_incr_span
                     [phong]=phong_span)
 
 start=$SECONDS

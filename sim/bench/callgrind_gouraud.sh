@@ -12,7 +12,9 @@
 #   span loop   = inclusive Ir of every span callback the rasterizer's walker makes (the
 #                 same definition for every method, also where a method splits a span),
 #   walk        = the walker's own Ir (edge setup and stepping, the indirect calls),
-#   spans       = the number of those callbacks per frame (G2: lane spans).
+#   spans       = the number of those callbacks per frame (G2: lane spans). callgrind counts
+#                 calls also outside the collected function, so the counting passes (one
+#                 per sphere frame, one for the height field) are divided out.
 # Then the G2 size sweep: the foundation's height field at coarser grids (bigger triangles),
 # gouraud-incr against gouraud-sierpinski, instructions per pixel of the frame and the span
 # loop. Outputs in build/bench/gouraud/. Env: QS_BENCH_FRAMES (default 5), QS_BENCH_JOBS (2).
@@ -129,7 +131,7 @@ for m in "${methods[@]}"; do
         read -r span nspan < <(cg "$out/callgrind.out.$tag" spans)
         walk=$(cg "$out/callgrind.out.$tag" walk)
         awk -v m="$m" -v f="$f" -v c="$cov" -v w="$whole" -v s="$span" -v k="$walk" -v n="$nspan" -v fr="$frames" \
-            'BEGIN { printf "| %s | %s | %.1f | %.1f | %.1f | %.0f | %.2f |\n", m, f, w / c, s / c, k / c, n / fr, c / n }' \
+            'BEGIN { printf "| %s | %s | %.1f | %.1f | %.1f | %.0f | %.2f |\n", m, f, w / c, s / c, k / c, n / (2 * fr), 2 * c / n }' \
             >>"$table"
     done
 done
@@ -150,7 +152,7 @@ for m in "${methods[@]}"; do
             read -r span nspan < <(cg "$out/callgrind.out.$tag" spans)
             walk=$(cg "$out/callgrind.out.$tag" walk)
             awk -v m="$m" -v f="$f" -v g="$g" -v c="$cov" -v w="$whole" -v s="$span" -v k="$walk" -v n="$nspan" \
-                'BEGIN { printf "| %s | %s | %s | %.1f | %.1f | %.1f | %.2f |\n", m, f, g, w / (3 * c), s / (3 * c), k / (3 * c), 3 * c / n }' \
+                'BEGIN { printf "| %s | %s | %s | %.1f | %.1f | %.1f | %.2f |\n", m, f, g, w / (3 * c), s / (3 * c), k / (3 * c), 4 * c / n }' \
                 >>"$table"
         done
     done
@@ -171,7 +173,7 @@ for g in "${grids[@]}"; do
         walk=$(cg "$out/callgrind.out.$tag" walk)
         gy=${g#*x}
         awk -v g="$g" -v gy="$gy" -v m="$m" -v c="$cov" -v w="$whole" -v s="$span" -v k="$walk" -v n="$nspan" \
-            'BEGIN { printf "| %s | %.0f | %s | %.1f | %.1f | %.1f | %.0f |\n", g, 240 / gy, m, w / (3 * c), s / (3 * c), k / (3 * c), n / 3 }' \
+            'BEGIN { printf "| %s | %.0f | %s | %.1f | %.1f | %.1f | %.0f |\n", g, 240 / gy, m, w / (3 * c), s / (3 * c), k / (3 * c), n / 4 }' \
             >>"$table"
     done
 done

@@ -45,6 +45,7 @@
 #include "image.h"
 #include "mesh.h"
 #include "metrics.h"
+#include "ref_gouraud.h"
 #include "ref_scene.h"
 #include "scene_defs.h"
 #include "../../firmware/src/shade/span.h" /* qs_sierpinski_splits: G2's size rule */
@@ -595,6 +596,109 @@ static int frame_error(const pipe3d *p, qs_method m, uint32_t k, qsim_metrics *o
     return rc;
 }
 
+/* ---- 2-D scenes: a highlight exactly on a shared edge, and one inside a triangle ---------- */
+
+static void q14_unit(double x, double y, double z, q1_14_t n[3])
+{
+    double l = sqrt(x * x + y * y + z * z);
+    n[0] = (q1_14_t)lround(x / l * 16384), n[1] = (q1_14_t)lround(y / l * 16384), n[2] = (q1_14_t)lround(z / l * 16384);
+}
+
+/* scene 0 "edge": two triangles sharing A-B, their vertex normals on either side of H along
+ * the edge (the peak of N.H lies on A-B, off the vertices); scene 1 "inside": one triangle
+ * whose normals surround H (the peak at its centre). Returns the triangle count. */
+static int scene2d(int which, const qs_light *l, qs_nvtx t[2][3])
+{
+    double h[3] = {l->h.x / 1073741824.0, l->h.y / 1073741824.0, l->h.z / 1073741824.0};
+    double e[3] = {h[2], 0, -h[0]}, f[3] = {h[1] * e[2] - h[2] * e[1], h[2] * e[0] - h[0] * e[2], h[0] * e[1] - h[1] * e[0]};
+    double el = sqrt(e[0] * e[0] + e[2] * e[2]), fl = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    for (int k = 0; k < 3; k++) e[k] /= el, f[k] /= fl;
+    q1_14_t n[4][3];
+    if (which == 0) {
+        const double a = 0.22, s = 0.35; /* half-angle along the edge, tilt across it */
+        q14_unit(h[0] - a * e[0], h[1] - a * e[1], h[2] - a * e[2], n[0]);
+        q14_unit(h[0] + 0.7 * a * e[0], h[1] + 0.7 * a * e[1], h[2] + 0.7 * a * e[2], n[1]);
+        q14_unit(h[0] + s * f[0], h[1] + s * f[1], h[2] + s * f[2], n[2]);
+        q14_unit(h[0] - s * f[0], h[1] - s * f[1], h[2] - s * f[2], n[3]);
+        const qs_pt_q4 p[4] = {{20 * 16 + 5, 118 * 16 + 3}, {300 * 16 + 9, 124 * 16 + 11}, {150 * 16, 8 * 16}, {170 * 16, 232 * 16}};
+        int o[2][3] = {{0, 1, 2}, {1, 0, 3}};
+        for (int i = 0; i < 2; i++)
+            for (int k = 0; k < 3; k++) t[i][k].p = p[o[i][k]], memcpy(t[i][k].n, n[o[i][k]], sizeof n[0]);
+        return 2;
+    }
+    for (int k = 0; k < 3; k++) {
+        double c = cos(2.0944 * k), sn = sin(2.0944 * k), r = 0.3;
+        q14_unit(h[0] + r * (c * e[0] + sn * f[0]), h[1] + r * (c * e[1] + sn * f[1]), h[2] + r * (c * e[2] + sn * f[2]),
+                 t[0][k].n);
+    }
+    const qs_pt_q4 p[3] = {{40 * 16 + 3, 20 * 16 + 7}, {290 * 16 + 1, 60 * 16 + 2}, {120 * 16 + 9, 225 * 16 + 5}};
+    for (int k = 0; k < 3; k++) t[0][k].p = p[k];
+    return 1;
+}
+
+/* m's image of the 2-D scene and the per-pixel reference, RGB8 320x240; error stats */
+static int frame2d(int which, unsigned n, qs_method m, uint8_t *fw, uint8_t *rf, qsim_metrics *out)
+{
+    qs_light l;
+    qs_material mat;
+    const int32_t ld[3] = {-26214, 32768, 65536}, vd[3] = {0, 0, 65536};
+    const uint8_t rgb[3] = {230, 190, 140};
+    if (qs_light_set(&l, ld, vd) != QS_OK || qs_material_set(&mat, 13107, 52429, 32768, n, rgb) != QS_OK) return -1;
+    qs_nvtx t[2][3];
+    int nt = scene2d(which, &l, t);
+    static uint8_t px[320 * 240 * 3], wc[320 * 240];
+    qs_fb fb;
+    if (qs_fb_init(&fb, px, sizeof px, QS_FMT_RGB888, 320, 240, 0, 240, 0) != QS_OK) return -1;
+    memset(wc, 0, sizeof wc);
+    fb.write_count = wc;
+    (void)qs_fb_clear(&fb, 0, 0, 0);
+    for (int i = 0; i < nt; i++)
+        if (qs_draw_ptri(&fb, m, &l, &mat, t[i]) != QS_OK) return -1;
+    if (qsim_fb_to_rgb8(&fb, fw) != 0) return -1;
+    qsim_ref_image img;
+    if (qsim_ref_image_alloc(&img, 320, 240, QS_FMT_RGB888, false) != 0) return -1;
+    if (qsim_ref_ptri_truth(&img, &l, &mat, (const qs_nvtx(*)[3])t, nt) != 0) {
+        qsim_ref_free(&img);
+        return -1;
+    }
+    static uint8_t rb[320 * 240 * 3];
+    qs_fb rfb;
+    int rc = -1;
+    if (qs_fb_init(&rfb, rb, sizeof rb, QS_FMT_RGB888, 320, 240, 0, 240, 0) == QS_OK && qsim_ref_to_fb(&img, false, &rfb) == 0 &&
+        qsim_fb_to_rgb8(&rfb, rf) == 0)
+        rc = qsim_metrics_rgb8(fw, rf, 320, 240, img.cover, out);
+    qsim_ref_free(&img);
+    return rc;
+}
+
+static int quality2d(const char *dir)
+{
+    static const char *const names[] = {"edge", "inside"};
+    static const unsigned ns[] = {1, 10, 100, 1000};
+    static const qs_method ms[] = {QS_METHOD_GOURAUD, QS_METHOD_GOURAUD_HIGHLIGHT, QS_METHOD_ADAPTIVE, QS_METHOD_PHONG};
+    static uint8_t fw[320 * 240 * 3], rf[320 * 240 * 3], strip[320 * 5 * 240 * 3];
+    for (int sc = 0; sc < 2; sc++)
+        for (size_t ni = 0; ni < 4; ni++) {
+            printf("| %s (2-D) | %u |", names[sc], ns[ni]);
+            for (size_t mi = 0; mi < 4; mi++) {
+                qsim_metrics mt;
+                if (frame2d(sc, ns[ni], ms[mi], fw, rf, &mt) != 0) return -1;
+                printf(" %d / %.3f |", mt.covered.max_abs, mt.covered.mean_abs);
+                for (int y = 0; y < 240; y++) {
+                    memcpy(strip + ((size_t)y * 1600 + mi * 320) * 3, fw + (size_t)y * 960, 960);
+                    if (mi == 3) memcpy(strip + ((size_t)y * 1600 + 1280) * 3, rf + (size_t)y * 960, 960);
+                }
+            }
+            printf("\n");
+            if (dir) {
+                char path[512], err[256];
+                snprintf(path, sizeof path, "%s/quality_%s_n%u.png", dir, names[sc], ns[ni]);
+                if (qsim_image_write_rgb8(path, strip, 1600, 240, err, sizeof err) != 0) fprintf(stderr, "qshade-bench: %s\n", err);
+            }
+        }
+    return 0;
+}
+
 static int quality_main(int argc, char **argv)
 {
     const char *dir = NULL;
@@ -608,9 +712,40 @@ static int quality_main(int argc, char **argv)
     static const unsigned ns[] = {1, 10, 100, 1000};
     static const qs_method ms[] = {QS_METHOD_GOURAUD, QS_METHOD_GOURAUD_HIGHLIGHT, QS_METHOD_ADAPTIVE, QS_METHOD_PHONG};
     const uint32_t frames[] = {0, 21, 43};
+    /* G3 against gouraud-incr on sphere-bench: how many pixels the fields' rounding moves */
+    const qs_method g3[] = {QS_METHOD_GOURAUD_SIERPINSKI, QS_METHOD_GOURAUD_EVENODD, QS_METHOD_GOURAUD_PACKED565};
+    const qs_format g3f[] = {QS_FMT_RGB888, QS_FMT_RGB565_LE};
+    static uint8_t a8[320 * 240 * 3], b8[320 * 240 * 3];
+    for (size_t fi = 0; fi < 2; fi++)
+        for (size_t mi = 0; mi < 3; mi++) {
+            pipe3d p;
+            if (pipe_open(&p, "sphere-bench", 0, 0, g3f[fi]) != 0) return 1;
+            long differ = 0, cov = 0;
+            int worst = 0;
+            for (uint32_t k = 0; k < 200; k += 10) {
+                qs_fb fb;
+                if (frame3d(&p, QS_METHOD_GOURAUD_INCR, k, false, NULL) != 0 || pipe_fb(&p, &fb, false) != 0 ||
+                    qsim_fb_to_rgb8(&fb, a8) != 0)
+                    return 1;
+                memset(p.wc, 0, (size_t)p.w * (size_t)p.h);
+                if (frame3d(&p, g3[mi], k, true, NULL) != 0 || qsim_fb_to_rgb8(&fb, b8) != 0) return 1;
+                for (size_t i = 0; i < (size_t)p.w * (size_t)p.h; i++) {
+                    int d = 0;
+                    for (int c = 0; c < 3; c++) d = abs(a8[3 * i + (size_t)c] - b8[3 * i + (size_t)c]) > d ? abs(a8[3 * i + (size_t)c] - b8[3 * i + (size_t)c]) : d;
+                    cov += p.wc[i] != 0, differ += d != 0, worst = d > worst ? d : worst;
+                }
+            }
+            printf("G3 vs gouraud-incr, sphere-bench frames 0, 10, .., 190, %s: %s differs on %.3f%% of the covered px, "
+                   "max %d/255\n", g3f[fi] == QS_FMT_RGB888 ? "rgb888" : "rgb565", qs_method_name(g3[mi]),
+                   100.0 * (double)differ / (double)cov, worst);
+            pipe_close(&p);
+        }
+    printf("\n");
     printf("max / mean error against per-pixel Blinn-Phong (1/255, RGB888, pixels both cover; worst and mean over "
            "frames 0, 21, 43)\n\n");
     printf("| scene | n | gouraud | gouraud-highlight | adaptive | phong |\n|---|---:|---|---|---|---|\n");
+    if (quality2d(dir) != 0) return 1;
+
     for (size_t s = 0; s < sizeof specs / sizeof specs[0]; s++)
         for (size_t ni = 0; ni < 4; ni++) {
             pipe3d p;

@@ -28,12 +28,12 @@
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: qshade-sim run SCRIPT [-o OUT.png|OUT.ppm] [--method M] [--ref]\n"
+    fprintf(f, "usage: qshade-sim run SCRIPT [-o OUT.png|OUT.ppm] [--method M] [--ref] [--specular NAME]\n"
                "                  [--writes W.pgm] [--metrics]\n"
                "       qshade-sim render --mesh FILE|sphere:32:32|torus|cube | --scene sphere-bench\n"
                "                  [--method M] [--size WxH] [--format rgb565|rgb565be|rgb888|gray8]\n"
                "                  [--frames N] [--spin DEG] [--tilt DEG] [--shininess N]\n"
-               "                  [--band ROWS] [-o OUT.png|OUT.ppm] [--metrics]\n"
+               "                  [--band ROWS] [--specular NAME] [-o OUT.png|OUT.ppm] [--metrics]\n"
                "  --method M   override the script's methods / render's method (");
     for (int m = 0; m < QS_METHOD_COUNT; m++)
         if (qs_method_available((qs_method)m)) fprintf(f, "%s%s", m ? " " : "", qs_method_name((qs_method)m));
@@ -59,17 +59,29 @@ static const char *why(qs_err e, const qs_cmd *c, qs_method m)
 }
 
 /* Render through the firmware executor into fb (the executor's own descriptor). */
+/* --specular: the approximation set up again for every material's n (spec NULL: exact) */
+static const qs_spec_method *run_spec;
+static void run_apply_spec(qs_exec *ex)
+{
+    static qs_specular spec;
+    static uint16_t lut[256];
+    if (run_spec && qs_specular_setup(&spec, *run_spec, ex->mat.n, lut, 256) == QS_OK)
+        ex->mat.spec = &spec;
+}
+
 static int run_firmware(const qsim_script *s, qs_exec *ex, uint8_t *buf, uint8_t *writes,
                         char *err, size_t errlen)
 {
     if (qs_exec_init(ex, buf, MAX_FRAME_BYTES, 0, 0) != QS_OK)
         return qsim_script_errorf(s, s->n, err, errlen, "executor init failed");
     ex->fb.write_count = writes;
+    run_apply_spec(ex);
     for (size_t i = 0; i < s->n; i++) {
         qs_err e = qs_exec_apply(ex, &s->cmds[i]);
         if (e != QS_OK)
             return qsim_script_errorf(s, i, err, errlen, "%s: %s (%s)", qsim_cmd_name(s->cmds[i].type),
                                       why(e, &s->cmds[i], ex->method), qs_err_name(e));
+        if (s->cmds[i].type == QS_CMD_MATERIAL) run_apply_spec(ex);
     }
     return 0;
 }
@@ -112,6 +124,14 @@ static int cmd_run(int argc, char **argv)
         if (!strcmp(a, "-o") && i + 1 < argc) out = argv[++i];
         else if (!strcmp(a, "--method") && i + 1 < argc) method = argv[++i];
         else if (!strcmp(a, "--writes") && i + 1 < argc) writes_path = argv[++i];
+        else if (!strcmp(a, "--specular") && i + 1 < argc) {
+            static qs_spec_method sm;
+            if (qs_specular_parse(argv[++i], &sm) != QS_OK) {
+                fprintf(stderr, "qshade-sim run: --specular '%s' is unknown\n", argv[i]);
+                return 2;
+            }
+            run_spec = &sm;
+        }
         else if (!strcmp(a, "--ref")) use_ref = true;
         else if (!strcmp(a, "--metrics")) metrics = true;
         else if (a[0] != '-' && !script) script = a;
@@ -377,7 +397,7 @@ static int cmd_render(int argc, char **argv)
 {
     const char *mesh_spec = NULL, *scene = NULL, *out = NULL, *method_s = "gouraud-incr";
     const char *size_s = NULL, *format_s = "rgb888", *frames_s = NULL, *spin_s = NULL;
-    const char *tilt_s = NULL, *shin_s = NULL, *band_s = NULL;
+    const char *tilt_s = NULL, *shin_s = NULL, *band_s = NULL, *spec_s = NULL;
     bool metrics = false;
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
@@ -394,6 +414,7 @@ static int cmd_render(int argc, char **argv)
         else if (!strcmp(a, "--tilt")) slot = &tilt_s;
         else if (!strcmp(a, "--shininess")) slot = &shin_s;
         else if (!strcmp(a, "--band")) slot = &band_s;
+        else if (!strcmp(a, "--specular")) slot = &spec_s;
         else return render_usage("unexpected argument '%s'", a);
         if (i + 1 >= argc) return render_usage("%s needs a value", a);
         *slot = argv[++i];
@@ -492,6 +513,22 @@ static int cmd_render(int argc, char **argv)
         what = mesh_spec;
     }
     if (!frames) frames = (long)sc.frames;
+    /* --specular NAME: the specular module's approximation for the material's n (the double
+     * reference stays exact: --metrics then measures the approximation's error too) */
+    static qs_specular spec;
+    static uint16_t spec_lut[256];
+    if (spec_s) {
+        qs_spec_method sm;
+        qs_err se = qs_specular_parse(spec_s, &sm);
+        if (se == QS_OK) se = qs_specular_setup(&spec, sm, sc.mat.n, spec_lut, 256);
+        if (se != QS_OK) {
+            fprintf(stderr, "qshade-sim render: --specular '%s': %s\n", spec_s,
+                    se == QS_ENOTSUP ? "not compiled in" : "unknown (see qshade/spec.h names)");
+            qsim_mesh_free(&mesh);
+            return 1;
+        }
+        sc.mat.spec = &spec;
+    }
 
     render_ctx r;
     memset(&r, 0, sizeof r);

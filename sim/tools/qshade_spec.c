@@ -16,7 +16,7 @@
  * over [1 - 24/n, 1] (the highlight, where t^n > e^-24), then 4097 full-precision t around
  * the arg max of each error: max abs error (1/255 of full scale) and max relative error
  * where t^n >= 0.5. The double-precision model of each approximation is measured on the same
- * t (no refinement), so model error and fixed-point error can be told apart.
+ * t, so model error and fixed-point error can be told apart.
  * Cost: x86 instructions per eval counted by callgrind (client requests around a loop of 512
  * evals, one dump per n and distribution), minus the same loop with the eval replaced by a
  * load: t in the highlight (t^n >= 1/255, "lit") and t uniform in [0, 1] ("all").
@@ -425,8 +425,9 @@ static double ref_pow(int32_t t, uint32_t n)
     return pow(t / ONE30, (double)n);
 }
 
+/* errors at NREF full-precision t in [lo, hi]; the model's too when ma != NULL */
 static void scan(const qs_specular *s, uint32_t n, int32_t lo, int32_t hi, double *ea,
-                 int32_t *ta, double *er)
+                 int32_t *ta, double *er, double *ma, double *mr)
 {
     int64_t w = (int64_t)hi - lo;
     for (int i = 0; i < NREF; i++) {
@@ -438,6 +439,11 @@ static void scan(const qs_specular *s, uint32_t n, int32_t lo, int32_t hi, doubl
             *ta = t;
         }
         if (r >= 0.5 && d / r > *er) *er = d / r;
+        if (ma) {
+            double dm = fabs(model(s, n, t / ONE30) - r);
+            if (dm > *ma) *ma = dm;
+            if (r >= 0.5 && dm / r > *mr) *mr = dm / r;
+        }
     }
 }
 
@@ -482,7 +488,7 @@ static void measure_n(uint32_t n, results *R, int32_t *pts, double *ref, uint16_
             int64_t lo = pts[cand[c]] - 2 * h, hi = pts[cand[c]] + 2 * h;
             if (lo < 0) lo = 0;
             if (hi > (1 << 30)) hi = 1 << 30;
-            scan(&s, n, (int32_t)lo, (int32_t)hi, &ea, &ta, &er);
+            scan(&s, n, (int32_t)lo, (int32_t)hi, &ea, &ta, &er, has_model ? &ma : NULL, &mr);
         }
         R->abs[v][n] = ea;
         R->rel[v][n] = er;
@@ -918,7 +924,7 @@ static void gen_summary(const results *R, sbuf *b)
         for (int n = 1; n <= NMAX; n++)
             if (!isnan(R->mabs[v][n]) && fabs(R->abs[v][n] - R->mabs[v][n]) > dmax)
                 dmax = fabs(R->abs[v][n] - R->mabs[v][n]);
-    sb_printf(b, "\nFixed point against the double model: the max abs errors differ by at most %.3f/255 "
+    sb_printf(b, "\nFixed point against the double model: the max abs errors differ by at most %.2g/255 "
                  "(any method, any n).\n", dmax * 255);
     if (R->cost_ok) {
         double lo = 1e9, hi = 0;

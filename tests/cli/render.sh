@@ -29,6 +29,13 @@ cov=$(sed -nE 's/^frame 19: covered ([0-9]+) px.*/\1/p' "$tmp/out")
 expect_out "^time: median [0-9.]+ ms/frame .* over 20 frames, [0-9.]+ Mpx/s" "timing line"
 is_png "$tmp/sb.png" && ok || bad "sb.png is not a PNG"
 
+# --specular: an approximation from the specular module; the reference stays exact
+expect_rc 0 "specular lut" -- "$sim" render --scene sphere-bench --method phong --frames 1 --specular lut --metrics
+expect_out "covered: max [0-6] " "phong with a 256-entry LUT: within the exact-power bound of test_render (6/255)"
+expect_rc 0 "specular schlick" -- "$sim" render --scene sphere-bench --method gouraud-incr --frames 1 --specular schlick
+expect_rc 1 "specular unknown" -- "$sim" render --scene sphere-bench --specular nope
+expect_err "specular 'nope'" "specular unknown message"
+
 # --metrics: same model within a few 8-bit steps on covered pixels, coverage nearly equal
 for m in gouraud-incr phong; do
   expect_rc 0 "metrics $m" -- "$sim" render --scene sphere-bench --method "$m" --frames 1 --metrics

@@ -3,7 +3,7 @@
 # Included by the top-level Makefile; see docs/kernel-tests.md.
 #
 #   make test-kernel                  everything (downloads cached in build/kernel/)
-#   make test-kernel KT_CASES="10-raw 20-gpio"   only those cases (tests/kernel/cases/*.sh)
+#   make test-kernel KT_CASES="10-raw 30-panel"  only those cases (tests/kernel/cases/*.sh)
 #   make test-kernel KT_REFRESH=1     forget the cached kernel, download the current one
 #
 # Hooks for later test suites (e.g. CAN): add tests/kernel/progs/NAME.c (built statically

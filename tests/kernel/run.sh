@@ -111,29 +111,34 @@ fetch_kernel() {
   [ -n "$ver" ] || cannot "linux-image-$abi-unsigned is not in the package lists"
   local flav=${abi##*-} base=${abi%-*}
   [ "$flav" = amd64 ] || die "unexpected kernel flavour '$flav' in ABI $abi"
-  local pkgs="linux-image-$abi-unsigned=$ver linux-headers-$abi=$ver linux-headers-$base-common=$ver linux-kbuild-6.1=$ver linux-source-6.1=$ver"
-  say "downloading Debian kernel $abi ($ver): ${pkgs//=$ver/}"
-  rm -rf "$KT_DIR/debs.part"; mkdir -p "$KT_DIR/debs.part"
-  # _apt cannot write into a root-owned build tree: download unsandboxed, quietly.
-  if ! (cd "$KT_DIR/debs.part" && apt-get download -qq -o APT::Sandbox::User=root $pkgs) >"$KT_DIR/download.log" 2>&1; then
-    tail -n 15 "$KT_DIR/download.log"
-    cannot "apt-get download $pkgs failed: a package missing from the archive? (see $KT_DIR/download.log)"
-  fi
-  rm -rf "$KT_DIR/debs"; mv "$KT_DIR/debs.part" "$KT_DIR/debs"
-  say "downloaded $(du -sm "$KT_DIR/debs" | cut -f1) MB in $(elapsed "$t0") s"
-
-  t0=$(now)
-  rm -rf "$KT_DIR/root" "$KT_DIR/src"; mkdir -p "$KT_DIR/root" "$KT_DIR/src"
+  local kpkgs="linux-image-$abi-unsigned=$ver linux-headers-$abi=$ver linux-headers-$base-common=$ver linux-kbuild-6.1=$ver"
+  local spkg="linux-source-6.1=$ver"
+  say "downloading Debian kernel $abi ($ver): ${kpkgs//=$ver/} ${spkg//=$ver/}"
+  rm -rf "$KT_DIR/debs" "$KT_DIR/root" "$KT_DIR/src"
+  mkdir -p "$KT_DIR/debs/src" "$KT_DIR/root" "$KT_DIR/src"
   local d=$KT_DIR/debs
-  # (1) the three source files gpio-sim needs, from the 140 MB source tarball (slow: xz)
-  ( dpkg-deb --fsys-tarfile "$d"/linux-source-6.1_*.deb 2>/dev/null \
+  rm -f "$KT_DIR/src.failed"
+  # _apt cannot write into a root-owned build tree: download unsandboxed, quietly. Two apt
+  # processes (two connections): the 140 MB source package, then the three files gpio-sim
+  # needs from its tarball (--occurrence: tar stops once it has them; xz -T0: 55 blocks), in
+  # the background while the kernel and headers download and unpack.
+  ( (cd "$d/src" && apt-get download -qq -o APT::Sandbox::User=root $spkg) >"$KT_DIR/download-src.log" 2>&1 \
+      || { echo "download" >"$KT_DIR/src.failed"; exit 1; }
+    dpkg-deb --fsys-tarfile "$d"/src/linux-source-6.1_*.deb 2>/dev/null \
       | tar -x -O ./usr/src/linux-source-6.1.tar.xz \
       | xz -T0 -dc 2>/dev/null \
       | tar -x --occurrence=1 --strip-components=3 -C "$KT_DIR/src" \
           linux-source-6.1/drivers/gpio/gpio-sim.c linux-source-6.1/drivers/gpio/gpiolib.h \
-          linux-source-6.1/kernel/irq/irq_sim.c ) &
+          linux-source-6.1/kernel/irq/irq_sim.c
+    say "linux-source-6.1 downloaded and the gpio-sim sources extracted after $(elapsed "$t0") s" ) &
   local src_pid=$!
-  # (2) headers + kbuild, and from the image only the kernel and the modules
+  if ! (cd "$d" && apt-get download -qq -o APT::Sandbox::User=root $kpkgs) >"$KT_DIR/download.log" 2>&1; then
+    kill "$src_pid" 2>/dev/null
+    tail -n 15 "$KT_DIR/download.log"
+    cannot "apt-get download $kpkgs failed: a package missing from the archive? (see $KT_DIR/download.log)"
+  fi
+  say "kernel and headers downloaded ($(cat "$d"/*.deb | wc -c | awk '{printf "%d", $1/1048576}') MB) after $(elapsed "$t0") s"
+  # headers + kbuild, and from the image only the kernel and the modules
   local f
   for f in "$d"/linux-headers-*.deb "$d"/linux-kbuild-*.deb; do dpkg -x "$f" "$KT_DIR/root" || die "dpkg -x $f"; done
   # The headers' Makefile includes the common tree by an absolute /usr/src path: point it here.
@@ -146,10 +151,6 @@ fetch_kernel() {
   vspi_pid=$!
   dpkg-deb --fsys-tarfile "$d"/linux-image-*.deb | tar -x -C "$KT_DIR/root" --wildcards \
       './boot/vmlinuz-*' './boot/config-*' './lib/modules/*' || die "unpacking the kernel image"
-  wait $src_pid
-  local s; for s in gpio-sim.c gpiolib.h irq_sim.c; do
-    [ -f "$KT_DIR/src/$s" ] || die "linux-source-6.1 did not contain $s"
-  done
   # Uncompressed vmlinux from the bzImage's xz payload (booted through PVH: no guest decompression).
   local vmlinuz off
   vmlinuz=$(echo "$KT_DIR"/root/boot/vmlinuz-*)
@@ -158,6 +159,14 @@ fetch_kernel() {
   tail -c +$((off + 1)) "$vmlinuz" | xz -dc >"$KT_DIR/vmlinux.part" 2>/dev/null
   head -c 4 "$KT_DIR/vmlinux.part" | grep -q 'ELF' || die "extracting vmlinux from $vmlinuz failed"
   mv "$KT_DIR/vmlinux.part" "$KT_DIR/vmlinux"
+  wait $src_pid
+  if [ -f "$KT_DIR/src.failed" ]; then
+    tail -n 15 "$KT_DIR/download-src.log"
+    cannot "apt-get download $spkg failed (see $KT_DIR/download-src.log)"
+  fi
+  local s; for s in gpio-sim.c gpiolib.h irq_sim.c; do
+    [ -f "$KT_DIR/src/$s" ] || die "linux-source-6.1 did not contain $s"
+  done
   cat >"$KT_DIR/kernel.env" <<EOF
 KABI=$abi
 KVER=$ver
@@ -165,7 +174,7 @@ KDIR=$kdir
 KMODS=$KT_DIR/root/lib/modules/$abi
 EOF
   . "$KT_DIR/kernel.env"
-  say "unpacked kernel, headers and gpio-sim sources in $(elapsed "$t0") s"
+  say "kernel, headers and gpio-sim sources ready after $(elapsed "$t0") s"
 }
 
 # ---- out-of-tree modules ------------------------------------------------------------------

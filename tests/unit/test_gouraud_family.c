@@ -7,7 +7,7 @@
  *       format, meshes with shared edges); the four 2^-5 px lanes partition the plain
  *       coverage exactly (raster level, also on ties and at the coordinate limits);
  *   G3  every pixel within one step (RGB888) or one 565 level of gouraud-incr, identical on
- *       spans of 1 and 2 px, identical write counts; GRAY8 and dither identical to G1; spans
+ *       spans under 6 px (evenodd) or of 1 px (packed565), identical write counts; GRAY8 and dither identical to G1; spans
  *       of 2048 px, intensities 0 and full scale, unaligned and big-endian buffers;
  *   G4  t* against a double search, degenerate inputs; shared edges split at the same point
  *       whatever the order and winding; coverage identical to gouraud-incr (a split can open
@@ -33,6 +33,7 @@
 #include "metrics.h"
 #include "qshade/shade.h"
 #include "ref.h"
+#include "ref_gouraud.h"
 #include "../../firmware/src/shade/span.h" /* internals: qs_sierpinski_splits */
 #include "../../firmware/src/shade/peak.h"
 #include "../../firmware/src/shade/highlight.h"
@@ -353,13 +354,14 @@ static double vs_incr(qs_method m, qs_format fmt, int tol, int exact_len, int re
 static void test_evenodd(void **state)
 {
     (void)state;
-    /* RGB888: one step at most; RGB565: one 565 level (8/255 for R, B) at most */
-    double f888 = vs_incr(QS_METHOD_GOURAUD_EVENODD, QS_FMT_RGB888, 1, 2, 300, 160, 120, 0);
-    double f565 = vs_incr(QS_METHOD_GOURAUD_EVENODD, QS_FMT_RGB565_LE, 9, 2, 300, 160, 120, 0);
-    double fbe = vs_incr(QS_METHOD_GOURAUD_EVENODD, QS_FMT_RGB565_BE, 9, 2, 150, 161, 120, 2); /* unaligned rows */
-    double fle = vs_incr(QS_METHOD_GOURAUD_EVENODD, QS_FMT_RGB565_LE, 9, 2, 150, 97, 64, 1);   /* odd address */
-    double flong = vs_incr(QS_METHOD_GOURAUD_EVENODD, QS_FMT_RGB565_LE, 9, 2, 20, 2048, 16, 0);
-    double f888l = vs_incr(QS_METHOD_GOURAUD_EVENODD, QS_FMT_RGB888, 1, 2, 20, 2048, 16, 0);
+    /* RGB888: one step at most; RGB565: one 565 level (8/255 for R, B) at most; spans under
+     * 6 px identical (1 and 2 px by the fields' exact starts, 3..5 px by gouraud-incr's span) */
+    double f888 = vs_incr(QS_METHOD_GOURAUD_EVENODD, QS_FMT_RGB888, 1, 5, 300, 160, 120, 0);
+    double f565 = vs_incr(QS_METHOD_GOURAUD_EVENODD, QS_FMT_RGB565_LE, 9, 5, 300, 160, 120, 0);
+    double fbe = vs_incr(QS_METHOD_GOURAUD_EVENODD, QS_FMT_RGB565_BE, 9, 5, 150, 161, 120, 2); /* unaligned rows */
+    double fle = vs_incr(QS_METHOD_GOURAUD_EVENODD, QS_FMT_RGB565_LE, 9, 5, 150, 97, 64, 1);   /* odd address */
+    double flong = vs_incr(QS_METHOD_GOURAUD_EVENODD, QS_FMT_RGB565_LE, 9, 5, 20, 2048, 16, 0);
+    double f888l = vs_incr(QS_METHOD_GOURAUD_EVENODD, QS_FMT_RGB888, 1, 5, 20, 2048, 16, 0);
     print_message("G3 evenodd: covered pixels differing from gouraud-incr: rgb888 %.4f%%, rgb565 %.4f%% (be %.4f%%, "
                   "odd address %.4f%%), 2048 px spans %.4f%% / %.4f%%\n",
                   100 * f888, 100 * f565, 100 * fbe, 100 * fle, 100 * flong, 100 * f888l);
@@ -591,21 +593,7 @@ static void truth_of(const qs_light *l, const qs_material *mat, const qs_nvtx (*
 {
     qsim_ref_image img;
     assert_int_equal(qsim_ref_image_alloc(&img, w, h, QS_FMT_RGB888, false), 0);
-    qsim_ref_material rm = {mat->ka / 65536.0, mat->kd / 65536.0, mat->ks / 65536.0, mat->n, {mat->rgb[0], mat->rgb[1], mat->rgb[2]}};
-    double L[3] = {l->l.x / 1073741824.0, l->l.y / 1073741824.0, l->l.z / 1073741824.0};
-    double H[3] = {l->h.x / 1073741824.0, l->h.y / 1073741824.0, l->h.z / 1073741824.0};
-    qsim_ref_shader sh;
-    memset(&sh, 0, sizeof sh);
-    sh.kind = QSIM_REF_SHADE_NORMAL, sh.mat = &rm, sh.l = L, sh.h = H;
-    for (int i = 0; i < n; i++) {
-        qsim_ref_vtx v[3];
-        memset(v, 0, sizeof v);
-        for (int k = 0; k < 3; k++) {
-            v[k].p = t[i][k].p;
-            for (int c = 0; c < 3; c++) v[k].n[c] = t[i][k].n[c] / 16384.0;
-        }
-        assert_true(qsim_ref_draw_vtx(&img, v, &sh) >= 0);
-    }
+    assert_int_equal(qsim_ref_ptri_truth(&img, l, mat, t, n), 0);
     uint8_t *buf = malloc((size_t)w * h * 3);
     qs_fb fb;
     assert_int_equal(qs_fb_init(&fb, buf, (size_t)w * h * 3, QS_FMT_RGB888, (uint16_t)w, (uint16_t)h, 0, (uint16_t)h, 0), QS_OK);

@@ -722,6 +722,14 @@ static void test_mesh_upload_and_draw(void **state)
     d.mv.t[0] = 0x7FFFFFF0;
     (void)far_t;
     REFUSED(send_one(r, 1, &d, rep), QS_ERANGE, QS_PROTO_R_EXEC); /* eye-space overflow */
+    /* far beyond 15 units: refused (scene.c's projection shift is undefined past 16 units;
+     * found by fuzz_proto, tests/fuzz/corpus_proto/regress_scene_far_shift) */
+    draw_params(&d, 1, 0);
+    d.far_q16 = QS_EXEC_MESH_FAR_MAX_Q16 + 1;
+    REFUSED(send_one(r, 1, &d, rep), QS_ERANGE, QS_PROTO_R_EXEC);
+    d.far_q16 = QS_EXEC_MESH_FAR_MAX_Q16;
+    d.mv.t[2] = -14 * 65536; /* the whole mesh near the far plane */
+    assert_int_equal(send_one(r, 1, &d, rep), QS_OK);
     /* scratch too small / no z-buffer */
     r->ex.scratch_bytes = 64;
     draw_params(&d, 1, 0);
@@ -1410,6 +1418,131 @@ static void test_fault_injection_end_to_end(void **state)
     free(cr);
 }
 
+
+/* ---- bus efficiency: every frame of the real encoder, ISO-TP and node, worst-case stuffing --- */
+
+/* Worst-case bits of one frame with an 11-bit ID. Classic: 8n + 47 + floor((34 + 8n - 1) / 4)
+ * (SOF to CRC stuffed, 3-bit IFS included). CAN FD: arbitration phase SOF..BRS (17 bits, 4
+ * stuff bits) and CRC delimiter, ACK, EOF, IFS (13 bits) at the nominal rate; data phase ESI,
+ * DLC, data with their dynamic stuff bits, stuff count (4), CRC 17 (n <= 16) or 21, and the
+ * fixed stuff bits (6 or 7) at the data rate. Returns nominal and data-phase bits. */
+static void frame_bits(const qs_can_frame *f, uint32_t *nom, uint32_t *dat)
+{
+    uint32_t n = f->len;
+    if (!(f->flags & QS_CAN_FLAG_FD)) {
+        *nom = 8 * n + 47 + (34 + 8 * n - 1) / 4;
+        *dat = 0;
+        return;
+    }
+    uint32_t crc = n <= 16 ? 17 : 21, fsb = n <= 16 ? 6 : 7;
+    *nom = 17 + 4 + 13;
+    *dat = 5 + 8 * n + (21 + 8 * n) / 4 - 4 + 4 + crc + fsb;
+}
+
+typedef struct { uint64_t frames, nom, dat; } bus_bits;
+
+static void count_bits(const bus *b, bus_bits *acc)
+{
+    for (size_t i = 0; i < b->sent && i < BUS_LOG; i++) {
+        uint32_t nb, db;
+        frame_bits(&b->log[i], &nb, &db);
+        acc->frames++, acc->nom += nb, acc->dat += db;
+    }
+}
+
+/* One configuration: `msgs` messages (triangles, or mesh chunks if blob) through a qs_node;
+ * returns the bus time in us at the given rates and prints a table row. */
+static double measure(const char *name, bool fd, uint32_t nom_bps, uint32_t dat_bps, int kind,
+                      double *payload_bytes, double *units)
+{
+    can_rig *cr = calloc(1, sizeof *cr);
+    qs_isotp_cfg cc, nc;
+    qs_proto_isotp_cfg(&cc, 5, false);
+    qs_proto_isotp_cfg(&nc, 5, true);
+    cc.fd = nc.fd = fd;
+    cc.tx_dl = nc.tx_dl = fd ? 64 : 8;
+    can_rig_init(cr, &cc, &nc);
+    cr->r.mem[0].cap = SLOT_BYTES; /* (blob chunks go to slot 0) */
+    static uint8_t msg[4095];
+    bus_bits acc = {0, 0, 0};
+    uint8_t seq = 0;
+    *payload_bytes = *units = 0;
+    uint32_t off = 0;
+    for (int m = 0; m < (kind == 2 ? 2 : 4); m++) { /* full messages only */
+        qs_proto_writer w;
+        qs_proto_writer_init(&w, msg, sizeof msg, seq);
+        if (kind == 2 && m == 0) qs_proto_put_mesh_begin(&w, 0, SLOT_BYTES, 0);
+        for (;;) {
+            qs_err e;
+            if (kind == 2) {
+                static uint8_t chunk[QS_PROTO_DATA_MAX];
+                e = off + QS_PROTO_DATA_MAX > SLOT_BYTES ? QS_ENOSPC
+                                                          : qs_proto_put_mesh_data(&w, 0, off, chunk, QS_PROTO_DATA_MAX);
+                if (e == QS_OK) off += QS_PROTO_DATA_MAX, *payload_bytes += QS_PROTO_DATA_MAX;
+            } else {
+                qs_cmd c = kind == 1 ? tri_cmd(1, 1, 5, 1, 1, 5, 7) : tri_cmd(1, 1, 5, 1, 1, 5, 7);
+                if (kind == 1) { /* lit triangles */
+                    qs_cmd p;
+                    memset(&p, 0, sizeof p);
+                    p.type = QS_CMD_PTRI;
+                    for (int v = 0; v < 3; v++) p.u.ptri[v].p = c.u.tri[v].p, p.u.ptri[v].n[2] = 16384;
+                    c = p;
+                }
+                e = qs_proto_put_cmd(&w, &c);
+                if (e == QS_OK) *payload_bytes += kind == 1 ? 36 : 27, *units += 1;
+            }
+            if (e != QS_OK) break;
+        }
+        size_t len = qs_proto_writer_finish(&w);
+        P.b[0].sent = P.b[1].sent = 0; /* count this exchange only */
+        exchange(msg, len, 100000000);
+        assert_true(CV.have_ack && !CV.have_error);
+        pair_run(&P, 100000); /* the ack's last frames */
+        assert_true(P.b[0].sent <= BUS_LOG && P.b[1].sent <= BUS_LOG);
+        count_bits(&P.b[0], &acc);
+        count_bits(&P.b[1], &acc);
+        seq = (uint8_t)(seq + w.n_records);
+    }
+    if (kind == 2) *units = *payload_bytes;
+    double us = (double)acc.nom * 1e6 / nom_bps + (double)acc.dat * 1e6 / (dat_bps ? dat_bps : 1);
+    /* the raw bus limit: back-to-back frames of 8 (64) data bytes, no transport or protocol */
+    qs_can_frame raw = {0x605, fd ? 64 : 8, fd ? QS_CAN_FLAG_FD | QS_CAN_FLAG_BRS : 0, {0}};
+    uint32_t rn, rd;
+    frame_bits(&raw, &rn, &rd);
+    double raw_us = rn * 1e6 / nom_bps + rd * 1e6 / (dat_bps ? dat_bps : 1);
+    double raw_Bps = raw.len / raw_us * 1e6, Bps = *payload_bytes / us * 1e6;
+    double bits = (double)acc.nom + (double)acc.dat;
+    print_message("%-34s %7.0f %s  %6.0f B/s  %.4f B/bit  raw %6.0f B/s (%.4f B/bit)  %4.1f%% of raw  "
+                  "[%llu frames, %.0f payload bytes]\n",
+                  name, *units / us * 1e6, kind == 2 ? "B/s  " : "tri/s", Bps, *payload_bytes / bits, raw_Bps,
+                  raw.len / (double)(rn + rd), 100.0 * Bps / raw_Bps, (unsigned long long)acc.frames,
+                  *payload_bytes);
+    pair_free(&P);
+    free(cr);
+    return us;
+}
+
+static void test_bus_efficiency(void **state)
+{
+    (void)state;
+    double pb, u;
+    print_message("throughput with 4095-byte messages, BS 0, STmin 0, acks and FCs counted, worst-case stuffing\n");
+    measure("tri, classic 500 kbit/s", false, 500000, 0, 0, &pb, &u);
+    measure("tri, classic 1 Mbit/s", false, 1000000, 0, 0, &pb, &u);
+    measure("tri, FD 500k/2M, 64-byte frames", true, 500000, 2000000, 0, &pb, &u);
+    measure("ptri, classic 500 kbit/s", false, 500000, 0, 1, &pb, &u);
+    measure("ptri, classic 1 Mbit/s", false, 1000000, 0, 1, &pb, &u);
+    measure("ptri, FD 500k/2M, 64-byte frames", true, 500000, 2000000, 1, &pb, &u);
+    measure("mesh upload, classic 500 kbit/s", false, 500000, 0, 2, &pb, &u);
+    measure("mesh upload, classic 1 Mbit/s", false, 1000000, 0, 2, &pb, &u);
+    measure("mesh upload, FD 500k/2M", true, 500000, 2000000, 2, &pb, &u);
+    /* the frame formula against the standard's worst case: 8 bytes classic = 135 bits */
+    qs_can_frame f = {1, 8, 0, {0}};
+    uint32_t nb, db;
+    frame_bits(&f, &nb, &db);
+    assert_int_equal(nb, 135);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1424,6 +1557,7 @@ int main(void)
         cmocka_unit_test(test_property_random_scripts),
         cmocka_unit_test(test_scripts_sent_equal_local),
         cmocka_unit_test(test_fault_injection_end_to_end),
+        cmocka_unit_test(test_bus_efficiency),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -19,8 +19,8 @@
  * beyond wft_max, FC OVFLW, a reserved flow status and an N_Bs timeout abort the transmission.
  * Pad bytes of received frames are not checked. Every reason is a qs_isotp_reason.
  *
- * Memory: the struct itself (about 100 bytes) and the caller's receive buffer, whose size is
- * the largest message that can be received (a longer FF gets FC OVFLW). A message being sent
+ * Memory: the struct itself (120 bytes on Cortex-M0+) and the caller's receive buffer, whose
+ * size is the largest message that can be received (a longer FF gets FC OVFLW). A message being sent
  * stays in the caller's memory until EV_TX_DONE or EV_TX_ABORT. Time per call: O(frame) for
  * on_frame plus at most cfg.tx_burst frames sent; poll the same. */
 #ifndef QSHADE_ISOTP_H

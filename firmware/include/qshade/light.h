@@ -11,6 +11,7 @@
 #include <stdint.h>
 #include "qshade/err.h"
 #include "qshade/fixed.h"
+#include "qshade/spec.h"
 #include "qshade/vec.h"
 
 #define QS_SHININESS_MAX 1000u
@@ -25,6 +26,9 @@ typedef struct {
     q16_16_t ka, kd, ks; /* each in [0, 1] (0..65536) */
     uint16_t n;          /* shininess, 1..QS_SHININESS_MAX */
     uint8_t rgb[3];      /* base colour C */
+    const qs_specular *spec; /* NULL: exact t^n (qs_powi_q30); else an approximation set up
+                                by qs_specular_setup for this n (qshade/spec.h), kept by the
+                                caller; qs_material_set resets it to NULL */
 } qs_material;
 
 /* Set l and v from any nonzero integer vectors (one common scale each, e.g. Q16.16) and
@@ -50,7 +54,7 @@ void qs_light_combine(const uint32_t c_q16[3], int32_t diff_q24, int32_t spec_q2
                       uint32_t out_q16[3]);
 
 /* out[c] (Q16.16, 0..255<<16) from the cosines N.L and N.H (Q1.30, any sign) of a unit
- * normal. Exact power t^n (qs_powi_q30). Error <= 2^-6 of an 8-bit step. Cannot fail. */
+ * normal. Power t^n exact (qs_powi_q30) or m->spec's approximation. Error <= 2^-6 of an 8-bit step. Cannot fail. */
 void qs_light_from_dots(const qs_material *m, q1_30_t n_dot_l, q1_30_t n_dot_h,
                         uint32_t out_q16[3]);
 

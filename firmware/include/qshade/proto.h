@@ -5,11 +5,11 @@
  * of every byte before it; a record is
  *   u8 type | u8 seq | u8 len | len payload bytes
  * little-endian, no padding, fixed point. The CRC catches what ISO-TP cannot see (a changed
- * payload byte); CAN's own frame CRC makes that rare on a real bus. Request records mirror the executor's commands
- * (exec.h) plus mesh upload/draw, present, stats and reset; the node answers each message with
- * reply records (ACK, or ERROR naming the record and the reason; STATS). The node checks EVERY
- * record of a message against a copy of its state before it applies any, so a message with a
- * bad record changes nothing and draws nothing.
+ * payload byte); CAN's own frame CRC makes that rare on a real bus. Request records mirror the
+ * executor's commands (exec.h) plus mesh upload/draw, present, stats and reset; the node
+ * answers each message with reply records (ACK, or ERROR naming the record and the reason;
+ * STATS). The node checks EVERY record of a message against a copy of its state before it
+ * applies any, so a message with a bad record changes nothing and draws nothing.
  *
  * Layers, each usable alone:
  *   writer / reader / decode   pure byte codecs (clients, the Linux tools, a bus dump)
@@ -261,7 +261,7 @@ typedef struct {
 
 /* Start a node: every slot empty, counters 0, sequence unsynchronised (the first message sets
  * it). QS_EINVAL for NULL ex, n_slots > QS_PROTO_MAX_SLOTS, a slot NULL or not 2-byte
- * aligned. O(slots). Memory: sizeof(qs_proto_node), about 1.5 KB. */
+ * aligned. O(slots). Memory: sizeof(qs_proto_node), 1172 bytes on Cortex-M0+. */
 qs_err qs_proto_node_init(qs_proto_node *n, const qs_proto_node_cfg *cfg);
 
 /* Check every record of one request message against a copy of the state, then apply them

@@ -5,6 +5,17 @@
 
 static const int32_t default_dir[3] = {0, 0, 65536};
 
+/* n bytes as a loop: a struct assignment may become a memcpy call (RV32 -Os does it), which
+ * freestanding code lacks. */
+static QS_NO_LIBC_IDIOMS void copy_bytes(void *d, const void *s, size_t n)
+{
+    uint8_t *dd = (uint8_t *)d;
+    const uint8_t *ss = (const uint8_t *)s;
+    for (size_t i = 0; i < n; i++) dd[i] = ss[i];
+}
+
+static void fb_copy(qs_fb *d, const qs_fb *s) { copy_bytes(d, s, sizeof *d); }
+
 static qs_err describe(qs_exec *ex, qs_format fmt, uint16_t w, uint16_t h, qs_fb *out)
 {
     uint16_t y0 = ex->band_rows ? ex->band_y0 : 0;
@@ -34,7 +45,7 @@ static qs_err set_defaults(qs_exec *ex)
     qs_fb fb;
     qs_err e = describe(ex, fmt, 320, 240, &fb);
     if (e != QS_OK) return e;
-    ex->fb = fb;
+    fb_copy(&ex->fb, &fb);
     ex->method = QS_METHOD_COUNT;
     for (int m = QS_METHOD_COUNT - 1; m >= 0; m--)
         if (qs_method_available((qs_method)m) && !qs_method_is_phong_family((qs_method)m))
@@ -82,7 +93,7 @@ qs_err qs_exec_set_scene_mem(qs_exec *ex, void *scratch, size_t scratch_bytes, u
  * writes nothing (the rasterizer clips everything away), so it validates exactly as drawing. */
 static void empty_band(const qs_exec *ex, qs_fb *fb)
 {
-    *fb = ex->fb;
+    fb_copy(fb, &ex->fb);
     fb->band_rows = 0;
     fb->write_count = 0;
 }
@@ -151,7 +162,7 @@ static qs_err apply(qs_exec *ex, const qs_cmd *c, bool draw)
         qs_fb fb;
         qs_err e = describe(ex, ex->fb.format, c->u.viewport.w, c->u.viewport.h, &fb);
         if (e != QS_OK) return e;
-        ex->fb = fb;
+        fb_copy(&ex->fb, &fb);
         return draw ? qs_fb_clear(&ex->fb, 0, 0, 0) : QS_OK;
     }
     case QS_CMD_FORMAT: {
@@ -159,7 +170,7 @@ static qs_err apply(qs_exec *ex, const qs_cmd *c, bool draw)
         if ((unsigned)c->u.format >= QS_FMT_COUNT) return QS_EINVAL;
         qs_err e = describe(ex, c->u.format, ex->fb.width_px, ex->fb.height_px, &fb);
         if (e != QS_OK) return e;
-        ex->fb = fb;
+        fb_copy(&ex->fb, &fb);
         return draw ? qs_fb_clear(&ex->fb, 0, 0, 0) : QS_OK;
     }
     case QS_CMD_CLEAR:
@@ -178,7 +189,7 @@ static qs_err apply(qs_exec *ex, const qs_cmd *c, bool draw)
         if (e != QS_OK) return e;
         int32_t *dst = c->type == QS_CMD_LIGHT ? ex->light_dir : ex->view_dir;
         for (int k = 0; k < 3; k++) dst[k] = c->u.dir[k];
-        ex->light = l;
+        copy_bytes(&ex->light, &l, sizeof l);
         return QS_OK;
     }
     case QS_CMD_MATERIAL:

@@ -32,6 +32,7 @@ qs_err qs_material_set(qs_material *m, q16_16_t ka, q16_16_t kd, q16_16_t ks, ui
     m->rgb[0] = rgb[0];
     m->rgb[1] = rgb[1];
     m->rgb[2] = rgb[2];
+    m->spec = 0;
     return QS_OK;
 }
 
@@ -42,7 +43,8 @@ void qs_light_terms(const qs_material *m, q1_30_t n_dot_l, q1_30_t n_dot_h, int3
     q1_30_t nh = n_dot_h > 0 ? n_dot_h : 0;
     /* kd (<= 2^16) * nl (<= 2^30) < 2^47; ka + kd <= 2: diffuse <= 2^25 */
     *diff_q24 = (int32_t)(((int64_t)m->ka << 8) + ((m->kd * nl + (1 << 21)) >> 22));
-    *spec_q24 = (int32_t)(((int64_t)m->ks * qs_powi_q30(nh, m->n) + (1 << 21)) >> 22);
+    q1_30_t p = m->spec ? qs_specular_eval(m->spec, nh) : qs_powi_q30(nh, m->n); /* <= 2^30 */
+    *spec_q24 = (int32_t)(((int64_t)m->ks * p + (1 << 21)) >> 22);
 }
 
 void qs_light_combine(const uint32_t c_q16[3], int32_t diff_q24, int32_t spec_q24,

@@ -79,7 +79,7 @@ void qs_isotp_reset(qs_isotp *l)
     l->tx_t = l->tx_next = l->tx_block_t = 0u;
 }
 
-qs_err qs_isotp_init(qs_isotp *l, const qs_isotp_cfg *cfg, const qs_hal_can *can,
+QS_NO_LIBC_IDIOMS qs_err qs_isotp_init(qs_isotp *l, const qs_isotp_cfg *cfg, const qs_hal_can *can,
                      uint8_t *rx_buf, size_t rx_bytes)
 {
     if (!l || !cfg || !can || !can->send || !rx_buf || rx_bytes == 0u) return QS_EINVAL;
@@ -91,7 +91,11 @@ qs_err qs_isotp_init(qs_isotp *l, const qs_isotp_cfg *cfg, const qs_hal_can *can
     if (!stmin_code_valid(cfg->stmin) || cfg->tx_burst == 0u || cfg->n_as_us == 0u ||
         cfg->n_bs_us == 0u || cfg->n_cr_us == 0u)
         return QS_EINVAL;
-    l->cfg = *cfg; /* 28 bytes: word moves, no memcpy */
+    { /* byte loop: a struct assignment may become a memcpy call (RV32 -Os) */
+        uint8_t *d = (uint8_t *)&l->cfg;
+        const uint8_t *s = (const uint8_t *)cfg;
+        for (size_t i = 0; i < sizeof l->cfg; i++) d[i] = s[i];
+    }
     l->can = can;
     l->rx_buf = rx_buf;
     l->rx_cap = rx_bytes;

@@ -1,5 +1,6 @@
 /* A protocol node on a CAN bus (see qshade/proto.h): qs_proto_node behind a qs_isotp link. */
 #include "qshade/proto.h"
+#include "proto_wire.h"
 
 qs_err qs_proto_isotp_cfg(qs_isotp_cfg *c, uint8_t node_id, bool node)
 {
@@ -14,7 +15,8 @@ qs_err qs_node_init(qs_node *n, const qs_node_cfg *cfg)
 {
     if (!n || !cfg) return QS_EINVAL;
     if (cfg->node_id == 0u || cfg->node_id > QS_PROTO_NODE_MAX) return QS_ERANGE;
-    qs_isotp_cfg ic = cfg->isotp;
+    qs_isotp_cfg ic;
+    qs_wire_copy(&ic, &cfg->isotp, sizeof ic); /* no struct copy: it may call memcpy */
     ic.tx_id = QS_PROTO_ID_RESP(cfg->node_id);
     ic.rx_id = QS_PROTO_ID_REQ(cfg->node_id);
     ic.ext_id = false;

@@ -148,7 +148,7 @@ static void project(const qs_camera *cam, scene_vtx *v)
 /* field by field: a struct copy may become a memcpy call */
 static void material_with(qs_material *d, const qs_material *s, const uint8_t *rgb)
 {
-    d->ka = s->ka, d->kd = s->kd, d->ks = s->ks, d->n = s->n;
+    d->ka = s->ka, d->kd = s->kd, d->ks = s->ks, d->n = s->n, d->spec = s->spec;
     for (int k = 0; k < 3; k++) d->rgb[k] = rgb ? rgb[k] : s->rgb[k];
 }
 

@@ -15,7 +15,9 @@
  * chain step j (pixels x0 + 2j, x0 + 2j + 1) a field is off G1's unrounded one by at most
  * j/2 + 1 units (RGB888: increment rounding <= 1/2 per step, G1's floor to Q8.8 < 1) or
  * j/2 + 2 units (RGB565: the same plus < K / 2^(25 - frac) < 1 for the floor to Q8.8 in N):
- *   - spans of 1 or 2 px are bit-identical to gouraud-incr (each chain's only value is G1's);
+ *   - spans of 1 or 2 px are bit-identical to gouraud-incr (each chain's only value is G1's),
+ *     and spans under EO_MIN_PX = 6 px take gouraud-incr's own span (there two field starts
+ *     per channel cost more than the adds they save: measured, docs/gouraud-family.md);
  *   - longer spans are cut into pieces of EO_MAX_888_PX = 32 (RGB888, j <= 15) or
  *     EO_MAX_565_PX = 64 px (RGB565, j <= 31), each restarted from G1's exact value: extra
  *     error <= 8.5 units of 2^-8 = 1/30 of an 8-bit step (RGB888), <= 17.5 units of 2^-11
@@ -33,7 +35,8 @@
 
 #define EO_MAX_888_PX 32 /* pieces: chain steps j <= 15, <= 8.5 units of 2^-8 */
 #define EO_MAX_565_PX 64 /* j <= 31: <= 17.5 units of 2^-11 (R, B) or 2^-10 (G) */
-#define EO_ROUND_888 (112u << 8) /* G1's quantizer: (V >> 8) + 128 - 16, then >> 8 */
+#define EO_ROUND_888 (112u << 8)
+#define EO_MIN_PX 6 /* measured 4, 6, 8, 10 px: docs/gouraud-family.md */ /* G1's quantizer: (V >> 8) + 128 - 16, then >> 8 */
 
 static const int frac565[3] = {11, 10, 11}; /* R 5.11, G 6.10, B 5.11 */
 
@@ -96,8 +99,20 @@ static void eo_piece565(void *user, const qs_span *s)
     eo_start(e, s, true, &run);
     qs_span_emit_raw(e->g.job, s, &run, eo_colour565, eo_advance, 2, QS_ONLY_565);
 }
-static void eo_span888(void *user, const qs_span *s) { qs_span_pieces(s, EO_MAX_888_PX, eo_piece888, user); }
-static void eo_span565(void *user, const qs_span *s) { qs_span_pieces(s, EO_MAX_565_PX, eo_piece565, user); }
+/* Spans shorter than EO_MIN_PX take gouraud-incr's span (bit-identical): there the fields'
+ * start (two values per channel) costs more than their one add per two pixels saves. */
+static void eo_span888(void *user, const qs_span *s)
+{
+    eo_st *e = user;
+    if (s->x1 - s->x0 < EO_MIN_PX) qs_incr_span(&e->g, s);
+    else qs_span_pieces(s, EO_MAX_888_PX, eo_piece888, user);
+}
+static void eo_span565(void *user, const qs_span *s)
+{
+    eo_st *e = user;
+    if (s->x1 - s->x0 < EO_MIN_PX) qs_incr_span(&e->g, s);
+    else qs_span_pieces(s, EO_MAX_565_PX, eo_piece565, user);
+}
 
 void qs_shade_gouraud_evenodd(const qs_tri_job *job, const uint32_t rgb_q16[3][3])
 {

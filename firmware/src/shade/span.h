@@ -70,20 +70,32 @@ QS_INLINE void qs_store_px(qs_format fmt, bool dither, bool raw, uint8_t *p, uin
     }
 }
 
-/* Two RGB565 pixels in one word (x in the low half) to a 4-byte aligned p: one store on
- * little-endian gcc/clang targets (Cortex-M, x86), two otherwise. */
+/* Whole-word stores of finished RGB565 pixels: one pixel to a 2-byte aligned p, two (x in
+ * the low half) to a 4-byte aligned p. One store on little-endian gcc/clang targets
+ * (Cortex-M, x86), byte stores otherwise. */
 #if defined(__GNUC__) && defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
 typedef uint32_t qs_word_alias __attribute__((may_alias));
+typedef uint16_t qs_half_alias __attribute__((may_alias));
 QS_INLINE void qs_put_pair565(qs_format fmt, uint8_t *p, uint32_t w)
 {
     if (fmt == QS_FMT_RGB565_BE) w = ((w >> 8) & 0x00FF00FFu) | ((w & 0x00FF00FFu) << 8);
     *(qs_word_alias *)(void *)p = w;
+}
+QS_INLINE void qs_put_px565(qs_format fmt, uint8_t *p, uint32_t v)
+{
+    if (fmt == QS_FMT_RGB565_BE) v = (v >> 8) | (v << 8);
+    *(qs_half_alias *)(void *)p = (uint16_t)v;
 }
 #else
 QS_INLINE void qs_put_pair565(qs_format fmt, uint8_t *p, uint32_t w)
 {
     if (fmt == QS_FMT_RGB565_BE) qs_put16_be(p, w & 0xFFFFu), qs_put16_be(p + 2, w >> 16);
     else qs_put16_le(p, w & 0xFFFFu), qs_put16_le(p + 2, w >> 16);
+}
+QS_INLINE void qs_put_px565(qs_format fmt, uint8_t *p, uint32_t v)
+{
+    if (fmt == QS_FMT_RGB565_BE) qs_put16_be(p, v);
+    else qs_put16_le(p, v);
 }
 #endif
 
@@ -101,16 +113,17 @@ QS_INLINE bool qs_depth_pass(qs_depth_run *depth, int32_t x, uint8_t *wc)
     return true;
 }
 
-/* Pixels [x, x1) of row y starting at p. fmt, dither, raw, group, aligned and depth != NULL
+/* Pixels [x, x1) of row y starting at p. fmt, dither, raw, group, align and depth != NULL
  * are constants at each call site, so every combination is its own short loop. wc: write
  * counters or NULL. group 1: colour() gives one pixel, advance() steps one; a pixel failing
  * the depth test skips colour(). group 2 (G3): colour() gives the pixels x and x + 1 (c[0..2]
- * and c[3..5]; raw RGB565: both in the word c[0], x in the low half, stored at once when p is
- * 4-byte aligned), advance() steps two; an odd last pixel uses the first half. */
+ * and c[3..5]; raw RGB565: both in the word c[0], x in the low half), advance() steps two;
+ * an odd last pixel uses the first half. align (raw RGB565 only): p is 2- or 4-byte aligned,
+ * so a pixel takes one 16-bit store and (4, no depth test) a pair one 32-bit store; 0: bytes. */
 QS_INLINE void qs_span_loop(uint8_t *p, int32_t x, int32_t x1, uint32_t y, void *run,
                             qs_colour_fn colour, qs_advance_fn advance, qs_depth_run *depth,
                             uint8_t *wc, qs_format fmt, bool dither, bool raw, int group,
-                            bool aligned)
+                            int align)
 {
     const uint32_t bpp = fmt == QS_FMT_RGB888 ? 3u : fmt == QS_FMT_GRAY8 ? 1u : 2u;
     if (group == 1) {
@@ -122,7 +135,8 @@ QS_INLINE void qs_span_loop(uint8_t *p, int32_t x, int32_t x1, uint32_t y, void 
             uint32_t c[3];
             colour(run, c);
             advance(run);
-            qs_store_px(fmt, dither, raw, p, (uint32_t)x, y, c);
+            if (raw && bpp == 2u && align) qs_put_px565(fmt, p, c[0]);
+            else qs_store_px(fmt, dither, raw, p, (uint32_t)x, y, c);
         }
         return;
     }
@@ -131,8 +145,13 @@ QS_INLINE void qs_span_loop(uint8_t *p, int32_t x, int32_t x1, uint32_t y, void 
         uint32_t c[6];
         colour(run, c);
         advance(run);
-        if (word && aligned && !depth && x + 1 < x1) {
+        if (word && align == 4 && !depth && x + 1 < x1) {
             qs_put_pair565(fmt, p, c[0]);
+            continue;
+        }
+        if (word && align) {
+            if (!depth || qs_depth_pass(depth, x, wc)) qs_put_px565(fmt, p, c[0] & 0xFFFFu);
+            if (x + 1 < x1 && (!depth || qs_depth_pass(depth, x + 1, wc))) qs_put_px565(fmt, p + 2, c[0] >> 16);
             continue;
         }
         if (word) c[3] = c[0] >> 16, c[0] &= 0xFFFFu;
@@ -163,7 +182,7 @@ QS_INLINE void qs_span_fmt(const qs_tri_job *job, const qs_span *s, void *run, q
     switch (fb->format) {
 #if QS_CFG_FMT_RGB888
     case QS_FMT_RGB888:
-        if (f888) QS_LOOP(QS_FMT_RGB888, false, 3u, false);
+        if (f888) QS_LOOP(QS_FMT_RGB888, false, 3u, 0);
         break;
 #endif
 #if QS_CFG_FMT_RGB565
@@ -171,25 +190,28 @@ QS_INLINE void qs_span_fmt(const qs_tri_job *job, const qs_span *s, void *run, q
     case QS_FMT_RGB565_BE: {
         if (!f565) break;
         const bool be = fb->format == QS_FMT_RGB565_BE;
-        if (raw && group == 2) { /* pixel pairs as one word: the loop per alignment */
-            bool aligned = (((uintptr_t)p + (size_t)x * 2u) & 3u) == 0;
-            if (be && aligned) QS_LOOP(QS_FMT_RGB565_BE, false, 2u, true);
-            else if (be) QS_LOOP(QS_FMT_RGB565_BE, false, 2u, false);
-            else if (aligned) QS_LOOP(QS_FMT_RGB565_LE, false, 2u, true);
-            else QS_LOOP(QS_FMT_RGB565_LE, false, 2u, false);
-        } else if (!raw && QS_CFG_DITHER && fb->dither) {
-            if (be) QS_LOOP(QS_FMT_RGB565_BE, true, 2u, false);
-            else QS_LOOP(QS_FMT_RGB565_LE, true, 2u, false);
+        if (raw) { /* whole-word stores: a loop per alignment of the span's first pixel */
+            uintptr_t a = ((uintptr_t)p + (size_t)x * 2u) & 3u;
+            int align = a == 0 && group == 2 ? 4 : (a & 1u) == 0 ? 2 : 0;
+            if (be && align == 4) QS_LOOP(QS_FMT_RGB565_BE, false, 2u, 4);
+            else if (be && align == 2) QS_LOOP(QS_FMT_RGB565_BE, false, 2u, 2);
+            else if (be) QS_LOOP(QS_FMT_RGB565_BE, false, 2u, 0);
+            else if (align == 4) QS_LOOP(QS_FMT_RGB565_LE, false, 2u, 4);
+            else if (align == 2) QS_LOOP(QS_FMT_RGB565_LE, false, 2u, 2);
+            else QS_LOOP(QS_FMT_RGB565_LE, false, 2u, 0);
+        } else if (QS_CFG_DITHER && fb->dither) {
+            if (be) QS_LOOP(QS_FMT_RGB565_BE, true, 2u, 0);
+            else QS_LOOP(QS_FMT_RGB565_LE, true, 2u, 0);
         } else {
-            if (be) QS_LOOP(QS_FMT_RGB565_BE, false, 2u, false);
-            else QS_LOOP(QS_FMT_RGB565_LE, false, 2u, false);
+            if (be) QS_LOOP(QS_FMT_RGB565_BE, false, 2u, 0);
+            else QS_LOOP(QS_FMT_RGB565_LE, false, 2u, 0);
         }
         break;
     }
 #endif
 #if QS_CFG_FMT_GRAY8
     case QS_FMT_GRAY8:
-        if (any && !raw) QS_LOOP(QS_FMT_GRAY8, false, 1u, false);
+        if (any && !raw) QS_LOOP(QS_FMT_GRAY8, false, 1u, 0);
         break;
 #endif
     default: break;

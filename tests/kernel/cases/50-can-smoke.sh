@@ -23,7 +23,7 @@ isotprecv -s 7E8 -d 7E0 $dev >/tmp/isotp.out 2>&1 &
 pid=$!
 if ! kt_wait_rcv $dev $((n0 + 1)); then kt_fail can-isotp "isotprecv never registered"; kill $pid; exit 1; fi
 echo "$payload" | isotpsend -s 7E0 -d 7E8 $dev
-i=0; while [ ! -s /tmp/isotp.out ] && [ $i -lt 200 ]; do usleep 10000; i=$((i + 1)); done
+i=0; while [ ! -s /tmp/isotp.out ] && [ $i -lt 500 ]; do usleep 10000; i=$((i + 1)); done
 kill $pid 2>/dev/null
 got=$(tr -s ' \n' ' ' </tmp/isotp.out | sed 's/ *$//')
 if [ "$got" = "$(echo $payload)" ]; then kt_pass can-isotp-100-bytes; else kt_fail can-isotp-100-bytes "got '$got'"; rc=1; fi
