@@ -36,59 +36,14 @@ declare -A span_fn=([flat]=flat_span [gouraud]=gouraud_span [gouraud-incr]=qs_in
 
 start=$SECONDS
 
-# one callgrind run (in the background, at most $jobs at a time)
-run_one() {
-    local m=$1 f=$2 tag="$1.$2"
-    rm -f "$out/callgrind.out.$tag"
-    if ! valgrind --tool=callgrind --toggle-collect=render_frame \
-            --callgrind-out-file="$out/callgrind.out.$tag" \
-            "$bin" --method "$m" --format "$f" --frames "$frames" \
-            >"$out/run.$tag.txt" 2>"$out/valgrind.$tag.log"; then
-        echo "bench-foundation: run $tag failed, see $out/valgrind.$tag.log" >&2
-        return 1
-    fi
-    callgrind_annotate --inclusive=yes --threshold=100 "$out/callgrind.out.$tag" \
-        >"$out/annotate.$tag.txt"
-}
-
-pids=()
+who=bench-foundation
+. "$(dirname "$0")/callgrind_lib.sh"
 for m in "${methods[@]}"; do
     for f in "${formats[@]}"; do
-        while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || true; done
-        run_one "$m" "$f" &
-        pids+=($!)
+        cg_queue "$m.$f" render_frame --method "$m" --format "$f" --frames "$frames"
     done
 done
-fail=0
-for p in "${pids[@]}"; do wait "$p" || fail=1; done
-[ "$fail" = 0 ] || exit 1
-
-# Inclusive Ir of function $2 in callgrind.out file $1: its own cost lines (any fi=/fe= inline
-# file) plus the inclusive cost of every call it makes (recursive self-calls not added again).
-# callgrind_annotate --inclusive=yes splits one function by inlined file, so parse directly.
-incl() {
-    awk -v FN="$2" '
-        function fname(s,   id, rest) {
-            if (s ~ /^\(/) {
-                id = s; sub(/\).*$/, "", id); sub(/^\(/, "", id)
-                rest = s; sub(/^\([0-9]+\) ?/, "", rest)
-                if (rest != "") names[id] = rest
-                return names[id]
-            }
-            return s
-        }
-        /^fn=/    { cur = fname(substr($0, 4)); next }
-        /^cfn=/   { callee = fname(substr($0, 5)); next }
-        /^calls=/ { incall = 1; next }
-        /^[0-9+*-]/ {
-            c = (NF >= 2) ? $2 : 0
-            if (incall) { if (callee != cur) incl[cur] += c; incall = 0 }
-            else incl[cur] += c
-            next
-        }
-        END { if (!(FN in incl)) exit 1; printf "%.0f\n", incl[FN] }' "$1"
-}
-key() { sed -n "s/^$2=//p" "$1"; }
+cg_wait
 
 table="$out/table.md"
 {
@@ -99,9 +54,9 @@ for m in "${methods[@]}"; do
     for f in "${formats[@]}"; do
         tag="$m.$f"
         cov=$(key "$out/run.$tag.txt" covered_px_per_frame)
-        whole=$(incl "$out/callgrind.out.$tag" render_frame) ||
+        whole=$(cg_incl "$out/callgrind.out.$tag" render_frame) ||
             { echo "bench-foundation: render_frame not in $out/callgrind.out.$tag" >&2; exit 1; }
-        span=$(incl "$out/callgrind.out.$tag" "${span_fn[$m]}") ||
+        span=$(cg_incl "$out/callgrind.out.$tag" "${span_fn[$m]}") ||
             { echo "bench-foundation: ${span_fn[$m]} not in $out/callgrind.out.$tag" >&2; exit 1; }
         if [ -z "$cov" ] || [ "$cov" -le 0 ]; then
             echo "bench-foundation: no covered pixels in $out/run.$tag.txt" >&2

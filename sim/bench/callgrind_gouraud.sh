@@ -37,146 +37,73 @@ methods=(gouraud gouraud-incr gouraud-sierpinski gouraud-evenodd gouraud-packed5
 formats=(rgb888 rgb565)
 start=$SECONDS
 
-run_one() { # tag toggle args...
-    local tag=$1 toggle=$2; shift 2
-    rm -f "$out/callgrind.out.$tag"
-    if ! valgrind --tool=callgrind --toggle-collect="$toggle" --callgrind-out-file="$out/callgrind.out.$tag" \
-            "$bin" "$@" >"$out/run.$tag.txt" 2>"$out/valgrind.$tag.log"; then
-        echo "bench-gouraud: run $tag failed, see $out/valgrind.$tag.log" >&2
-        return 1
-    fi
-}
+who=bench-gouraud
+. "$(dirname "$0")/callgrind_lib.sh"
 
-pids=()
-queue() {
-    while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || true; done
-    run_one "$@" &
-    pids+=($!)
-}
 for m in "${methods[@]}"; do
     for f in "${formats[@]}"; do
-        queue "sphere.$m.$f" render_frame3d sphere --method "$m" --format "$f" --frames "$frames"
+        cg_queue "sphere.$m.$f" render_frame3d sphere --method "$m" --format "$f" --frames "$frames"
     done
 done
 for m in "${methods[@]}"; do
     for f in "${formats[@]}"; do
         for g in 40x25 10x6; do
-            queue "hfm.$m.$f.$g" render_frame --method "$m" --format "$f" --frames 3 --grid "$g"
+            cg_queue "hfm.$m.$f.$g" render_frame --method "$m" --format "$f" --frames 3 --grid "$g"
         done
     done
 done
 grids=(40x25 20x12 10x6 5x4 3x2)
 for g in "${grids[@]}"; do
     for m in gouraud-incr gouraud-sierpinski; do
-        queue "hf.$m.$g" render_frame --method "$m" --format rgb565 --frames 3 --grid "$g"
+        cg_queue "hf.$m.$g" render_frame --method "$m" --format rgb565 --frames 3 --grid "$g"
     done
 done
-fail=0
-for p in "${pids[@]}"; do wait "$p" || fail=1; done
-[ "$fail" = 0 ] || exit 1
+cg_wait
 
-# From a callgrind.out: "incl FN" = inclusive Ir of FN; "spans" = the Ir and the count of the
-# span callbacks (the calls the walker - qs_raster_walk and walk_part, if gcc kept it apart -
-# makes to anything but its own helpers walk_part / edge_start); "walk" = the walker's own Ir
-# plus its helpers'. Names are compressed as "(id) name".
-cg() {
-    awk -v MODE="$2" -v FN="${3:-}" '
-        function fname(s,   id, rest) {
-            if (s ~ /^\(/) {
-                id = s; sub(/\).*$/, "", id); sub(/^\(/, "", id)
-                rest = s; sub(/^\([0-9]+\) ?/, "", rest)
-                if (rest != "") names[id] = rest
-                return names[id]
-            }
-            return s
-        }
-        function walker(f) { return f == "qs_raster_walk" || f ~ /^walk_part/ }
-        function helper(f) { return f ~ /^walk_part/ || f ~ /^edge_start/ }
-        /^fn=/    { cur = fname(substr($0, 4)); next }
-        /^cfn=/   { callee = fname(substr($0, 5)); next }
-        /^calls=/ { incall = 1; split(substr($0, 7), cc, " "); ncalls = cc[1]; next }
-        /^[0-9+*-]/ {
-            c = (NF >= 2) ? $2 : 0
-            if (incall) {
-                if (callee != cur) incl[cur] += c
-                if (walker(cur) && !helper(callee)) { spanc += c; spann += ncalls }
-                if (walker(cur) && helper(callee) && callee ~ /^edge_start/) walk += c
-                incall = 0
-            } else {
-                incl[cur] += c
-                if (walker(cur)) walk += c
-            }
-            next
-        }
-        END {
-            if (MODE == "incl") printf "%.0f\n", incl[FN]
-            else if (MODE == "walk") printf "%.0f\n", walk
-            else printf "%.0f %.0f\n", spanc, spann
-        }' "$1"
+# One table row: the leading columns, then per covered pixel the whole frame (inclusive Ir of
+# RENDER_FN), the span loop and the walk, then spans per frame and pixels per span. PX: covered
+# pixels summed over the NF measured frames; NCF: frames whose calls callgrind counted (the
+# measured ones plus the unmeasured counting passes).
+row() { # TAG RENDER_FN PX NF NCF COLUMN...
+    local tag=$1 fn=$2 px=$3 nf=$4 ncf=$5 span nspan; shift 5
+    read -r span nspan < <(cg_spans "$out/callgrind.out.$tag")
+    awk -v cols="$*" -v c="$px" -v w="$(cg_incl "$out/callgrind.out.$tag" "$fn")" -v s="$span" \
+        -v k="$(cg_walk "$out/callgrind.out.$tag")" -v n="$nspan" -v nf="$nf" -v ncf="$ncf" \
+        'BEGIN { gsub(/ /, " | ", cols)
+                 printf "| %s | %.1f | %.1f | %.1f | %.0f | %.2f |\n", cols, w / c, s / c, k / c, n / ncf, (c / nf) / (n / ncf) }'
 }
-key() { sed -n "s/^$2=//p" "$1"; }
+head_row() { # TITLE LEADING-COLUMNS...
+    local title=$1; shift
+    printf '\n%s\n\n| %s | whole frame | span loop | walk | spans/frame | px/span |\n' "$title" "$(echo "$*" | sed 's/ / | /g')"
+    printf '|%s---:|---:|---:|---:|---:|\n' "$(printf -- '---|%.0s' "$@")"
+}
 
 table="$out/table.md"
 {
-    echo "sphere-bench, $frames frames per run (covered pixels summed over them); instructions per covered pixel"
-    echo
-    echo "| method | format | whole frame | span loop | walk | spans/frame | px/span |"
-    echo "|---|---|---:|---:|---:|---:|---:|"
-} >"$table"
-for m in "${methods[@]}"; do
-    for f in "${formats[@]}"; do
-        tag="sphere.$m.$f"
-        cov=$(key "$out/run.$tag.txt" covered_px_total)
-        whole=$(cg "$out/callgrind.out.$tag" incl render_frame3d)
-        read -r span nspan < <(cg "$out/callgrind.out.$tag" spans)
-        walk=$(cg "$out/callgrind.out.$tag" walk)
-        awk -v m="$m" -v f="$f" -v c="$cov" -v w="$whole" -v s="$span" -v k="$walk" -v n="$nspan" -v fr="$frames" \
-            'BEGIN { printf "| %s | %s | %.1f | %.1f | %.1f | %.0f | %.2f |\n", m, f, w / c, s / c, k / c, n / (2 * fr), 2 * c / n }' \
-            >>"$table"
-    done
-done
-{
-    echo
-    echo "The foundation's height field (no z-buffer, every pixel covered once), 3 frames: grid 40x25"
-    echo "(triangles ~10 px tall) and 10x6 (~40 px)"
-    echo
-    echo "| method | format | grid | whole frame | span loop | walk | px/span |"
-    echo "|---|---|---|---:|---:|---:|---:|"
-} >>"$table"
-for m in "${methods[@]}"; do
-    for f in "${formats[@]}"; do
-        for g in 40x25 10x6; do
-            tag="hfm.$m.$f.$g"
-            cov=$(key "$out/run.$tag.txt" covered_px_per_frame)
-            whole=$(cg "$out/callgrind.out.$tag" incl render_frame)
-            read -r span nspan < <(cg "$out/callgrind.out.$tag" spans)
-            walk=$(cg "$out/callgrind.out.$tag" walk)
-            awk -v m="$m" -v f="$f" -v g="$g" -v c="$cov" -v w="$whole" -v s="$span" -v k="$walk" -v n="$nspan" \
-                'BEGIN { printf "| %s | %s | %s | %.1f | %.1f | %.1f | %.2f |\n", m, f, g, w / (3 * c), s / (3 * c), k / (3 * c), 4 * c / n }' \
-                >>"$table"
+    head_row "sphere-bench, $frames frames per run; instructions per covered pixel" method format
+    for m in "${methods[@]}"; do
+        for f in "${formats[@]}"; do
+            row "sphere.$m.$f" render_frame3d "$(key "$out/run.sphere.$m.$f.txt" covered_px_total)" "$frames" \
+                $((2 * frames)) "$m" "$f"
         done
     done
-done
-{
-    echo
-    echo "G2 size sweep: the height field (sim/tools/qshade_bench.c) at coarser grids, RGB565, 3 frames"
-    echo
-    echo "| grid | triangle height px | method | whole frame | span loop | walk | spans/frame |"
-    echo "|---|---:|---|---:|---:|---:|---:|"
-} >>"$table"
-for g in "${grids[@]}"; do
-    for m in gouraud-incr gouraud-sierpinski; do
-        tag="hf.$m.$g"
-        cov=$(key "$out/run.$tag.txt" covered_px_per_frame)
-        whole=$(cg "$out/callgrind.out.$tag" incl render_frame)
-        read -r span nspan < <(cg "$out/callgrind.out.$tag" spans)
-        walk=$(cg "$out/callgrind.out.$tag" walk)
-        gy=${g#*x}
-        awk -v g="$g" -v gy="$gy" -v m="$m" -v c="$cov" -v w="$whole" -v s="$span" -v k="$walk" -v n="$nspan" \
-            'BEGIN { printf "| %s | %.0f | %s | %.1f | %.1f | %.1f | %.0f |\n", g, 240 / gy, m, w / (3 * c), s / (3 * c), k / (3 * c), n / 4 }' \
-            >>"$table"
+    head_row "The foundation's height field (no z-buffer, every pixel covered once), 3 frames: grid 40x25 (triangles ~10 px tall) and 10x6 (~40 px)" method format grid
+    for m in "${methods[@]}"; do
+        for f in "${formats[@]}"; do
+            for g in 40x25 10x6; do
+                row "hfm.$m.$f.$g" render_frame $((3 * $(key "$out/run.hfm.$m.$f.$g.txt" covered_px_per_frame))) 3 4 \
+                    "$m" "$f" "$g"
+            done
+        done
     done
-done
+    head_row "G2 size sweep: the height field at coarser grids, RGB565, 3 frames" grid height_px method
+    for g in "${grids[@]}"; do
+        for m in gouraud-incr gouraud-sierpinski; do
+            row "hf.$m.$g" render_frame $((3 * $(key "$out/run.hf.$m.$g.txt" covered_px_per_frame))) 3 4 \
+                "$g" $((240 / ${g#*x})) "$m"
+        done
+    done
+} >"$table"
 echo "$(valgrind --version); $("${CC:-cc}" --version 2>/dev/null | head -1), -std=c11 -O2 -g"
 cat "$table"
 echo "bench-gouraud: done in $((SECONDS - start)) s; outputs in $out/"

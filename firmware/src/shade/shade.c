@@ -97,9 +97,13 @@ static qs_err draw(const qs_target *tg, qs_method m, const qs_light *light, cons
         qs_plane_setup(&job.depth, &t, d);
     }
     uint32_t c[3][3];
-    int32_t n[3][3];
+    int32_t n[3][3]; /* the normals, for the methods that light (copied only for them) */
     for (int i = 0; i < 3; i++)
-        for (int k = 0; k < 3; k++) c[i][k] = v[i].rgb_q16[k], n[i][k] = v[i].n_q29[k];
+        for (int k = 0; k < 3; k++) c[i][k] = v[i].rgb_q16[k];
+    if (normals)
+        for (int i = 0; i < 3; i++)
+            for (int k = 0; k < 3; k++) n[i][k] = v[i].n_q29[k];
+    (void)n;
 #if QS_NEED_INCR
     if (lit && qs_method_needs_normals(m)) { /* colours without normals: nothing to light */
         qs_shade_gouraud_incr(&job, c);
