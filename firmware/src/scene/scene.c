@@ -111,7 +111,8 @@ static int64_t div_w(int64_t m, recip_w r, int e)
     int sh = a >> 31 ? 33 - __builtin_clzll(a) : 0; /* a >> sh < 2^31 */
     uint64_t p = (a >> sh) * r.inv;                  /* < 2^63 */
     int rs = 63 + e - r.s - sh;                      /* >= 0: s <= 31, sh <= 32 */
-    uint64_t q = rs > 0 ? (p + ((uint64_t)1 << (rs - 1))) >> rs : p;
+    /* rs >= 64: the quotient is below one unit (p < 2^63); shifting by 64+ would be UB */
+    uint64_t q = rs >= 64 ? 0 : rs > 0 ? (p + ((uint64_t)1 << (rs - 1))) >> rs : p;
     return m < 0 ? -(int64_t)q : (int64_t)q;
 }
 
