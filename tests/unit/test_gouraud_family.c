@@ -38,16 +38,8 @@
 #include "../../firmware/src/shade/peak.h"
 #include "../../firmware/src/shade/highlight.h"
 
-static uint64_t rng_state = 0x9e3779b97f4a7c15u;
-static uint64_t rnd(void)
-{
-    uint64_t z = (rng_state += 0x9e3779b97f4a7c15u);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
-    return z ^ (z >> 31);
-}
-static int32_t rr(int32_t lo, int32_t hi) { return lo + (int32_t)(rnd() % (uint64_t)(hi - lo + 1)); }
-static double rd(double lo, double hi) { return lo + (hi - lo) * (double)(rnd() >> 11) / 9007199254740992.0; }
+#define TEST_RNG_SEED 0x9e3779b97f4a7c15u
+#include "test_rng.h"
 
 /* ---- guarded frame buffers ------------------------------------------------------------------ */
 

@@ -12,15 +12,8 @@
 #include "qshade/raster.h"
 #include "ref.h"
 
-static uint64_t rng_state = 0x9e3779b97f4a7c15u;
-static uint64_t rnd(void) /* splitmix64, fixed seed */
-{
-    uint64_t z = (rng_state += 0x9e3779b97f4a7c15u);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
-    return z ^ (z >> 31);
-}
-static int32_t rnd_range(int32_t lo, int32_t hi) { return lo + (int32_t)(rnd() % (uint64_t)(hi - lo + 1)); }
+#define TEST_RNG_SEED 0x9e3779b97f4a7c15u
+#include "test_rng.h"
 
 typedef struct { int w, h; uint16_t *count; long spans; } counter;
 
@@ -76,17 +69,17 @@ static void test_random_triangles_match_reference(void **state)
         int kind = n % 4;
         for (int k = 0; k < 3; k++) {
             if (kind == 0) { /* anywhere, sub-pixel */
-                v[k].x_q4 = rnd_range(-40 * 16, (W + 40) * 16);
-                v[k].y_q4 = rnd_range(-40 * 16, (H + 40) * 16);
+                v[k].x_q4 = rr(-40 * 16, (W + 40) * 16);
+                v[k].y_q4 = rr(-40 * 16, (H + 40) * 16);
             } else if (kind == 1) { /* on pixel centres: every tie case of the fill rule */
-                v[k].x_q4 = rnd_range(-2, W + 2) * 16 + 8;
-                v[k].y_q4 = rnd_range(-2, H + 2) * 16 + 8;
+                v[k].x_q4 = rr(-2, W + 2) * 16 + 8;
+                v[k].y_q4 = rr(-2, H + 2) * 16 + 8;
             } else if (kind == 2) { /* small, 1-3 px */
-                v[k].x_q4 = 800 + rnd_range(-48, 48);
-                v[k].y_q4 = 800 + rnd_range(-48, 48);
+                v[k].x_q4 = 800 + rr(-48, 48);
+                v[k].y_q4 = 800 + rr(-48, 48);
             } else { /* integer-pixel corners: edges through pixel boundaries */
-                v[k].x_q4 = rnd_range(0, W) * 16;
-                v[k].y_q4 = rnd_range(0, H) * 16;
+                v[k].x_q4 = rr(0, W) * 16;
+                v[k].y_q4 = rr(0, H) * 16;
             }
         }
         cover_both(v, &clip, &fw, ref);
@@ -106,12 +99,12 @@ static void test_slivers_match_reference(void **state)
         counter fw = counter_new(W, H);
         uint16_t *ref = calloc((size_t)W * H, sizeof *ref);
         qs_pt_q4 v[3];
-        v[0].x_q4 = rnd_range(0, W * 16);
-        v[0].y_q4 = rnd_range(0, H * 16);
-        v[1].x_q4 = rnd_range(0, W * 16);
-        v[1].y_q4 = rnd_range(0, H * 16);
-        v[2].x_q4 = (v[0].x_q4 + v[1].x_q4) / 2 + rnd_range(-1, 1);
-        v[2].y_q4 = (v[0].y_q4 + v[1].y_q4) / 2 + rnd_range(-1, 1);
+        v[0].x_q4 = rr(0, W * 16);
+        v[0].y_q4 = rr(0, H * 16);
+        v[1].x_q4 = rr(0, W * 16);
+        v[1].y_q4 = rr(0, H * 16);
+        v[2].x_q4 = (v[0].x_q4 + v[1].x_q4) / 2 + rr(-1, 1);
+        v[2].y_q4 = (v[0].y_q4 + v[1].y_q4) / 2 + rr(-1, 1);
         cover_both(v, &clip, &fw, ref);
         assert_same_cover(&fw, ref, &clip);
         free(fw.count);
@@ -131,8 +124,8 @@ static void test_grid_mesh_watertight(void **state)
         for (int i = 0; i <= GX; i++) {
             int32_t x = 8 * 16 + i * (W - 16) * 16 / GX, y = 8 * 16 + j * (H - 16) * 16 / GY;
             bool inner = i > 0 && i < GX && j > 0 && j < GY;
-            g[j * (GX + 1) + i].x_q4 = x + (inner ? rnd_range(-24, 24) : 0);
-            g[j * (GX + 1) + i].y_q4 = y + (inner ? rnd_range(-24, 24) : 0);
+            g[j * (GX + 1) + i].x_q4 = x + (inner ? rr(-24, 24) : 0);
+            g[j * (GX + 1) + i].y_q4 = y + (inner ? rr(-24, 24) : 0);
         }
     counter fw = counter_new(W, H);
     uint16_t *ref = calloc((size_t)W * H, sizeof *ref);
@@ -200,8 +193,8 @@ static void test_fans_and_strips_watertight(void **state)
     uint16_t *ref = calloc((size_t)W * H, sizeof *ref);
     qs_pt_q4 s[202];
     for (int k = 0; k < 202; k++) {
-        s[k].x_q4 = 5 * 16 + (k / 2) * 16 + rnd_range(0, 15);
-        s[k].y_q4 = (k & 1) ? 200 * 16 + rnd_range(-30, 30) : 20 * 16 + rnd_range(-30, 30);
+        s[k].x_q4 = 5 * 16 + (k / 2) * 16 + rr(0, 15);
+        s[k].y_q4 = (k & 1) ? 200 * 16 + rr(-30, 30) : 20 * 16 + rr(-30, 30);
     }
     for (int k = 0; k + 2 < 202; k++) {
         qs_pt_q4 t[3] = {s[k], s[k + 1], s[k + 2]};
@@ -240,7 +233,7 @@ static void test_huge_and_limits(void **state)
         counter fw = counter_new(W, H);
         uint16_t *ref = calloc((size_t)W * H, sizeof *ref);
         qs_pt_q4 v[3];
-        for (int k = 0; k < 3; k++) v[k].x_q4 = rnd_range(-M, M), v[k].y_q4 = rnd_range(-M, M);
+        for (int k = 0; k < 3; k++) v[k].x_q4 = rr(-M, M), v[k].y_q4 = rr(-M, M);
         cover_both(v, &clip, &fw, ref);
         assert_same_cover(&fw, ref, &clip);
         free(fw.count);
@@ -271,7 +264,7 @@ static void test_degenerate_winding_bands(void **state)
     assert_true(t.empty);
     for (int n = 0; n < 500; n++) {
         qs_pt_q4 v[3], r[3];
-        for (int k = 0; k < 3; k++) v[k].x_q4 = rnd_range(-100, W * 16 + 100), v[k].y_q4 = rnd_range(-100, H * 16 + 100);
+        for (int k = 0; k < 3; k++) v[k].x_q4 = rr(-100, W * 16 + 100), v[k].y_q4 = rr(-100, H * 16 + 100);
         r[0] = v[2], r[1] = v[1], r[2] = v[0];
         counter a = counter_new(W, H), b = counter_new(W, H), band = counter_new(W, H);
         assert_int_equal(qs_raster_setup(&t, v, &clip), QS_OK);
