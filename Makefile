@@ -36,10 +36,9 @@ SIM_HDR := $(wildcard sim/*.h hal/*/*.h)
 SIM_CFLAGS_EXTRA := -Isim -Ihal/sim -Ihal/linux $(shell pkg-config --cflags libpng 2>/dev/null)
 SIM_LIBS := $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng) -lassimp -lm
 
-TOOLS := $(B)/qshade-sim $(if $(wildcard sim/tools/qshade_bench.c),$(B)/qshade-bench) \
-         $(if $(wildcard sim/tools/qshade_mesh.c),$(B)/qshade-mesh) \
-         $(if $(wildcard sim/tools/qshade_spec.c),$(B)/qshade-spec) \
-         $(if $(wildcard sim/tools/qshade_panel.c),$(B)/qshade-panel)
+# every sim/tools/qshade_NAME.c is a tool build/qshade-NAME (underscores become hyphens)
+TOOL_SRC := $(sort $(wildcard sim/tools/qshade_*.c))
+TOOLS := $(foreach t,$(TOOL_SRC),$(B)/$(subst _,-,$(basename $(notdir $(t)))))
 TEST_SRC := $(sort $(wildcard tests/unit/test_*.c))
 TEST_BIN := $(patsubst tests/unit/%.c,$(B)/san/tests/%,$(TEST_SRC))
 
@@ -80,19 +79,11 @@ $(B)/san/libqshade.a: $(patsubst %.c,$(B)/san/obj/%.o,$(FW_SRC))
 $(B)/san/libqshade_sim.a: $(patsubst %.c,$(B)/san/obj/%.o,$(SIM_SRC))
 	@rm -f $@; ar rcs $@ $^
 
-$(B)/qshade-sim: $(B)/obj/sim/tools/qshade_sim.o $(B)/libqshade_sim.a $(B)/libqshade.a
-	$(CC) -o $@ $^ $(SIM_LIBS)
-$(B)/qshade-bench: $(B)/obj/sim/tools/qshade_bench.o $(B)/libqshade_sim.a $(B)/libqshade.a
-	$(CC) -o $@ $^ $(SIM_LIBS)
-$(B)/qshade-mesh: $(B)/obj/sim/tools/qshade_mesh.o $(B)/libqshade_sim.a $(B)/libqshade.a
-	$(CC) -o $@ $^ $(SIM_LIBS)
-$(B)/qshade-spec: $(B)/obj/sim/tools/qshade_spec.o $(B)/libqshade_sim.a $(B)/libqshade.a
-	$(CC) -o $@ $^ $(SIM_LIBS)
-$(B)/san/qshade-sim: $(B)/san/obj/sim/tools/qshade_sim.o $(B)/san/libqshade_sim.a $(B)/san/libqshade.a
-	$(CC) $(SAN_FLAGS) -o $@ $^ $(SIM_LIBS)
-$(B)/qshade-panel: $(B)/obj/sim/tools/qshade_panel.o $(B)/libqshade_sim.a $(B)/libqshade.a
+# tools: build/qshade-foo-bar from sim/tools/qshade_foo_bar.c (-lgpiod for the panel and node)
+.SECONDEXPANSION:
+$(B)/qshade-%: $(B)/obj/sim/tools/qshade_$$(subst -,_,$$*).o $(B)/libqshade_sim.a $(B)/libqshade.a
 	$(CC) -o $@ $^ $(SIM_LIBS) -lgpiod
-$(B)/san/qshade-panel: $(B)/san/obj/sim/tools/qshade_panel.o $(B)/san/libqshade_sim.a $(B)/san/libqshade.a
+$(B)/san/qshade-%: $(B)/san/obj/sim/tools/qshade_$$(subst -,_,$$*).o $(B)/san/libqshade_sim.a $(B)/san/libqshade.a
 	$(CC) $(SAN_FLAGS) -o $@ $^ $(SIM_LIBS) -lgpiod
 
 # ---- tests -------------------------------------------------------------------------------
@@ -186,6 +177,9 @@ clean:
 
 # firmware on real targets: `make firmware | firmware-test | size | count-arm`
 include tests/firmware/firmware.mk
+
+# the speed/accuracy benchmark and report: `make bench [BENCH_ARGS=--quick]` (docs/tradeoffs.md)
+-include sim/bench/bench.mk
 
 # Linux backends on Debian's kernel under QEMU: `make test-kernel` (docs/kernel-tests.md)
 include tests/kernel/kernel.mk

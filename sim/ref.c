@@ -513,7 +513,7 @@ static void do_ptri(qsim_ref_state *st, const qs_nvtx v[3])
         sh.kind = QSIM_REF_SHADE_COLOR;
         for (int k = 0; k < 3; k++)
             qsim_ref_shade(&d, st->l, st->h, n[k], sh.a[k]);
-    } else if (st->model == QSIM_REF_TRUTH || qs_method_is_phong_family(st->method) || adaptive) {
+    } else if (st->model == QSIM_REF_TRUTH || qs_method_needs_normals(st->method)) {
         sh.kind = QSIM_REF_SHADE_NORMAL; /* raw normals interpolated, normalized per pixel */
         memcpy(sh.a, n, sizeof n);
     } else if (st->method == QS_METHOD_FLAT) {

@@ -130,7 +130,7 @@ static long draw_piece(qsim_ref_image *img, const ctx *c, const cvert *cv[3],
         sh.kind = QSIM_REF_SHADE_COLOR;
         for (int k = 0; k < 3; k++)
             qsim_ref_shade_rgb(&d, cv[k]->base, c->l, c->h, cv[k]->n, v[k].rgb);
-    } else if (c->model == QSIM_REF_TRUTH || qs_method_is_phong_family(c->method) || adaptive) {
+    } else if (c->model == QSIM_REF_TRUTH || qs_method_needs_normals(c->method)) {
         sh.kind = QSIM_REF_SHADE_NORMAL;
         sh.vertex_rgb = true;
         for (int k = 0; k < 3; k++)

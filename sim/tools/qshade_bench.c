@@ -363,7 +363,7 @@ static int frame3d(const pipe3d *p, qs_method m, uint32_t k, bool count, qs_scen
     if (qsim_scene_xform(&p->sc, k, &mv) != 0 || pipe_fb(p, &fb, count) != 0) return -1;
     qsim_scene_params(&p->sc, &mv, m, &sp);
     if (qs_scene_prepare(&sp, &p->mesh.m, p->scratch, p->scratch_bytes) != QS_OK) return -1;
-    qs_target tg = {&fb, p->sc.zbuf ? p->z : NULL};
+    qs_target tg = {&fb, p->sc.zbuf ? p->z : NULL, NULL};
     (void)qs_fb_clear(&fb, 0, 0, 0);
     if (tg.zbuf) qs_zbuf_clear(tg.zbuf, (size_t)p->w * (size_t)p->h);
     return qs_scene_draw(&tg, &sp, &p->mesh.m, p->scratch, p->scratch_bytes, st) == QS_OK ? 0 : -1;

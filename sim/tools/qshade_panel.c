@@ -85,7 +85,7 @@ static qs_err band_cb(void *user, const qs_fb *fb)
     } else {
         (void)qs_fb_clear(fb, 0, 0, 0);
         if (c->zbuf) qs_zbuf_clear(c->zbuf, (size_t)fb->width_px * fb->band_rows);
-        qs_target tg = {fb, c->zbuf};
+        qs_target tg = {fb, c->zbuf, 0};
         e = qs_scene_draw(&tg, c->sp, c->mesh, c->scratch, c->scratch_bytes, NULL);
     }
     c->render_s += now_s() - t0;

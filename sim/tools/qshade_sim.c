@@ -283,7 +283,7 @@ __attribute__((noinline)) static qs_err render_frame(const render_ctx *r, uint32
             fb.write_count = r->writes + (size_t)y0 * (size_t)r->w;
             memset(fb.write_count, 0, (size_t)rows * (size_t)r->w);
         }
-        qs_target tg = {&fb, r->sc->zbuf ? r->zbuf : NULL};
+        qs_target tg = {&fb, r->sc->zbuf ? r->zbuf : NULL, NULL};
         (void)qs_fb_clear(&fb, 0, 0, 0);
         if (tg.zbuf) qs_zbuf_clear(tg.zbuf, (size_t)rows * (size_t)r->w);
         e = qs_scene_draw(&tg, &sp, r->mesh, r->scratch, r->scratch_bytes, st);
@@ -635,7 +635,7 @@ typedef struct {
 static qs_err demo_band_cb(void *user, const qs_fb *band)
 {
     const demo_band *d = user;
-    qs_target tg = {band, d->r->sc->zbuf ? d->r->zbuf : NULL};
+    qs_target tg = {band, d->r->sc->zbuf ? d->r->zbuf : NULL, NULL};
     (void)qs_fb_clear(band, 0, 0, 0);
     if (tg.zbuf) qs_zbuf_clear(tg.zbuf, (size_t)band->width_px * band->band_rows);
     return qs_scene_draw(&tg, &d->sp, d->r->mesh, d->r->scratch, d->r->scratch_bytes, NULL);

@@ -501,7 +501,7 @@ qs_err fwt_render_banded(const fwt_scene3d *s, const qs_mesh *m, qs_format fmt, 
         qs_zbuf_clear(zbuf, n_px);
         if (hooks) hooks->end(), hooks->note(1, bi, 0, 0);
         if (e != QS_OK) return e;
-        qs_target tg = {&fb, zbuf};
+        qs_target tg = {&fb, zbuf, 0};
         qs_scene_stats st = {0, 0, 0, 0, 0};
         if (hooks) hooks->begin();
         e = qs_scene_draw(&tg, &s->sp, m, scratch, scratch_bytes, &st);

@@ -51,7 +51,7 @@ static qs_err frame(const qs_scene_params *sp, qs_format fmt)
         e = qs_fb_init(&fb, band, sizeof band, fmt, W, H, y0, BAND, 0);
         if (e == QS_OK) e = qs_fb_clear(&fb, 0, 0, 0);
         qs_zbuf_clear(zbuf, W * BAND);
-        qs_target tg = {&fb, zbuf};
+        qs_target tg = {&fb, zbuf, 0};
         if (e == QS_OK) e = qs_scene_draw(&tg, sp, &oct, scratch, sizeof scratch, 0);
         if (e == QS_OK) panel_write(band, (size_t)fb.pitch_bytes * BAND);
     }

@@ -423,7 +423,7 @@ static void test_g3_zbuf(void **state)
                     v[k].depth_q8 = (uint32_t)rr(0, 65535 * 256);
                     for (int c = 0; c < 3; c++) v[k].rgb_q16[c] = (uint32_t)rr(0, 255 << 16);
                 }
-                qs_target ta = {&a.fb, a.z}, tb = {&b.fb, b.z};
+                qs_target ta = {&a.fb, a.z, 0}, tb = {&b.fb, b.z, 0};
                 assert_int_equal(qs_draw_vtx(&ta, QS_METHOD_GOURAUD_INCR, NULL, NULL, v), QS_OK);
                 assert_int_equal(qs_draw_vtx(&tb, ms[mi], NULL, NULL, v), QS_OK);
             }

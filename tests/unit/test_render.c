@@ -86,7 +86,7 @@ static qs_err fw_render(const qs_scene_params *sp, const qs_mesh *m, bool zbuf, 
             break;
         memset(wc, 0, (size_t)rows * (size_t)w);
         fb.write_count = wc;
-        qs_target tg = {&fb, zbuf ? z : NULL};
+        qs_target tg = {&fb, zbuf ? z : NULL, NULL};
         (void)qs_fb_clear(&fb, 0, 0, 0);
         if (zbuf)
             qs_zbuf_clear(z, (size_t)rows * (size_t)w);

@@ -131,7 +131,7 @@ static void test_clipped_grid_watertight(void **state)
         assert_int_equal(qs_fb_init(&fb, buf, sizeof buf, QS_FMT_RGB888, W, H, 0, H, 0), QS_OK);
         memset(wc, 0, sizeof wc);
         fb.write_count = wc;
-        qs_target tg = {&fb, NULL};
+        qs_target tg = {&fb, NULL, NULL};
         qs_scene_stats st = {0};
         assert_int_equal(qs_scene_draw(&tg, &sp, &m, scratch, sizeof scratch, &st), QS_OK);
         assert_true(st.tris_clipped > 0);
@@ -171,7 +171,7 @@ static void test_depth_order_independent(void **state)
         qs_fb_init(&f2, fbuf, sizeof fbuf, QS_FMT_RGB888, W, H, 0, H, 0);
         qs_fb_clear(&f1, 0, 0, 0), qs_fb_clear(&f2, 0, 0, 0);
         qs_zbuf_clear(za, W * H), qs_zbuf_clear(zb, W * H);
-        qs_target t1 = {&f1, za}, t2 = {&f2, zb};
+        qs_target t1 = {&f1, za, 0}, t2 = {&f2, zb, 0};
         assert_int_equal(qs_scene_prepare(&sp, &a, scratch, sizeof scratch), QS_OK);
         assert_int_equal(qs_scene_draw(&t1, &sp, &a, scratch, sizeof scratch, NULL), QS_OK);
         assert_int_equal(qs_scene_draw(&t2, &sp, &b, scratch, sizeof scratch, NULL), QS_OK);
@@ -203,7 +203,7 @@ static void test_bands_bit_exact(void **state)
             assert_int_equal(qs_fb_init(&fb, full, sizeof full, (qs_format)f, W, H, 0, H, 0), QS_OK);
             qs_fb_clear(&fb, 1, 2, 3);
             qs_zbuf_clear(zf, W * H);
-            qs_target tg = {&fb, zf};
+            qs_target tg = {&fb, zf, 0};
             assert_int_equal(qs_scene_draw(&tg, &sp, &s.m, scratch, sizeof scratch, NULL), QS_OK);
             const int rows[] = {1, 7, 16, H};
             for (int r = 0; r < 4; r++)
@@ -213,7 +213,7 @@ static void test_bands_bit_exact(void **state)
                     assert_int_equal(qs_fb_init(&b, band, sizeof band, (qs_format)f, W, H, (uint16_t)y0, n, 0), QS_OK);
                     qs_fb_clear(&b, 1, 2, 3);
                     qs_zbuf_clear(zb, (size_t)W * n);
-                    qs_target tb = {&b, zb};
+                    qs_target tb = {&b, zb, 0};
                     assert_int_equal(qs_scene_draw(&tb, &sp, &s.m, scratch, sizeof scratch, NULL), QS_OK);
                     assert_memory_equal(band, full + (size_t)y0 * fb.pitch_bytes, (size_t)n * fb.pitch_bytes);
                     assert_memory_equal(zb, zf + (size_t)y0 * W, (size_t)n * W * 2);
@@ -253,7 +253,7 @@ static void test_errors(void **state)
     static uint8_t buf[64 * 64 * 3];
     qs_fb fb;
     qs_fb_init(&fb, buf, sizeof buf, QS_FMT_RGB888, 64, 64, 0, 64, 0);
-    qs_target tg = {&fb, NULL};
+    qs_target tg = {&fb, NULL, NULL};
     qs_xform_identity(&mv);
     assert_int_equal(qs_scene_prepare(&sp, &m, scratch, sizeof scratch), QS_OK);
     assert_int_equal(qs_scene_draw(&tg, &sp, &m, scratch, sizeof scratch, NULL), QS_EINVAL);

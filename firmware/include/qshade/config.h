@@ -50,6 +50,26 @@
 #define QS_CFG_METHOD_ADAPTIVE (QS_CFG_METHOD_GOURAUD_INCR && QS_CFG_METHOD_PHONG)
 #endif
 #endif
+/* The paper's Phong methods (docs/phong-family.md) default to phong's switch; auto to on
+ * when gouraud-incr and phong are on (it chooses among the methods compiled in). */
+#ifndef QS_CFG_METHOD_PHONG_SEGMENTS
+#define QS_CFG_METHOD_PHONG_SEGMENTS QS_CFG_METHOD_PHONG
+#endif
+#ifndef QS_CFG_METHOD_PHONG_BISECT
+#define QS_CFG_METHOD_PHONG_BISECT QS_CFG_METHOD_PHONG
+#endif
+#ifndef QS_CFG_METHOD_PHONG_SLERP
+#define QS_CFG_METHOD_PHONG_SLERP QS_CFG_METHOD_PHONG
+#endif
+#ifndef QS_CFG_METHOD_PHONG_PAIR
+#define QS_CFG_METHOD_PHONG_PAIR QS_CFG_METHOD_PHONG
+#endif
+#ifndef QS_CFG_METHOD_QUADRATIC
+#define QS_CFG_METHOD_QUADRATIC QS_CFG_METHOD_PHONG
+#endif
+#ifndef QS_CFG_METHOD_AUTO
+#define QS_CFG_METHOD_AUTO (QS_CFG_METHOD_GOURAUD_INCR && QS_CFG_METHOD_PHONG)
+#endif
 /* G2: split only triangles whose top lane (half the height) spans at least this many rows */
 #ifndef QS_CFG_METHOD_SIERPINSKI_MIN_ROWS
 #define QS_CFG_METHOD_SIERPINSKI_MIN_ROWS 8

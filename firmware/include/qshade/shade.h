@@ -29,6 +29,17 @@ typedef enum {
                                          lighting there, Gouraud on the parts */
     QS_METHOD_ADAPTIVE = 8,           /* G5: per triangle diffuse-only gouraud-incr where the
                                          specular term stays below a threshold, else phong */
+    /* the paper's Phong methods (docs/phong-family.md) */
+    QS_METHOD_PHONG_SEGMENTS = 9,     /* P2: exact Phong at the ends of 2^k px segments, linear
+                                         inside; k per span (adaptive) or fixed (qs_shade_opts) */
+    QS_METHOD_PHONG_BISECT = 10,      /* P3: normalize only at bisection points (z recurrence),
+                                         linear in between, to an error bound */
+    QS_METHOD_PHONG_SLERP = 11,       /* P4: N.L and N.H along the span by the slerp recurrence */
+    QS_METHOD_PHONG_PAIR = 12,        /* P5: two neighbouring pixels per step */
+    QS_METHOD_QUADRATIC = 13,         /* Q1: quadratic fitted from six exact samples, forward
+                                         differences */
+    QS_METHOD_AUTO = 14,              /* per triangle the cheapest method whose error bound meets
+                                         qs_shade_opts.max_error_q8 (docs/tradeoffs.md) */
     QS_METHOD_COUNT
 } qs_method;
 
@@ -37,6 +48,17 @@ typedef struct { qs_pt_q4 p; uint8_t rgb[3]; } qs_cvtx;
 /* Lit vertex for qs_draw_ptri: position 28.4, normal in Q1.14 (need not be unit). */
 typedef struct { qs_pt_q4 p; q1_14_t n[3]; } qs_nvtx;
 
+/* Render settings of the methods that take parameters; a field at 0 takes its default. */
+typedef struct qs_shade_opts {
+    uint8_t segments_log2;  /* phong-segments: 0 = the adaptive rule, 1..5 = fixed 2^k px */
+    uint8_t reserved0;      /* 0 */
+    uint16_t slerp_restart_px; /* phong-slerp: exact restart every this many px, 0 = default */
+    uint32_t bisect_tol_q30; /* phong-bisect: stop bisecting under this relative length error
+                                of the normal (Q2.30), 0 = default */
+    uint32_t max_error_q8;  /* auto: error budget in 8-bit steps, Q24.8 (256 = 1/255), 0 =
+                               default */
+} qs_shade_opts;
+
 /* A render target: a frame or band (qs_fb) and an optional 16-bit z-buffer holding exactly
  * the band's pixels (width_px * band_rows entries, row-major), or NULL for no depth test.
  * With a z-buffer a pixel is written when its depth is greater than the stored value (clear
@@ -44,6 +66,7 @@ typedef struct { qs_pt_q4 p; q1_14_t n[3]; } qs_nvtx;
 typedef struct {
     const qs_fb *fb;
     uint16_t *zbuf;
+    const struct qs_shade_opts *opts; /* method parameters, NULL: the defaults */
 } qs_target;
 
 /* A fully prepared vertex (the pipeline's output): position 28.4; depth in Q16.8 (0..65535.996,

@@ -147,6 +147,7 @@ static qs_err mesh_cmd(qs_exec *ex, const qs_cmd *c, bool draw)
     qs_target tg;
     tg.fb = &ex->fb;
     tg.zbuf = (flags & QS_EXEC_MESH_ZTEST) ? ex->zbuf : 0;
+    tg.opts = 0;
     qs_scene_stats st;
     st.tris_in = st.tris_culled = st.tris_clipped = st.tris_outside = st.tris_drawn = 0;
     e = qs_scene_draw(&tg, &sp, m, ex->scratch, ex->scratch_bytes, &st);

@@ -9,7 +9,8 @@
 
 static const char *const method_names[QS_METHOD_COUNT] = {
     "flat", "gouraud", "gouraud-incr", "phong", "gouraud-sierpinski", "gouraud-evenodd",
-    "gouraud-packed565", "gouraud-highlight", "adaptive"};
+    "gouraud-packed565", "gouraud-highlight", "adaptive", "phong-segments", "phong-bisect",
+    "phong-slerp", "phong-pair", "quadratic", "auto"};
 
 const char *qs_method_name(qs_method m)
 {
@@ -28,16 +29,29 @@ bool qs_method_available(qs_method m)
     case QS_METHOD_GOURAUD_PACKED565: return QS_CFG_METHOD_GOURAUD_PACKED565;
     case QS_METHOD_GOURAUD_HIGHLIGHT: return QS_CFG_METHOD_GOURAUD_HIGHLIGHT;
     case QS_METHOD_ADAPTIVE: return QS_CFG_METHOD_ADAPTIVE;
+    case QS_METHOD_PHONG_SEGMENTS: return QS_CFG_METHOD_PHONG_SEGMENTS;
+    case QS_METHOD_PHONG_BISECT: return QS_CFG_METHOD_PHONG_BISECT;
+    case QS_METHOD_PHONG_SLERP: return QS_CFG_METHOD_PHONG_SLERP;
+    case QS_METHOD_PHONG_PAIR: return QS_CFG_METHOD_PHONG_PAIR;
+    case QS_METHOD_QUADRATIC: return QS_CFG_METHOD_QUADRATIC;
+    case QS_METHOD_AUTO: return QS_CFG_METHOD_AUTO;
     default: return false;
     }
 }
 
-bool qs_method_is_phong_family(qs_method m) { return m == QS_METHOD_PHONG; }
+bool qs_method_is_phong_family(qs_method m)
+{
+    return m == QS_METHOD_PHONG || m == QS_METHOD_PHONG_SEGMENTS || m == QS_METHOD_PHONG_BISECT ||
+           m == QS_METHOD_PHONG_SLERP || m == QS_METHOD_PHONG_PAIR;
+}
 
 bool qs_method_needs_normals(qs_method m)
 {
-    return qs_method_is_phong_family(m) || m == QS_METHOD_GOURAUD_HIGHLIGHT || m == QS_METHOD_ADAPTIVE;
+    return qs_method_is_phong_family(m) || m == QS_METHOD_GOURAUD_HIGHLIGHT || m == QS_METHOD_ADAPTIVE ||
+           m == QS_METHOD_QUADRATIC || m == QS_METHOD_AUTO;
 }
+
+static const qs_shade_opts default_opts; /* every field 0: the defaults */
 
 static bool str_eq(const char *a, const char *b)
 {
@@ -92,6 +106,7 @@ static qs_err draw(const qs_target *tg, qs_method m, const qs_light *light, cons
     job.fb = fb;
     job.t = &t;
     job.zbuf = tg->zbuf;
+    job.opts = tg->opts ? tg->opts : &default_opts;
     if (tg->zbuf) {
         int32_t d[3] = {(int32_t)v[0].depth_q8, (int32_t)v[1].depth_q8, (int32_t)v[2].depth_q8};
         qs_plane_setup(&job.depth, &t, d);
@@ -144,6 +159,24 @@ static qs_err draw(const qs_target *tg, qs_method m, const qs_light *light, cons
 #if QS_CFG_METHOD_ADAPTIVE
     case QS_METHOD_ADAPTIVE: qs_shade_adaptive(&job, light, mat, n, c); break;
 #endif
+#if QS_CFG_METHOD_PHONG_SEGMENTS
+    case QS_METHOD_PHONG_SEGMENTS: qs_shade_phong_segments(&job, light, mat, n, c); break;
+#endif
+#if QS_CFG_METHOD_PHONG_BISECT
+    case QS_METHOD_PHONG_BISECT: qs_shade_phong_bisect(&job, light, mat, n, c); break;
+#endif
+#if QS_CFG_METHOD_PHONG_SLERP
+    case QS_METHOD_PHONG_SLERP: qs_shade_phong_slerp(&job, light, mat, n, c); break;
+#endif
+#if QS_CFG_METHOD_PHONG_PAIR
+    case QS_METHOD_PHONG_PAIR: qs_shade_phong_pair(&job, light, mat, n, c); break;
+#endif
+#if QS_CFG_METHOD_QUADRATIC
+    case QS_METHOD_QUADRATIC: qs_shade_quadratic(&job, light, mat, n, c); break;
+#endif
+#if QS_CFG_METHOD_AUTO
+    case QS_METHOD_AUTO: qs_shade_auto(&job, light, mat, n, c); break;
+#endif
     default: return QS_ENOTSUP;
     }
     return QS_OK;
@@ -173,7 +206,7 @@ qs_err qs_draw_tri_q16(const qs_fb *fb, qs_method m, const qs_pt_q4 p[3],
         vtx_at(&v[i], &p[i]);
         for (int k = 0; k < 3; k++) v[i].rgb_q16[k] = rgb_q16[i][k];
     }
-    qs_target tg = {fb, 0};
+    qs_target tg = {fb, 0, 0};
     return draw(&tg, m, 0, 0, v, true);
 }
 
@@ -219,7 +252,7 @@ qs_err qs_draw_ptri(const qs_fb *fb, qs_method m, const qs_light *light, const q
         for (int i = 0; i < 3; i++)
             qs_light_normal(light, mat, v[i].n[0], v[i].n[1], v[i].n[2], q[i].rgb_q16);
     }
-    qs_target tg = {fb, 0};
+    qs_target tg = {fb, 0, 0};
     return qs_draw_vtx(&tg, m, light, mat, q);
 }
 

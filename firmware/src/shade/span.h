@@ -38,6 +38,7 @@ typedef struct {
     const qs_raster_tri *t;
     uint16_t *zbuf;   /* band z-buffer or NULL */
     qs_plane depth;   /* depth in Q16.8 when zbuf */
+    const qs_shade_opts *opts; /* never NULL (the defaults when the target has none) */
 } qs_tri_job;
 
 /* Depth state of one span: value (Q16.8, modulo 2^32), increment, row of the z-buffer. */
@@ -293,7 +294,9 @@ QS_INLINE qs_fmt_only qs_span_raw_class(const qs_fb *fb)
     (QS_CFG_METHOD_GOURAUD_INCR || QS_CFG_METHOD_GOURAUD_SIERPINSKI ||                       \
      QS_CFG_METHOD_GOURAUD_EVENODD || QS_CFG_METHOD_GOURAUD_PACKED565 ||                     \
      QS_CFG_METHOD_GOURAUD_HIGHLIGHT || QS_CFG_METHOD_ADAPTIVE)
-#define QS_NEED_PHONG (QS_CFG_METHOD_PHONG || (QS_CFG_METHOD_ADAPTIVE && !QS_CFG_METHOD_ADAPTIVE_HIGHLIGHT))
+#define QS_NEED_PHONG \
+    (QS_CFG_METHOD_PHONG || (QS_CFG_METHOD_ADAPTIVE && !QS_CFG_METHOD_ADAPTIVE_HIGHLIGHT) || \
+     QS_CFG_METHOD_AUTO)
 #define QS_NEED_HIGHLIGHT \
     (QS_CFG_METHOD_GOURAUD_HIGHLIGHT || (QS_CFG_METHOD_ADAPTIVE && QS_CFG_METHOD_ADAPTIVE_HIGHLIGHT))
 #define QS_NEED_PEAK (QS_CFG_METHOD_GOURAUD_HIGHLIGHT || QS_CFG_METHOD_ADAPTIVE) /* peak.c */
@@ -321,6 +324,19 @@ void qs_shade_gouraud_highlight(const qs_tri_job *job, const qs_light *light, co
                                 const int32_t n_q29[3][3], const uint32_t rgb_q16[3][3]);
 void qs_shade_adaptive(const qs_tri_job *job, const qs_light *light, const qs_material *mat,
                        const int32_t n_q29[3][3], const uint32_t rgb_q16[3][3]);
+/* The Phong methods (issue 7) and auto (issue 10), one file each. */
+void qs_shade_phong_segments(const qs_tri_job *job, const qs_light *light, const qs_material *mat,
+                             const int32_t n_q29[3][3], const uint32_t rgb_q16[3][3]);
+void qs_shade_phong_bisect(const qs_tri_job *job, const qs_light *light, const qs_material *mat,
+                           const int32_t n_q29[3][3], const uint32_t rgb_q16[3][3]);
+void qs_shade_phong_slerp(const qs_tri_job *job, const qs_light *light, const qs_material *mat,
+                          const int32_t n_q29[3][3], const uint32_t rgb_q16[3][3]);
+void qs_shade_phong_pair(const qs_tri_job *job, const qs_light *light, const qs_material *mat,
+                         const int32_t n_q29[3][3], const uint32_t rgb_q16[3][3]);
+void qs_shade_quadratic(const qs_tri_job *job, const qs_light *light, const qs_material *mat,
+                        const int32_t n_q29[3][3], const uint32_t rgb_q16[3][3]);
+void qs_shade_auto(const qs_tri_job *job, const qs_light *light, const qs_material *mat,
+                   const int32_t n_q29[3][3], const uint32_t rgb_q16[3][3]);
 /* G5's rule: true when the triangle takes the specular path (adaptive.c) */
 bool qs_adaptive_specular(const qs_light *light, const qs_material *mat, const int32_t n_q29[3][3]);
 
