@@ -143,3 +143,94 @@ void qsim_scene_params(const qsim_scene *s, const qs_xform *mv, qs_method method
     out->method = method;
     out->cull = s->cull;
 }
+
+/* ---- 2-D scenes --------------------------------------------------------------------------- */
+
+static void q14_unit(double x, double y, double z, q1_14_t n[3])
+{
+    double l = sqrt(x * x + y * y + z * z);
+    n[0] = (q1_14_t)lround(x / l * 16384), n[1] = (q1_14_t)lround(y / l * 16384);
+    n[2] = (q1_14_t)lround(z / l * 16384);
+}
+
+int qsim_scene2d_make(const char *name, unsigned shininess, qsim_scene2d *s, char *err,
+                      size_t errlen)
+{
+    static const int32_t ld[3] = {-26214, 32768, 65536}, vd[3] = {0, 0, 65536};
+    static const uint8_t rgb[3] = {230, 190, 140};
+    if (!s || !name) {
+        set_err(err, errlen, "NULL scene");
+        return -1;
+    }
+    memset(s, 0, sizeof *s);
+    snprintf(s->name, sizeof s->name, "%s", name);
+    if (qs_light_set(&s->light, ld, vd) != QS_OK || shininess < 1 || shininess > QS_SHININESS_MAX ||
+        qs_material_set(&s->mat, 13107, 52429, 32768, shininess, rgb) != QS_OK) {
+        set_err(err, errlen, "shininess outside 1..1000");
+        return -1;
+    }
+    const qs_light *l = &s->light;
+    double h[3] = {l->h.x / 1073741824.0, l->h.y / 1073741824.0, l->h.z / 1073741824.0};
+    /* e, f: unit vectors orthogonal to H (e in the x-z plane) */
+    double e[3] = {h[2], 0, -h[0]};
+    double f[3] = {h[1] * e[2] - h[2] * e[1], h[2] * e[0] - h[0] * e[2], h[0] * e[1] - h[1] * e[0]};
+    double el = sqrt(e[0] * e[0] + e[2] * e[2]), fl = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    for (int k = 0; k < 3; k++) e[k] /= el, f[k] /= fl;
+    if (!strcmp(name, "tri-inside")) {
+        const qs_pt_q4 p[3] = {{40 * 16 + 3, 20 * 16 + 7}, {290 * 16 + 1, 60 * 16 + 2}, {120 * 16 + 9, 225 * 16 + 5}};
+        for (int k = 0; k < 3; k++) {
+            double c = cos(2.0944 * k), sn = sin(2.0944 * k), r = 0.3;
+            q14_unit(h[0] + r * (c * e[0] + sn * f[0]), h[1] + r * (c * e[1] + sn * f[1]),
+                     h[2] + r * (c * e[2] + sn * f[2]), s->tri[0][k].n);
+            s->tri[0][k].p = p[k];
+        }
+        s->ntri = 1;
+        return 0;
+    }
+    if (!strcmp(name, "tri-edge")) {
+        const double a = 0.22, sp = 0.35; /* half-angle along the edge, tilt across it */
+        q1_14_t n[4][3];
+        q14_unit(h[0] - a * e[0], h[1] - a * e[1], h[2] - a * e[2], n[0]);
+        q14_unit(h[0] + 0.7 * a * e[0], h[1] + 0.7 * a * e[1], h[2] + 0.7 * a * e[2], n[1]);
+        q14_unit(h[0] + sp * f[0], h[1] + sp * f[1], h[2] + sp * f[2], n[2]);
+        q14_unit(h[0] - sp * f[0], h[1] - sp * f[1], h[2] - sp * f[2], n[3]);
+        const qs_pt_q4 p[4] = {{20 * 16 + 5, 118 * 16 + 3}, {300 * 16 + 9, 124 * 16 + 11}, {150 * 16, 8 * 16},
+                               {170 * 16, 232 * 16}};
+        const int o[2][3] = {{0, 1, 2}, {1, 0, 3}};
+        for (int i = 0; i < 2; i++)
+            for (int k = 0; k < 3; k++) {
+                s->tri[i][k].p = p[o[i][k]];
+                for (int c = 0; c < 3; c++) s->tri[i][k].n[c] = n[o[i][k]][c];
+            }
+        s->ntri = 2;
+        return 0;
+    }
+    if (!strcmp(name, "slivers")) {
+        /* top row y = 10, bottom row y = 230, columns every 3 px, the bottom shifted by 1.5 px;
+         * normal of a cylinder about the y axis: angle -0.9 .. 0.9 rad across x, around H */
+        const int cols = 54;
+        qs_nvtx top[54], bot[54];
+        for (int i = 0; i < cols; i++) {
+            double xt = 80.0 + 3.0 * i, xb = xt + 1.5;
+            double at = -0.9 + 1.8 * (xt - 80.0) / 161.0, ab = -0.9 + 1.8 * (xb - 80.0) / 161.0;
+            top[i].p.x_q4 = (int32_t)lround(xt * 16), top[i].p.y_q4 = 10 * 16 + 3;
+            bot[i].p.x_q4 = (int32_t)lround(xb * 16), bot[i].p.y_q4 = 230 * 16 + 9;
+            double nt[3], nb[3];
+            for (int k = 0; k < 3; k++) {
+                nt[k] = h[k] * cos(at) + e[k] * sin(at) + 0.15 * f[k];
+                nb[k] = h[k] * cos(ab) + e[k] * sin(ab) - 0.15 * f[k];
+            }
+            q14_unit(nt[0], nt[1], nt[2], top[i].n);
+            q14_unit(nb[0], nb[1], nb[2], bot[i].n);
+        }
+        int t = 0;
+        for (int i = 0; i + 1 < cols; i++) {
+            s->tri[t][0] = top[i], s->tri[t][1] = bot[i], s->tri[t][2] = top[i + 1], t++;
+            s->tri[t][0] = top[i + 1], s->tri[t][1] = bot[i], s->tri[t][2] = bot[i + 1], t++;
+        }
+        s->ntri = t;
+        return 0;
+    }
+    set_err(err, errlen, "unknown 2-D scene (tri-inside, tri-edge, slivers)");
+    return -1;
+}

@@ -62,4 +62,26 @@ int qsim_scene_xform(const qsim_scene *s, uint32_t frame, qs_xform *mv);
 void qsim_scene_params(const qsim_scene *s, const qs_xform *mv, qs_method method,
                        qs_scene_params *out);
 
+/* ---- 2-D scenes (issue 10): triangles as qs_draw_ptri takes them, 320x240 ----------------- */
+#define QSIM_SCENE2D_W 320
+#define QSIM_SCENE2D_H 240
+#define QSIM_SCENE2D_MAX_TRIS 256
+
+typedef struct {
+    char name[32];
+    qs_light light;   /* (-0.4, 0.5, 1), viewer (0, 0, 1) */
+    qs_material mat;  /* ka .2 kd .8 ks .5, shininess as given, colour (230, 190, 140) */
+    int ntri;
+    qs_nvtx tri[QSIM_SCENE2D_MAX_TRIS][3]; /* 28.4 positions, Q1.14 unit normals */
+} qsim_scene2d;
+
+/* Build the 2-D scene `name`: "tri-inside" (one large triangle whose vertex normals surround
+ * H at 0.3 rad: the highlight inside it), "tri-edge" (two large triangles sharing an edge,
+ * normals on either side of H along it: the highlight crosses the edge off the vertices),
+ * "slivers" (a strip of 106 triangles 3 px wide and 220 px tall, normals of a cylinder
+ * turning across the strip: the highlight runs along the slivers). Shininess 1..1000.
+ * Returns 0, or -1 with err for an unknown name or a bad shininess. */
+int qsim_scene2d_make(const char *name, unsigned shininess, qsim_scene2d *s, char *err,
+                      size_t errlen);
+
 #endif

@@ -11,6 +11,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "candump.h"
 #include "image.h"
 #include "mesh.h"
 #include "metrics.h"
@@ -29,15 +30,18 @@
 static void usage(FILE *f)
 {
     fprintf(f, "usage: qshade-sim run SCRIPT [-o OUT.png|OUT.ppm] [--method M] [--ref] [--specular NAME]\n"
-               "                  [--writes W.pgm] [--metrics]\n"
+               "                  [--writes W.pgm] [--metrics] [--max-error E]\n"
+               "       qshade-sim --candump FILE.log [-o OUT.png|OUT.ppm] [--node N] [--verbose]\n"
                "       qshade-sim render --mesh FILE|sphere:32:32|torus|cube | --scene sphere-bench\n"
                "                  [--method M] [--size WxH] [--format rgb565|rgb565be|rgb888|gray8]\n"
                "                  [--frames N] [--spin DEG] [--tilt DEG] [--shininess N]\n"
                "                  [--band ROWS] [--specular NAME] [-o OUT.png|OUT.ppm] [--metrics]\n"
+               "                  [--max-error E]\n"
                "  --method M   override the script's methods / render's method (");
     for (int m = 0; m < QS_METHOD_COUNT; m++)
         if (qs_method_available((qs_method)m)) fprintf(f, "%s%s", m ? " " : "", qs_method_name((qs_method)m));
-    fprintf(f, ")\n  --ref        render with the double-precision reference instead\n"
+    fprintf(f, ")\n  --max-error E  auto's error budget in 1/255 (0 < E <= 255, e.g. 1.5; default 2)\n"
+               "  --ref        render with the double-precision reference instead\n"
                "  --writes F   PGM of how many times the firmware wrote each pixel\n"
                "  --metrics    error against the reference: per-pixel truth and same-model\n"
                "render: default gouraud-incr, 320x240, rgb888, 1 frame (sphere-bench: 200),\n"
@@ -61,6 +65,19 @@ static const char *why(qs_err e, const qs_cmd *c, qs_method m)
 /* Render through the firmware executor into fb (the executor's own descriptor). */
 /* --specular: the approximation set up again for every material's n (spec NULL: exact) */
 static const qs_spec_method *run_spec;
+/* --max-error E (run and render): auto's budget, qs_shade_opts.max_error_q8 = round(256 E) */
+static qs_shade_opts sim_opts;
+static int parse_max_error(const char *v)
+{
+    char *end;
+    double e = strtod(v, &end);
+    if (*end || !(e > 0.0) || e > 255.0) {
+        fprintf(stderr, "qshade-sim: --max-error '%s': want 0 < E <= 255 (1/255 units)\n", v);
+        return -1;
+    }
+    sim_opts.max_error_q8 = (uint32_t)lround(e * 256.0);
+    return 0;
+}
 static void run_apply_spec(qs_exec *ex)
 {
     static qs_specular spec;
@@ -75,6 +92,7 @@ static int run_firmware(const qsim_script *s, qs_exec *ex, uint8_t *buf, uint8_t
     if (qs_exec_init(ex, buf, MAX_FRAME_BYTES, 0, 0) != QS_OK)
         return qsim_script_errorf(s, s->n, err, errlen, "executor init failed");
     ex->fb.write_count = writes;
+    ex->opts = &sim_opts;
     run_apply_spec(ex);
     for (size_t i = 0; i < s->n; i++) {
         qs_err e = qs_exec_apply(ex, &s->cmds[i]);
@@ -124,6 +142,9 @@ static int cmd_run(int argc, char **argv)
         if (!strcmp(a, "-o") && i + 1 < argc) out = argv[++i];
         else if (!strcmp(a, "--method") && i + 1 < argc) method = argv[++i];
         else if (!strcmp(a, "--writes") && i + 1 < argc) writes_path = argv[++i];
+        else if (!strcmp(a, "--max-error") && i + 1 < argc) {
+            if (parse_max_error(argv[++i]) != 0) return 2;
+        }
         else if (!strcmp(a, "--specular") && i + 1 < argc) {
             static qs_spec_method sm;
             if (qs_specular_parse(argv[++i], &sm) != QS_OK) {
@@ -283,7 +304,7 @@ __attribute__((noinline)) static qs_err render_frame(const render_ctx *r, uint32
             fb.write_count = r->writes + (size_t)y0 * (size_t)r->w;
             memset(fb.write_count, 0, (size_t)rows * (size_t)r->w);
         }
-        qs_target tg = {&fb, r->sc->zbuf ? r->zbuf : NULL, NULL};
+        qs_target tg = {&fb, r->sc->zbuf ? r->zbuf : NULL, &sim_opts};
         (void)qs_fb_clear(&fb, 0, 0, 0);
         if (tg.zbuf) qs_zbuf_clear(tg.zbuf, (size_t)rows * (size_t)r->w);
         e = qs_scene_draw(&tg, &sp, r->mesh, r->scratch, r->scratch_bytes, st);
@@ -415,6 +436,11 @@ static int cmd_render(int argc, char **argv)
         else if (!strcmp(a, "--shininess")) slot = &shin_s;
         else if (!strcmp(a, "--band")) slot = &band_s;
         else if (!strcmp(a, "--specular")) slot = &spec_s;
+        else if (!strcmp(a, "--max-error")) {
+            if (i + 1 >= argc) return render_usage("%s needs a value", a);
+            if (parse_max_error(argv[++i]) != 0) return 2;
+            continue;
+        }
         else return render_usage("unexpected argument '%s'", a);
         if (i + 1 >= argc) return render_usage("%s needs a value", a);
         *slot = argv[++i];
@@ -798,8 +824,57 @@ static int cmd_demo(int argc, char **argv)
     return rc;
 }
 
+/* ---- --candump: replay a can-utils candump log into the simulated node (sim/candump.h) ---- */
+static int cmd_candump(int argc, char **argv)
+{
+    const char *log = NULL, *out = NULL;
+    long node = 0;
+    bool verbose = false;
+    for (int i = 0; i < argc; i++) {
+        if (!strcmp(argv[i], "-o") && i + 1 < argc) out = argv[++i];
+        else if (!strcmp(argv[i], "--node") && i + 1 < argc && parse_long(argv[i + 1], 1, 127, &node)) i++;
+        else if (!strcmp(argv[i], "--verbose")) verbose = true;
+        else if (argv[i][0] != '-' && !log) log = argv[i];
+        else {
+            fprintf(stderr, "qshade-sim --candump: unexpected argument '%s' (--node wants 1..127)\n", argv[i]);
+            usage(stderr);
+            return 2;
+        }
+    }
+    if (!log) { usage(stderr); return 2; }
+    char err[512];
+    qsim_can_node_cfg cfg;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.node_id = (uint8_t)node;
+    qsim_can_node *n = calloc(1, sizeof *n);
+    qsim_candump_stats st;
+    if (!n || qsim_candump_replay(log, &cfg, n, &st, verbose ? stdout : NULL, err, sizeof err) != 0) {
+        fprintf(stderr, "qshade-sim: %s\n", n ? err : "out of memory");
+        free(n);
+        return 1;
+    }
+    const qs_proto_stats *ps = &n->node.proto.stats;
+    printf("candump: %llu lines, %llu frames (%llu to node %u, %llu other, %llu error frames)\n",
+           (unsigned long long)st.lines, (unsigned long long)st.frames, (unsigned long long)st.node_frames, st.node_id,
+           (unsigned long long)st.other_frames, (unsigned long long)st.error_frames);
+    printf("node: %u messages applied, %u refused, %u transport errors, %u presents, %u triangles, %ux%u\n",
+           (unsigned)ps->msgs_ok, (unsigned)ps->msgs_bad, (unsigned)ps->transport_errors, (unsigned)ps->frames,
+           (unsigned)n->ex.tris_drawn, n->ex.fb.width_px, n->ex.fb.height_px);
+    int rc = 0;
+    if (out && qsim_image_write_fb(out, &n->ex.fb, err, sizeof err) != 0) {
+        fprintf(stderr, "qshade-sim: %s\n", err);
+        rc = 1;
+    } else if (out) {
+        printf("wrote %s\n", out);
+    }
+    qsim_can_node_free(n);
+    free(n);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc >= 2 && !strcmp(argv[1], "--candump")) return cmd_candump(argc - 2, argv + 2);
     if (argc >= 2 && !strcmp(argv[1], "demo")) return cmd_demo(argc - 2, argv + 2);
     if (argc >= 2 && !strcmp(argv[1], "run")) return cmd_run(argc - 2, argv + 2);
     if (argc >= 2 && !strcmp(argv[1], "render")) return cmd_render(argc - 2, argv + 2);

@@ -35,7 +35,7 @@ for spec in "$@"; do
     *riscv*) nm=riscv64-unknown-elf-nm objdump=riscv64-unknown-elf-objdump extra=(-bios none) ;;
     *) nm=arm-none-eabi-nm objdump=arm-none-eabi-objdump extra=() ;;
   esac
-  addr() { "$nm" "$elf" | awk -v s="$1" '$3 == s { print "0x" $1; exit }'; }
+  addr() { "$nm" "$elf" | awk -v s="$1" '$3 == s && !f { print "0x" $1; f = 1 }'; } # no early exit: nm would get SIGPIPE (pipefail)
   begin=$(addr fwt_mark_begin) end=$(addr fwt_mark_end) vtx=$(addr qs_draw_vtx)
   [ -n "$begin" ] && [ -n "$end" ] && [ -n "$vtx" ] || { echo "count: markers missing in $elf"; exit 1; }
   # spans: qs_raster_walk calls its callback once per span (raster.h): count the indirect

@@ -1,7 +1,8 @@
 # tests/firmware/firmware.mk - firmware on real targets (issue 6), included by the Makefile.
 #
 #   make firmware       library (-O2, every method and format) + test, count and fault images
-#                       for every target, the board image, the host program, the count plugin
+#                       for every target, the board images, the host program, the count plugin,
+#                       hal/mcu (Cortex-M HAL backends) and its test image per ARM target
 #   make firmware-test  runs the test images under QEMU and compares their checksums with the
 #                       host program's (part of `make test`); checks every image's symbols
 #   make size           flash / RAM per target and per profile (-Os): build/fw/size-table.md
@@ -62,7 +63,12 @@ FWT_CFLAGS := -std=c11 -g -ffreestanding -nostdlib -ffunction-sections -fdata-se
 FWT_LDFLAGS := -nostdlib -Wl,--gc-sections
 FWT_IMG_INC := -I$(FWT)/gen -I$(FWT_DIR)
 FWT_COMMON_SRC := $(FWT_DIR)/fwt.c $(FWT_DIR)/sb_mesh.c $(FWT_DIR)/semihost.c $(FWT_DIR)/libc_support.c
-FWT_HDRS := $(FW_HDR) $(wildcard $(FWT_DIR)/*.h) $(FWT)/gen/sphere_bench_mesh.h
+FWT_HDRS := $(FW_HDR) $(wildcard $(FWT_DIR)/*.h) $(FWT)/gen/sphere_bench_mesh.h $(wildcard hal/mcu/*.h)
+# hal/mcu (Cortex-M backends): a library per ARM target (checked like the firmware's), the HAL
+# image run on the mps2 boards, the STM32F411 panel image (built, not run)
+FWT_HAL_SRC := $(sort $(wildcard hal/mcu/*.c))
+FWT_HAL_CPUS := m0plus m3 m4 m7
+FWT_HAL_INC := -Ihal/mcu
 FWT_LDS := $(wildcard linker/*/*.ld)
 FWT_LIB_HDR := $(FW_HDR) $(wildcard firmware/config/profiles/*.h)
 
@@ -95,6 +101,18 @@ $(foreach c,$(FWT_CPUS),$(eval $(call FWT_IMAGE,$(FWT)/$(c)/count.elf,$(c),$(FWT
 FWT_FAULT_LD_m0plus := linker/cortex-m/microbit.ld
 $(foreach c,m0plus m3 rv32,$(eval $(call FWT_IMAGE,$(FWT)/$(c)/fault.elf,$(c),$(or $(FWT_FAULT_LD_$(c)),$(FWT_$(c)_LD)),$(FWT_COMMON_SRC) $(FWT_DIR)/image_fault.c,-DFWT_NO_SPHERE_BENCH,$(call FWT_LIB_O2,$(c)))))
 
+# hal/mcu: $(FWT)/CPU/hal/libqshade_mcu.a, $(FWT)/CPU/hal.elf, $(FWT)/stm32f411/panel.elf
+define FWT_HAL_LIB
+$(FWT)/$(1)/hal/%.o: %.c $(FW_HDR) $(wildcard hal/mcu/*.h)
+	@mkdir -p $$(dir $$@)
+	$(FWT_$(1)_TC)gcc $(FWT_$(1)_ARCH) -O2 $(FWT_CFLAGS) $(FWT_HAL_INC) -c $$< -o $$@
+$(FWT)/$(1)/hal/libqshade_mcu.a: $(patsubst %.c,$(FWT)/$(1)/hal/%.o,$(FWT_HAL_SRC))
+	@rm -f $$@; $(FWT_$(1)_TC)ar rcs $$@ $$^
+endef
+$(foreach c,$(FWT_HAL_CPUS),$(eval $(call FWT_HAL_LIB,$(c))))
+$(foreach c,$(FWT_HAL_CPUS),$(eval $(call FWT_IMAGE,$(FWT)/$(c)/hal.elf,$(c),$(FWT_ARM_LD),$(FWT_COMMON_SRC) $(FWT_DIR)/image_hal.c,-DFWT_NO_SPHERE_BENCH $(FWT_HAL_INC),$(FWT)/$(c)/hal/libqshade_mcu.a $(call FWT_LIB_O2,$(c)))))
+$(eval $(call FWT_IMAGE,$(FWT)/stm32f411/panel.elf,m4,linker/cortex-m/stm32f411.ld,$(FWT_DIR)/image_panel_stm32.c $(FWT_DIR)/libc_support.c,$(FWT_HAL_INC),$(FWT)/m4/hal/libqshade_mcu.a $(call FWT_LIB_O2,m4)))
+
 # size images (-Os): $(FWT)/CPU/size-PROFILE-{3d,2d}.elf
 define FWT_SIZE_IMAGE
 # (libc_support.c: only linked where the library calls memcpy/memset, see check_images.sh)
@@ -119,7 +137,9 @@ $(FWT)/qshade-count.so: $(FWT_DIR)/count_plugin.c
 	$(CC) -std=c11 -O2 -Wall -Wextra -fPIC -shared -o $@ $<
 
 FWT_TEST_IMAGES := $(foreach c,$(FWT_CPUS),$(FWT)/$(c)/test.elf) $(FWT)/m0plus/test-microbit.elf \
-                   $(FWT)/stm32f411/test.elf
+                   $(FWT)/stm32f411/test.elf $(foreach c,$(FWT_HAL_CPUS),$(FWT)/$(c)/hal.elf) \
+                   $(FWT)/stm32f411/panel.elf
+FWT_HAL_LIBS := $(foreach c,$(FWT_HAL_CPUS),$(FWT)/$(c)/hal/libqshade_mcu.a)
 FWT_COUNT_IMAGES := $(foreach c,$(FWT_CPUS),$(FWT)/$(c)/count.elf)
 FWT_FAULT_IMAGES := $(foreach c,m0plus m3 rv32,$(FWT)/$(c)/fault.elf)
 FWT_SIZE_IMAGES := $(foreach c,$(FWT_CPUS),$(foreach p,$(FWT_PROFILES),$(foreach k,3d 2d,$(FWT)/$(c)/size-$(p)-$(k).elf)))
@@ -139,10 +159,14 @@ FWT_RUNS := m0plus:$(FWT)/m0plus/test.elf:qemu-system-arm:mps2-an385:full \
             rv32:$(FWT)/rv32/test.elf:qemu-system-riscv32:virt:full \
             m0plus-microbit-fault:$(FWT)/m0plus/fault.elf:qemu-system-arm:microbit:fault \
             m3-fault:$(FWT)/m3/fault.elf:qemu-system-arm:mps2-an385:fault \
-            rv32-fault:$(FWT)/rv32/fault.elf:qemu-system-riscv32:virt:fault
+            rv32-fault:$(FWT)/rv32/fault.elf:qemu-system-riscv32:virt:fault \
+            m0plus-hal:$(FWT)/m0plus/hal.elf:qemu-system-arm:mps2-an385:self \
+            m3-hal:$(FWT)/m3/hal.elf:qemu-system-arm:mps2-an385:self \
+            m4-hal:$(FWT)/m4/hal.elf:qemu-system-arm:mps2-an386:self \
+            m7-hal:$(FWT)/m7/hal.elf:qemu-system-arm:mps2-an500:self
 firmware-test: firmware
 	@bash $(FWT_DIR)/check_images.sh $(FWT_TEST_IMAGES) $(FWT_COUNT_IMAGES) \
-	  $(foreach c,$(FWT_CPUS),$(FWT)/$(c)/lib-all-O2/libqshade.a)
+	  $(foreach c,$(FWT_CPUS),$(FWT)/$(c)/lib-all-O2/libqshade.a) $(FWT_HAL_LIBS)
 	@bash $(FWT_DIR)/run.sh $(FWT) $(FWT)/qshade-fwt-host $(FWT_RUNS)
 
 size: deps

@@ -2,7 +2,8 @@
 # firmware-test: run the test images under QEMU and compare with the host build.
 #   run.sh OUT_DIR HOST_PROGRAM name:elf:qemu-system:machine:set ...
 # set: full (the whole list), small (the micro:bit list: no sphere-bench), fault (the fault
-# image: must print "FAULT" and exit with status 3). The semihosting text of each run goes to
+# image: must print "FAULT" and exit with status 3), self (an image that checks itself, the
+# HAL image: exit 0, no FAIL line, a last line "end N 0" with N its "ok" lines). The semihosting text of each run goes to
 # OUT_DIR/run/NAME.txt (a chardev, so QEMU's own messages cannot mix in); "info" lines (stack
 # high-water mark) are reported, not compared. Every other line must equal the host program's
 # list, the image must exit 0 (SYS_EXIT_EXTENDED carries the status), and a run longer than
@@ -40,6 +41,14 @@ for spec in "$@"; do
         echo "firmware-test: ok   $name ($machine): fault reported, exit status 3: $(grep '^FAULT ' "$log")"
       else
         echo "firmware-test: FAIL $name ($machine): expected a FAULT line and exit status 3, got status $rc"; fail=1
+      fi
+      continue ;;
+    self) # the image checks itself (image_hal.c): exit 0, no FAIL line, its "end N 0" line
+      n=$(grep -c '^ok ' "$log"); end=$(grep '^end ' "$log" || true)
+      if [ $rc = 0 ] && ! grep -q '^FAIL' "$log" && [ "$end" = "end $n 0" ]; then
+        echo "firmware-test: ok   $name ($machine): $n checks passed, ${ms} ms"
+      else
+        echo "firmware-test: FAIL $name ($machine): exit status $rc; $(grep -m3 -E '^(FAIL|FAULT)' "$log" | tr '\n' ' ')"; fail=1
       fi
       continue ;;
     small) want=$dir/host-small.txt ;;

@@ -14,11 +14,14 @@
 KT_DIR := $(B)/kernel
 KT_PROG_SRC := $(sort $(wildcard tests/kernel/progs/*.c))
 KT_PROGS := $(patsubst tests/kernel/progs/%.c,$(KT_DIR)/progs/%,$(KT_PROG_SRC))
+# the CAN tools themselves, static, for the node/client cases (cases/6x-can-*.sh)
+KT_QS_TOOLS := $(KT_DIR)/progs/qshade-node $(KT_DIR)/progs/qshade-can
+KT_PROGS += $(KT_QS_TOOLS)
 KT_EXTRA_BINS ?=
 KT_MODULES ?= configfs can-dev can can-raw can-isotp vcan
 KT_CASES ?=
-KT_TIMEOUT ?= 150
-KT_CASE_TIMEOUT ?= 60
+KT_TIMEOUT ?= 360
+KT_CASE_TIMEOUT ?= 150
 
 # The guest programs are static, built without sanitizers (they run under TCG).
 KT_HAL_SRC := $(sort $(wildcard hal/linux/*.c hal/sim/*.c))
@@ -44,6 +47,9 @@ KT_QS_PROG_SRC := $(if $(KT_PROG_SRC),$(shell grep -l '^\#include "qshade' $(KT_
 KT_GROUP := -Wl,--start-group $(KT_LIBS) -Wl,--end-group
 KT_QS_PROGS := $(patsubst tests/kernel/progs/%.c,$(KT_DIR)/progs/%,$(KT_QS_PROG_SRC))
 $(KT_QS_PROGS): $(KT_LIBS)
+$(KT_QS_TOOLS): $(KT_DIR)/progs/qshade-%: sim/tools/qshade_%.c $(KT_LIBS)
+	@mkdir -p $(dir $@)
+	$(CC) $(KT_CFLAGS) -static -o $@ $< $(KT_GROUP) $(KT_LDLIBS)
 $(KT_DIR)/progs/%: tests/kernel/progs/%.c $(wildcard tests/kernel/progs/*.h)
 	@mkdir -p $(dir $@)
 	$(CC) $(KT_CFLAGS) -static -o $@ $< $(if $(filter $@,$(KT_QS_PROGS)),$(KT_GROUP)) $(KT_LDLIBS)
@@ -59,7 +65,7 @@ kernel-progs: $(KT_PROGS)
 test-kernel:
 	@mkdir -p $(KT_DIR); flock $(KT_DIR)/.lock $(MAKE) --no-print-directory test-kernel-locked
 test-kernel-locked:
-	@t0=$$(date +%s); rc=0; bash tests/kernel/run.sh host || rc=$$?; \
+	@t0=$$(date +%s); rc=0; export KT_DIR=$(KT_DIR); bash tests/kernel/run.sh host || rc=$$?; \
 	if [ $$rc = 77 ]; then exit 0; elif [ $$rc != 0 ]; then exit $$rc; fi; \
 	( $(MAKE) --no-print-directory -k -j$(JOBS) kernel-progs >$(KT_DIR)/progs.log 2>&1; echo $$? >$(KT_DIR)/progs.rc ) & \
 	pp=$$!; bash tests/kernel/run.sh prepare || rc=$$?; wait $$pp; \

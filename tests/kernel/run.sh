@@ -22,7 +22,7 @@ root=$(cd "$here/../.." && pwd)
 KT_DIR=${KT_DIR:-$root/build/kernel}
 mkdir -p "$KT_DIR"
 KT_DIR=$(cd "$KT_DIR" && pwd)
-KT_TIMEOUT=${KT_TIMEOUT:-150}
+KT_TIMEOUT=${KT_TIMEOUT:-360}
 KT_MODULES=${KT_MODULES:-"configfs can-dev can can-raw can-isotp vcan"}
 # Host packages: tools put into the guest, QEMU, and what building modules needs (the
 # unpacked linux-kbuild tools link libelf; Debian's 6.1 kernel was built with gcc-12).
@@ -297,7 +297,7 @@ build_initramfs() {
   install -m 0755 "$here/guest/init" "$tree/init"
   install -m 0644 "$here/guest/lib.sh" "$tree/lib/kt/lib.sh"
   for f in "$here"/cases/*.sh; do [ -e "$f" ] && install -m 0755 "$f" "$tree/cases/"; done
-  printf 'KT_CASES="%s"\nKT_CASE_TIMEOUT=%s\n' "${KT_CASES:-}" "${KT_CASE_TIMEOUT:-60}" >"$tree/etc/kt.conf"
+  printf 'KT_CASES="%s"\nKT_CASE_TIMEOUT=%s\n' "${KT_CASES:-}" "${KT_CASE_TIMEOUT:-150}" >"$tree/etc/kt.conf"
   (cd "$tree" && find . -print0 | LC_ALL=C sort -z | cpio --null -o -H newc --quiet -R 0:0) >"$KT_DIR/tests.cpio" \
     || die "cpio failed"
   cat "$KT_DIR/base.cpio" "$KT_DIR/tests.cpio" >"$KT_DIR/initrd.cpio"

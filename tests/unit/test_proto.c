@@ -718,18 +718,43 @@ static void test_mesh_upload_and_draw(void **state)
     d.cull = 3;
     REFUSED(send_one(r, 1, &d, rep), QS_EINVAL, QS_PROTO_R_EXEC);
     draw_params(&d, 1, 0);
-    q16_16_t far_t[3] = {30000 << 16, 0, 0}; /* eye x beyond Q16.16 for some vertices? */
     d.mv.t[0] = 0x7FFFFFF0;
-    (void)far_t;
     REFUSED(send_one(r, 1, &d, rep), QS_ERANGE, QS_PROTO_R_EXEC); /* eye-space overflow */
-    /* far beyond 15 units: refused (scene.c's projection shift is undefined past 16 units;
-     * found by fuzz_proto, tests/fuzz/corpus_proto/regress_scene_far_shift) */
     draw_params(&d, 1, 0);
-    d.far_q16 = QS_EXEC_MESH_FAR_MAX_Q16 + 1;
+    d.far_q16 = d.near_q16; /* far must lie beyond near */
     REFUSED(send_one(r, 1, &d, rep), QS_ERANGE, QS_PROTO_R_EXEC);
-    d.far_q16 = QS_EXEC_MESH_FAR_MAX_Q16;
-    d.mv.t[2] = -14 * 65536; /* the whole mesh near the far plane */
-    assert_int_equal(send_one(r, 1, &d, rep), QS_OK);
+    /* deep scenes: vertices beyond 16 units (2^20 in Q16.16) once made scene.c's projection
+     * shift by 64 or more (found by fuzz_proto, tests/fuzz/corpus_proto/regress_scene_far_shift);
+     * div_w now handles it, so far planes up to 32767 units draw, and equal the local draw */
+    static const struct { int32_t t_units, far_units; qs_bangle_t fovy; } deep[] = {
+        {-14, 15, 0x2AAAAAABu}, {-20, 30, 0x2AAAAAABu},    /* 60 deg */
+        {-900, 1000, 0x00400000u},                         /* 0.35 deg: about 9 px of sphere */
+        {-3000, 32767, 0x00100000u}};                      /* 0.09 deg (focal 31290 px), far INT32_MAX */
+    for (size_t k = 0; k < sizeof deep / sizeof *deep; k++) {
+        draw_params(&d, 1, 0);
+        d.far_q16 = deep[k].far_units == 32767 ? INT32_MAX : deep[k].far_units * 65536;
+        d.mv.t[2] = deep[k].t_units * 65536;
+        d.fovy = deep[k].fovy;
+        uint32_t before = r->ex.tris_drawn;
+        assert_int_equal(send_one(r, 1, &d, rep), QS_OK);
+        qs_cmd c;
+        c.type = QS_CMD_MESH;
+        c.u.mesh.mesh = &sm.m;
+        c.u.mesh.mv = d.mv;
+        c.u.mesh.fovy = d.fovy, c.u.mesh.near_q16 = d.near_q16, c.u.mesh.far_q16 = d.far_q16;
+        c.u.mesh.cull = d.cull, c.u.mesh.flags = d.flags;
+        assert_int_equal(qs_exec_apply(&ref, &c), QS_OK);
+        assert_memory_equal(r->fb, rfb, FB_BYTES);
+        assert_true(r->ex.tris_drawn > before); /* something of the deep mesh was drawn */
+    }
+    /* beyond the far plane: culled whole, nothing drawn, still accepted */
+    draw_params(&d, 1, 0);
+    d.mv.t[2] = -200 * 65536, d.far_q16 = 100 * 65536;
+    {
+        uint32_t before = r->ex.tris_drawn;
+        assert_int_equal(send_one(r, 1, &d, rep), QS_OK);
+        assert_int_equal(r->ex.tris_drawn, before);
+    }
     /* scratch too small / no z-buffer */
     r->ex.scratch_bytes = 64;
     draw_params(&d, 1, 0);

@@ -261,12 +261,155 @@ static void test_errors(void **state)
     assert_int_equal(qs_scene_prepare(&sp, &m, scratch, sizeof scratch), QS_EINVAL);
 }
 
+
+static void count_span(void *user, const qs_span *sp)
+{
+    (void)sp;
+    (*(long *)user)++;
+}
+
+/* The band test before setup (misses_band) against the rasterizer itself, on random triangles
+ * and bands: a rejected triangle has no span in the band; for triangles within the viewport's
+ * columns the row decision is exactly the rasterizer's (reject <=> no row in the band). */
+static void test_band_reject_exact(void **state)
+{
+    (void)state;
+    long rejected = 0, kept = 0;
+    for (int n = 0; n < 400000; n++) {
+        scene_vtx v[3];
+        bool inside_x = n % 2 == 0;
+        for (int i = 0; i < 3; i++) {
+            /* small triangles near band edges: coordinates on and around pixel centres */
+            int32_t cx = (int32_t)rd(inside_x ? 8 : -64, inside_x ? W * 16 - 9 : W * 16 + 64);
+            v[i].x_q4 = cx, v[i].y_q4 = (int32_t)rd(-64, H * 16 + 64);
+        }
+        if (n % 3 == 0) v[1].y_q4 = v[0].y_q4 + (int32_t)rd(-20, 20), v[2].y_q4 = v[0].y_q4 + (int32_t)rd(-40, 40);
+        band_rows bd;
+        bd.y0 = (int32_t)rd(0, H - 1);
+        bd.y1 = bd.y0 + 1 + (int32_t)rd(0, 16);
+        if (bd.y1 > H) bd.y1 = H;
+        bd.w = W;
+        qs_pt_q4 p[3];
+        for (int i = 0; i < 3; i++) p[i].x_q4 = v[i].x_q4, p[i].y_q4 = v[i].y_q4;
+        qs_rect clip = {0, bd.y0, W, bd.y1};
+        qs_raster_tri t;
+        assert_int_equal(qs_raster_setup(&t, p, &clip), QS_OK);
+        bool miss = misses_band(&bd, &v[0], &v[1], &v[2]);
+        if (miss) {
+            rejected++;
+            if (!t.empty) { /* columns rejected: no span may exist */
+                long k = 0;
+                qs_raster_walk(&t, count_span, &k);
+                assert_int_equal(k, 0);
+            }
+        } else {
+            kept++;
+        }
+        if (inside_x && t.det_q8 != 0) assert_int_equal(miss, t.empty);
+    }
+    printf("band test: %ld rejected, %ld kept\n", rejected, kept);
+    assert_true(rejected > 1000 && kept > 1000);
+}
+
+/* Word stores: every entry of [0, n) cleared, nothing outside, any alignment and length. */
+static void test_zbuf_clear_words(void **state)
+{
+    (void)state;
+    static uint16_t z[300];
+    for (size_t off = 0; off < 4; off++)
+        for (size_t n = 0; n < 40; n++) {
+            for (size_t i = 0; i < 300; i++) z[i] = 0xBEEF;
+            qs_zbuf_clear(z + off, n);
+            for (size_t i = 0; i < 300; i++) assert_int_equal(z[i], i >= off && i < off + n ? 0 : 0xBEEF);
+        }
+    qs_zbuf_clear(NULL, 10); /* no effect, no crash */
+}
+
+/* Gouraud lights only the vertices a drawable triangle uses: the same frame as with every
+ * vertex lit (prepared without culling, drawn with it), fewer lighting calls' worth of
+ * vertices lit. */
+static void test_selective_lighting(void **state)
+{
+    (void)state;
+    qsim_mesh s;
+    assert_int_equal(qsim_mesh_sphere(16, 24, true, &s), 0);
+    static uint8_t a[W * H * 2], b[W * H * 2];
+    static uint16_t z[W * H];
+    qs_xform mv;
+    qs_xform_identity(&mv);
+    qs_xform_rotate(&mv, 0, DEG(20));
+    q16_16_t d[3] = {0, 0, (int32_t)(-1.6 * 65536)};
+    qs_xform_translate(&mv, d);
+    const qs_method ms[] = {QS_METHOD_GOURAUD, QS_METHOD_GOURAUD_INCR, QS_METHOD_GOURAUD_EVENODD};
+    for (unsigned k = 0; k < sizeof ms / sizeof ms[0]; k++) {
+        uint8_t *out[2] = {a, b};
+        uint32_t unlit = 0;
+        for (int pass = 0; pass < 2; pass++) {
+            qs_scene_params sp = {&cam, &mv, &light, &mat, ms[k], pass ? QS_CULL_NONE : QS_CULL_BACK};
+            assert_int_equal(qs_scene_prepare(&sp, &s.m, scratch, sizeof scratch), QS_OK);
+            if (pass == 0) {
+                const scene_vtx *vc = (const scene_vtx *)(const void *)scratch;
+                for (uint32_t i = 0; i < s.m.n_vert; i++)
+                    unlit += vc[i].rgb_q8[0] == 0 && vc[i].rgb_q8[1] == 0 && vc[i].rgb_q8[2] == 0;
+            }
+            sp.cull = QS_CULL_BACK;
+            qs_fb fb;
+            assert_int_equal(qs_fb_init(&fb, out[pass], W * H * 2, QS_FMT_RGB565_BE, W, H, 0, H, 0), QS_OK);
+            qs_fb_clear(&fb, 9, 9, 9);
+            qs_zbuf_clear(z, W * H);
+            qs_target tg = {&fb, z, 0};
+            assert_int_equal(qs_scene_draw(&tg, &sp, &s.m, scratch, sizeof scratch, NULL), QS_OK);
+        }
+        assert_memory_equal(a, b, sizeof a);
+        printf("selective lighting %s: %u of %u vertices not lit\n", qs_method_name(ms[k]), unlit, s.m.n_vert);
+        assert_true(unlit > s.m.n_vert / 4); /* the far side of the sphere */
+    }
+    qsim_mesh_free(&s);
+}
+
+/* qs_scene_draw trusts prepare's mesh check but bounds-checks each index it reads. */
+static void test_draw_index_checked(void **state)
+{
+    (void)state;
+    static const int16_t pos[9] = {-8000, -8000, 0, 8000, -8000, 0, 0, 8000, 0};
+    static const q1_14_t nrm[9] = {0, 0, 16384, 0, 0, 16384, 0, 0, 16384};
+    static const uint16_t idx[6] = {0, 1, 2, 0, 1, 2}, bad[6] = {0, 1, 2, 0, 1, 3};
+    qs_mesh m = {pos, nrm, NULL, idx, 3, 2, 4}, mb = m;
+    mb.idx = bad;
+    qs_xform mv;
+    qs_xform_identity(&mv);
+    q16_16_t d[3] = {0, 0, -3 * 65536};
+    qs_xform_translate(&mv, d);
+    qs_scene_params sp = {&cam, &mv, &light, &mat, QS_METHOD_GOURAUD_INCR, QS_CULL_NONE};
+    static uint8_t buf[W * H * 3];
+    qs_fb fb;
+    qs_fb_init(&fb, buf, sizeof buf, QS_FMT_RGB888, W, H, 0, H, 0);
+    qs_target tg = {&fb, NULL, NULL};
+    assert_int_equal(qs_scene_prepare(&sp, &m, scratch, sizeof scratch), QS_OK);
+    qs_scene_stats st = {0, 0, 0, 0, 0};
+    assert_int_equal(qs_scene_draw(&tg, &sp, &m, scratch, sizeof scratch, &st), QS_OK);
+    assert_int_equal(st.tris_drawn, 2);
+    assert_int_equal(qs_scene_draw(&tg, &sp, &mb, scratch, sizeof scratch, NULL), QS_ERANGE);
+    mb.idx = NULL;
+    assert_int_equal(qs_scene_draw(&tg, &sp, &mb, scratch, sizeof scratch, NULL), QS_EINVAL);
+    /* a band the triangle misses: counted outside, not drawn */
+    qs_fb band;
+    qs_fb_init(&band, buf, sizeof buf, QS_FMT_RGB888, W, H, 0, 4, 0);
+    qs_target tb = {&band, NULL, NULL};
+    qs_scene_stats sb = {0, 0, 0, 0, 0};
+    assert_int_equal(qs_scene_draw(&tb, &sp, &m, scratch, sizeof scratch, &sb), QS_OK);
+    assert_int_equal(sb.tris_drawn, 0);
+    assert_int_equal(sb.tris_outside, 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_camera_and_xform),       cmocka_unit_test(test_projection_accuracy),
         cmocka_unit_test(test_clipped_grid_watertight), cmocka_unit_test(test_depth_order_independent),
         cmocka_unit_test(test_bands_bit_exact),         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_band_reject_exact),       cmocka_unit_test(test_zbuf_clear_words),
+        cmocka_unit_test(test_selective_lighting),      cmocka_unit_test(test_draw_index_checked),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -49,20 +49,14 @@ typedef struct {
         struct {
             const qs_mesh *mesh; /* checked with qs_mesh_check */
             qs_xform mv;         /* model-view; every row of r of length <= 1 + 2^-21 */
-            qs_bangle_t fovy;    /* camera: qs_camera_perspective(fovy, near, far, viewport),
-                                    far <= QS_EXEC_MESH_FAR_MAX_Q16 */
+            qs_bangle_t fovy;    /* camera: qs_camera_perspective(fovy, near, far, viewport);
+                                    any far plane it takes (eye-space range: qs_scene_prepare) */
             q16_16_t near_q16, far_q16;
             uint8_t cull;        /* qs_cull */
             uint8_t flags;       /* QS_EXEC_MESH_* */
         } mesh;
     } u;
 } qs_cmd;
-
-/* Farthest far plane QS_CMD_MESH accepts: 15 eye units. scene.c's projection (div_w) shifts by
- * 64 or more, undefined in C, for a vertex deeper than 2^20 in Q16.16 (16 units); keeping far
- * (and so every projected vertex, clipped ones within rounding) below that avoids it. Scale
- * the model-view transform for deeper scenes. */
-#define QS_EXEC_MESH_FAR_MAX_Q16 (15 << 16)
 
 #define QS_EXEC_MESH_ZTEST 1u  /* depth test against the z-buffer (and update it) */
 #define QS_EXEC_MESH_ZCLEAR 2u /* clear the z-buffer to 0 (farthest) before drawing */
@@ -82,6 +76,10 @@ typedef struct {
     uint16_t *zbuf;         /* optional z-buffer, zbuf_px entries (>= band pixels to be used) */
     size_t zbuf_px;
     uint32_t tris_drawn, cmds_failed; /* triangles drawn (mesh triangles too), failed applies */
+    const qs_shade_opts *opts; /* method parameters (e.g. auto's max_error_q8) for PTRI and MESH
+                                  draws; NULL = the defaults. Set by the caller after
+                                  qs_exec_init (which sets NULL), kept over RESET; the struct
+                                  must outlive the executor's use */
 } qs_exec;
 
 /* Defaults: viewport 320x240, rgb888, method gouraud-incr (or the first compiled in), light

@@ -45,6 +45,13 @@ typedef enum { QS_CULL_BACK = 0, QS_CULL_NONE = 1, QS_CULL_FRONT = 2 } qs_cull;
 /* Per-vertex scratch of qs_scene_prepare, in bytes per vertex. */
 #define QS_SCENE_VTX_BYTES 44u
 
+/* Counts accumulated by qs_scene_draw, per call (a frame in bands counts each band):
+ *   tris_in       mesh triangles visited
+ *   tris_clipped  triangles crossing a clip plane (clipped into a fan of pieces)
+ *   tris_outside  triangles wholly outside one clip plane, and triangles (or pieces) with no
+ *                 pixel row in the band or no column in the viewport (rejected before setup)
+ *   tris_culled   pieces culled by their winding
+ *   tris_drawn    pieces handed to the rasterizer (they have a row in the band) */
 typedef struct {
     uint32_t tris_in, tris_culled, tris_clipped, tris_outside, tris_drawn;
 } qs_scene_stats;
@@ -73,19 +80,28 @@ typedef struct {
 } qs_scene_params;
 
 /* Vertex pass: transform, project and light (Gouraud family) or pass normals (Phong family)
- * every vertex of m once. scratch: caller memory of at least m->n_vert * QS_SCENE_VTX_BYTES
- * bytes, 4-byte aligned. QS_ENOSPC if smaller, QS_EINVAL for NULL/misaligned, errors of
- * qs_mesh_check, QS_ENOTSUP for a compiled-out method. O(n_vert). */
+ * every vertex of m once; the Gouraud family lights only the vertices of triangles that can
+ * be drawn (not culled by sp->cull, not wholly outside a clip plane). scratch: caller memory
+ * of at least m->n_vert * QS_SCENE_VTX_BYTES bytes, 4-byte aligned. QS_ENOSPC if smaller,
+ * QS_EINVAL for NULL/misaligned, errors of qs_mesh_check (the whole mesh is validated here),
+ * QS_ERANGE if an eye coordinate leaves int32 (scratch untouched on every error),
+ * QS_ENOTSUP for a compiled-out method. O(n_vert + n_tri). */
 qs_err qs_scene_prepare(const qs_scene_params *sp, const qs_mesh *m, void *scratch,
                         size_t scratch_bytes);
 
-/* Draw every triangle of m (prepared with the same sp into scratch) into tg's band: cull,
- * clip, rasterize with sp->method, depth test if tg->zbuf. stats (optional) accumulates.
- * O(n_tri + pixels). Errors as qs_scene_prepare; nothing is drawn on error. */
+/* Draw every triangle of m into tg's band: reject those missing the band, cull, clip,
+ * rasterize with sp->method, depth test if tg->zbuf. stats (optional) accumulates.
+ * Contract: m, sp and scratch are those of the last successful qs_scene_prepare, unchanged
+ * (prepare validated the mesh; draw does not re-check positions or normals, which it never
+ * reads). Checked anyway, O(1) before drawing: pointers, alignment, method, sizes (QS_EINVAL,
+ * QS_ENOSPC, QS_ENOTSUP, nothing drawn); and every index as it is read: an index >= n_vert
+ * (a mesh changed since prepare) gives QS_ERANGE, with the triangles before it drawn. A
+ * changed cull mode or light draws defined but wrong colours. O(n_tri + pixels). */
 qs_err qs_scene_draw(const qs_target *tg, const qs_scene_params *sp, const qs_mesh *m,
                      const void *scratch, size_t scratch_bytes, qs_scene_stats *stats);
 
-/* Fill a z-buffer band with 0 (farthest). Cannot fail for a non-NULL zbuf. */
+/* Fill a z-buffer band of n_px entries with 0 (farthest), two entries per 32-bit store.
+ * Does nothing for NULL. Cannot fail. */
 void qs_zbuf_clear(uint16_t *zbuf, size_t n_px);
 
 #endif

@@ -72,6 +72,7 @@ qs_err qs_exec_init(qs_exec *ex, void *buf, size_t buf_bytes, uint16_t band_y0, 
     ex->zbuf_px = 0;
     ex->tris_drawn = 0;
     ex->cmds_failed = 0;
+    ex->opts = 0;
     qs_err e = set_defaults(ex);
     if (e != QS_OK) return e;
     return qs_fb_clear(&ex->fb, 0, 0, 0);
@@ -123,7 +124,7 @@ static qs_err mesh_cmd(qs_exec *ex, const qs_cmd *c, bool draw)
     if (!m || (flags & ~QS_EXEC_MESH_FLAGS) || c->u.mesh.cull > QS_CULL_FRONT) return QS_EINVAL;
     qs_err e = qs_mesh_check(m);
     if (e != QS_OK) return e;
-    if (!rows_bounded(&c->u.mesh.mv) || c->u.mesh.far_q16 > QS_EXEC_MESH_FAR_MAX_Q16) return QS_ERANGE;
+    if (!rows_bounded(&c->u.mesh.mv)) return QS_ERANGE;
     qs_camera cam;
     e = qs_camera_perspective(&cam, c->u.mesh.fovy, c->u.mesh.near_q16, c->u.mesh.far_q16,
                               ex->fb.width_px, ex->fb.height_px);
@@ -147,12 +148,33 @@ static qs_err mesh_cmd(qs_exec *ex, const qs_cmd *c, bool draw)
     qs_target tg;
     tg.fb = &ex->fb;
     tg.zbuf = (flags & QS_EXEC_MESH_ZTEST) ? ex->zbuf : 0;
-    tg.opts = 0;
+    tg.opts = ex->opts;
     qs_scene_stats st;
     st.tris_in = st.tris_culled = st.tris_clipped = st.tris_outside = st.tris_drawn = 0;
     e = qs_scene_draw(&tg, &sp, m, ex->scratch, ex->scratch_bytes, &st);
     if (e == QS_OK) ex->tris_drawn += st.tris_drawn;
     return e;
+}
+
+/* PTRI for a method that lights from normals, with ex->opts: qs_draw_ptri's conversion (Q1.14
+ * normals << 15 = Q2.29, base colour mat.rgb << 16) into qs_draw_vtx with the options. */
+static qs_err ptri_opts(const qs_exec *ex, const qs_fb *fb, const qs_nvtx *v)
+{
+    qs_vtx q[3];
+    for (int i = 0; i < 3; i++) {
+        q[i].p.x_q4 = v[i].p.x_q4;
+        q[i].p.y_q4 = v[i].p.y_q4;
+        q[i].depth_q8 = 0;
+        for (int k = 0; k < 3; k++) {
+            q[i].n_q29[k] = (int32_t)v[i].n[k] * (1 << 15);
+            q[i].rgb_q16[k] = (uint32_t)ex->mat.rgb[k] << 16;
+        }
+    }
+    qs_target tg;
+    tg.fb = fb;
+    tg.zbuf = 0;
+    tg.opts = ex->opts;
+    return qs_draw_vtx(&tg, ex->method, &ex->light, &ex->mat, q);
 }
 
 /* Validate c and apply it (draw) or only update the state (!draw: no pixel written). */
@@ -207,7 +229,9 @@ static qs_err apply(qs_exec *ex, const qs_cmd *c, bool draw)
         const qs_fb *fb = &ex->fb;
         if (!draw) empty_band(ex, &none), fb = &none;
         qs_err e = c->type == QS_CMD_TRI ? qs_draw_tri(fb, ex->method, c->u.tri)
-                                         : qs_draw_ptri(fb, ex->method, &ex->light, &ex->mat, c->u.ptri);
+                   : ex->opts && qs_method_needs_normals(ex->method)
+                       ? ptri_opts(ex, fb, c->u.ptri)
+                       : qs_draw_ptri(fb, ex->method, &ex->light, &ex->mat, c->u.ptri);
         if (e == QS_OK && draw) ex->tris_drawn++;
         return e;
     }

@@ -57,6 +57,52 @@ static uint32_t div128_rn_low32(u128 n, uint64_t d)
     return (uint32_t)q;
 }
 
+/* 32-bit targets: floor((u1 * 2^32 + u0) / v) and the remainder for u1 < v (quotient < 2^32),
+ * with two 32-by-32 divisions of 16-bit digits (Knuth's algorithm D, as in Hacker's Delight's
+ * divlu): a hardware divide each on Cortex-M3/M4/M7 and RV32IM, against a libgcc 64-bit
+ * division. Exact; every intermediate stays below 2^32 (rhat < 2^16 in the tests). */
+#if UINTPTR_MAX <= 0xFFFFFFFFu
+#define QS_PLANE_DIVLU 1
+static uint32_t divlu(uint32_t u1, uint32_t u0, uint32_t v, uint32_t *rem)
+{
+    const uint32_t b = 65536u;
+    int s = __builtin_clz(v); /* v > u1 >= 0: v != 0 */
+    v <<= s;
+    uint32_t vn1 = v >> 16, vn0 = v & 0xFFFFu;
+    uint32_t un32 = s ? (u1 << s) | (u0 >> (32 - s)) : u1;
+    uint32_t un10 = u0 << s, un1 = un10 >> 16, un0 = un10 & 0xFFFFu;
+    uint32_t q1 = un32 / vn1, rhat = un32 - q1 * vn1;
+    while (q1 >= b || q1 * vn0 > b * rhat + un1) {
+        q1--, rhat += vn1;
+        if (rhat >= b) break;
+    }
+    uint32_t un21 = un32 * b + un1 - q1 * v; /* modulo 2^32: the true value is < v */
+    uint32_t q0 = un21 / vn1;
+    rhat = un21 - q0 * vn1;
+    while (q0 >= b || q0 * vn0 > b * rhat + un0) {
+        q0--, rhat += vn1;
+        if (rhat >= b) break;
+    }
+    *rem = (un21 * b + un0 - q0 * v) >> s;
+    return q1 * b + q0;
+}
+#else
+#define QS_PLANE_DIVLU 0
+#endif
+
+/* rn(mag / d) modulo 2^32 for d > 0, ties away from zero. */
+static uint32_t udiv_rn_low32(uint64_t mag, uint64_t d)
+{
+#if QS_PLANE_DIVLU
+    if (d <= 0xFFFFFFFFu && (mag >> 32) < d) { /* every triangle of a 2048 px viewport */
+        uint32_t r, q = divlu((uint32_t)(mag >> 32), (uint32_t)mag, (uint32_t)d, &r);
+        return q + (r >= (uint32_t)d - r); /* 2r >= d without overflow */
+    }
+#endif
+    uint64_t q = mag / d, r = mag % d;
+    return (uint32_t)(q + (2 * r >= d));
+}
+
 /* rn((a1*b1 + a2*b2) / d) modulo 2^32, d > 0, |a| < 2^63, |b| < 2^63. */
 static uint32_t lin2_div_rn_mod32(int64_t a1, int64_t b1, int64_t a2, int64_t b2, int64_t d)
 {
@@ -64,8 +110,7 @@ static uint32_t lin2_div_rn_mod32(int64_t a1, int64_t b1, int64_t a2, int64_t b2
     if (a1 > -A && a1 < A && a2 > -A && a2 < A && b1 > -B && b1 < B && b2 > -B && b2 < B) {
         /* common case (any triangle within a 2048 px viewport): products < 2^61, sum < 2^62 */
         int64_t n = a1 * b1 + a2 * b2;
-        uint64_t mag = abs64(n), q = mag / (uint64_t)d, r = mag % (uint64_t)d;
-        uint32_t qq = (uint32_t)(q + (2 * r >= (uint64_t)d));
+        uint32_t qq = udiv_rn_low32(abs64(n), (uint64_t)d);
         return n < 0 ? 0u - qq : qq;
     }
     u128 p1 = mul64(abs64(a1), abs64(b1)), p2 = mul64(abs64(a2), abs64(b2));
@@ -85,8 +130,7 @@ static uint32_t lin2_div_rn_mod32(int64_t a1, int64_t b1, int64_t a2, int64_t b2
     uint32_t q;
     if (mag.hi == 0 && mag.lo < ((uint64_t)1 << 62)) {
         /* fast path: every triangle that fits a 2048 px viewport lands here */
-        uint64_t qq = mag.lo / (uint64_t)d, r = mag.lo % (uint64_t)d;
-        q = (uint32_t)(qq + (2 * r >= (uint64_t)d));
+        q = udiv_rn_low32(mag.lo, (uint64_t)d);
     } else {
         q = div128_rn_low32(mag, (uint64_t)d);
     }

@@ -24,17 +24,29 @@ static int64_t ceil_div64(int64_t n, int64_t d)
     return (n % d > 0) ? q + 1 : q;
 }
 
-/* floor(n / d) for d > 0. */
-static int64_t floor_div64(int64_t n, int64_t d)
+/* ceil(n / d) and floor(n / d) in 32 bits, d > 0: one hardware divide on Cortex-M3/M4/M7 and
+ * RV32IM, a short libgcc call on Cortex-M0+, where a 64-bit division is a libgcc routine on
+ * every 32-bit target. */
+static int32_t ceil_div32(int32_t n, int32_t d)
 {
-    int64_t q = n / d;
-    return (n % d < 0) ? q - 1 : q;
+    int32_t q = n / d;
+    return (n - q * d > 0) ? q + 1 : q;
 }
 
-/* First pixel row whose centre (one * (j + 1/2), one = 2^sub_bits) is >= y. */
-static int32_t row_at_or_below(int32_t y, int32_t one)
+static int32_t floor_div32(int32_t n, int32_t d)
 {
-    return (int32_t)ceil_div64((int64_t)y - one / 2, one);
+    int32_t q = n / d;
+    return (n - q * d < 0) ? q - 1 : q;
+}
+
+/* First pixel row whose centre (one * (j + 1/2), one = 2^sub_bits) is >= y:
+ * ceil((y - one/2) / one) = floor((y - one/2 + one - 1) / one), a shift (arithmetic for
+ * negative values, as gcc and clang define >> on signed types), not a 64-bit division.
+ * |y| <= 2^20: no overflow in int32. */
+static int32_t row_at_or_below(int32_t y, int sub_bits)
+{
+    const int32_t one = (int32_t)1 << sub_bits;
+    return (y - one / 2 + one - 1) >> sub_bits;
 }
 
 /* Start the DDA of edge a->b (a->y < b->y) at row j, coordinates in 1/one px:
@@ -47,8 +59,11 @@ static void edge_start(qs_edge_dda *e, const qs_pt_q4 *a, const qs_pt_q4 *b, int
     int64_t yc = (int64_t)j * one + one / 2;
     int64_t den = dy * one;
     int64_t n = (int64_t)a->x_q4 * dy + (yc - a->y_q4) * dx - (one / 2) * dy;
-    int64_t px = ceil_div64(n, den);
-    int64_t step = floor_div64(dx * one, den);
+    /* den < 2^26 and |dx * one| < 2^26 (bounds above): the step always in 32 bits; N in 32
+     * bits when it fits (each of its two products is < 2^30 for an edge inside a 2048 px
+     * viewport, so nearly always), else in 64. Exact either way: the same integers. */
+    int64_t px = n >= INT32_MIN && n <= INT32_MAX ? ceil_div32((int32_t)n, (int32_t)den) : ceil_div64(n, den);
+    int64_t step = floor_div32((int32_t)(dx * one), (int32_t)den);
     e->px = (int32_t)px;
     e->err = (int32_t)(px * den - n);
     e->step_px = (int32_t)step;
@@ -86,7 +101,7 @@ qs_err qs_raster_setup_fine(qs_raster_tri *t, const qs_pt_q4 v[3], int sub_bits,
 {
     if (!t || !v || !clip) return QS_EINVAL;
     if (sub_bits < QS_SUBPIXEL_BITS || sub_bits > QS_SUBPIXEL_BITS + 1) return QS_EINVAL;
-    const int32_t one = (int32_t)1 << sub_bits, max = QS_COORD_MAX_Q4 << (sub_bits - QS_SUBPIXEL_BITS);
+    const int32_t max = QS_COORD_MAX_Q4 << (sub_bits - QS_SUBPIXEL_BITS);
     for (int k = 0; k < 3; k++)
         if (!coord_ok(&v[k], max)) return QS_ERANGE;
     if (clip->x0 < 0 || clip->y0 < 0 || clip->x1 > QS_FB_MAX_DIM || clip->y1 > QS_FB_MAX_DIM ||
@@ -113,9 +128,9 @@ qs_err qs_raster_setup_fine(qs_raster_tri *t, const qs_pt_q4 v[3], int sub_bits,
     t->det_q8 = qs_edge_q8(&t->v[0], &t->v[1], &t->v[2]);
     /* det > 0: v1 lies right of the long edge v0->v2 (y down), so that edge is the left one */
     t->long_edge_left = t->det_q8 > 0;
-    t->row0 = row_at_or_below(t->v[0].y_q4, one);
-    t->row1 = row_at_or_below(t->v[2].y_q4, one);
-    t->row_mid = row_at_or_below(t->v[1].y_q4, one);
+    t->row0 = row_at_or_below(t->v[0].y_q4, sub_bits);
+    t->row1 = row_at_or_below(t->v[2].y_q4, sub_bits);
+    t->row_mid = row_at_or_below(t->v[1].y_q4, sub_bits);
     if (t->row0 < clip->y0) t->row0 = clip->y0;
     if (t->row1 > clip->y1) t->row1 = clip->y1;
     t->empty = t->det_q8 == 0 || t->row0 >= t->row1 || clip->x0 >= clip->x1;

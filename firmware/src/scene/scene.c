@@ -155,7 +155,8 @@ static void material_with(qs_material *d, const qs_material *s, const uint8_t *r
 
 /* ---- vertex pass ------------------------------------------------------------------------- */
 
-static qs_err check_params(const qs_scene_params *sp, const qs_mesh *m, const void *scratch,
+/* The checks both calls make (O(1)): pointers, alignment, method, scratch size. */
+static qs_err check_common(const qs_scene_params *sp, const qs_mesh *m, const void *scratch,
                            size_t scratch_bytes)
 {
     if (!sp || !sp->cam || !sp->mv || !sp->light || !sp->mat || !m || !scratch) return QS_EINVAL;
@@ -163,56 +164,132 @@ static qs_err check_params(const qs_scene_params *sp, const qs_mesh *m, const vo
     if ((unsigned)sp->method >= QS_METHOD_COUNT || (unsigned)sp->cull > QS_CULL_FRONT) return QS_EINVAL;
     if (!qs_method_available(sp->method)) return QS_ENOTSUP;
     if ((size_t)m->n_vert * QS_SCENE_VTX_BYTES > scratch_bytes) return QS_ENOSPC;
-    return qs_mesh_check(m);
+    return QS_OK;
+}
+
+/* Eye position of vertex i: false if a coordinate leaves int32. pm = pos * scale < 2^31
+ * (qs_mesh_check); Q30 * Q16 products < 2^61, the sum of three < 2^63. */
+static inline bool eye_of(const qs_xform *x, const qs_mesh *m, uint32_t i, int32_t eye[3])
+{
+    const int16_t *p = &m->pos[3 * i];
+    int64_t pm[3];
+    for (int k = 0; k < 3; k++) pm[k] = (int64_t)p[k] * m->scale;
+    for (int r = 0; r < 3; r++) {
+        int64_t s = (int64_t)x->r[r][0] * pm[0] + (int64_t)x->r[r][1] * pm[1] + (int64_t)x->r[r][2] * pm[2];
+        int64_t v = ((s + ((int64_t)1 << 29)) >> 30) + x->t[r];
+        if (v > INT32_MAX || v < INT32_MIN) return false;
+        eye[r] = (int32_t)v;
+    }
+    return true;
+}
+
+/* true if no vertex of m can leave int32 in eye space under x: with M = max |pos| * scale
+ * (< 2^31), |eye_r| <= (sum_k |r_rk|) * M / 2^30 + 1 + |t_r| (the rounding adds at most 1).
+ * sum_k |r_rk| <= 3 * 2^31, so the product stays below 3 * 2^62 < 2^64. O(n_vert), a few
+ * instructions a vertex, instead of a second transform pass. */
+static bool eye_fits(const qs_xform *x, const qs_mesh *m)
+{
+    uint32_t maxabs = 0;
+    for (size_t i = 0; i < 3u * (size_t)m->n_vert; i++) {
+        int32_t v = m->pos[i];
+        uint32_t a = (uint32_t)(v < 0 ? -v : v);
+        if (a > maxabs) maxabs = a;
+    }
+    uint64_t mm = (uint64_t)maxabs * (uint32_t)m->scale; /* < 2^31 */
+    for (int r = 0; r < 3; r++) {
+        uint64_t b = 0;
+        for (int k = 0; k < 3; k++) b += x->r[r][k] < 0 ? 0u - (uint64_t)(int64_t)x->r[r][k] : (uint64_t)x->r[r][k];
+        uint64_t t = x->t[r] < 0 ? 0u - (uint64_t)(int64_t)x->t[r] : (uint64_t)x->t[r];
+        if (((b * mm) >> 30) + 1u + t > (uint64_t)INT32_MAX) return false;
+    }
+    return true;
+}
+
+/* Colour marker of a vertex no drawable triangle uses (no colour is above 255 << 8). */
+#define VTX_UNLIT 0xFFFFu
+
+/* true if draw_one rejects (a, b, c) by its winding: zero area, or culled. */
+static bool culled(const qs_scene_params *sp, int64_t det)
+{
+    if (det == 0) return true;
+    /* front faces (counter-clockwise in eye space) are clockwise on the y-down screen: det < 0 */
+    bool back = det > 0;
+    return (sp->cull == QS_CULL_BACK && back) || (sp->cull == QS_CULL_FRONT && !back);
+}
+
+static int64_t det_of(const scene_vtx *a, const scene_vtx *b, const scene_vtx *c)
+{
+    qs_pt_q4 p[3];
+    p[0].x_q4 = a->x_q4, p[0].y_q4 = a->y_q4;
+    p[1].x_q4 = b->x_q4, p[1].y_q4 = b->y_q4;
+    p[2].x_q4 = c->x_q4, p[2].y_q4 = c->y_q4;
+    return qs_edge_q8(&p[0], &p[1], &p[2]);
+}
+
+/* Mark (colour != VTX_UNLIT) the vertices of every triangle qs_scene_draw may read the colour
+ * of: not wholly outside one plane, and clipped or not culled (the same outcodes, positions,
+ * winding and cull rule as draw). Gouraud lights only those: on a closed mesh about half the
+ * vertices face away. O(n_tri). */
+static void mark_used(const qs_scene_params *sp, const qs_mesh *m, scene_vtx *vc)
+{
+    for (uint32_t t = 0; t < m->n_tri; t++) {
+        scene_vtx *a = &vc[m->idx[3 * t]], *b = &vc[m->idx[3 * t + 1]], *c = &vc[m->idx[3 * t + 2]];
+        if (a->out & b->out & c->out) continue;
+        if (!(a->out | b->out | c->out) && culled(sp, det_of(a, b, c))) continue;
+        a->rgb_q8[0] = b->rgb_q8[0] = c->rgb_q8[0] = 0;
+    }
 }
 
 qs_err qs_scene_prepare(const qs_scene_params *sp, const qs_mesh *m, void *scratch,
                         size_t scratch_bytes)
 {
-    qs_err e = check_params(sp, m, scratch, scratch_bytes);
+    qs_err e = check_common(sp, m, scratch, scratch_bytes);
+    if (e == QS_OK) e = qs_mesh_check(m);
     if (e != QS_OK) return e;
     const qs_xform *x = sp->mv;
     /* a lit colour per vertex, or the base colour (with the normal, always kept) for flat and
      * the methods that light the triangle themselves (Phong family, G4, G5) */
     bool base = qs_method_needs_normals(sp->method) || sp->method == QS_METHOD_FLAT;
     scene_vtx *out = (scene_vtx *)scratch;
-    /* first pass only checks the eye range, so an error leaves the scratch untouched */
-    for (int pass = 0; pass < 2; pass++) {
-        for (uint32_t i = 0; i < m->n_vert; i++) {
-            const int16_t *p = &m->pos[3 * i];
-            int64_t pm[3];
-            for (int k = 0; k < 3; k++) pm[k] = (int64_t)p[k] * m->scale; /* < 2^31: mesh_check */
-            int32_t eye[3];
-            for (int r = 0; r < 3; r++) {
-                /* Q30 * Q16 products < 2^61, sum of three < 2^63 */
-                int64_t s = (int64_t)x->r[r][0] * pm[0] + (int64_t)x->r[r][1] * pm[1] +
-                            (int64_t)x->r[r][2] * pm[2];
-                int64_t v = ((s + ((int64_t)1 << 29)) >> 30) + x->t[r];
-                if (v > INT32_MAX || v < INT32_MIN) return QS_ERANGE;
-                eye[r] = (int32_t)v;
-            }
-            if (pass == 0) continue;
-            scene_vtx *o = &out[i];
-            const q1_14_t *n = &m->nrm[3 * i];
-            for (int r = 0; r < 3; r++) {
-                o->eye[r] = eye[r];
-                /* Q30 * Q14 = Q44, |R n| <= |n| < 2^15.8 -> Q29 < 2^31 */
-                int64_t s = (int64_t)x->r[r][0] * n[0] + (int64_t)x->r[r][1] * n[1] +
-                            (int64_t)x->r[r][2] * n[2];
-                o->n_q29[r] = (int32_t)((s + (1 << 14)) >> 15);
-            }
-            o->out = outcode(sp->cam, o->eye);
-            if (o->out == 0) project(sp->cam, o);
-            qs_material mv;
-            material_with(&mv, sp->mat, m->rgb ? &m->rgb[3 * i] : 0);
-            if (base) { /* base colour: flat lights per triangle, the others as they need */
-                for (int k = 0; k < 3; k++) o->rgb_q8[k] = (uint16_t)(mv.rgb[k] << 8);
-            } else {
-                uint32_t lit[3]; /* <= 255 << 16: rn to Q8.8 stays <= 255 << 8 */
-                qs_light_normal(sp->light, &mv, o->n_q29[0], o->n_q29[1], o->n_q29[2], lit);
-                for (int k = 0; k < 3; k++) o->rgb_q8[k] = (uint16_t)((lit[k] + 128u) >> 8);
-            }
+    int32_t eye[3];
+    /* an error leaves the scratch untouched: check every vertex first unless a bound proves
+     * that none can leave int32 (the usual case: one transform pass) */
+    if (!eye_fits(x, m))
+        for (uint32_t i = 0; i < m->n_vert; i++)
+            if (!eye_of(x, m, i, eye)) return QS_ERANGE;
+    for (uint32_t i = 0; i < m->n_vert; i++) {
+        scene_vtx *o = &out[i];
+        (void)eye_of(x, m, i, eye); /* cannot fail now */
+        const q1_14_t *n = &m->nrm[3 * i];
+        for (int r = 0; r < 3; r++) {
+            o->eye[r] = eye[r];
+            /* Q30 * Q14 = Q44, |R n| <= |n| < 2^15.8 -> Q29 < 2^31 */
+            int64_t s = (int64_t)x->r[r][0] * n[0] + (int64_t)x->r[r][1] * n[1] +
+                        (int64_t)x->r[r][2] * n[2];
+            o->n_q29[r] = (int32_t)((s + (1 << 14)) >> 15);
         }
+        o->out = outcode(sp->cam, o->eye);
+        if (o->out == 0) project(sp->cam, o);
+        if (base) { /* base colour: flat lights per triangle, the others as they need */
+            const uint8_t *rgb = m->rgb ? &m->rgb[3 * i] : sp->mat->rgb;
+            for (int k = 0; k < 3; k++) o->rgb_q8[k] = (uint16_t)(rgb[k] << 8);
+        } else {
+            o->rgb_q8[0] = VTX_UNLIT;
+        }
+    }
+    if (base) return QS_OK;
+    mark_used(sp, m, out);
+    for (uint32_t i = 0; i < m->n_vert; i++) {
+        scene_vtx *o = &out[i];
+        if (o->rgb_q8[0] == VTX_UNLIT) { /* never read by qs_scene_draw: a defined value */
+            o->rgb_q8[0] = o->rgb_q8[1] = o->rgb_q8[2] = 0;
+            continue;
+        }
+        qs_material mv;
+        material_with(&mv, sp->mat, m->rgb ? &m->rgb[3 * i] : 0);
+        uint32_t lit[3]; /* <= 255 << 16: rn to Q8.8 stays <= 255 << 8 */
+        qs_light_normal(sp->light, &mv, o->n_q29[0], o->n_q29[1], o->n_q29[2], lit);
+        for (int k = 0; k < 3; k++) o->rgb_q8[k] = (uint16_t)((lit[k] + 128u) >> 8);
     }
     return QS_OK;
 }
@@ -323,58 +400,132 @@ static void flat_colour(const qs_scene_params *sp, qs_vtx v[3])
         for (int k = 0; k < 3; k++) v[i].rgb_q16[k] = c[k];
 }
 
+/* The band a draw writes: rows [y0, y1) of a w px wide frame. */
+typedef struct { int32_t y0, y1, w; } band_rows;
+
+/* true if the rasterizer would find nothing of (a, b, c) in the band, decided on the
+ * projected vertices before any setup: rows exactly as qs_raster_setup (the first row whose
+ * centre is at or below y is ceil((y - 8) / 16) = (y + 7) >> 4; a triangle covers rows
+ * [row(y_min), row(y_max)) clipped to the band), columns conservatively (a covered pixel's
+ * centre lies within [x_min, x_max]). |x_q4|, |y_q4| < 2^19 inside the guard band. */
+static inline __attribute__((always_inline)) bool misses_band(const band_rows *bd, const scene_vtx *a,
+                                                             const scene_vtx *b, const scene_vtx *c)
+{
+    int32_t y_lo = a->y_q4, y_hi = a->y_q4;
+    if (b->y_q4 < y_lo) y_lo = b->y_q4;
+    if (b->y_q4 > y_hi) y_hi = b->y_q4;
+    if (c->y_q4 < y_lo) y_lo = c->y_q4;
+    if (c->y_q4 > y_hi) y_hi = c->y_q4;
+    int32_t r0 = (y_lo + 7) >> 4, r1 = (y_hi + 7) >> 4;
+    if (r0 < bd->y0) r0 = bd->y0;
+    if (r1 > bd->y1) r1 = bd->y1;
+    if (r0 >= r1) return true;
+    int32_t x_lo = a->x_q4, x_hi = a->x_q4;
+    if (b->x_q4 < x_lo) x_lo = b->x_q4;
+    if (b->x_q4 > x_hi) x_hi = b->x_q4;
+    if (c->x_q4 < x_lo) x_lo = c->x_q4;
+    if (c->x_q4 > x_hi) x_hi = c->x_q4;
+    return x_hi < 8 || ((x_lo + 7) >> 4) >= bd->w; /* no pixel centre of [0, w) in range */
+}
+
+/* One triangle of projected vertices that has a row in the band (misses_band false): winding
+ * and cull, then the draw. */
 static void draw_one(const qs_target *tg, const qs_scene_params *sp, const scene_vtx *a,
                      const scene_vtx *b, const scene_vtx *c, qs_scene_stats *st)
 {
-    qs_vtx v[3];
-    to_vtx(a, &v[0]), to_vtx(b, &v[1]), to_vtx(c, &v[2]);
-    int64_t det = qs_edge_q8(&v[0].p, &v[1].p, &v[2].p);
+    int64_t det = det_of(a, b, c);
     if (det == 0) return;
-    /* front faces (counter-clockwise in eye space) are clockwise on the y-down screen: det < 0 */
-    bool back = det > 0;
-    if ((sp->cull == QS_CULL_BACK && back) || (sp->cull == QS_CULL_FRONT && !back)) {
+    if (culled(sp, det)) {
         st->tris_culled++;
         return;
     }
+    qs_vtx v[3];
+    to_vtx(a, &v[0]), to_vtx(b, &v[1]), to_vtx(c, &v[2]);
     if (sp->method == QS_METHOD_FLAT) flat_colour(sp, v);
     if (qs_draw_vtx(tg, sp->method, sp->light, sp->mat, v) == QS_OK) st->tris_drawn++;
+}
+
+/* A triangle crossing a clip plane: clipped into a fan, each piece band-tested and drawn. Out
+ * of line: its polygons (2 x 9 vertices) stay off the per-triangle loop's stack frame. */
+static __attribute__((noinline)) void draw_clipped(const qs_target *tg, const qs_scene_params *sp,
+                                                  const band_rows *bd, const scene_vtx *a,
+                                                  const scene_vtx *b, const scene_vtx *c,
+                                                  uint32_t any, qs_scene_stats *st)
+{
+    st->tris_clipped++;
+    scene_vtx poly[QS_CLIP_MAX_VERTS];
+    copy_vtx(&poly[0], a), copy_vtx(&poly[1], b), copy_vtx(&poly[2], c);
+    int n = clip_poly(sp->cam, any, poly, 3);
+    for (int i = 1; i + 1 < n; i++) {
+        if (misses_band(bd, &poly[0], &poly[i], &poly[i + 1])) st->tris_outside++;
+        else draw_one(tg, sp, &poly[0], &poly[i], &poly[i + 1], st);
+    }
 }
 
 qs_err qs_scene_draw(const qs_target *tg, const qs_scene_params *sp, const qs_mesh *m,
                      const void *scratch, size_t scratch_bytes, qs_scene_stats *stats)
 {
-    qs_err e = check_params(sp, m, scratch, scratch_bytes);
+    /* qs_scene_prepare checked the whole mesh; here only what the draw itself reads: the
+     * index array (each index is bounds-checked as it is read, below), never pos or nrm */
+    qs_err e = check_common(sp, m, scratch, scratch_bytes);
     if (e != QS_OK) return e;
+    if ((m->n_tri != 0u && !m->idx) || ((uintptr_t)m->idx & 1u)) return QS_EINVAL;
     if (!tg || !tg->fb || !tg->fb->pixels) return QS_EINVAL;
     if (tg->fb->width_px != sp->cam->width_px || tg->fb->height_px != sp->cam->height_px)
         return QS_EINVAL;
     qs_scene_stats local;
     local.tris_in = local.tris_culled = local.tris_clipped = local.tris_outside = local.tris_drawn = 0;
     qs_scene_stats *st = stats ? stats : &local;
+    band_rows bd;
+    bd.y0 = tg->fb->band_y0;
+    bd.y1 = (int32_t)tg->fb->band_y0 + tg->fb->band_rows;
+    bd.w = tg->fb->width_px;
     const scene_vtx *vc = (const scene_vtx *)scratch;
-    for (uint32_t t = 0; t < m->n_tri; t++) {
-        const scene_vtx *a = &vc[m->idx[3 * t]], *b = &vc[m->idx[3 * t + 1]], *c = &vc[m->idx[3 * t + 2]];
-        st->tris_in++;
-        if (a->out & b->out & c->out) { /* all outside one plane */
-            st->tris_outside++;
-            continue;
+    const uint16_t *idx = m->idx;
+    const uint32_t nv = m->n_vert, nt = m->n_tri;
+    /* the loop every triangle takes in every band, kept short: the visited and outside counts
+     * in locals (added to st at the end), the band test inline, the rest out of line */
+    uint32_t n_in = 0, n_out = 0;
+    qs_err e2 = QS_OK;
+    for (uint32_t t = 0; t < nt; t++, idx += 3) {
+        uint32_t ia = idx[0], ib = idx[1], ic = idx[2];
+        /* a mesh changed since qs_scene_prepare (a contract breach): refused, never read
+         * outside the scratch; triangles before it may have been drawn */
+        if (ia >= nv || ib >= nv || ic >= nv) {
+            e2 = QS_ERANGE;
+            break;
         }
+        const scene_vtx *a = &vc[ia], *b = &vc[ib], *c = &vc[ic];
+        n_in++;
         uint32_t any = a->out | b->out | c->out;
         if (!any) {
-            draw_one(tg, sp, a, b, c, st);
+            if (misses_band(&bd, a, b, c)) n_out++;
+            else draw_one(tg, sp, a, b, c, st);
             continue;
         }
-        st->tris_clipped++;
-        scene_vtx poly[QS_CLIP_MAX_VERTS];
-        copy_vtx(&poly[0], a), copy_vtx(&poly[1], b), copy_vtx(&poly[2], c);
-        int n = clip_poly(sp->cam, any, poly, 3);
-        for (int i = 1; i + 1 < n; i++) draw_one(tg, sp, &poly[0], &poly[i], &poly[i + 1], st);
+        if (a->out & b->out & c->out) { /* all outside one plane */
+            n_out++;
+            continue;
+        }
+        draw_clipped(tg, sp, &bd, a, b, c, any, st);
     }
-    return QS_OK;
+    st->tris_in += n_in;
+    st->tris_outside += n_out;
+    return e2;
 }
+
+/* Word stores (two pixels each, four words a step): ~0.6 instructions a pixel on Cortex-M4
+ * against 4.6 for 16-bit stores. zbuf is 2-byte aligned (uint16_t); a leading pixel aligns it
+ * to 4. may_alias: the uint16_t objects written through a uint32_t lvalue. */
+typedef uint32_t __attribute__((may_alias)) zbuf_word;
 
 QS_NO_LIBC_IDIOMS void qs_zbuf_clear(uint16_t *zbuf, size_t n_px)
 {
-    if (!zbuf) return;
-    for (size_t i = 0; i < n_px; i++) zbuf[i] = 0;
+    if (!zbuf || n_px == 0) return;
+    if ((uintptr_t)zbuf & 2u) *zbuf++ = 0, n_px--;
+    zbuf_word *w = (zbuf_word *)(void *)zbuf;
+    size_t nw = n_px / 2, k = 0;
+    for (; k + 4 <= nw; k += 4) w[k] = 0, w[k + 1] = 0, w[k + 2] = 0, w[k + 3] = 0;
+    for (; k < nw; k++) w[k] = 0;
+    if (n_px & 1u) zbuf[n_px - 1] = 0;
 }

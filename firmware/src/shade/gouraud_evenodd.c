@@ -42,7 +42,7 @@ static const int frac565[3] = {11, 10, 11}; /* R 5.11, G 6.10, B 5.11 */
 
 typedef struct {
     qs_incr_st g;   /* planes (and gouraud-incr's span for GRAY8 and dither) */
-    uint32_t d2[3]; /* packed two-pixel field step per channel: step * 0x10001 (mod 2^32) */
+    uint32_t d2[3]; /* packed two-pixel field step per channel (eo_lane_step) */
 } eo_st;
 
 /* both chains of the three channels, (odd << 16) | even */
@@ -61,10 +61,29 @@ QS_INLINE void eo_colour565(void *run, uint32_t c[6])
     /* integer parts: R at field bits 11..15, G 10..15 (to 5..10), B 11..15 (to 0..4) */
     c[0] = (u->r & 0xF800F800u) | ((u->g >> 5) & 0x07E007E0u) | ((u->b >> 11) & 0x001F001Fu);
 }
+/* Two fields a step. Portable: one 32-bit add per channel, exact because no field wraps (the
+ * bounds above), so no carry or borrow crosses from the even field into the odd one and the
+ * packed step f * 0x10001 adds f to both. Cortex-M4/M7 (ARMv7E-M, __ARM_FEATURE_SIMD32): UADD16
+ * adds the two 16-bit lanes separately (modulo 2^16 each, nothing crosses), with the lane step
+ * (f mod 2^16) in both halves (eo_lane_step); where no field wraps, lane sums and the 32-bit
+ * sum are the same bits, so both variants give identical pixels (the firmware checksum test
+ * compares the M4/M7 images with the host's). Measured on M4 (docs/firmware-targets.md): no
+ * faster, 0.25 % more instructions a frame; -DQS_EO_PORTABLE selects the 32-bit add. */
+#if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32 && !defined(QS_EO_PORTABLE)
+#define EO_SIMD 1
+QS_INLINE uint32_t eo_add2(uint32_t a, uint32_t b) { return __builtin_arm_uadd16(a, b); }
+QS_INLINE uint32_t eo_lane_step(int32_t f) { return ((uint32_t)f & 0xFFFFu) * 0x10001u; }
+#else
+#define EO_SIMD 0
+QS_INLINE uint32_t eo_add2(uint32_t a, uint32_t b) { return a + b; }
+/* the borrow of a negative step lands in the odd field exactly as -f (mod 2^32) */
+QS_INLINE uint32_t eo_lane_step(int32_t f) { return (uint32_t)f * 0x10001u; }
+#endif
+
 QS_INLINE void eo_advance(void *run)
 {
     eo_run *u = run;
-    u->r += u->dr, u->g += u->dg, u->b += u->db;
+    u->r = eo_add2(u->r, u->dr), u->g = eo_add2(u->g, u->dg), u->b = eo_add2(u->b, u->db);
 }
 
 QS_INLINE uint32_t eo_field(uint32_t v, int k, bool rgb565)
@@ -129,8 +148,7 @@ void qs_shade_gouraud_evenodd(const qs_tri_job *job, const uint32_t rgb_q16[3][3
         uint32_t d = 2u * e.g.pl[k].dx;
         int32_t f = cls == QS_ONLY_888 ? qs_u2s(d + 128u) >> 8
                                        : qs_field565_step(qs_u2s(d), QS_F565_K(k), frac565[k]);
-        e.d2[k] = (uint32_t)f * 0x10001u; /* both fields; the borrow of a negative step lands
-                                             in the odd field exactly as -f (mod 2^32) */
+        e.d2[k] = eo_lane_step(f); /* both fields */
     }
     qs_raster_walk(job->t, cls == QS_ONLY_888 ? eo_span888 : eo_span565, &e);
 }

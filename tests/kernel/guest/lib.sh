@@ -36,7 +36,7 @@ kt_run_case() {
   _out=/tmp/case.$_name.out
   _t0=$(cut -d' ' -f1 /proc/uptime)
   # live on the console (a hang still shows how far it got), and kept to count the results
-  { timeout ${KT_CASE_TIMEOUT:-60} sh "$_script" 2>&1; echo $? >/tmp/case.rc; } | tee $_out
+  { timeout ${KT_CASE_TIMEOUT:-150} sh "$_script" 2>&1; echo $? >/tmp/case.rc; } | tee $_out
   _rc=$(cat /tmp/case.rc)
   _p=$(grep -c '^kt: PASS ' $_out); _f=$(grep -c '^kt: FAIL ' $_out)
   if [ $_rc -ne 0 ] && [ $_f -eq 0 ]; then

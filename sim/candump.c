@@ -1,0 +1,516 @@
+/* sim/candump.c - candump log parser/formatter, protocol printer and the simulated CAN node
+ * (candump.h). */
+#include "candump.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "qshade/mesh.h"
+#include "qshade/scene.h"
+
+static int fail(char *err, size_t errlen, const char *msg)
+{
+    if (err && errlen) snprintf(err, errlen, "%s", msg);
+    return -1;
+}
+
+static int hexval(char c)
+{
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+}
+
+/* hex pairs with optional '.' separators, at most max bytes; -1 on a bad digit or too many */
+static int parse_bytes(const char *p, const char *end, uint8_t *out, size_t max, size_t *n, const char **stop)
+{
+    *n = 0;
+    while (p < end) {
+        if (*p == '.') { p++; continue; }
+        if (*p == '_') break; /* len8_dlc suffix */
+        int h = hexval(*p);
+        if (h < 0) return -1;
+        if (p + 1 >= end || p[1] == '.' || p[1] == '_') return -2; /* odd number of digits */
+        if (hexval(p[1]) < 0) return -1;
+        if (*n >= max) return -3;
+        out[(*n)++] = (uint8_t)(h << 4 | hexval(p[1]));
+        p += 2;
+    }
+    *stop = p;
+    return 0;
+}
+
+static int parse_frame(const char *p, const char *end, qsim_candump_rec *r, char *err, size_t errlen)
+{
+    const char *hash = memchr(p, '#', (size_t)(end - p));
+    if (!hash) return fail(err, errlen, "no '#' in the frame (want ID#DATA or ID##FLAGS DATA)");
+    size_t idlen = (size_t)(hash - p);
+    if (idlen != 3 && idlen != 8) return fail(err, errlen, "CAN ID must have 3 (11-bit) or 8 (29-bit) hex digits");
+    uint32_t id = 0;
+    for (size_t i = 0; i < idlen; i++) {
+        int h = hexval(p[i]);
+        if (h < 0) return fail(err, errlen, "bad hex digit in the CAN ID");
+        id = id << 4 | (uint32_t)h;
+    }
+    if (idlen == 3) {
+        if (id > 0x7FF) return fail(err, errlen, "11-bit CAN ID beyond 7FF");
+    } else {
+        if (id > 0x3FFFFFFFu) return fail(err, errlen, "29-bit CAN ID beyond 1FFFFFFF (plus the error flag 20000000)");
+        if (id & 0x20000000u) {
+            r->f.flags |= QS_CAN_FLAG_ERR;
+            id &= 0x1FFFFFFFu;
+        } else {
+            r->f.flags |= QS_CAN_FLAG_EXT;
+        }
+    }
+    r->f.id = id;
+    const char *d = hash + 1;
+    size_t n = 0;
+    const char *stop = end;
+    int rc;
+    if (d < end && *d == '#') { /* CAN FD */
+        if (r->f.flags & QS_CAN_FLAG_ERR) return fail(err, errlen, "an error frame cannot be CAN FD");
+        d++;
+        int fl = d < end ? hexval(*d) : -1;
+        if (fl < 0) return fail(err, errlen, "CAN FD frame without its flags digit (ID##F DATA)");
+        d++;
+        r->f.flags |= QS_CAN_FLAG_FD;
+        if (fl & 1) r->f.flags |= QS_CAN_FLAG_BRS;
+        rc = parse_bytes(d, end, r->f.data, 64, &n, &stop);
+        if (rc == 0 && stop != end) return fail(err, errlen, "'_' DLC suffix in a CAN FD frame");
+        if (rc == -3) return fail(err, errlen, "more than 64 data bytes");
+        if (rc == 0 && qs_can_fd_len(n) != n) return fail(err, errlen, "not a CAN FD length (0..8, 12, 16, 20, 24, 32, 48, 64)");
+    } else if (d < end && (*d == 'R' || *d == 'r')) {
+        r->rtr = true;
+        if (d + 1 < end) {
+            int l = hexval(d[1]);
+            if (l < 0 || l > 8 || d + 2 != end) return fail(err, errlen, "bad remote frame (want ID#R or ID#R0..8)");
+            r->f.len = (uint8_t)l;
+        }
+        return 1;
+    } else {
+        rc = parse_bytes(d, end, r->f.data, 8, &n, &stop);
+        if (rc == -3) return fail(err, errlen, "more than 8 data bytes in a classic frame (CAN FD is ID##F DATA)");
+        if (rc == 0 && stop != end) { /* _D: DLC 9..F of an 8-byte frame */
+            if (n != 8 || stop + 2 != end || hexval(stop[1]) < 9) return fail(err, errlen, "bad '_' DLC suffix (only 8-byte frames, 9..F)");
+        }
+    }
+    if (rc == -1) return fail(err, errlen, "bad hex digit in the data");
+    if (rc == -2) return fail(err, errlen, "odd number of hex digits in the data");
+    if ((r->f.flags & QS_CAN_FLAG_ERR) && n != 8) return fail(err, errlen, "an error frame has 8 data bytes");
+    r->f.len = (uint8_t)n;
+    return 1;
+}
+
+int qsim_candump_parse_line(const char *line, size_t len, qsim_candump_rec *rec, char *err, size_t errlen)
+{
+    if (!line || !rec) return fail(err, errlen, "bad arguments");
+    memset(rec, 0, sizeof *rec);
+    while (len && (line[len - 1] == '\n' || line[len - 1] == '\r')) len--;
+    if (len > QSIM_CANDUMP_MAX_LINE) return fail(err, errlen, "line too long");
+    if (memchr(line, '\0', len)) return fail(err, errlen, "NUL byte in the line");
+    /* split into at most 4 tokens */
+    const char *tok[5], *tend[5];
+    int nt = 0;
+    const char *p = line, *end = line + len;
+    while (p < end) {
+        while (p < end && (*p == ' ' || *p == '\t')) p++;
+        if (p >= end) break;
+        if (nt == 0 && *p == '#') return 0; /* comment */
+        if (nt == 5) return fail(err, errlen, "too many fields (want (TIME) IFACE FRAME)");
+        tok[nt] = p;
+        while (p < end && *p != ' ' && *p != '\t') p++;
+        tend[nt++] = p;
+    }
+    if (nt == 0) return 0;
+    int i = 0;
+    if (*tok[0] == '(') {
+        const char *q = tok[0] + 1, *e = tend[0];
+        if (e - q < 2 || e[-1] != ')') return fail(err, errlen, "bad timestamp (want (SECONDS.FRACTION))");
+        e--;
+        uint64_t sec = 0, us = 0;
+        int nd = 0, fd = 0;
+        for (; q < e && *q != '.'; q++, nd++) {
+            if (*q < '0' || *q > '9' || nd >= 12) return fail(err, errlen, "bad timestamp seconds");
+            sec = sec * 10 + (uint64_t)(*q - '0');
+        }
+        if (!nd) return fail(err, errlen, "bad timestamp seconds");
+        if (q < e) {
+            q++;
+            for (; q < e; q++, fd++) {
+                if (*q < '0' || *q > '9' || fd >= 9) return fail(err, errlen, "bad timestamp fraction");
+                if (fd < 6) us = us * 10 + (uint64_t)(*q - '0');
+            }
+            for (int k = fd; k < 6; k++) us *= 10;
+        }
+        rec->has_ts = true;
+        rec->t_us = sec * 1000000u + us;
+        i = 1;
+    }
+    int left = nt - i;
+    /* trailing direction marker of candump -x logs: R (received) or T (sent) */
+    if (left >= 2 && tend[nt - 1] - tok[nt - 1] == 1 && (*tok[nt - 1] == 'R' || *tok[nt - 1] == 'T')) left--;
+    if (left == 2) {
+        size_t il = (size_t)(tend[i] - tok[i]);
+        if (il > 16 || memchr(tok[i], '#', il)) return fail(err, errlen, "bad interface name");
+        memcpy(rec->ifname, tok[i], il);
+        rec->ifname[il] = '\0';
+        i++;
+    } else if (left != 1) {
+        return fail(err, errlen, left ? "too many fields (want (TIME) IFACE FRAME)" : "no frame after the timestamp");
+    }
+    return parse_frame(tok[i], tend[i], rec, err, errlen);
+}
+
+int qsim_candump_format(const qsim_candump_rec *r, char *buf, size_t cap)
+{
+    if (!r || !buf) return -1;
+    size_t n = 0;
+    int w;
+#define PUT(...) do { w = snprintf(buf + n, cap - n, __VA_ARGS__); if (w < 0 || (size_t)w >= cap - n) return -1; n += (size_t)w; } while (0)
+    if (!cap) return -1;
+    buf[0] = '\0';
+    if (r->has_ts) PUT("(%llu.%06llu) ", (unsigned long long)(r->t_us / 1000000u), (unsigned long long)(r->t_us % 1000000u));
+    if (r->ifname[0]) PUT("%s ", r->ifname);
+    if (r->f.flags & QS_CAN_FLAG_ERR) PUT("%08X#", (unsigned)(r->f.id | 0x20000000u));
+    else if (r->f.flags & QS_CAN_FLAG_EXT) PUT("%08X#", (unsigned)r->f.id);
+    else PUT("%03X#", (unsigned)r->f.id);
+    if (r->rtr) {
+        PUT("R");
+        if (r->f.len) PUT("%u", r->f.len);
+        return (int)n;
+    }
+    if (r->f.flags & QS_CAN_FLAG_FD) PUT("#%X", 4u | ((r->f.flags & QS_CAN_FLAG_BRS) ? 1u : 0u));
+    for (unsigned k = 0; k < r->f.len && k < 64; k++) PUT("%02X", r->f.data[k]);
+#undef PUT
+    return (int)n;
+}
+
+/* ---- protocol printer ------------------------------------------------------------------ */
+static double q4(int32_t v) { return v / 16.0; }
+static double q16(int32_t v) { return v / 65536.0; }
+
+static void print_req(FILE *out, const qs_proto_req *q)
+{
+    const qs_cmd *c = &q->u.cmd;
+    switch (q->type) {
+    case QS_PROTO_VIEWPORT: fprintf(out, " %ux%u", c->u.viewport.w, c->u.viewport.h); break;
+    case QS_PROTO_FORMAT: fprintf(out, " %u", (unsigned)c->u.format); break;
+    case QS_PROTO_CLEAR: case QS_PROTO_COLOR: fprintf(out, " %u %u %u", c->u.rgb[0], c->u.rgb[1], c->u.rgb[2]); break;
+    case QS_PROTO_METHOD: fprintf(out, " %s", qs_method_name(c->u.method)); break;
+    case QS_PROTO_LIGHT: case QS_PROTO_VIEW:
+        fprintf(out, " %.4f %.4f %.4f", q16(c->u.dir[0]), q16(c->u.dir[1]), q16(c->u.dir[2]));
+        break;
+    case QS_PROTO_MATERIAL:
+        fprintf(out, " ka %.4f kd %.4f ks %.4f n %u", q16(c->u.material.ka), q16(c->u.material.kd),
+                q16(c->u.material.ks), (unsigned)c->u.material.n);
+        break;
+    case QS_PROTO_TRI:
+        for (int k = 0; k < 3; k++)
+            fprintf(out, " (%.4g,%.4g %u,%u,%u)", q4(c->u.tri[k].p.x_q4), q4(c->u.tri[k].p.y_q4), c->u.tri[k].rgb[0],
+                    c->u.tri[k].rgb[1], c->u.tri[k].rgb[2]);
+        break;
+    case QS_PROTO_PTRI:
+        for (int k = 0; k < 3; k++)
+            fprintf(out, " (%.4g,%.4g n %d,%d,%d)", q4(c->u.ptri[k].p.x_q4), q4(c->u.ptri[k].p.y_q4), c->u.ptri[k].n[0],
+                    c->u.ptri[k].n[1], c->u.ptri[k].n[2]);
+        break;
+    case QS_PROTO_MESH_BEGIN:
+        fprintf(out, " slot %u size %u crc %08x", q->u.begin.slot, (unsigned)q->u.begin.size, (unsigned)q->u.begin.crc);
+        break;
+    case QS_PROTO_MESH_DATA:
+        fprintf(out, " slot %u offset %u bytes %u", q->u.data.slot, (unsigned)q->u.data.offset, q->u.data.n);
+        break;
+    case QS_PROTO_MESH_COMMIT: fprintf(out, " slot %u", q->u.slot); break;
+    case QS_PROTO_MESH_DRAW:
+        fprintf(out, " slot %u cull %u flags %u t %.3f %.3f %.3f near %.3f far %.3f", q->u.draw.slot, q->u.draw.cull,
+                q->u.draw.flags, q16(q->u.draw.mv.t[0]), q16(q->u.draw.mv.t[1]), q16(q->u.draw.mv.t[2]),
+                q16(q->u.draw.near_q16), q16(q->u.draw.far_q16));
+        break;
+    case QS_PROTO_STATS: case QS_PROTO_RESET: fprintf(out, " flags %u", q->u.flags); break;
+    default: break;
+    }
+}
+
+static void print_reply(FILE *out, const qs_proto_reply *r)
+{
+    switch (r->type) {
+    case QS_PROTO_ACK: fprintf(out, " first_seq 0x%02x records %u", r->u.ack.first_seq, r->u.ack.n_records); break;
+    case QS_PROTO_ERROR:
+        fprintf(out, " seq 0x%02x index %u type %s err %s reason %s next_seq 0x%02x", r->u.error.seq, r->u.error.index,
+                r->u.error.type ? qs_proto_type_name(r->u.error.type) : "-", qs_err_name((qs_err)r->u.error.err),
+                qs_proto_reason_name(r->u.error.reason), r->u.error.next_seq);
+        break;
+    case QS_PROTO_STATS_REPLY: {
+        const qs_proto_stats *s = &r->u.stats;
+        fprintf(out, " frames %u tris %u ok %u bad %u transport %u dropped %u render_us last %u max %u total %u",
+                (unsigned)s->frames, (unsigned)s->tris, (unsigned)s->msgs_ok, (unsigned)s->msgs_bad,
+                (unsigned)s->transport_errors, (unsigned)s->replies_dropped, (unsigned)s->render_us_last,
+                (unsigned)s->render_us_max, (unsigned)s->render_us_total);
+        break;
+    }
+    default: break;
+    }
+}
+
+int qsim_proto_print(FILE *out, const char *indent, const uint8_t *msg, size_t len, bool reply)
+{
+    if (!indent) indent = "";
+    qs_proto_reader rd;
+    uint8_t reason = 0;
+    if (qs_proto_reader_init(&rd, msg, len, &reason) != QS_OK) {
+        fprintf(out, "%sbad message (%zu bytes): %s\n", indent, len, qs_proto_reason_name(reason));
+        return -1;
+    }
+    for (;;) {
+        qs_proto_rec rec;
+        bool got = false;
+        if (qs_proto_read(&rd, &rec, &got) != QS_OK) {
+            fprintf(out, "%srecord cut off by the end of the message\n", indent);
+            return -1;
+        }
+        if (!got) return 0;
+        fprintf(out, "%s%s seq 0x%02x len %u", indent, qs_proto_type_name(rec.type), rec.seq, rec.len);
+        if (reply) {
+            qs_proto_reply r;
+            if (qs_proto_decode_reply(&rec, &r) == QS_OK) print_reply(out, &r);
+            else fprintf(out, " (not a valid reply record)");
+        } else {
+            qs_proto_req q;
+            uint8_t why = 0;
+            if (qs_proto_decode_req(&rec, &q, &why) == QS_OK) print_req(out, &q);
+            else fprintf(out, " (refused: %s)", qs_proto_reason_name(why));
+        }
+        fputc('\n', out);
+    }
+}
+
+/* ---- simulated node ---------------------------------------------------------------------- */
+#define SIM_FRAME_BYTES ((size_t)QS_FB_MAX_DIM * QS_FB_MAX_DIM * 3u)
+#define SIM_MAX_VERT 65536u
+
+static qs_err sim_send(void *ctx, const qs_can_frame *f)
+{
+    qsim_can_node *n = ctx;
+    n->tx_frames++;
+    if (n->cfg.tx) n->cfg.tx(n->cfg.tx_user, f);
+    return QS_OK;
+}
+static qs_err sim_recv(void *ctx, qs_can_frame *f, bool *got)
+{
+    (void)ctx, (void)f;
+    *got = false;
+    return QS_OK;
+}
+static uint64_t sim_now(void *ctx) { return ((qsim_can_node *)ctx)->now_us; }
+static void sim_delay(void *ctx, uint32_t us) { ((qsim_can_node *)ctx)->now_us += us; }
+static qs_err sim_present(void *user, const qs_fb *fb)
+{
+    qsim_can_node *n = user;
+    n->presents++;
+    return n->cfg.present ? n->cfg.present(n->cfg.present_user, fb) : QS_OK;
+}
+
+void qsim_can_node_free(qsim_can_node *n)
+{
+    if (!n) return;
+    free(n->frame), free(n->rx), free(n->scratch), free(n->zbuf);
+    for (unsigned i = 0; i < QS_PROTO_MAX_SLOTS; i++) free(n->slot_mem[i].buf);
+    memset(n, 0, sizeof *n);
+}
+
+int qsim_can_node_init(qsim_can_node *n, const qsim_can_node_cfg *cfg, char *err, size_t errlen)
+{
+    if (!n || !cfg) return fail(err, errlen, "bad arguments");
+    memset(n, 0, sizeof *n);
+    n->cfg = *cfg;
+    if (!n->cfg.rx_bytes) n->cfg.rx_bytes = QS_ISOTP_FF_DL_MAX_12BIT;
+    if (!n->cfg.n_slots) n->cfg.n_slots = 4;
+    if (!n->cfg.slot_bytes) n->cfg.slot_bytes = 1u << 20;
+    if (n->cfg.n_slots > QS_PROTO_MAX_SLOTS || n->cfg.slot_bytes > 0xFFFFFFFFu)
+        return fail(err, errlen, "too many mesh slots");
+    n->frame = calloc(SIM_FRAME_BYTES, 1);
+    n->rx = malloc(n->cfg.rx_bytes);
+    n->scratch = malloc((size_t)SIM_MAX_VERT * QS_SCENE_VTX_BYTES);
+    n->zbuf = malloc((size_t)QS_FB_MAX_DIM * QS_FB_MAX_DIM * sizeof *n->zbuf);
+    bool ok = n->frame && n->rx && n->scratch && n->zbuf;
+    for (unsigned i = 0; i < n->cfg.n_slots && ok; i++) {
+        n->slot_mem[i].buf = malloc(n->cfg.slot_bytes);
+        n->slot_mem[i].cap = (uint32_t)n->cfg.slot_bytes;
+        ok = n->slot_mem[i].buf != NULL;
+    }
+    if (!ok) {
+        qsim_can_node_free(n);
+        return fail(err, errlen, "out of memory");
+    }
+    if (qs_exec_init(&n->ex, n->frame, SIM_FRAME_BYTES, 0, 0) != QS_OK ||
+        qs_exec_set_scene_mem(&n->ex, n->scratch, (size_t)SIM_MAX_VERT * QS_SCENE_VTX_BYTES, n->zbuf,
+                              (size_t)QS_FB_MAX_DIM * QS_FB_MAX_DIM) != QS_OK) {
+        qsim_can_node_free(n);
+        return fail(err, errlen, "executor init failed");
+    }
+    n->can.ctx = n, n->can.send = sim_send, n->can.recv = sim_recv;
+    n->time.ctx = n, n->time.now_us = sim_now, n->time.delay_us = sim_delay;
+    qs_node_cfg c;
+    memset(&c, 0, sizeof c);
+    c.proto.ex = &n->ex;
+    c.proto.slots = n->slot_mem;
+    c.proto.n_slots = n->cfg.n_slots;
+    c.proto.present = sim_present;
+    c.proto.present_user = n;
+    c.proto.time = &n->time;
+    qs_isotp_cfg_default(&c.isotp, 0, 0);
+    c.isotp.fd = cfg->fd;
+    c.isotp.brs = cfg->fd && cfg->brs;
+    c.isotp.tx_dl = cfg->fd ? 64 : 8;
+    c.isotp.bs = cfg->bs;
+    c.isotp.stmin = cfg->stmin;
+    c.can = &n->can;
+    c.node_id = cfg->node_id;
+    c.rx_buf = n->rx;
+    c.rx_bytes = n->cfg.rx_bytes;
+    qs_err e = qs_node_init(&n->node, &c);
+    if (e != QS_OK) {
+        qsim_can_node_free(n);
+        if (err && errlen) snprintf(err, errlen, "node init: %s (node number 1..127, ISO-TP options)", qs_err_name(e));
+        return -1;
+    }
+    return 0;
+}
+
+/* ---- replay ------------------------------------------------------------------------------ */
+static qs_err sink_send(void *ctx, const qs_can_frame *f) { (void)ctx, (void)f; return QS_OK; }
+
+void qsim_proto_listener_frame(qsim_proto_listener *l, const qs_can_frame *f, uint64_t t, FILE *out)
+{
+    for (int k = 0; k < 2; k++) {
+        qs_isotp *li = k ? &l->resp : &l->req;
+        if (f->id != li->cfg.rx_id || (f->flags & (QS_CAN_FLAG_EXT | QS_CAN_FLAG_ERR))) continue;
+        qs_isotp_ev ev = qs_isotp_on_frame(li, f, t);
+        if (ev.flags & QS_ISOTP_EV_RX_ABORT)
+            fprintf(out, "  %s: reception aborted: %s\n", k ? "reply" : "request", qs_isotp_reason_name((qs_isotp_reason)ev.rx_abort));
+        if ((ev.flags & QS_ISOTP_EV_IGNORED) && ev.ignored != QS_ISOTP_R_FC_UNEXP)
+            fprintf(out, "  %s: frame ignored: %s\n", k ? "reply" : "request", qs_isotp_reason_name((qs_isotp_reason)ev.ignored));
+        if (ev.flags & QS_ISOTP_EV_RX_DONE) {
+            fprintf(out, "%s %u bytes at %llu.%06llu\n", k ? "reply" : "request", (unsigned)ev.rx_len,
+                    (unsigned long long)(t / 1000000u), (unsigned long long)(t % 1000000u));
+            qsim_proto_print(out, "  ", k ? l->resp_buf : l->req_buf, ev.rx_len, k != 0);
+        }
+    }
+}
+
+void qsim_proto_listener_init(qsim_proto_listener *l, uint8_t node)
+{
+    memset(l, 0, sizeof *l);
+    l->sink.send = sink_send, l->sink.recv = sim_recv, l->sink.ctx = l;
+    qs_isotp_cfg c;
+    qs_isotp_cfg_default(&c, 0x7FF, QS_PROTO_ID_REQ(node));
+    (void)qs_isotp_init(&l->req, &c, &l->sink, l->req_buf, sizeof l->req_buf);
+    qs_isotp_cfg_default(&c, 0x7FF, QS_PROTO_ID_RESP(node));
+    (void)qs_isotp_init(&l->resp, &c, &l->sink, l->resp_buf, sizeof l->resp_buf);
+}
+
+typedef struct {
+    qsim_proto_listener *l;
+    FILE *out;
+    qsim_can_node *n;
+} tx_tap;
+
+static void replay_tx(void *user, const qs_can_frame *f)
+{
+    tx_tap *t = user;
+    if (t->out) qsim_proto_listener_frame(t->l, f, t->n->now_us, t->out);
+}
+
+int qsim_candump_replay(const char *path, const qsim_can_node_cfg *cfg, qsim_can_node *n,
+                        qsim_candump_stats *st, FILE *verbose, char *err, size_t errlen)
+{
+    qsim_candump_stats s;
+    memset(&s, 0, sizeof s);
+    if (st) *st = s;
+    if (!path || !cfg || !n) return fail(err, errlen, "bad arguments");
+    memset(n, 0, sizeof *n);
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        if (err && errlen) snprintf(err, errlen, "%s: cannot open", path);
+        return -1;
+    }
+    uint8_t node = cfg->node_id;
+    char line[QSIM_CANDUMP_MAX_LINE + 2], why[160];
+    qsim_candump_rec r;
+    bool fd = cfg->fd, brs = cfg->brs, found = false;
+    /* the first request frame (of the node given, or any 0x601..0x67F): its ID and whether the
+     * client spoke CAN FD (the replies then go as FD, as the node on the bus sent them) */
+    while (!found && fgets(line, sizeof line, f))
+        if (qsim_candump_parse_line(line, strlen(line), &r, NULL, 0) == 1 &&
+            !(r.f.flags & (QS_CAN_FLAG_EXT | QS_CAN_FLAG_ERR)) && r.f.id > 0x600 && r.f.id < 0x680 &&
+            (!node || r.f.id == QS_PROTO_ID_REQ(node))) {
+            found = true;
+            node = (uint8_t)(r.f.id - 0x600);
+            if (r.f.flags & QS_CAN_FLAG_FD) fd = true, brs = (r.f.flags & QS_CAN_FLAG_BRS) != 0;
+        }
+    rewind(f);
+    if (!node) {
+        fclose(f);
+        if (err && errlen) snprintf(err, errlen, "%s: no request frame (ID 601..67F) in the log; give --node", path);
+        return -1;
+    }
+    qsim_proto_listener *l = calloc(1, sizeof *l);
+    tx_tap tap = {l, verbose, n};
+    qsim_can_node_cfg c = *cfg;
+    c.node_id = node;
+    c.fd = fd, c.brs = brs;
+    c.tx = replay_tx, c.tx_user = &tap;
+    if (!l || qsim_can_node_init(n, &c, err, errlen) != 0) {
+        fclose(f);
+        free(l);
+        return l ? -1 : fail(err, errlen, "out of memory");
+    }
+    qsim_proto_listener_init(l, node);
+    s.node_id = node;
+    uint64_t t = 0;
+    int rc = 0;
+    while (fgets(line, sizeof line, f)) {
+        s.lines++;
+        size_t len = strlen(line);
+        if (len && line[len - 1] != '\n' && !feof(f)) {
+            if (err && errlen) snprintf(err, errlen, "%s:%llu: line too long", path, (unsigned long long)s.lines);
+            rc = -1;
+            break;
+        }
+        int p = qsim_candump_parse_line(line, len, &r, why, sizeof why);
+        if (p < 0) {
+            if (err && errlen) snprintf(err, errlen, "%s:%llu: %s", path, (unsigned long long)s.lines, why);
+            rc = -1;
+            break;
+        }
+        if (p == 0) continue;
+        s.frames++;
+        t = r.has_ts && r.t_us > t ? r.t_us : t + 1; /* monotonic: a log's clock never goes back here */
+        n->now_us = t;
+        if (r.f.flags & QS_CAN_FLAG_ERR) { s.error_frames++; continue; }
+        bool mine = !(r.f.flags & QS_CAN_FLAG_EXT) && !r.rtr && r.f.id == QS_PROTO_ID_REQ(node);
+        if (!mine) {
+            s.other_frames++;
+            continue;
+        }
+        s.node_frames++;
+        if (verbose) qsim_proto_listener_frame(l, &r.f, t, verbose);
+        qs_node_poll(&n->node, t);
+        qs_node_on_frame(&n->node, &r.f, t);
+        qs_node_poll(&n->node, t);
+    }
+    /* let pending replies and timers run out (virtual time) */
+    for (int k = 0; k < 64 && qs_node_deadline(&n->node) != UINT64_MAX; k++) {
+        uint64_t d = qs_node_deadline(&n->node);
+        n->now_us = d > n->now_us ? d : n->now_us;
+        qs_node_poll(&n->node, n->now_us);
+    }
+    fclose(f);
+    free(l);
+    n->cfg.tx = NULL; /* the tap lived on this stack frame */
+    if (st) *st = s;
+    if (rc != 0) qsim_can_node_free(n);
+    return rc;
+}

@@ -1,0 +1,884 @@
+/* qshade-can: the client side of the CAN draw-command protocol (docs/protocol.md).
+ *
+ *   qshade-can send   --can IF --node N SCRIPT.qss   text script -> messages, one ACK awaited
+ *                                                    per message; errors with the script line
+ *   qshade-can upload --can IF --node N MESH.bin [--slot S]   a mesh blob in MESH_DATA chunks
+ *   qshade-can dump   --can IF [--node N] [--count N] | --log FILE.log   protocol-aware dump
+ * Transports: the library's ISO-TP on a raw socket (default), the kernel's CAN_ISOTP socket
+ * (--isotp-kernel), or --sim: an in-process simulated node on a virtual bus (no kernel CAN;
+ * the frames can be recorded with --log FILE.log, a candump -L log qshade-sim --candump
+ * replays). Common options: --fd [--brs], --bs N --stmin CODE (the client's FC for replies),
+ * --msg-bytes N (largest message, 8..4095), --timeout MS, --retries N, --log FILE.log.
+ * Exit 0: every message acknowledged; 1: a refusal, timeout or transport failure (one line
+ * each, "FILE:LINE: ..." for a script record); 2: bad arguments. */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "candump.h"
+#include "image.h"
+#include "qshade/mesh.h"
+#include "qshade/proto.h"
+#include "qshade_linux.h"
+#include "script.h"
+
+static volatile sig_atomic_t stop;
+static void on_signal(int sig) { (void)sig, stop = 1; }
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: qshade-can send   (--can IF | --sim) --node N SCRIPT.qss [--keep] [--no-present] [--stats]\n"
+            "       qshade-can upload (--can IF | --sim) --node N MESH.bin [--slot S]\n"
+            "       qshade-can dump   --can IF [--node N] [--count N] [--fd] | --log FILE.log [--node N]\n"
+            "  options: [--fd [--brs]] [--isotp-kernel] [--bs N] [--stmin CODE] [--msg-bytes 44..4095]\n"
+            "           [--timeout MS] [--retries N] [--log FILE.log] [--sim-out OUT.png] [--verbose]\n"
+            "  send: the script as protocol messages of at most --msg-bytes (4095), opened with RESET\n"
+            "  (executor defaults, as a local run; --keep: RESET 0, only the sequence), ended with\n"
+            "  PRESENT; prints ack latency (median, p99). --sim: a simulated node in this process,\n"
+            "  --sim-out writes its frame; --log records every frame (candump -L format).\n");
+}
+
+static bool parse_long(const char *s, long lo, long hi, long *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 0);
+    if (end == s || *end || errno || v < lo || v > hi) return false;
+    *out = v;
+    return true;
+}
+
+static uint64_t mono_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
+}
+static uint64_t wall_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
+}
+
+/* ---- options ------------------------------------------------------------------------------- */
+typedef struct {
+    const char *ifname, *log, *sim_out, *file;
+    long node, bs, stmin, msg_bytes, timeout_ms, retries, slot, count;
+    bool fd, brs, kernel, sim, keep, no_present, stats, verbose;
+} opts;
+
+/* ---- transport ----------------------------------------------------------------------------- */
+#define QCAP 4096u
+typedef struct {
+    qs_can_frame q[QCAP];
+    unsigned head, n;
+} fqueue;
+
+static bool fq_push(fqueue *q, const qs_can_frame *f)
+{
+    if (q->n == QCAP) return false;
+    q->q[(q->head + q->n++) % QCAP] = *f;
+    return true;
+}
+static bool fq_pop(fqueue *q, qs_can_frame *f)
+{
+    if (!q->n) return false;
+    *f = q->q[q->head];
+    q->head = (q->head + 1) % QCAP, q->n--;
+    return true;
+}
+
+typedef struct {
+    const opts *o;
+    /* raw socket + library ISO-TP, or the simulated bus */
+    qs_linux_can can;
+    qs_hal_can hcan;      /* what the link sends through (logs, then the socket or the queue) */
+    qs_hal_can under;     /* the socket's table */
+    qs_isotp link;
+    uint8_t rx[256];
+    /* kernel CAN_ISOTP */
+    qs_linux_isotp kis;
+    /* --sim */
+    qsim_can_node *node;
+    fqueue to_node, to_client;
+    uint64_t vnow;        /* the virtual clock of --sim, us */
+    FILE *log;
+    uint64_t frames_tx, frames_rx;
+    uint64_t t_tx_start;  /* clock just before the latest frame went to the socket / bus */
+} client;
+
+static uint64_t cl_now(client *c) { return c->o->sim ? c->vnow : mono_us(); }
+
+static void log_frame(client *c, const qs_can_frame *f)
+{
+    if (!c->log) return;
+    qsim_candump_rec r;
+    memset(&r, 0, sizeof r);
+    r.has_ts = true;
+    r.t_us = c->o->sim ? 1700000000000000ull + c->vnow : wall_us();
+    snprintf(r.ifname, sizeof r.ifname, "%s", c->o->sim ? "vcan0" : c->o->ifname);
+    r.f = *f;
+    char line[QSIM_CANDUMP_MAX_LINE];
+    if (qsim_candump_format(&r, line, sizeof line) > 0) fprintf(c->log, "%s\n", line);
+}
+
+/* worst-case bit time of a frame at 500 kbit/s (docs/protocol.md section 4): the virtual bus */
+static uint64_t frame_us(const qs_can_frame *f)
+{
+    unsigned n = f->len;
+    return (8u * n + 47u + (34u + 8u * n - 1u) / 4u) * 2u;
+}
+
+static qs_err cl_send(void *ctx, const qs_can_frame *f)
+{
+    client *c = ctx;
+    qs_err e;
+    c->t_tx_start = cl_now(c);
+    if (c->o->sim) {
+        e = fq_push(&c->to_node, f) ? QS_OK : QS_ENOSPC;
+        if (e == QS_OK) c->vnow += frame_us(f);
+    } else {
+        e = c->under.send(c->under.ctx, f);
+    }
+    if (e == QS_OK) {
+        c->frames_tx++;
+        log_frame(c, f);
+    }
+    return e;
+}
+
+static void node_tx(void *user, const qs_can_frame *f)
+{
+    client *c = user;
+    if (fq_push(&c->to_client, f)) c->vnow += frame_us(f);
+    log_frame(c, f);
+}
+
+static int cl_open(client *c, const opts *o, char *err, size_t errlen)
+{
+    memset(c, 0, sizeof *c);
+    c->o = o;
+    c->can.fd = -1, c->kis.fd = -1;
+    char why[QS_LINUX_WHY_LEN];
+    uint8_t node = (uint8_t)o->node;
+    if (o->log && !(c->log = fopen(o->log, "w"))) {
+        snprintf(err, errlen, "%s: cannot write", o->log);
+        return -1;
+    }
+    if (o->kernel) {
+        qs_linux_isotp_opts io;
+        memset(&io, 0, sizeof io);
+        io.fd = o->fd, io.brs = o->brs, io.bs = (uint8_t)o->bs, io.stmin = (uint8_t)o->stmin, io.wait_tx_done = true;
+        if (qs_linux_isotp_open(&c->kis, o->ifname, QS_PROTO_ID_REQ(node), QS_PROTO_ID_RESP(node), &io, why) != QS_OK) {
+            snprintf(err, errlen, "%s", why);
+            return -1;
+        }
+        return 0;
+    }
+    if (o->sim) {
+        c->node = calloc(1, sizeof *c->node);
+        qsim_can_node_cfg nc;
+        memset(&nc, 0, sizeof nc);
+        nc.node_id = node, nc.fd = o->fd, nc.brs = o->brs;
+        nc.tx = node_tx, nc.tx_user = c;
+        if (!c->node || qsim_can_node_init(c->node, &nc, err, errlen) != 0) {
+            if (!c->node) snprintf(err, errlen, "out of memory");
+            free(c->node), c->node = NULL;
+            return -1;
+        }
+        c->vnow = 1000000;
+    } else {
+        qs_linux_can_opts co;
+        memset(&co, 0, sizeof co);
+        co.fd = o->fd, co.errors = true, co.n_filters = 1;
+        co.filter[0].id = QS_PROTO_ID_RESP(node), co.filter[0].mask = 0x7FF;
+        if (qs_linux_can_open(&c->can, o->ifname, &co, &c->under, why) != QS_OK) {
+            snprintf(err, errlen, "%s", why);
+            return -1;
+        }
+    }
+    c->hcan.ctx = c, c->hcan.send = cl_send, c->hcan.recv = NULL;
+    qs_isotp_cfg ic;
+    qs_proto_isotp_cfg(&ic, node, false);
+    ic.fd = o->fd, ic.brs = o->fd && o->brs, ic.tx_dl = o->fd ? 64 : 8;
+    ic.bs = (uint8_t)o->bs, ic.stmin = (uint8_t)o->stmin;
+    qs_err e = qs_isotp_init(&c->link, &ic, &c->hcan, c->rx, sizeof c->rx);
+    if (e != QS_OK) {
+        snprintf(err, errlen, "ISO-TP link: %s", qs_err_name(e));
+        return -1;
+    }
+    return 0;
+}
+
+static void cl_close(client *c)
+{
+    qs_linux_can_close(&c->can);
+    qs_linux_isotp_close(&c->kis);
+    if (c->node) qsim_can_node_free(c->node), free(c->node);
+    if (c->log) fclose(c->log);
+    c->node = NULL, c->log = NULL;
+}
+
+/* Send one message and wait for its reply message. 0 with the reply in reply (*rlen bytes) and the
+ * latency (last request frame queued -> reply complete) in *lat_us; -1 with err on a timeout
+ * or transport failure (retryable); -2 on a fatal one (socket gone). */
+static int cl_exchange(client *c, const uint8_t *msg, size_t len, uint8_t *reply, size_t *rlen, uint64_t *lat_us,
+                       char *err, size_t errlen)
+{
+    const opts *o = c->o;
+    *rlen = 0;
+    if (o->kernel) {
+        uint8_t reason = 0;
+        uint64_t t_w = mono_us();
+        if (qs_linux_isotp_send(&c->kis, msg, len, &reason) != QS_OK) {
+            snprintf(err, errlen, "CAN_ISOTP send failed: %s", qs_isotp_reason_name((qs_isotp_reason)reason));
+            return -1;
+        }
+        uint64_t t_sent = t_w; /* the kernel hides its last frame: from the write on */
+        uint64_t end = mono_us() + (uint64_t)o->timeout_ms * 1000u;
+        for (;;) {
+            uint64_t t = mono_us();
+            if (t >= end || stop) { snprintf(err, errlen, "no reply within %ld ms", o->timeout_ms); return -1; }
+            size_t n = 0;
+            qs_err e = qs_linux_isotp_recv(&c->kis, reply, QS_PROTO_REPLY_MAX, &n, (int)((end - t + 999) / 1000), &reason);
+            if (e == QS_EPROTO) { snprintf(err, errlen, "reply: %s", qs_isotp_reason_name((qs_isotp_reason)reason)); return -1; }
+            if (e != QS_OK) { snprintf(err, errlen, "CAN_ISOTP read failed"); return -2; }
+            if (n) {
+                *lat_us = mono_us() - t_sent;
+                *rlen = n;
+                return 0;
+            }
+        }
+    }
+    qs_isotp_reset(&c->link);
+    qs_err e = qs_isotp_send(&c->link, msg, len);
+    if (e != QS_OK) { snprintf(err, errlen, "ISO-TP send: %s", qs_err_name(e)); return -2; }
+    uint64_t t_sent = 0, start = cl_now(c), end = start + (uint64_t)o->timeout_ms * 1000u;
+    bool sent = false;
+    for (;;) {
+        uint64_t t = cl_now(c);
+        qs_isotp_ev ev = qs_isotp_poll(&c->link, t);
+        /* frames in */
+        if (o->sim) {
+            qs_can_frame f;
+            bool any = false;
+            while (fq_pop(&c->to_node, &f)) {
+                any = true;
+                c->node->now_us = c->vnow;
+                qs_node_on_frame(&c->node->node, &f, c->vnow);
+            }
+            c->node->now_us = c->vnow;
+            qs_node_poll(&c->node->node, c->vnow);
+            while (!(ev.flags & (QS_ISOTP_EV_RX_DONE)) && fq_pop(&c->to_client, &f)) {
+                any = true;
+                c->frames_rx++;
+                qs_isotp_ev e2 = qs_isotp_on_frame(&c->link, &f, c->vnow);
+                ev.flags |= e2.flags;
+                if (e2.flags & QS_ISOTP_EV_RX_DONE) ev.rx_len = e2.rx_len;
+                if (e2.flags & QS_ISOTP_EV_TX_ABORT) ev.tx_abort = e2.tx_abort;
+                if (e2.flags & QS_ISOTP_EV_RX_ABORT) ev.rx_abort = e2.rx_abort;
+            }
+            if (!any && !(ev.flags & (QS_ISOTP_EV_RX_DONE | QS_ISOTP_EV_TX_DONE))) {
+                /* idle bus: jump the virtual clock to the next timer of either side */
+                uint64_t d1 = qs_isotp_deadline(&c->link), d2 = qs_node_deadline(&c->node->node);
+                uint64_t d = d1 < d2 ? d1 : d2;
+                if (d == UINT64_MAX || d > end) d = end;
+                c->vnow = d > c->vnow ? d : c->vnow + 1;
+            }
+        } else {
+            uint64_t dl = qs_isotp_deadline(&c->link);
+            uint64_t wait = dl <= t ? 0 : dl == UINT64_MAX ? 100000u : dl - t;
+            if (wait > 100000u) wait = 100000u;
+            struct timespec to = {(time_t)(wait / 1000000u), (long)(wait % 1000000u) * 1000L};
+            struct pollfd p = {c->can.fd, POLLIN, 0};
+            if (wait) (void)ppoll(&p, 1, &to, NULL);
+            for (int k = 0; k < 256; k++) {
+                qs_can_frame f;
+                bool got = false;
+                qs_err re = c->under.recv(c->under.ctx, &f, &got);
+                if (got && (f.flags & QS_CAN_FLAG_ERR)) {
+                    char txt[128];
+                    fprintf(stderr, "qshade-can: %s: %s\n", o->ifname, qs_linux_can_err_text(&f, txt, sizeof txt));
+                    continue;
+                }
+                if (re != QS_OK) { snprintf(err, errlen, "%s: CAN read failed", o->ifname); return -2; }
+                if (!got) break;
+                c->frames_rx++;
+                log_frame(c, &f);
+                qs_isotp_ev e2 = qs_isotp_on_frame(&c->link, &f, mono_us());
+                ev.flags |= e2.flags;
+                if (e2.flags & QS_ISOTP_EV_RX_DONE) ev.rx_len = e2.rx_len;
+                if (e2.flags & QS_ISOTP_EV_TX_ABORT) ev.tx_abort = e2.tx_abort;
+                if (e2.flags & QS_ISOTP_EV_RX_ABORT) ev.rx_abort = e2.rx_abort;
+                if (e2.flags & QS_ISOTP_EV_RX_DONE) break;
+            }
+        }
+        if ((ev.flags & QS_ISOTP_EV_TX_DONE) && !sent) sent = true, t_sent = c->t_tx_start; /* the last frame's send */
+        if (ev.flags & QS_ISOTP_EV_TX_ABORT) {
+            snprintf(err, errlen, "request not sent: %s", qs_isotp_reason_name((qs_isotp_reason)ev.tx_abort));
+            return -1;
+        }
+        if (ev.flags & QS_ISOTP_EV_RX_DONE) {
+            if (!sent) sent = true, t_sent = cl_now(c); /* a reply before our last frame: an error reply */
+            *lat_us = cl_now(c) - t_sent;
+            *rlen = ev.rx_len;
+            memcpy(reply, c->rx, ev.rx_len);
+            return 0;
+        }
+        if (cl_now(c) >= end || stop) {
+            snprintf(err, errlen, stop ? "interrupted" : "no reply within %ld ms%s", o->timeout_ms,
+                     sent ? "" : " (request not sent completely: no FC?)");
+            return -1;
+        }
+    }
+}
+
+/* ---- messages ------------------------------------------------------------------------------ */
+typedef struct {
+    uint8_t *buf;
+    size_t len;
+    uint8_t first_seq;
+    unsigned n_records;
+    long *rec_src;        /* per record: script command index, -1 RESET, -2 PRESENT, -3 STATS, -4 mesh */
+} message;
+
+typedef struct {
+    message *m;
+    size_t n, cap;
+} msg_list;
+
+static message *ml_new(msg_list *l, size_t bytes)
+{
+    if (l->n == l->cap) {
+        size_t nc = l->cap ? 2 * l->cap : 16;
+        message *p = realloc(l->m, nc * sizeof *p);
+        if (!p) return NULL;
+        l->m = p, l->cap = nc;
+    }
+    message *m = &l->m[l->n++];
+    memset(m, 0, sizeof *m);
+    m->buf = malloc(bytes);
+    m->rec_src = malloc(bytes / 3 * sizeof *m->rec_src + sizeof *m->rec_src);
+    return m->buf && m->rec_src ? m : NULL;
+}
+static void ml_free(msg_list *l)
+{
+    for (size_t i = 0; i < l->n; i++) free(l->m[i].buf), free(l->m[i].rec_src);
+    free(l->m);
+    memset(l, 0, sizeof *l);
+}
+
+typedef struct {
+    msg_list *l;
+    qs_proto_writer w;
+    message *cur;
+    size_t cap;
+    uint8_t seq;
+} packer;
+
+static int pk_finish(packer *p)
+{
+    if (!p->cur) return 0;
+    p->cur->len = qs_proto_writer_finish(&p->w);
+    p->cur->n_records = p->w.n_records;
+    p->seq = (uint8_t)(p->cur->first_seq + p->cur->n_records);
+    p->cur = NULL;
+    return 0;
+}
+static int pk_begin(packer *p)
+{
+    p->cur = ml_new(p->l, p->cap);
+    if (!p->cur) return -1;
+    p->cur->first_seq = p->seq;
+    (void)qs_proto_writer_init(&p->w, p->cur->buf, p->cap, p->seq);
+    return 0;
+}
+
+typedef enum { REC_CMD, REC_RESET, REC_PRESENT, REC_STATS, REC_BEGIN, REC_DATA, REC_COMMIT } rec_kind;
+typedef struct {
+    rec_kind k;
+    const qs_cmd *cmd;
+    uint8_t u8;
+    uint32_t a, b;
+    const uint8_t *data;
+    size_t n;
+} rec_arg;
+
+static qs_err put_one(qs_proto_writer *w, const rec_arg *r)
+{
+    switch (r->k) {
+    case REC_CMD: return qs_proto_put_cmd(w, r->cmd);
+    case REC_RESET: return qs_proto_put_reset(w, r->u8);
+    case REC_PRESENT: return qs_proto_put_present(w);
+    case REC_STATS: return qs_proto_put_stats(w, r->u8);
+    case REC_BEGIN: return qs_proto_put_mesh_begin(w, r->u8, r->a, r->b);
+    case REC_DATA: return qs_proto_put_mesh_data(w, r->u8, r->a, r->data, r->n);
+    default: return qs_proto_put_mesh_commit(w, r->u8);
+    }
+}
+
+/* append a record; a full message is closed and a new one opened. src: what it came from. */
+static int pk_put(packer *p, const rec_arg *r, long src, char *err, size_t errlen)
+{
+    if (!p->cur && pk_begin(p) != 0) { snprintf(err, errlen, "out of memory"); return -1; }
+    qs_err e = put_one(&p->w, r);
+    if (e == QS_ENOSPC && p->w.n_records) {
+        pk_finish(p);
+        if (pk_begin(p) != 0) { snprintf(err, errlen, "out of memory"); return -1; }
+        e = put_one(&p->w, r);
+    }
+    if (e != QS_OK) {
+        snprintf(err, errlen, "%s", e == QS_ENOSPC ? "record larger than --msg-bytes" : qs_err_name(e));
+        return -1;
+    }
+    p->cur->rec_src[p->w.n_records - 1] = src;
+    return 0;
+}
+
+/* ---- the exchange loop --------------------------------------------------------------------- */
+typedef struct {
+    uint64_t *lat;
+    size_t n_lat;
+    uint64_t bytes;
+    qs_proto_stats node_stats;
+    bool have_stats;
+} run_result;
+
+static int cmp_u64(const void *a, const void *b)
+{
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return x < y ? -1 : x > y;
+}
+
+typedef const char *(*src_name_fn)(void *user, long src, char *buf, size_t cap);
+
+/* Send every message in order; each must be acknowledged. A lost ack shows as SEQ_DUP with
+ * next_seq = the end of this message on the resend: taken as acknowledged. */
+static int run_messages(client *c, const msg_list *l, src_name_fn name, void *user, run_result *res)
+{
+    const opts *o = c->o;
+    res->lat = calloc(l->n + 1, sizeof *res->lat);
+    if (!res->lat) { fprintf(stderr, "qshade-can: out of memory\n"); return 1; }
+    for (size_t i = 0; i < l->n && !stop; i++) {
+        const message *m = &l->m[i];
+        uint8_t end_seq = (uint8_t)(m->first_seq + m->n_records);
+        int tries = 0;
+        for (;;) {
+            uint8_t reply[QS_PROTO_REPLY_MAX];
+            size_t rl = 0;
+            uint64_t lat = 0;
+            char err[256] = "";
+            int x = cl_exchange(c, m->buf, m->len, reply, &rl, &lat, err, sizeof err);
+            if (x == -2 || (x == -1 && tries >= o->retries)) {
+                fprintf(stderr, "qshade-can: message %zu of %zu: %s\n", i + 1, l->n, err);
+                return 1;
+            }
+            if (x == -1) {
+                if (o->verbose) fprintf(stderr, "qshade-can: message %zu: %s, sending it again\n", i + 1, err);
+                tries++;
+                continue;
+            }
+            res->bytes += m->len;
+            if (o->verbose) {
+                printf("message %zu: %zu bytes, %u records, reply after %llu us\n", i + 1, m->len, m->n_records,
+                       (unsigned long long)lat);
+                qsim_proto_print(stdout, "  ", reply, rl, true);
+            }
+            qs_proto_reader rd;
+            uint8_t why = 0;
+            if (qs_proto_reader_init(&rd, reply, rl, &why) != QS_OK) {
+                if (tries++ < o->retries) continue;
+                fprintf(stderr, "qshade-can: message %zu: malformed reply (%s)\n", i + 1, qs_proto_reason_name(why));
+                return 1;
+            }
+            bool acked = false, transport = false;
+            int fatal = 0;
+            for (;;) {
+                qs_proto_rec rec;
+                bool got = false;
+                if (qs_proto_read(&rd, &rec, &got) != QS_OK || !got) break;
+                qs_proto_reply r;
+                if (qs_proto_decode_reply(&rec, &r) != QS_OK) continue;
+                if (r.type == QS_PROTO_ACK) {
+                    if (r.u.ack.first_seq == m->first_seq && r.u.ack.n_records == m->n_records) acked = true;
+                } else if (r.type == QS_PROTO_STATS_REPLY) {
+                    res->node_stats = r.u.stats, res->have_stats = true;
+                } else if (r.type == QS_PROTO_ERROR) {
+                    if (r.u.error.reason == QS_PROTO_R_SEQ_DUP && r.u.error.next_seq == end_seq) {
+                        acked = true; /* applied before; the first ack was lost */
+                    } else if (r.u.error.reason >= QS_PROTO_R_TRANSPORT || r.u.error.index == QS_PROTO_INDEX_NONE) {
+                        transport = true;
+                        if (o->verbose) fprintf(stderr, "qshade-can: node reports %s\n", qs_proto_reason_name(r.u.error.reason));
+                    } else if (r.u.error.reason == QS_PROTO_R_PRESENT_IO) {
+                        fprintf(stderr, "qshade-can: the node's panel failed at PRESENT (%s); the message was applied\n",
+                                qs_err_name((qs_err)r.u.error.err));
+                        fatal = 1;
+                    } else {
+                        char nb[600];
+                        long src = r.u.error.index < m->n_records ? m->rec_src[r.u.error.index] : -99;
+                        fprintf(stderr, "%s: %s refused by the node: %s (%s)\n", name(user, src, nb, sizeof nb),
+                                r.u.error.type ? qs_proto_type_name(r.u.error.type) : "message",
+                                qs_proto_reason_name(r.u.error.reason), qs_err_name((qs_err)r.u.error.err));
+                        return 1;
+                    }
+                }
+            }
+            if (acked) {
+                res->lat[res->n_lat++] = lat;
+                if (fatal) return 1;
+                break;
+            }
+            if (tries++ >= o->retries) {
+                fprintf(stderr, "qshade-can: message %zu: no ACK in the reply%s\n", i + 1, transport ? " (transport error at the node)" : "");
+                return 1;
+            }
+        }
+    }
+    return stop ? 1 : 0;
+}
+
+static void print_summary(const client *c, const msg_list *l, run_result *res, uint64_t t0, uint32_t tris)
+{
+    double secs = (double)((c->o->sim ? c->vnow : mono_us()) - t0) * 1e-6;
+    printf("qshade-can: %zu messages, %llu bytes, %llu frames out, %llu in, all acknowledged in %.3f s%s",
+           l->n, (unsigned long long)res->bytes, (unsigned long long)c->frames_tx, (unsigned long long)c->frames_rx,
+           secs, c->o->sim ? " (virtual bus, 500 kbit/s worst case)" : "");
+    if (tris && secs > 0) printf(", %.0f tri/s", tris / secs);
+    printf("\n");
+    if (res->n_lat) {
+        qsort(res->lat, res->n_lat, sizeof *res->lat, cmp_u64);
+        size_t p99 = (res->n_lat * 99 + 99) / 100;
+        if (p99 >= res->n_lat) p99 = res->n_lat - 1;
+        printf("qshade-can: ack latency%s median %llu us, p99 %llu us, max %llu us over %zu\n",
+               c->o->sim ? " (virtual bus, last request frame -> reply)"
+               : c->o->kernel ? " (kernel ISO-TP: write of the message -> reply)" : " (last request frame sent -> reply read)",
+               (unsigned long long)res->lat[res->n_lat / 2], (unsigned long long)res->lat[p99],
+               (unsigned long long)res->lat[res->n_lat - 1], res->n_lat);
+    }
+    if (res->have_stats) {
+        const qs_proto_stats *s = &res->node_stats;
+        printf("qshade-can: node stats: frames %u, triangles %u, applied %u, refused %u, transport errors %u, "
+               "replies dropped %u, render us last %u max %u total %u\n",
+               (unsigned)s->frames, (unsigned)s->tris, (unsigned)s->msgs_ok, (unsigned)s->msgs_bad,
+               (unsigned)s->transport_errors, (unsigned)s->replies_dropped, (unsigned)s->render_us_last,
+               (unsigned)s->render_us_max, (unsigned)s->render_us_total);
+    }
+}
+
+static int sim_out(client *c)
+{
+    if (!c->o->sim || !c->o->sim_out) return 0;
+    char err[256];
+    if (qsim_image_write_fb(c->o->sim_out, &c->node->ex.fb, err, sizeof err) != 0) {
+        fprintf(stderr, "qshade-can: %s\n", err);
+        return 1;
+    }
+    return 0;
+}
+
+/* ---- send ---------------------------------------------------------------------------------- */
+static const char *script_src(void *user, long src, char *buf, size_t cap)
+{
+    const qsim_script *s = user;
+    if (src >= 0 && (size_t)src < s->n) snprintf(buf, cap, "%s:%zu", s->filename, s->lines[src]);
+    else snprintf(buf, cap, "%s: (%s record)", s->filename, src == -1 ? "RESET" : src == -2 ? "PRESENT" : src == -3 ? "STATS" : "added");
+    return buf;
+}
+
+static int cmd_send(const opts *o)
+{
+    char err[600];
+    qsim_script s;
+    memset(&s, 0, sizeof s);
+    if (qsim_script_load(o->file, &s, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        return 1;
+    }
+    msg_list l;
+    memset(&l, 0, sizeof l);
+    packer p;
+    memset(&p, 0, sizeof p);
+    p.l = &l, p.cap = (size_t)o->msg_bytes;
+    int rc = 1;
+    uint32_t tris = 0;
+    rec_arg r;
+    memset(&r, 0, sizeof r);
+    r.k = REC_RESET, r.u8 = (uint8_t)(o->keep ? 0u : QS_PROTO_RESET_EXEC);
+    if (pk_put(&p, &r, -1, err, sizeof err) != 0) goto bad;
+    for (size_t i = 0; i < s.n; i++) {
+        r.k = REC_CMD, r.cmd = &s.cmds[i];
+        if (s.cmds[i].type == QS_CMD_TRI || s.cmds[i].type == QS_CMD_PTRI) tris++;
+        if (pk_put(&p, &r, (long)i, err, sizeof err) != 0) {
+            fprintf(stderr, "%s:%zu: %s: cannot be sent: %s\n", s.filename, s.lines[i], qsim_cmd_name(s.cmds[i].type), err);
+            goto out;
+        }
+    }
+    if (!o->no_present) {
+        r.k = REC_PRESENT;
+        if (pk_put(&p, &r, -2, err, sizeof err) != 0) goto bad;
+    }
+    if (o->stats) {
+        r.k = REC_STATS, r.u8 = 0;
+        if (pk_put(&p, &r, -3, err, sizeof err) != 0) goto bad;
+    }
+    pk_finish(&p);
+    client c;
+    if (cl_open(&c, o, err, sizeof err) != 0) {
+        fprintf(stderr, "qshade-can: %s\n", err);
+        cl_close(&c);
+        goto out;
+    }
+    uint64_t t0 = cl_now(&c);
+    run_result res;
+    memset(&res, 0, sizeof res);
+    rc = run_messages(&c, &l, script_src, &s, &res);
+    if (rc == 0) {
+        print_summary(&c, &l, &res, t0, tris);
+        rc = sim_out(&c);
+    }
+    free(res.lat);
+    cl_close(&c);
+    goto out;
+bad:
+    fprintf(stderr, "qshade-can: %s\n", err);
+out:
+    ml_free(&l);
+    qsim_script_free(&s);
+    return rc;
+}
+
+/* ---- upload -------------------------------------------------------------------------------- */
+static const char *blob_src(void *user, long src, char *buf, size_t cap)
+{
+    snprintf(buf, cap, "%s", (const char *)user);
+    (void)src;
+    return buf;
+}
+
+static int cmd_upload(const opts *o)
+{
+    char err[600];
+    FILE *f = fopen(o->file, "rb");
+    if (!f) { fprintf(stderr, "qshade-can: %s: cannot open\n", o->file); return 1; }
+    size_t cap = 1u << 20, n = 0;
+    uint8_t *blob = malloc(cap);
+    while (blob) {
+        size_t k = fread(blob + n, 1, cap - n, f);
+        n += k;
+        if (n < cap) break;
+        uint8_t *nb = cap < (64u << 20) ? realloc(blob, cap * 2) : NULL;
+        if (!nb) { free(blob); blob = NULL; break; }
+        blob = nb, cap *= 2;
+    }
+    fclose(f);
+    if (!blob) { fprintf(stderr, "qshade-can: %s: too large or out of memory\n", o->file); return 1; }
+    qs_mesh m;
+    qs_err me = qs_mesh_from_blob(&m, blob, n);
+    if (me != QS_OK) {
+        fprintf(stderr, "qshade-can: %s: not a mesh blob (%s)\n", o->file, qs_err_name(me));
+        free(blob);
+        return 1;
+    }
+    msg_list l;
+    memset(&l, 0, sizeof l);
+    packer p;
+    memset(&p, 0, sizeof p);
+    p.l = &l, p.cap = (size_t)o->msg_bytes;
+    int rc = 1;
+    rec_arg r;
+    memset(&r, 0, sizeof r);
+    r.k = REC_RESET, r.u8 = 0; /* sequence only: the node's state stays */
+    if (pk_put(&p, &r, -1, err, sizeof err) != 0) goto done;
+    r.k = REC_BEGIN, r.u8 = (uint8_t)o->slot, r.a = (uint32_t)n, r.b = qs_crc32(blob, n);
+    if (pk_put(&p, &r, -4, err, sizeof err) != 0) goto done;
+    for (size_t off = 0; off < n; off += QS_PROTO_DATA_MAX) {
+        r.k = REC_DATA, r.a = (uint32_t)off, r.data = blob + off, r.n = n - off < QS_PROTO_DATA_MAX ? n - off : QS_PROTO_DATA_MAX;
+        if (pk_put(&p, &r, -4, err, sizeof err) != 0) goto done;
+    }
+    pk_finish(&p); /* COMMIT must come in a later message than the data */
+    r.k = REC_COMMIT;
+    if (pk_put(&p, &r, -4, err, sizeof err) != 0) goto done;
+    pk_finish(&p);
+    client c;
+    if (cl_open(&c, o, err, sizeof err) != 0) {
+        fprintf(stderr, "qshade-can: %s\n", err);
+        cl_close(&c);
+        goto out;
+    }
+    uint64_t t0 = cl_now(&c);
+    run_result res;
+    memset(&res, 0, sizeof res);
+    rc = run_messages(&c, &l, blob_src, (void *)o->file, &res);
+    if (rc == 0) {
+        print_summary(&c, &l, &res, t0, 0);
+        printf("qshade-can: %s: %zu bytes (%u vertices, %u triangles) in slot %ld, committed\n", o->file, n,
+               (unsigned)m.n_vert, (unsigned)m.n_tri, o->slot);
+    }
+    free(res.lat);
+    cl_close(&c);
+    goto out;
+done:
+    fprintf(stderr, "qshade-can: %s\n", err);
+out:
+    ml_free(&l);
+    free(blob);
+    return rc;
+}
+
+/* ---- dump ---------------------------------------------------------------------------------- */
+typedef struct {
+    qsim_proto_listener *node[128];
+    long only;
+} dumper;
+
+static void dump_frame(dumper *d, const qsim_candump_rec *r, FILE *out)
+{
+    char line[QSIM_CANDUMP_MAX_LINE];
+    if (qsim_candump_format(r, line, sizeof line) > 0) fprintf(out, "%s\n", line);
+    const qs_can_frame *f = &r->f;
+    if (f->flags & QS_CAN_FLAG_ERR) {
+        char txt[128];
+        fprintf(out, "  error frame: %s\n", qs_linux_can_err_text(f, txt, sizeof txt));
+        return;
+    }
+    if ((f->flags & QS_CAN_FLAG_EXT) || r->rtr || f->id <= 0x600 || f->id >= 0x700 || f->id == 0x680) return;
+    unsigned node = f->id & 0x7F;
+    if (d->only && node != (unsigned)d->only) return;
+    if (!d->node[node]) {
+        d->node[node] = calloc(1, sizeof *d->node[node]);
+        if (!d->node[node]) return;
+        qsim_proto_listener_init(d->node[node], (uint8_t)node);
+    }
+    qsim_proto_listener_frame(d->node[node], f, r->t_us, out);
+}
+
+static int cmd_dump(const opts *o)
+{
+    dumper d;
+    memset(&d, 0, sizeof d);
+    d.only = o->node;
+    int rc = 0;
+    long seen = 0;
+    char err[256];
+    if (o->log) { /* a recorded log, decoded the same way */
+        FILE *f = fopen(o->log, "r");
+        if (!f) { fprintf(stderr, "qshade-can: %s: cannot open\n", o->log); return 1; }
+        char line[QSIM_CANDUMP_MAX_LINE + 2];
+        unsigned long ln = 0;
+        uint64_t t = 0;
+        while (fgets(line, sizeof line, f) && (!o->count || seen < o->count)) {
+            ln++;
+            qsim_candump_rec r;
+            int p = qsim_candump_parse_line(line, strlen(line), &r, err, sizeof err);
+            if (p < 0) { fprintf(stderr, "%s:%lu: %s\n", o->log, ln, err); rc = 1; break; }
+            if (!p) continue;
+            t = r.has_ts ? r.t_us : t + 1;
+            r.t_us = t, r.has_ts = true;
+            dump_frame(&d, &r, stdout);
+            seen++;
+        }
+        fclose(f);
+    } else {
+        qs_linux_can can;
+        qs_hal_can h;
+        qs_linux_can_opts co;
+        memset(&co, 0, sizeof co);
+        co.fd = o->fd, co.errors = true;
+        char why[QS_LINUX_WHY_LEN];
+        if (qs_linux_can_open(&can, o->ifname, &co, &h, why) != QS_OK) { fprintf(stderr, "qshade-can: %s\n", why); return 1; }
+        struct sigaction sa;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = on_signal;
+        sigaction(SIGINT, &sa, NULL), sigaction(SIGTERM, &sa, NULL);
+        setvbuf(stdout, NULL, _IOLBF, 0);
+        while (!stop && (!o->count || seen < o->count)) {
+            struct pollfd p = {can.fd, POLLIN, 0};
+            if (poll(&p, 1, 500) < 0 && errno != EINTR) { rc = 1; break; }
+            for (;;) {
+                qsim_candump_rec r;
+                memset(&r, 0, sizeof r);
+                bool got = false;
+                qs_err e = h.recv(h.ctx, &r.f, &got);
+                if (!got) { if (e != QS_OK) rc = 1, stop = 1; break; }
+                r.has_ts = true, r.t_us = wall_us();
+                snprintf(r.ifname, sizeof r.ifname, "%s", o->ifname);
+                dump_frame(&d, &r, stdout);
+                if (o->count && ++seen >= o->count) break;
+            }
+        }
+        qs_linux_can_close(&can);
+    }
+    for (int i = 0; i < 128; i++) free(d.node[i]);
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2 || !strcmp(argv[1], "-h") || !strcmp(argv[1], "--help")) {
+        usage(argc < 2 ? stderr : stdout);
+        return argc < 2 ? 2 : 0;
+    }
+    const char *cmd = argv[1];
+    opts o;
+    memset(&o, 0, sizeof o);
+    o.msg_bytes = QS_ISOTP_FF_DL_MAX_12BIT, o.timeout_ms = 1000, o.retries = 2;
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        bool *flag = !strcmp(a, "--fd") ? &o.fd : !strcmp(a, "--brs") ? &o.brs : !strcmp(a, "--isotp-kernel") ? &o.kernel
+                   : !strcmp(a, "--sim") ? &o.sim : !strcmp(a, "--keep") ? &o.keep : !strcmp(a, "--no-present") ? &o.no_present
+                   : !strcmp(a, "--stats") ? &o.stats : !strcmp(a, "--verbose") ? &o.verbose : NULL;
+        if (flag) { *flag = true; continue; }
+        if (a[0] != '-') {
+            if (o.file) { fprintf(stderr, "qshade-can: unexpected argument '%s'\n", a); return 2; }
+            o.file = a;
+            continue;
+        }
+        if (i + 1 >= argc) { fprintf(stderr, "qshade-can: %s needs a value (or is unknown)\n", a); usage(stderr); return 2; }
+        const char *v = argv[++i];
+        struct { const char *name; long *slot; long lo, hi; } nums[] = {
+            {"--node", &o.node, 1, 127}, {"--bs", &o.bs, 0, 255}, {"--stmin", &o.stmin, 0, 255},
+            {"--msg-bytes", &o.msg_bytes, 44, QS_ISOTP_FF_DL_MAX_12BIT}, {"--timeout", &o.timeout_ms, 1, 600000},
+            {"--retries", &o.retries, 0, 100}, {"--slot", &o.slot, 0, QS_PROTO_MAX_SLOTS - 1},
+            {"--count", &o.count, 1, 1000000000}};
+        bool done = false;
+        for (size_t k = 0; k < sizeof nums / sizeof *nums && !done; k++)
+            if (!strcmp(a, nums[k].name)) {
+                if (!parse_long(v, nums[k].lo, nums[k].hi, nums[k].slot)) {
+                    fprintf(stderr, "qshade-can: %s '%s': want an integer in %ld..%ld\n", a, v, nums[k].lo, nums[k].hi);
+                    return 2;
+                }
+                done = true;
+            }
+        if (done) continue;
+        if (!strcmp(a, "--can")) o.ifname = v;
+        else if (!strcmp(a, "--log")) o.log = v;
+        else if (!strcmp(a, "--sim-out")) o.sim_out = v;
+        else { fprintf(stderr, "qshade-can: unexpected argument '%s'\n", a); usage(stderr); return 2; }
+    }
+    if (o.stmin > 0x7F && (o.stmin < 0xF1 || o.stmin > 0xF9)) { fprintf(stderr, "qshade-can: --stmin 0x%lx is a reserved code\n", o.stmin); return 2; }
+    if (o.brs && !o.fd) { fprintf(stderr, "qshade-can: --brs needs --fd\n"); return 2; }
+    if (!strcmp(cmd, "dump")) {
+        if (!o.ifname == !o.log) { fprintf(stderr, "qshade-can dump: give --can IF or --log FILE\n"); return 2; }
+        return cmd_dump(&o);
+    }
+    if (strcmp(cmd, "send") && strcmp(cmd, "upload")) { fprintf(stderr, "qshade-can: unknown command '%s'\n", cmd); usage(stderr); return 2; }
+    if (!o.file || !o.node || (!o.ifname == !o.sim)) {
+        fprintf(stderr, "qshade-can %s: needs (--can IF | --sim), --node N and a file\n", cmd);
+        return 2;
+    }
+    if (o.sim && o.kernel) { fprintf(stderr, "qshade-can: --sim and --isotp-kernel exclude each other\n"); return 2; }
+    if (o.sim_out && !o.sim) { fprintf(stderr, "qshade-can: --sim-out needs --sim\n"); return 2; }
+    if (o.log && o.kernel) { fprintf(stderr, "qshade-can: --log records raw frames: not with --isotp-kernel (use candump -L)\n"); return 2; }
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL), sigaction(SIGTERM, &sa, NULL);
+    return !strcmp(cmd, "send") ? cmd_send(&o) : cmd_upload(&o);
+}

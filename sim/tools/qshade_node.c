@@ -1,0 +1,421 @@
+/* qshade-node: the CAN display node daemon (docs/protocol.md). Takes draw-command messages on
+ * its request ID (0x600 + node), renders them through the executor, answers on 0x680 + node,
+ * and presents to a panel (spidev + libgpiod, as qshade-panel), the simulated panel, or an
+ * image file.
+ *
+ *   qshade-node --can can0 --node 5 --sim OUT.png           PRESENT writes the frame to OUT
+ *   qshade-node --can can0 --node 5 --panel st7789:240x320 --spi /dev/spidev0.0
+ *               --gpiochip gpiochip0 --dc 25 [--reset 27] [--backlight 18] [--rotate 90] ..
+ *   qshade-node --can can0 --node 5 --panel st7789:240x320 --sim OUT.png   (simulated glass)
+ *   options: [--fd [--brs]] [--bs N] [--stmin CODE] [--isotp-kernel] [--slots N] [--slot-kb K]
+ *            [--max-msgs N] [--quiet]
+ *
+ * Transport: the library's ISO-TP (firmware/proto qs_node) on a SocketCAN raw socket, or with
+ * --isotp-kernel the kernel's CAN_ISOTP socket and only the message layer (qs_proto_node).
+ * SIGINT/SIGTERM end it cleanly (stats printed, the last frame written). Exit 0 on a clean
+ * stop, 1 on a setup failure (one line: what and why), 2 for bad arguments. */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "image.h"
+#include "panel_sim.h"
+#include "qshade/panel.h"
+#include "qshade/proto.h"
+#include "qshade/scene.h"
+#include "qshade_hal_sim.h"
+#include "qshade_linux.h"
+
+#define FRAME_BYTES ((size_t)QS_FB_MAX_DIM * QS_FB_MAX_DIM * 3u)
+#define MAX_VERT 65536u
+
+static volatile sig_atomic_t stop;
+static void on_signal(int sig) { (void)sig, stop = 1; }
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: qshade-node --can IF --node N (--sim OUT.png | --panel CTRL:WxH (--spi DEV --gpiochip CHIP\n"
+            "                   --dc N [--reset N] [--backlight N] [--cs N] | --sim OUT.png))\n"
+            "                   [--rotate 0|90|180|270] [--mirror none|x|y|xy] [--bgr 0|1] [--invert 0|1]\n"
+            "                   [--hz HZ] [--spi-mode 0..3] [--band ROWS]\n"
+            "                   [--fd [--brs]] [--bs N] [--stmin CODE] [--isotp-kernel]\n"
+            "                   [--slots N] [--slot-kb K] [--max-msgs N] [--quiet]\n"
+            "  requests on 0x600+N, replies on 0x680+N; --sim without --panel writes the frame buffer\n"
+            "  at every PRESENT and at exit; --isotp-kernel uses the kernel's CAN_ISOTP socket\n");
+}
+
+static bool parse_long(const char *s, long lo, long hi, long *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 0);
+    if (end == s || *end || errno || v < lo || v > hi) return false;
+    *out = v;
+    return true;
+}
+
+static uint64_t now_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
+}
+
+/* ---- presenting ---------------------------------------------------------------------------- */
+typedef struct {
+    const char *image;       /* --sim without --panel */
+    qs_panel *panel;         /* a real or simulated panel */
+    qs_panel_bands bands;
+    const qs_fb *src;        /* the executor's frame during a present */
+    uint32_t presents, present_errors;
+    bool backlight_on;
+    bool quiet;
+} present_ctx;
+
+/* a band of the panel from the executor's frame (any format; outside its viewport: black) */
+static qs_err band_from_frame(void *user, const qs_fb *band)
+{
+    present_ctx *c = user;
+    for (uint16_t r = 0; r < band->band_rows; r++) {
+        uint16_t y = (uint16_t)(band->band_y0 + r);
+        uint8_t *row = band->pixels + (size_t)r * band->pitch_bytes;
+        for (uint16_t x = 0; x < band->width_px; x++) {
+            uint8_t rgb[3] = {0, 0, 0};
+            if (x < c->src->width_px && y < c->src->height_px) (void)qs_fb_get_rgb888(c->src, x, y, rgb);
+            (void)qs_fb_pack_rgb888(QS_FMT_RGB565_BE, rgb[0], rgb[1], rgb[2], row + 2u * x);
+        }
+    }
+    return QS_OK;
+}
+
+static qs_err present(void *user, const qs_fb *fb)
+{
+    present_ctx *c = user;
+    qs_err e = QS_OK;
+    if (c->panel) {
+        c->src = fb;
+        e = qs_panel_stream(c->panel, NULL, &c->bands, band_from_frame, c);
+        if (e == QS_OK && !c->backlight_on) e = qs_panel_backlight(c->panel, true), c->backlight_on = e == QS_OK;
+    } else if (c->image) {
+        char err[256];
+        if (qsim_image_write_fb(c->image, fb, err, sizeof err) != 0) {
+            fprintf(stderr, "qshade-node: %s\n", err);
+            e = QS_EIO;
+        }
+    }
+    c->presents++;
+    if (e != QS_OK) c->present_errors++;
+    return e;
+}
+
+static void print_stats(const char *ifname, const qs_proto_stats *s, const present_ctx *pc, const qs_linux_can *can,
+                        const qs_linux_isotp *kis)
+{
+    printf("qshade-node: %s: %u messages applied, %u refused, %u transport errors, %u replies dropped, "
+           "%u frames presented (%u failed), %u triangles, render us last %u max %u total %u\n",
+           ifname, (unsigned)s->msgs_ok, (unsigned)s->msgs_bad, (unsigned)s->transport_errors,
+           (unsigned)s->replies_dropped, (unsigned)s->frames, (unsigned)pc->present_errors, (unsigned)s->tris,
+           (unsigned)s->render_us_last, (unsigned)s->render_us_max, (unsigned)s->render_us_total);
+    if (can && can->fd >= 0)
+        printf("qshade-node: CAN %llu frames in, %llu out, %llu error frames, %llu tx queue full, state %s\n",
+               (unsigned long long)can->rx_frames, (unsigned long long)can->tx_frames,
+               (unsigned long long)can->err_frames, (unsigned long long)can->tx_full,
+               qs_linux_can_state_name(can->state));
+    if (kis && kis->fd >= 0)
+        printf("qshade-node: CAN_ISOTP %llu messages in, %llu replies out, %llu receive errors\n",
+               (unsigned long long)kis->rx_msgs, (unsigned long long)kis->tx_msgs, (unsigned long long)kis->rx_errors);
+    fflush(stdout);
+}
+
+static void glass_of(const qs_panel_module *m, qsim_glass *g)
+{
+    memset(g, 0, sizeof *g);
+    g->ctrl = !strcmp(m->drv->name, "st7789") ? QSIM_CTRL_ST7789
+              : !strcmp(m->drv->name, "ili9341") ? QSIM_CTRL_ILI9341 : QSIM_CTRL_GC9A01;
+    g->vis_w = m->width_px, g->vis_h = m->height_px, g->vis_x = m->x_offset_px, g->vis_y = m->y_offset_px;
+    g->mirror_x = m->mirror_x, g->mirror_y = m->mirror_y, g->bgr = m->bgr, g->inverting = m->invert;
+}
+
+int main(int argc, char **argv)
+{
+    const char *ifname = NULL, *sim_out = NULL, *panel_s = NULL, *spi_dev = NULL, *chip = NULL, *mirror_s = NULL;
+    long node_l = 0, bs = 0, stmin = 0, slots = 4, slot_kb = 1024, max_msgs = 0;
+    long lines_l[QS_GPIO_COUNT] = {-1, -1, -1, -1, -1};
+    long rotate = 0, hz = 40000000, spi_mode = -1, band = 16, bgr = -1, invert = -1;
+    bool fd = false, brs = false, kernel = false, quiet = false;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) { usage(stdout); return 0; }
+        if (!strcmp(a, "--fd")) { fd = true; continue; }
+        if (!strcmp(a, "--brs")) { brs = true; continue; }
+        if (!strcmp(a, "--isotp-kernel")) { kernel = true; continue; }
+        if (!strcmp(a, "--quiet")) { quiet = true; continue; }
+        if (i + 1 >= argc) {
+            fprintf(stderr, "qshade-node: %s needs a value (or is unknown)\n", a);
+            usage(stderr);
+            return 2;
+        }
+        const char *v = argv[++i];
+        struct { const char *name; long *slot; long lo, hi; } nums[] = {
+            {"--node", &node_l, 1, 127}, {"--bs", &bs, 0, 255}, {"--stmin", &stmin, 0, 255},
+            {"--slots", &slots, 0, QS_PROTO_MAX_SLOTS}, {"--slot-kb", &slot_kb, 1, 1344},
+            {"--max-msgs", &max_msgs, 1, 1000000000},
+            {"--dc", &lines_l[QS_GPIO_DC], 0, 65535}, {"--reset", &lines_l[QS_GPIO_RESET], 0, 65535},
+            {"--backlight", &lines_l[QS_GPIO_BACKLIGHT], 0, 65535}, {"--cs", &lines_l[QS_GPIO_CS], 0, 65535},
+            {"--rotate", &rotate, 0, 270}, {"--hz", &hz, 1, 200000000}, {"--spi-mode", &spi_mode, 0, 3},
+            {"--band", &band, 1, 2048}, {"--bgr", &bgr, 0, 1}, {"--invert", &invert, 0, 1}};
+        bool done = false;
+        for (size_t k = 0; k < sizeof nums / sizeof *nums && !done; k++)
+            if (!strcmp(a, nums[k].name)) {
+                if (!parse_long(v, nums[k].lo, nums[k].hi, nums[k].slot)) {
+                    fprintf(stderr, "qshade-node: %s '%s': want an integer in %ld..%ld\n", a, v, nums[k].lo, nums[k].hi);
+                    return 2;
+                }
+                done = true;
+            }
+        if (done) continue;
+        const char **slot = !strcmp(a, "--can") ? &ifname : !strcmp(a, "--sim") ? &sim_out
+                          : !strcmp(a, "--panel") ? &panel_s : !strcmp(a, "--spi") ? &spi_dev
+                          : !strcmp(a, "--gpiochip") ? &chip : !strcmp(a, "--mirror") ? &mirror_s : NULL;
+        if (!slot) {
+            fprintf(stderr, "qshade-node: unexpected argument '%s'\n", a);
+            usage(stderr);
+            return 2;
+        }
+        *slot = v;
+    }
+    if (!ifname || !node_l) { fprintf(stderr, "qshade-node: --can IF and --node 1..127 are required\n"); usage(stderr); return 2; }
+    if (!sim_out && !panel_s) { fprintf(stderr, "qshade-node: give --sim OUT.png or --panel (a real or simulated panel)\n"); return 2; }
+    if (panel_s && !sim_out && (!spi_dev || !chip || lines_l[QS_GPIO_DC] < 0)) {
+        fprintf(stderr, "qshade-node: a real panel needs --spi, --gpiochip and --dc (or --sim OUT.png)\n");
+        return 2;
+    }
+    if (stmin > 0x7F && (stmin < 0xF1 || stmin > 0xF9)) { fprintf(stderr, "qshade-node: --stmin 0x%lx is a reserved code\n", stmin); return 2; }
+    if (brs && !fd) { fprintf(stderr, "qshade-node: --brs needs --fd\n"); return 2; }
+    if (rotate % 90) { fprintf(stderr, "qshade-node: --rotate %ld: want 0, 90, 180 or 270\n", rotate); return 2; }
+    const qs_panel_module *pm = NULL;
+    qs_panel_module mod;
+    if (panel_s) {
+        pm = qs_panel_module_find(panel_s);
+        if (!pm) { fprintf(stderr, "qshade-node: unknown panel '%s' (see qshade-panel --help)\n", panel_s); return 2; }
+        mod = *pm;
+        if (mirror_s) {
+            if (!strcmp(mirror_s, "x")) mod.mirror_x = !mod.mirror_x;
+            else if (!strcmp(mirror_s, "y")) mod.mirror_y = !mod.mirror_y;
+            else if (!strcmp(mirror_s, "xy")) mod.mirror_x = !mod.mirror_x, mod.mirror_y = !mod.mirror_y;
+            else if (strcmp(mirror_s, "none")) { fprintf(stderr, "qshade-node: --mirror '%s': want none, x, y or xy\n", mirror_s); return 2; }
+        }
+        if (bgr >= 0) mod.bgr = bgr != 0;
+        if (invert >= 0) mod.invert = invert != 0;
+        if (spi_mode >= 0) mod.spi_mode = (uint8_t)spi_mode;
+    }
+    uint8_t node = (uint8_t)node_l;
+
+    /* ---- resources ------------------------------------------------------------------------ */
+    int rc = 1;
+    char why[QS_LINUX_WHY_LEN] = "", err[512] = "";
+    qs_linux_can can;
+    qs_linux_isotp kis;
+    memset(&can, 0, sizeof can), can.fd = -1;
+    memset(&kis, 0, sizeof kis), kis.fd = -1;
+    qs_linux_spi lspi;
+    qs_linux_gpio lgpio;
+    memset(&lspi, 0, sizeof lspi), lspi.fd = -1;
+    memset(&lgpio, 0, sizeof lgpio);
+    qsim_panel glass;
+    memset(&glass, 0, sizeof glass);
+    bool glass_used = false;
+    qs_sim_hal simh;
+    qs_panel panel;
+    present_ctx pc;
+    memset(&pc, 0, sizeof pc);
+    pc.quiet = quiet;
+    uint8_t *frame = calloc(FRAME_BYTES, 1), *rx = malloc(8192), *bandbuf[2] = {NULL, NULL};
+    void *scratch = malloc((size_t)MAX_VERT * QS_SCENE_VTX_BYTES);
+    uint16_t *zbuf = malloc((size_t)QS_FB_MAX_DIM * QS_FB_MAX_DIM * sizeof *zbuf);
+    qs_proto_slot_mem smem[QS_PROTO_MAX_SLOTS];
+    memset(smem, 0, sizeof smem);
+    qs_exec *ex = calloc(1, sizeof *ex);
+    qs_node *qn = calloc(1, sizeof *qn);
+    qs_proto_node *pn = calloc(1, sizeof *pn);
+    bool ok = frame && rx && scratch && zbuf && ex && qn && pn;
+    for (long i = 0; i < slots && ok; i++) {
+        smem[i].cap = (uint32_t)(slot_kb * 1024);
+        ok = (smem[i].buf = malloc(smem[i].cap)) != NULL;
+    }
+    qs_hal_time htime;
+    qs_linux_time_init(&htime);
+    if (!ok) { snprintf(err, sizeof err, "out of memory"); goto fail; }
+    if (qs_exec_init(ex, frame, FRAME_BYTES, 0, 0) != QS_OK ||
+        qs_exec_set_scene_mem(ex, scratch, (size_t)MAX_VERT * QS_SCENE_VTX_BYTES, zbuf,
+                              (size_t)QS_FB_MAX_DIM * QS_FB_MAX_DIM) != QS_OK) {
+        snprintf(err, sizeof err, "executor init failed");
+        goto fail;
+    }
+
+    /* the panel (if any) first: a bad panel setup should not leave a node answering */
+    /* the panel keeps pointers to these tables: they live as long as main */
+    qs_hal_spi hspi;
+    qs_hal_gpio hgpio;
+    qs_hal_time ptime = htime;
+    if (panel_s) {
+        if (sim_out) {
+            qsim_glass g;
+            glass_of(&mod, &g);
+            if (qsim_panel_init(&glass, &g) != 0) { snprintf(err, sizeof err, "simulated panel: out of memory"); goto fail; }
+            glass_used = true;
+            qs_sim_sink ps = qsim_panel_sink(&glass);
+            qs_sim_hal_init(&simh, &ps, (1u << QS_GPIO_DC) | (1u << QS_GPIO_RESET) | (1u << QS_GPIO_BACKLIGHT), (uint32_t)hz);
+            hspi = simh.spi, hgpio = simh.gpio, ptime = simh.time;
+        } else {
+            if (qs_linux_spi_open(&lspi, spi_dev, (uint32_t)hz, &hspi, why) != QS_OK) { snprintf(err, sizeof err, "%s", why); goto fail; }
+            int lines[QS_GPIO_COUNT];
+            for (int i = 0; i < QS_GPIO_COUNT; i++) lines[i] = (int)lines_l[i];
+            if (qs_linux_gpio_open(&lgpio, chip, lines, &hgpio, why) != QS_OK) { snprintf(err, sizeof err, "%s", why); goto fail; }
+        }
+        qs_panel_config pcfg;
+        memset(&pcfg, 0, sizeof pcfg);
+        pcfg.module = mod;
+        pcfg.rotation = (qs_panel_rotation)(rotate / 90);
+        pcfg.spi_hz = (uint32_t)hz;
+        qs_err e = qs_panel_setup(&panel, &pcfg, &hspi, &hgpio, &ptime);
+        if (e == QS_OK) e = qs_panel_init(&panel);
+        if (e != QS_OK) { snprintf(err, sizeof err, "panel: %s", qs_err_name(e)); goto fail; }
+        if (band > panel.height_px) band = panel.height_px;
+        size_t bb = QS_PANEL_BAND_BYTES(panel.width_px, band);
+        bandbuf[0] = malloc(bb), bandbuf[1] = malloc(bb);
+        if (!bandbuf[0] || !bandbuf[1]) { snprintf(err, sizeof err, "out of memory"); goto fail; }
+        qs_panel_bands b = {{bandbuf[0], bandbuf[1]}, bb, (uint16_t)band, QS_PANEL_BANDS_PANEL, false};
+        pc.bands = b;
+        pc.panel = &panel;
+    } else {
+        pc.image = sim_out;
+    }
+
+    qs_proto_node_cfg pcfg;
+    memset(&pcfg, 0, sizeof pcfg);
+    pcfg.ex = ex;
+    pcfg.slots = smem;
+    pcfg.n_slots = (uint8_t)slots;
+    pcfg.present = present;
+    pcfg.present_user = &pc;
+    pcfg.time = &htime;
+    qs_hal_can hcan;
+    if (kernel) {
+        qs_linux_isotp_opts o;
+        memset(&o, 0, sizeof o);
+        o.fd = fd, o.brs = brs, o.bs = (uint8_t)bs, o.stmin = (uint8_t)stmin;
+        if (qs_linux_isotp_open(&kis, ifname, QS_PROTO_ID_RESP(node), QS_PROTO_ID_REQ(node), &o, why) != QS_OK) {
+            snprintf(err, sizeof err, "%s", why);
+            goto fail;
+        }
+        if (qs_proto_node_init(pn, &pcfg) != QS_OK) { snprintf(err, sizeof err, "node init failed"); goto fail; }
+    } else {
+        qs_linux_can_opts o;
+        memset(&o, 0, sizeof o);
+        o.fd = fd;
+        o.errors = true;
+        o.n_filters = 1;
+        o.filter[0].id = QS_PROTO_ID_REQ(node), o.filter[0].mask = 0x7FF;
+        if (qs_linux_can_open(&can, ifname, &o, &hcan, why) != QS_OK) { snprintf(err, sizeof err, "%s", why); goto fail; }
+        qs_node_cfg c;
+        memset(&c, 0, sizeof c);
+        c.proto = pcfg;
+        qs_isotp_cfg_default(&c.isotp, 0, 0);
+        c.isotp.fd = fd, c.isotp.brs = brs, c.isotp.tx_dl = fd ? 64 : 8;
+        c.isotp.bs = (uint8_t)bs, c.isotp.stmin = (uint8_t)stmin;
+        c.can = &hcan;
+        c.node_id = node;
+        c.rx_buf = rx;
+        c.rx_bytes = QS_ISOTP_FF_DL_MAX_12BIT;
+        qs_err e = qs_node_init(qn, &c);
+        if (e != QS_OK) { snprintf(err, sizeof err, "node init: %s", qs_err_name(e)); goto fail; }
+    }
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal; /* no SA_RESTART: poll returns EINTR */
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    printf("qshade-node: node %u on %s (requests 0x%03X, replies 0x%03X), %s%s ISO-TP%s, BS %ld STmin 0x%02lx, "
+           "%ld mesh slots of %ld KiB, presenting to %s\n",
+           node, ifname, (unsigned)QS_PROTO_ID_REQ(node), (unsigned)QS_PROTO_ID_RESP(node), fd ? "CAN FD" : "classic CAN",
+           brs ? " BRS," : "", kernel ? " (kernel CAN_ISOTP)" : " (library)", bs, stmin, slots, slot_kb,
+           panel_s ? (sim_out ? "the simulated panel" : panel_s) : sim_out);
+    fflush(stdout);
+
+    const qs_proto_stats *st = kernel ? &pn->stats : &qn->proto.stats;
+    qs_linux_can_state last_state = QS_LINUX_CAN_ACTIVE;
+    while (!stop && (!max_msgs || st->msgs_ok + st->msgs_bad < (uint32_t)max_msgs)) {
+        if (kernel) {
+            size_t len = 0;
+            uint8_t reason = 0;
+            qs_err e = qs_linux_isotp_recv(&kis, rx, 8192, &len, 500, &reason);
+            if (e == QS_EPROTO) qs_proto_node_transport_error(pn, (qs_isotp_reason)reason);
+            else if (e != QS_OK) { snprintf(err, sizeof err, "%s: CAN_ISOTP read failed", ifname); goto fail; }
+            else if (len) (void)qs_proto_node_handle(pn, rx, len);
+            uint8_t reply[QS_PROTO_REPLY_MAX];
+            size_t rl = qs_proto_node_take_reply(pn, reply, sizeof reply);
+            if (rl && qs_linux_isotp_send(&kis, reply, rl, &reason) != QS_OK && !quiet)
+                fprintf(stderr, "qshade-node: reply not sent: %s\n", qs_isotp_reason_name((qs_isotp_reason)reason));
+            continue;
+        }
+        uint64_t t = now_us(), dl = qs_node_deadline(qn);
+        struct timespec to;
+        uint64_t wait = dl == UINT64_MAX ? 500000u : dl > t ? dl - t : 0;
+        to.tv_sec = (time_t)(wait / 1000000u), to.tv_nsec = (long)(wait % 1000000u) * 1000L;
+        struct pollfd p = {can.fd, POLLIN, 0};
+        int r = ppoll(&p, 1, &to, NULL);
+        if (r < 0 && errno != EINTR) { snprintf(err, sizeof err, "%s: poll: %s", ifname, strerror(errno)); goto fail; }
+        for (int k = 0; k < 256; k++) { /* bounded drain: timers still run under a flood */
+            qs_can_frame f;
+            bool got = false;
+            qs_err e = hcan.recv(hcan.ctx, &f, &got);
+            if (got && (f.flags & QS_CAN_FLAG_ERR)) {
+                if (can.state != last_state || e != QS_OK) {
+                    char txt[128];
+                    fprintf(stderr, "qshade-node: %s: %s (controller %s)\n", ifname, qs_linux_can_err_text(&f, txt, sizeof txt),
+                            qs_linux_can_state_name(can.state));
+                    last_state = can.state;
+                }
+                continue;
+            }
+            if (e != QS_OK && !got) { snprintf(err, sizeof err, "%s: CAN read failed (interface gone?)", ifname); goto fail; }
+            if (!got) break;
+            qs_node_on_frame(qn, &f, now_us());
+        }
+        qs_node_poll(qn, now_us());
+    }
+    rc = 0;
+    print_stats(ifname, st, &pc, kernel ? NULL : &can, kernel ? &kis : NULL);
+    if (sim_out && !panel_s) {
+        if (qsim_image_write_fb(sim_out, &ex->fb, err, sizeof err) != 0) { rc = 1; fprintf(stderr, "qshade-node: %s\n", err); }
+    }
+    if (glass_used) {
+        qsim_panel_finish(&glass);
+        if (glass.n_errors) { qsim_panel_print_errors(&glass, stdout, 10); rc = 1; }
+        if (qsim_panel_write_image(&glass, (int)(rotate / 90), sim_out, err, sizeof err) != 0) {
+            fprintf(stderr, "qshade-node: %s\n", err);
+            rc = 1;
+        }
+    }
+    goto out;
+fail:
+    fprintf(stderr, "qshade-node: %s\n", err[0] ? err : "failed");
+    rc = 1;
+out:
+    if (pc.panel && !glass_used && rc != 0) (void)qs_panel_backlight(&panel, false);
+    qs_linux_can_close(&can);
+    qs_linux_isotp_close(&kis);
+    qs_linux_gpio_close(&lgpio);
+    qs_linux_spi_close(&lspi);
+    qsim_panel_free(&glass);
+    for (unsigned i = 0; i < QS_PROTO_MAX_SLOTS; i++) free(smem[i].buf);
+    free(frame), free(rx), free(scratch), free(zbuf), free(ex), free(qn), free(pn), free(bandbuf[0]), free(bandbuf[1]);
+    return rc;
+}

@@ -1,0 +1,1487 @@
+/* qshade-trade - the speed/accuracy trade (issue 10): measurements for `make bench` and the
+ * generator of the auto method's table (`make auto-table`). Driven by sim/bench/bench.sh.
+ *
+ *   qshade-trade measure --out DIR [--quick]
+ *       accuracy of every method row (every compiled-in method, auto at E = 1, 2, 4, 8) on
+ *       every scene and format against the double reference, wall time (medians, rows
+ *       interleaved frame by frame, ratio to gouraud-incr), auto's choices, crops of the
+ *       highlight scenes: DIR/acc.tsv, DIR/wall.tsv, DIR/choice.tsv, DIR/crops/SCENE.png
+ *   qshade-trade frame --scene S --format F [--frames N]
+ *       every row once per frame in trade_row (callgrind --toggle-collect=trade_row
+ *       --dump-after=trade_row: one dump per row), then covered pixels (not collected)
+ *   qshade-trade scenes [--quick]       the scene names, one per line
+ *   qshade-trade autocost --method M --format F
+ *       auto's cost probe: probe_small / probe_big (callgrind toggles), pixel counts printed
+ *   qshade-trade autotable --costs FILE --out auto_table.h [--samples N]
+ *       measure every method's error on random triangles, bin it (auto.h), write the table
+ *   qshade-trade report --dir DIR --docs FILE --plots DIR [--arm FILE] [--mem FILE] [--quick]
+ *       docs/tradeoffs.md and its plots (gnuplot) from the files above
+ * Progress goes to stderr ("scene, method, percent"). */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+#include "qshade/fb.h"
+#include "qshade/light.h"
+#include "qshade/scene.h"
+#include "qshade/shade.h"
+#include "qshade/spec.h"
+#include "image.h"
+#include "mesh.h"
+#include "ref.h"
+#include "ref_gouraud.h"
+#include "ref_scene.h"
+#include "scene_defs.h"
+#include "../../firmware/src/shade/auto.h"
+
+#if defined(__GNUC__) && !defined(__clang__)
+#define NOINL __attribute__((noinline, noipa))
+#else
+#define NOINL __attribute__((noinline))
+#endif
+
+/* ---- method rows ------------------------------------------------------------------------- */
+
+typedef struct { qs_method m; uint32_t e_q8; char name[32]; } row_t;
+#define MAX_ROWS 32
+static row_t rows[MAX_ROWS];
+static int n_rows;
+
+static void rows_init(void)
+{
+    n_rows = 0;
+    for (int m = 0; m < QS_METHOD_COUNT; m++) {
+        if (m == QS_METHOD_AUTO || !qs_method_available((qs_method)m)) continue;
+        rows[n_rows].m = (qs_method)m, rows[n_rows].e_q8 = 0;
+        snprintf(rows[n_rows].name, sizeof rows[0].name, "%s", qs_method_name((qs_method)m));
+        n_rows++;
+    }
+    if (qs_method_available(QS_METHOD_AUTO))
+        for (int e = 1; e <= 8; e *= 2) {
+            rows[n_rows].m = QS_METHOD_AUTO, rows[n_rows].e_q8 = (uint32_t)e * 256u;
+            snprintf(rows[n_rows].name, sizeof rows[0].name, "auto-e%d", e);
+            n_rows++;
+        }
+}
+
+static int row_of(const char *name)
+{
+    for (int r = 0; r < n_rows; r++)
+        if (!strcmp(rows[r].name, name)) return r;
+    return -1;
+}
+
+/* ---- scenes ------------------------------------------------------------------------------ */
+
+typedef struct {
+    const char *name, *spec; /* spec: a mesh for 3-D, a qsim_scene2d name for 2-D */
+    bool two_d;
+    unsigned n;              /* shininess (0: the scene's own) */
+    double tilt;
+    const char *what;
+} scene_def;
+
+#define MESH_DIR "/usr/share/assimp/models"
+static const scene_def scene_defs[] = {
+    {"sphere-bench", "sphere-bench", false, 0, 20, "the standard benchmark (UV sphere 32x32, 320x240, n = 32)"},
+    {"sphere-n1", "sphere:16:16", false, 1, 20, "screen-filling UV sphere 16x16 (480 triangles), n = 1"},
+    {"sphere-n10", "sphere:16:16", false, 10, 20, "the same, n = 10"},
+    {"sphere-n100", "sphere:16:16", false, 100, 20, "the same, n = 100"},
+    {"sphere-n1000", "sphere:16:16", false, 1000, 20, "the same, n = 1000"},
+    {"tri-inside", "tri-inside", true, 32, 0, "one large triangle (about 24,000 px), highlight inside it, n = 32"},
+    {"tri-edge", "tri-edge", true, 32, 0, "two large triangles, the highlight crossing their shared edge, n = 32"},
+    {"slivers", "slivers", true, 32, 0, "106 slivers 3 px wide and 220 px tall, highlight along them, n = 32"},
+    {"spider", MESH_DIR "/OBJ/spider.obj", false, 32, 20, "assimp-testmodels OBJ/spider.obj, n = 32"},
+    {"suzanne", MESH_DIR "/BLEND/Suzanne_248.blend", false, 32, -90, "assimp-testmodels BLEND/Suzanne_248.blend, n = 32"},
+};
+#define N_SCENES (int)(sizeof scene_defs / sizeof scene_defs[0])
+static bool scene_quick(int s) { return s == 0 || s == 5 || s == 6; }
+
+typedef struct {
+    const scene_def *def;
+    qsim_scene sc;   /* 3-D */
+    qsim_mesh mesh;
+    qsim_scene2d s2; /* 2-D */
+    int w, h;
+    qs_format fmt;
+    uint8_t *px, *wc;
+    uint16_t *z;
+    void *scratch;
+    size_t scratch_bytes;
+} scene_t;
+
+static int scene_open(scene_t *s, const scene_def *d, qs_format fmt)
+{
+    char err[256] = "";
+    memset(s, 0, sizeof *s);
+    s->def = d, s->fmt = fmt;
+    if (d->two_d) {
+        if (qsim_scene2d_make(d->spec, d->n, &s->s2, err, sizeof err) != 0) goto fail;
+        s->w = QSIM_SCENE2D_W, s->h = QSIM_SCENE2D_H;
+    } else {
+        if (!strcmp(d->spec, "sphere-bench")) {
+            if (qsim_scene_sphere_bench(&s->sc, err, sizeof err) != 0 || qsim_scene_sphere_bench_mesh(&s->mesh) != 0)
+                goto fail;
+        } else if (qsim_mesh_from_spec(d->spec, &s->mesh, err, sizeof err) != 0 ||
+                   qsim_scene_for_mesh(&s->sc, 320, 240, s->mesh.radius, 360.0 / 512.0, d->tilt, d->n ? d->n : 32, err,
+                                       sizeof err) != 0)
+            goto fail;
+        s->w = s->sc.cam.width_px, s->h = s->sc.cam.height_px;
+        s->scratch_bytes = (size_t)s->mesh.m.n_vert * QS_SCENE_VTX_BYTES;
+        s->scratch = malloc(s->scratch_bytes);
+    }
+    size_t n = (size_t)s->w * (size_t)s->h;
+    s->px = calloc(n, 3), s->wc = calloc(n, 1), s->z = calloc(n, 2);
+    if (s->px && s->wc && s->z && (d->two_d || s->scratch)) return 0;
+    snprintf(err, sizeof err, "out of memory");
+fail:
+    fprintf(stderr, "qshade-trade: %s: %s\n", d->name, err);
+    qsim_mesh_free(&s->mesh);
+    return -1;
+}
+
+static void scene_close(scene_t *s)
+{
+    free(s->px), free(s->wc), free(s->z), free(s->scratch);
+    if (!s->def->two_d) qsim_mesh_free(&s->mesh);
+}
+
+static int scene_fb(const scene_t *s, qs_fb *fb, bool count)
+{
+    if (qs_fb_init(fb, s->px, (size_t)s->w * (size_t)s->h * 3, s->fmt, (uint16_t)s->w, (uint16_t)s->h, 0,
+                   (uint16_t)s->h, 0) != QS_OK)
+        return -1;
+    fb->write_count = count ? s->wc : NULL;
+    return 0;
+}
+
+/* One frame of row r (frame k for 3-D): clear, draw. */
+static int scene_frame(const scene_t *s, int r, uint32_t k, bool count)
+{
+    qs_fb fb;
+    qs_shade_opts opts;
+    memset(&opts, 0, sizeof opts);
+    opts.max_error_q8 = rows[r].e_q8;
+    qs_method m = rows[r].m;
+    if (scene_fb(s, &fb, count) != 0) return -1;
+    if (count) memset(s->wc, 0, (size_t)s->w * (size_t)s->h);
+    (void)qs_fb_clear(&fb, 0, 0, 0);
+    if (s->def->two_d) {
+        qs_target tg = {&fb, NULL, &opts};
+        for (int i = 0; i < s->s2.ntri; i++) {
+            const qs_nvtx *t = s->s2.tri[i];
+            qs_err e;
+            if (qs_method_needs_normals(m)) { /* as qs_draw_ptri, with the options */
+                qs_vtx v[3];
+                for (int j = 0; j < 3; j++) {
+                    v[j].p = t[j].p, v[j].depth_q8 = 0;
+                    for (int c = 0; c < 3; c++)
+                        v[j].n_q29[c] = (int32_t)t[j].n[c] * (1 << 15), v[j].rgb_q16[c] = (uint32_t)s->s2.mat.rgb[c] << 16;
+                }
+                e = qs_draw_vtx(&tg, m, &s->s2.light, &s->s2.mat, v);
+            } else
+                e = qs_draw_ptri(&fb, m, &s->s2.light, &s->s2.mat, t);
+            if (e != QS_OK) return -1;
+        }
+        return 0;
+    }
+    qs_xform mv;
+    qs_scene_params sp;
+    if (qsim_scene_xform(&s->sc, k, &mv) != 0) return -1;
+    qsim_scene_params(&s->sc, &mv, m, &sp);
+    if (qs_scene_prepare(&sp, &s->mesh.m, s->scratch, s->scratch_bytes) != QS_OK) return -1;
+    qs_target tg = {&fb, s->sc.zbuf ? s->z : NULL, &opts};
+    if (tg.zbuf) qs_zbuf_clear(tg.zbuf, (size_t)s->w * (size_t)s->h);
+    return qs_scene_draw(&tg, &sp, &s->mesh.m, s->scratch, s->scratch_bytes, NULL) == QS_OK ? 0 : -1;
+}
+
+/* The double reference of frame k, quantized into the scene's format, read back as RGB8;
+ * cover gets the reference coverage (1 = covered). */
+static int scene_ref(const scene_t *s, uint32_t k, uint8_t *rgb, uint8_t *cover, double *dbl)
+{
+    qsim_ref_image img;
+    char err[256];
+    if (s->def->two_d) {
+        if (qsim_ref_image_alloc(&img, s->w, s->h, s->fmt, false) != 0) return -1;
+        if (qsim_ref_ptri_truth(&img, &s->s2.light, &s->s2.mat, (const qs_nvtx(*)[3])s->s2.tri, s->s2.ntri) != 0) {
+            qsim_ref_free(&img);
+            return -1;
+        }
+    } else {
+        qs_xform mv;
+        qs_scene_params sp;
+        if (qsim_scene_xform(&s->sc, k, &mv) != 0) return -1;
+        qsim_scene_params(&s->sc, &mv, QS_METHOD_PHONG, &sp);
+        if (qsim_ref_scene_render(&img, &sp, &s->mesh.m, s->sc.zbuf, s->fmt, QSIM_REF_TRUTH, NULL, err, sizeof err) != 0) {
+            fprintf(stderr, "qshade-trade: reference: %s\n", err);
+            return -1;
+        }
+    }
+    size_t n = (size_t)s->w * (size_t)s->h;
+    uint8_t *buf = malloc(n * 3);
+    qs_fb rfb;
+    int rc = -1;
+    if (buf && qs_fb_init(&rfb, buf, n * 3, s->fmt, (uint16_t)s->w, (uint16_t)s->h, 0, (uint16_t)s->h, 0) == QS_OK &&
+        qsim_ref_to_fb(&img, false, &rfb) == 0 && qsim_fb_to_rgb8(&rfb, rgb) == 0) {
+        for (size_t i = 0; i < n; i++) cover[i] = img.cover[i] != 0;
+        if (dbl) memcpy(dbl, img.rgb, n * 3 * sizeof *dbl);
+        rc = 0;
+    }
+    free(buf);
+    qsim_ref_free(&img);
+    return rc;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static int cmp_d(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+static const char *fmt_name(qs_format f) { return f == QS_FMT_RGB888 ? "rgb888" : "rgb565"; }
+
+static bool parse_fmt(const char *s, qs_format *f)
+{
+    if (!strcmp(s, "rgb888")) *f = QS_FMT_RGB888;
+    else if (!strcmp(s, "rgb565")) *f = QS_FMT_RGB565_LE;
+    else return false;
+    return true;
+}
+
+static int scene_index(const char *name)
+{
+    for (int s = 0; s < N_SCENES; s++)
+        if (!strcmp(scene_defs[s].name, name)) return s;
+    return -1;
+}
+
+/* ---- measure ----------------------------------------------------------------------------- */
+
+typedef struct {
+    size_t n_px, over1, over4, over_e, own_over_e;
+    int max_abs, max_lvl; /* max_lvl: RGB565 levels (R, B >> 3, G >> 2 of the read-back) */
+    double sum_abs, sum_sq;
+    long cover_diff;
+} acc_t;
+
+static int ensure_dir(const char *d)
+{
+    struct stat st;
+    if (stat(d, &st) == 0) return 0;
+    return mkdir(d, 0777);
+}
+
+/* auto's choice per triangle of a 2-D scene, as qs_shade_auto decides it (the 3-D scenes'
+ * triangles are made inside qs_scene_draw, out of reach here). */
+static void count_choices_2d(const scene_t *s, uint32_t e_q8, long *cnt)
+{
+    for (int i = 0; i < s->s2.ntri; i++) {
+        const qs_nvtx *t = s->s2.tri[i];
+        qs_pt_q4 p[3];
+        int32_t n[3][3];
+        uint32_t c[3][3];
+        for (int j = 0; j < 3; j++) {
+            p[j] = t[j].p;
+            for (int k = 0; k < 3; k++) n[j][k] = (int32_t)t[j].n[k] * (1 << 15), c[j][k] = (uint32_t)s->s2.mat.rgb[k] << 16;
+        }
+        qs_rect clip = {0, 0, s->w, s->h};
+        qs_auto_feat f;
+        qs_auto_features(&s->s2.light, &s->s2.mat, p, n, &clip, &f);
+        int m = qs_auto_choose(&s->s2.mat, c, &f, e_q8, s->fmt != QS_FMT_RGB888, NULL);
+        cnt[m]++;
+    }
+}
+
+static int measure_main(int argc, char **argv)
+{
+    const char *out = NULL;
+    bool quick = false;
+    for (int i = 0; i < argc; i++) {
+        if (i + 1 < argc && !strcmp(argv[i], "--out")) out = argv[++i];
+        else if (!strcmp(argv[i], "--quick")) quick = true;
+        else return 2;
+    }
+    if (!out) return 2;
+    char path[1024];
+    ensure_dir(out);
+    snprintf(path, sizeof path, "%s/crops", out);
+    ensure_dir(path);
+    snprintf(path, sizeof path, "%s/acc.tsv", out);
+    FILE *fa = fopen(path, "w");
+    snprintf(path, sizeof path, "%s/wall.tsv", out);
+    FILE *fw = fopen(path, "w");
+    snprintf(path, sizeof path, "%s/choice.tsv", out);
+    FILE *fc = fopen(path, "w");
+    if (!fa || !fw || !fc) return 1;
+    fprintf(fa, "scene\tformat\trow\tmax\tmean\tpsnr\tover1\tover4\tpx\tcover_diff\tover_e\town_over_e\tframes\tmax_lvl\n");
+    fprintf(fw, "scene\tformat\trow\tmedian_ms\tratio\treps\n");
+    fprintf(fc, "scene\tformat\trow\tchoice\ttriangles\n");
+    const qs_format fmts[2] = {QS_FMT_RGB888, QS_FMT_RGB565_LE};
+    int incr = row_of("gouraud-incr"), phong = row_of("phong");
+    int total = 0, done = 0;
+    for (int s = 0; s < N_SCENES; s++) total += (!quick || scene_quick(s)) ? 2 : 0;
+    for (int si = 0; si < N_SCENES; si++) {
+        if (quick && !scene_quick(si)) continue;
+        const scene_def *d = &scene_defs[si];
+        for (int fi = 0; fi < 2; fi++) {
+            scene_t sc;
+            if (scene_open(&sc, d, fmts[fi]) != 0) return 1;
+            size_t n = (size_t)sc.w * (size_t)sc.h;
+            uint8_t *ref = malloc(n * 3), *cov = malloc(n), *img = malloc(n * 3), *perr = calloc(n, 1);
+            acc_t *acc = calloc((size_t)n_rows, sizeof *acc);
+            if (!ref || !cov || !img || !perr || !acc) return 1;
+            uint32_t frames3d[4] = {0, 50, 100, 150};
+            int nf = d->two_d ? 1 : quick ? 1 : !strcmp(d->name, "sphere-bench") ? 4 : 2;
+            if (!d->two_d && nf == 2) frames3d[1] = 37;
+            for (int f = 0; f < nf; f++) {
+                if (scene_ref(&sc, frames3d[f], ref, cov, NULL) != 0) return 1;
+                /* phong first: its per-pixel error, to tell auto's own misses from the input's */
+                for (int pass = 0; pass < 2; pass++)
+                    for (int r = 0; r < n_rows; r++) {
+                        if ((pass == 0) != (r == phong)) continue;
+                        fprintf(stderr, "\rmeasure: %-13s %s %-20s frame %d/%d  %3d%%", d->name, fmt_name(fmts[fi]),
+                                rows[r].name, f + 1, nf, 100 * done / total);
+                        if (scene_frame(&sc, r, frames3d[f], true) != 0) {
+                            fprintf(stderr, "\nqshade-trade: %s: %s failed\n", d->name, rows[r].name);
+                            return 1;
+                        }
+                        qs_fb fb;
+                        scene_fb(&sc, &fb, false);
+                        qsim_fb_to_rgb8(&fb, img);
+                        acc_t *a = &acc[r];
+                        int e = rows[r].e_q8 ? (int)(rows[r].e_q8 / 256u) : 0;
+                        for (size_t i = 0; i < n; i++) {
+                            bool fwc = sc.wc[i] != 0;
+                            if (fwc != (cov[i] != 0)) a->cover_diff++;
+                            if (!fwc || !cov[i]) continue;
+                            int worst = 0, lvl = 0;
+                            for (int c = 0; c < 3; c++) {
+                                int dd = abs((int)img[3 * i + (size_t)c] - (int)ref[3 * i + (size_t)c]);
+                                int sh = c == 1 ? 2 : 3, dl = abs((img[3 * i + (size_t)c] >> sh) - (ref[3 * i + (size_t)c] >> sh));
+                                worst = dd > worst ? dd : worst;
+                                lvl = dl > lvl ? dl : lvl;
+                                a->sum_abs += dd, a->sum_sq += (double)dd * dd;
+                            }
+                            a->max_lvl = lvl > a->max_lvl ? lvl : a->max_lvl;
+                            a->max_abs = worst > a->max_abs ? worst : a->max_abs;
+                            a->over1 += worst > 1, a->over4 += worst > 4;
+                            /* RGB565: a budget E <= 8 allows one 565 level (the rounded
+                             * reference is itself up to a level from any value within 8/255) */
+                            if (fmts[fi] != QS_FMT_RGB888) worst = lvl > 1 ? 255 : 0;
+                            a->n_px++;
+                            if (r == phong) perr[i] = (uint8_t)(worst > 255 ? 255 : worst);
+                            if (e && worst > e) {
+                                a->over_e++;
+                                if (perr[i] <= e) a->own_over_e++;
+                            }
+                        }
+                    }
+                /* crops of the highlight scenes (RGB888, first frame): around the brightest
+                 * reference pixel, every row then the reference, 2x */
+                if (fi == 0 && f == 0 && (d->two_d || !strcmp(d->name, "sphere-n100"))) {
+                    size_t best = 0;
+                    int bv = -1;
+                    for (size_t i = 0; i < n; i++) {
+                        int v = ref[3 * i] + ref[3 * i + 1] + ref[3 * i + 2];
+                        if (cov[i] && v > bv) bv = v, best = i;
+                    }
+                    const int cw = 160, ch = 120, cols = 5, gap = 4, zm = 1;
+                    int cx = (int)(best % (size_t)sc.w) - cw / 2, cy = (int)(best / (size_t)sc.w) - ch / 2;
+                    cx = cx < 0 ? 0 : cx + cw > sc.w ? sc.w - cw : cx;
+                    cy = cy < 0 ? 0 : cy + ch > sc.h ? sc.h - ch : cy;
+                    int tiles = n_rows + 1, trows = (tiles + cols - 1) / cols;
+                    int W = cols * (zm * cw + gap), H = trows * (zm * ch + gap);
+                    uint8_t *grid = calloc((size_t)W * (size_t)H * 3, 1);
+                    for (int t = 0; grid && t < tiles; t++) {
+                        const uint8_t *src = ref;
+                        if (t < n_rows) {
+                            if (scene_frame(&sc, t, frames3d[f], false) != 0) return 1;
+                            qs_fb fb;
+                            scene_fb(&sc, &fb, false);
+                            qsim_fb_to_rgb8(&fb, img);
+                            src = img;
+                        }
+                        int ox = (t % cols) * (zm * cw + gap), oy = (t / cols) * (zm * ch + gap);
+                        for (int y = 0; y < zm * ch; y++)
+                            for (int x = 0; x < zm * cw; x++)
+                                memcpy(grid + ((size_t)(oy + y) * (size_t)W + (size_t)(ox + x)) * 3,
+                                       src + ((size_t)(cy + y / zm) * (size_t)sc.w + (size_t)(cx + x / zm)) * 3, 3);
+                    }
+                    char err[256];
+                    snprintf(path, sizeof path, "%s/crops/%s.png", out, d->name);
+                    if (grid && qsim_image_write_rgb8(path, grid, W, H, err, sizeof err) != 0)
+                        fprintf(stderr, "\nqshade-trade: %s\n", err);
+                    free(grid);
+                }
+            }
+            for (int r = 0; r < n_rows; r++) {
+                acc_t *a = &acc[r];
+                double nn = 3.0 * (double)(a->n_px ? a->n_px : 1);
+                double mse = a->sum_sq / nn;
+                fprintf(fa, "%s\t%s\t%s\t%d\t%.4f\t%.2f\t%zu\t%zu\t%zu\t%ld\t%zu\t%zu\t%d\t%d\n", d->name, fmt_name(fmts[fi]),
+                        rows[r].name, a->max_abs, a->sum_abs / nn, mse > 0 ? 10.0 * log10(255.0 * 255.0 / mse) : 99.0,
+                        a->over1, a->over4, a->n_px, a->cover_diff / nf, a->over_e, a->own_over_e, nf, a->max_lvl);
+            }
+            /* auto's choices (2-D scenes: per triangle, exactly as auto decides) */
+            if (d->two_d)
+                for (int r = 0; r < n_rows; r++) {
+                    if (rows[r].m != QS_METHOD_AUTO) continue;
+                    long cnt[QS_METHOD_COUNT + 1] = {0};
+                    count_choices_2d(&sc, rows[r].e_q8, cnt);
+                    for (int m = 0; m <= QS_METHOD_COUNT; m++)
+                        if (cnt[m])
+                            fprintf(fc, "%s\t%s\t%s\t%s\t%ld\n", d->name, fmt_name(fmts[fi]), rows[r].name,
+                                    m == QS_AUTO_DIFFUSE_ONLY ? "gouraud-incr (diffuse only)" : qs_method_name((qs_method)m),
+                                    cnt[m]);
+                }
+            /* wall time: every row on the same frame, rows interleaved, reps frames */
+            int reps = quick ? 3 : d->two_d ? 31 : 21;
+            double *t = calloc((size_t)n_rows * (size_t)reps, sizeof *t);
+            if (!t) return 1;
+            for (int k = 0; k < reps; k++) {
+                fprintf(stderr, "\rwalltime: %-13s %s rep %2d/%d                     %3d%%", d->name, fmt_name(fmts[fi]),
+                        k + 1, reps, 100 * done / total);
+                for (int q = 0; q < n_rows; q++) {
+                    int r = (q + k) % n_rows; /* rotate the order too: no row always first */
+                    double t0 = now_s();
+                    if (scene_frame(&sc, r, (uint32_t)k, false) != 0) return 1;
+                    t[(size_t)r * (size_t)reps + (size_t)k] = now_s() - t0;
+                }
+            }
+            double *med = calloc((size_t)n_rows, sizeof *med);
+            for (int r = 0; r < n_rows; r++) {
+                qsort(t + (size_t)r * (size_t)reps, (size_t)reps, sizeof *t, cmp_d);
+                med[r] = t[(size_t)r * (size_t)reps + (size_t)reps / 2];
+            }
+            for (int r = 0; r < n_rows; r++)
+                fprintf(fw, "%s\t%s\t%s\t%.4f\t%.3f\t%d\n", d->name, fmt_name(fmts[fi]), rows[r].name, med[r] * 1e3,
+                        incr >= 0 ? med[r] / med[incr] : 0.0, reps);
+            free(t), free(med);
+            free(ref), free(cov), free(img), free(perr), free(acc);
+            scene_close(&sc);
+            done++;
+        }
+    }
+    fprintf(stderr, "\rmeasure: done                                                              100%%\n");
+    fclose(fa), fclose(fw), fclose(fc);
+    return 0;
+}
+
+/* ---- frame: the callgrind unit ----------------------------------------------------------- */
+
+int trade_row(const scene_t *s, int r, uint32_t k);
+NOINL int trade_row(const scene_t *s, int r, uint32_t k)
+{
+    return scene_frame(s, r, k, false);
+}
+
+static int frame_main(int argc, char **argv)
+{
+    const char *sname = NULL, *fname = "rgb888";
+    long frames = 1;
+    for (int i = 0; i < argc; i++) {
+        if (i + 1 < argc && !strcmp(argv[i], "--scene")) sname = argv[++i];
+        else if (i + 1 < argc && !strcmp(argv[i], "--format")) fname = argv[++i];
+        else if (i + 1 < argc && !strcmp(argv[i], "--frames")) frames = strtol(argv[++i], NULL, 10);
+        else return 2;
+    }
+    qs_format fmt;
+    int si = sname ? scene_index(sname) : -1;
+    if (si < 0 || !parse_fmt(fname, &fmt) || frames < 1 || frames > 100) return 2;
+    scene_t sc;
+    if (scene_open(&sc, &scene_defs[si], fmt) != 0) return 1;
+    long nf = scene_defs[si].two_d ? 1 : frames;
+    /* one call of trade_row per row: with --dump-after=trade_row each row is its own dump */
+    for (int r = 0; r < n_rows; r++)
+        for (long k = 0; k < nf; k++)
+            if (trade_row(&sc, r, (uint32_t)k) != 0) return 1;
+    for (int r = 0; r < n_rows; r++) {
+        long cov = 0;
+        for (long k = 0; k < nf; k++) {
+            if (scene_frame(&sc, r, (uint32_t)k, true) != 0) return 1;
+            for (size_t i = 0; i < (size_t)sc.w * (size_t)sc.h; i++) cov += sc.wc[i] != 0;
+        }
+        printf("row=%d name=%s frames=%ld covered_px_total=%ld\n", r, rows[r].name, nf, cov);
+    }
+    scene_close(&sc);
+    return 0;
+}
+
+/* ---- the auto table: cost probe ---------------------------------------------------------- */
+
+static uint32_t lcg;
+static double urand(void) /* [0, 1) */
+{
+    lcg = lcg * 1664525u + 1013904223u;
+    return (double)(lcg >> 8) / 16777216.0;
+}
+
+static void unit(double v[3])
+{
+    double l = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (int k = 0; k < 3; k++) v[k] /= l;
+}
+
+/* a unit vector at angle a from c (unit), in a random direction */
+static void around(const double c[3], double a, double out[3])
+{
+    double t[3] = {urand() - 0.5, urand() - 0.5, urand() - 0.5};
+    double d = t[0] * c[0] + t[1] * c[1] + t[2] * c[2];
+    for (int k = 0; k < 3; k++) t[k] -= d * c[k];
+    unit(t);
+    for (int k = 0; k < 3; k++) out[k] = c[k] * cos(a) + t[k] * sin(a);
+}
+
+typedef struct { qs_vtx v[3]; } ptri;
+
+/* A random triangle: extent ext px, vertex normals within `spread` rad of a centre at angle
+ * `off` from h (off < 0: a random direction facing the viewer), base colour white; placed with
+ * its bounding box at (1, 1). */
+static void rand_tri(ptri *t, double ext, double spread, double off, const double h[3])
+{
+    double ax = ext * (0.3 + 0.7 * urand()), ay = ext * (0.3 + 0.7 * urand());
+    if (urand() < 0.5) { if (urand() < 0.5) ax = ext; else ay = ext; }
+    double px[3], py[3];
+    for (int i = 0; i < 3; i++) px[i] = urand() * ax, py[i] = urand() * ay;
+    if (urand() < 0.3) { px[0] = 0, py[0] = 0, px[1] = ax, py[1] = ay, px[2] = urand() * ax, py[2] = py[2] * 0.1; }
+    double mx = fmin(px[0], fmin(px[1], px[2])), my = fmin(py[0], fmin(py[1], py[2]));
+    double c[3];
+    if (off < 0) { /* uniform over the hemisphere facing the viewer: silhouettes, N.L = 0 */
+        do c[0] = 2 * urand() - 1, c[1] = 2 * urand() - 1, c[2] = urand();
+        while (c[0] * c[0] + c[1] * c[1] + c[2] * c[2] > 1 || c[0] * c[0] + c[1] * c[1] + c[2] * c[2] < 1e-3);
+        unit(c);
+    } else
+        around(h, off, c);
+    for (int i = 0; i < 3; i++) {
+        t->v[i].p.x_q4 = (int32_t)lround((px[i] - mx + 1.0) * 16.0);
+        t->v[i].p.y_q4 = (int32_t)lround((py[i] - my + 1.0) * 16.0);
+        t->v[i].depth_q8 = 0;
+        double n[3];
+        around(c, spread * (0.4 + 0.6 * urand()), n);
+        for (int k = 0; k < 3; k++) {
+            t->v[i].n_q29[k] = (int32_t)lround(n[k] * 16384.0) * (1 << 15);
+            t->v[i].rgb_q16[k] = 255u << 16;
+        }
+    }
+}
+
+static void probe_light(qs_light *l, double h[3])
+{
+    const int32_t ld[3] = {-26214, 32768, 65536}, vd[3] = {0, 0, 65536};
+    qs_light_set(l, ld, vd);
+    h[0] = l->h.x / 1073741824.0, h[1] = l->h.y / 1073741824.0, h[2] = l->h.z / 1073741824.0;
+}
+
+/* t with lit colours for the methods that take them (as qs_scene_prepare gives them). */
+static void light_probe(qs_method m, const qs_light *l, const qs_material *mat, ptri *t)
+{
+    qs_vtx *v = t->v;
+    if (!qs_method_needs_normals(m))
+        for (int i = 0; i < 3; i++) qs_light_normal(l, mat, v[i].n_q29[0], v[i].n_q29[1], v[i].n_q29[2], v[i].rgb_q16);
+    if (m == QS_METHOD_FLAT)
+        for (int i = 1; i < 3; i++) memcpy(v[i].rgb_q16, v[0].rgb_q16, sizeof v[0].rgb_q16);
+}
+
+/* Draw t (unlit: base colours and normals) with m. */
+static void draw_lit(const qs_target *tg, qs_method m, const qs_light *l, const qs_material *mat, const ptri *t)
+{
+    ptri u = *t;
+    light_probe(m, l, mat, &u);
+    (void)qs_draw_vtx(tg, m, l, mat, u.v);
+}
+
+/* Draw a probe triangle t as it is (already lit by light_probe where m takes colours): the
+ * cost model leaves out the vertex lighting, which auto does for every method anyway. */
+static void draw_probe(const qs_target *tg, qs_method m, const qs_light *l, const qs_material *mat, const ptri *t)
+{
+    (void)qs_draw_vtx(tg, m, l, mat, t->v);
+}
+
+#define PROBE_SMALL 400
+#define PROBE_BIG 12
+static ptri probe_s[PROBE_SMALL], probe_b[PROBE_BIG];
+
+void probe_small(const qs_target *tg, qs_method m, const qs_light *l, const qs_material *mat);
+NOINL void probe_small(const qs_target *tg, qs_method m, const qs_light *l, const qs_material *mat)
+{
+    for (int i = 0; i < PROBE_SMALL; i++) draw_probe(tg, m, l, mat, &probe_s[i]);
+}
+void probe_big(const qs_target *tg, qs_method m, const qs_light *l, const qs_material *mat);
+NOINL void probe_big(const qs_target *tg, qs_method m, const qs_light *l, const qs_material *mat)
+{
+    for (int i = 0; i < PROBE_BIG; i++) draw_probe(tg, m, l, mat, &probe_b[i]);
+}
+
+static long probe_px(const qs_target *tg, qs_method m, const qs_light *l, const qs_material *mat, const ptri *t, int nt)
+{
+    qs_fb fb = *tg->fb;
+    static uint8_t wc[320 * 240];
+    long px = 0;
+    fb.write_count = wc;
+    qs_target t2 = {&fb, NULL, tg->opts};
+    for (int i = 0; i < nt; i++) {
+        memset(wc, 0, sizeof wc);
+        draw_probe(&t2, m, l, mat, &t[i]);
+        for (size_t k = 0; k < sizeof wc; k++) px += wc[k] != 0;
+    }
+    return px;
+}
+
+static int autocost_main(int argc, char **argv)
+{
+    const char *mname = NULL, *fname = "rgb888";
+    for (int i = 0; i < argc; i++) {
+        if (i + 1 < argc && !strcmp(argv[i], "--method")) mname = argv[++i];
+        else if (i + 1 < argc && !strcmp(argv[i], "--format")) fname = argv[++i];
+        else return 2;
+    }
+    qs_method m;
+    qs_format fmt;
+    if (!mname || qs_method_parse(mname, &m) != QS_OK || !parse_fmt(fname, &fmt)) return 2;
+    qs_light l;
+    double h[3];
+    probe_light(&l, h);
+    qs_material mat;
+    const uint8_t white[3] = {255, 255, 255};
+    qs_material_set(&mat, 13107, 52429, 32768, 32, white);
+    lcg = 0xc0575eedu;
+    for (int i = 0; i < PROBE_SMALL; i++) rand_tri(&probe_s[i], 12.0, 0.15, urand() < 0.3 ? 0.2 : -1, h);
+    for (int i = 0; i < PROBE_BIG; i++) rand_tri(&probe_b[i], 200.0, 0.5, urand() < 0.3 ? 0.3 : -1, h);
+    for (int i = 0; i < PROBE_SMALL; i++) light_probe(m, &l, &mat, &probe_s[i]);
+    for (int i = 0; i < PROBE_BIG; i++) light_probe(m, &l, &mat, &probe_b[i]);
+    static uint8_t px[320 * 240 * 3];
+    qs_fb fb;
+    qs_fb_init(&fb, px, sizeof px, fmt, 320, 240, 0, 240, 0);
+    qs_shade_opts opts;
+    memset(&opts, 0, sizeof opts);
+    qs_target tg = {&fb, NULL, &opts};
+    probe_small(&tg, m, &l, &mat);
+    probe_big(&tg, m, &l, &mat);
+    printf("method=%s format=%s\nsmall_tris=%d\nsmall_px=%ld\nbig_tris=%d\nbig_px=%ld\n", qs_method_name(m), fname,
+           PROBE_SMALL, probe_px(&tg, m, &l, &mat, probe_s, PROBE_SMALL), PROBE_BIG,
+           probe_px(&tg, m, &l, &mat, probe_b, PROBE_BIG));
+    return 0;
+}
+
+/* ---- the auto table: error measurement --------------------------------------------------- */
+
+#define TB_W 260
+#define TB_H 260
+
+typedef struct {
+    float diff[QS_AUTO_SIZE_BINS][QS_AUTO_SIG_BINS];
+    float spec[QS_AUTO_SIZE_BINS][QS_AUTO_Z_BINS][QS_AUTO_P_BINS];
+    unsigned nd[QS_AUTO_SIZE_BINS][QS_AUTO_SIG_BINS];
+    unsigned ns[QS_AUTO_SIZE_BINS][QS_AUTO_Z_BINS][QS_AUTO_P_BINS];
+} err_tab;
+
+/* max over covered pixels of |firmware - double reference| (1/255) of one triangle */
+static double tri_err(const qs_target *tg, qs_method m, const qs_light *l, const qs_material *mat, const ptri *t,
+                      const qsim_ref_image *ref, uint8_t *wc)
+{
+    qs_fb fb = *tg->fb;
+    memset(wc, 0, TB_W * TB_H);
+    fb.write_count = wc;
+    qs_target t2 = {&fb, NULL, tg->opts};
+    draw_lit(&t2, m, l, mat, t);
+    double worst = 0;
+    for (size_t i = 0; i < (size_t)TB_W * TB_H; i++) {
+        if (!wc[i] || !ref->cover[i]) continue;
+        uint8_t rgb[3];
+        qs_fb_get_rgb888(&fb, (uint16_t)(i % TB_W), (uint16_t)(i / TB_W), rgb);
+        for (int c = 0; c < 3; c++) {
+            double d = fabs(rgb[c] - ref->rgb[3 * i + (size_t)c]);
+            worst = d > worst ? d : worst;
+        }
+    }
+    return worst;
+}
+
+static void ref_tri(qsim_ref_image *img, const qs_light *l, const qs_material *mat, const ptri *t)
+{
+    qsim_ref_material rm = {mat->ka / 65536.0, mat->kd / 65536.0, mat->ks / 65536.0, mat->n, {255, 255, 255}};
+    double L[3] = {l->l.x / 1073741824.0, l->l.y / 1073741824.0, l->l.z / 1073741824.0};
+    double H[3] = {l->h.x / 1073741824.0, l->h.y / 1073741824.0, l->h.z / 1073741824.0};
+    qsim_ref_shader sh;
+    memset(&sh, 0, sizeof sh);
+    sh.kind = QSIM_REF_SHADE_NORMAL, sh.mat = &rm, sh.l = L, sh.h = H;
+    qsim_ref_vtx v[3];
+    memset(v, 0, sizeof v);
+    for (int k = 0; k < 3; k++) {
+        v[k].p = t->v[k].p;
+        for (int c = 0; c < 3; c++) v[k].n[c] = t->v[k].n_q29[c] / 536870912.0;
+    }
+    const uint8_t black[3] = {0, 0, 0};
+    qsim_ref_image_clear(img, black);
+    qsim_ref_draw_vtx(img, v, &sh);
+}
+
+/* Monotone in every bin index: a measured bin takes the max of the measured bins below it;
+ * an unmeasured one the min of the (fixed) measured bins above it, or unknown. */
+static void envelope(float *v, const unsigned *cnt, int nd, const int *dims)
+{
+    int total = 1;
+    for (int d = 0; d < nd; d++) total *= dims[d];
+    float *fix = malloc((size_t)total * sizeof *fix);
+    for (int i = 0; i < total; i++) {
+        int ci[4], x = i;
+        for (int d = nd - 1; d >= 0; d--) ci[d] = x % dims[d], x /= dims[d];
+        float best = -1;
+        if (cnt[i])
+            for (int j = 0; j < total; j++) {
+                int cj[4], y = j;
+                bool below = true;
+                for (int d = nd - 1; d >= 0; d--) cj[d] = y % dims[d], y /= dims[d], below = below && cj[d] <= ci[d];
+                if (below && cnt[j] && v[j] > best) best = v[j];
+            }
+        fix[i] = best;
+    }
+    for (int i = 0; i < total; i++) {
+        if (cnt[i]) continue;
+        int ci[4], x = i;
+        for (int d = nd - 1; d >= 0; d--) ci[d] = x % dims[d], x /= dims[d];
+        float best = -1;
+        for (int j = 0; j < total; j++) {
+            int cj[4], y = j;
+            bool above = true;
+            for (int d = nd - 1; d >= 0; d--) cj[d] = y % dims[d], y /= dims[d], above = above && cj[d] >= ci[d];
+            if (above && cnt[j] && (best < 0 || fix[j] < best)) best = fix[j];
+        }
+        fix[i] = best;
+    }
+    memcpy(v, fix, (size_t)total * sizeof *v);
+    free(fix);
+}
+
+static unsigned enc(float e) /* measured max - 1/2 (rounding), 1/16 steps, up */
+{
+    if (e < 0) return QS_AUTO_UNKNOWN;
+    double u = e - 0.5;
+    if (u < 0) u = 0;
+    double q = ceil(u * 16.0);
+    return q > 254 ? QS_AUTO_UNKNOWN : (unsigned)q;
+}
+
+typedef struct { int m; double t[2], a[2]; bool have; } cost_t;
+
+static int autotable_main(int argc, char **argv)
+{
+    const char *costs = NULL, *outp = NULL;
+    long samples = 3000;
+    for (int i = 0; i < argc; i++) {
+        if (i + 1 < argc && !strcmp(argv[i], "--costs")) costs = argv[++i];
+        else if (i + 1 < argc && !strcmp(argv[i], "--out")) outp = argv[++i];
+        else if (i + 1 < argc && !strcmp(argv[i], "--samples")) samples = strtol(argv[++i], NULL, 10);
+        else return 2;
+    }
+    if (!costs || !outp || samples < 10) return 2;
+    cost_t cost[QS_METHOD_COUNT];
+    memset(cost, 0, sizeof cost);
+    FILE *f = fopen(costs, "r");
+    if (!f) {
+        fprintf(stderr, "qshade-trade: cannot read %s\n", costs);
+        return 1;
+    }
+    char name[64], fmt[16];
+    double t, a;
+    while (fscanf(f, "%63s %15s %lf %lf", name, fmt, &t, &a) == 4) {
+        qs_method m;
+        if (qs_method_parse(name, &m) != QS_OK) continue;
+        int fc = !strcmp(fmt, "rgb565");
+        cost[m].m = m, cost[m].t[fc] = t, cost[m].a[fc] = a, cost[m].have = true;
+    }
+    fclose(f);
+    /* the candidates: every compiled-in method with a measured cost, but auto */
+    int cand[QS_METHOD_COUNT], nc = 0;
+    for (int m = 0; m < QS_METHOD_COUNT; m++)
+        if (m != QS_METHOD_AUTO && qs_method_available((qs_method)m) && cost[m].have) cand[nc++] = m;
+    err_tab *tab = calloc((size_t)nc, sizeof *tab);
+    qs_light l;
+    double h[3];
+    probe_light(&l, h);
+    static uint8_t px[TB_W * TB_H * 3], wc[TB_W * TB_H];
+    qs_fb fb;
+    qs_fb_init(&fb, px, sizeof px, QS_FMT_RGB888, TB_W, TB_H, 0, TB_H, 0);
+    qs_shade_opts opts;
+    memset(&opts, 0, sizeof opts);
+    qs_target tg = {&fb, NULL, &opts};
+    qsim_ref_image ref;
+    if (!tab || qsim_ref_image_alloc(&ref, TB_W, TB_H, QS_FMT_RGB888, false) != 0) return 1;
+    const uint8_t white[3] = {255, 255, 255};
+    lcg = 0x7ab1e5edu;
+    for (long s = 0; s < samples; s++) {
+        if (s % 50 == 0) fprintf(stderr, "\rauto-table: sample %ld/%ld  %3ld%%", s, samples, 100 * s / samples);
+        int sb = (int)(urand() * 3);
+        double ext = sb == 0 ? 3 + 21 * urand() : sb == 1 ? 24 + 72 * urand() : 96 + 150 * urand();
+        double spread = exp(log(0.002) + (log(1.4) - log(0.002)) * urand());
+        unsigned n = (unsigned)lround(exp(log(1000.0) * urand()));
+        double off = urand() < 0.3 ? spread * urand() : spread + exp(log(0.002) + (log(1.2) - log(0.002)) * urand());
+        if (urand() < 0.4) off = -1;
+        ptri tr;
+        rand_tri(&tr, ext, spread, off, h);
+        qs_material md, ms;
+        qs_material_set(&md, 0, 65536, 0, n, white);
+        qs_material_set(&ms, 0, 0, 65536, n, white);
+        qs_pt_q4 p[3] = {tr.v[0].p, tr.v[1].p, tr.v[2].p};
+        int32_t nn[3][3];
+        for (int i = 0; i < 3; i++)
+            for (int k = 0; k < 3; k++) nn[i][k] = tr.v[i].n_q29[k];
+        qs_rect clip = {0, 0, TB_W, TB_H};
+        qs_auto_feat fd, fs;
+        qs_auto_features(&l, &md, p, nn, &clip, &fd);
+        qs_auto_features(&l, &ms, p, nn, &clip, &fs);
+        if (!fd.ok || !fs.ok) continue;
+        for (int pass = 0; pass < 2; pass++) {
+            const qs_material *mat = pass ? &ms : &md;
+            ref_tri(&ref, &l, mat, &tr);
+            for (int c = 0; c < nc; c++) {
+                if (cand[c] == QS_METHOD_FLAT) continue; /* flat's bound is derived (auto.c) */
+                double e = tri_err(&tg, (qs_method)cand[c], &l, mat, &tr, &ref, wc);
+                err_tab *et = &tab[c];
+                if (pass == 0) {
+                    float *v = &et->diff[fd.size][fd.sig];
+                    if ((float)e > *v) *v = (float)e;
+                    et->nd[fd.size][fd.sig]++;
+                } else {
+                    float *v = &et->spec[fs.size][fs.z][fs.p];
+                    if ((float)e > *v) *v = (float)e;
+                    et->ns[fs.size][fs.z][fs.p]++;
+                }
+            }
+        }
+    }
+    fprintf(stderr, "\rauto-table: %ld samples                 100%%\n", samples);
+    qsim_ref_free(&ref);
+    FILE *o = fopen(outp, "w");
+    if (!o) return 1;
+    fprintf(o, "/* Generated by `make auto-table` (qshade-trade autotable, %ld random triangles): do not edit.\n"
+               " * Per candidate method: x86 cost (callgrind of the probe in sim/bench/auto_table.sh), and the\n"
+               " * measured max error per bin (auto.h) minus the 1/2 step of output rounding, in 1/16 of an\n"
+               " * 8-bit step, monotone over the bins; 255 = not measured or >= 16/255 (never chosen).\n"
+               " * diffuse: ka 0 kd 1 ks 0, white; specular: ka 0 kd 0 ks 1, white; RGB888. */\n",
+            samples);
+    fprintf(o, "#ifndef QSHADE_SRC_SHADE_AUTO_TABLE_H\n#define QSHADE_SRC_SHADE_AUTO_TABLE_H\n#include \"auto.h\"\n");
+    fprintf(o, "#define QS_AUTO_N_CAND %du\n", nc);
+    fprintf(o, "static const qs_auto_cand qs_auto_cands[QS_AUTO_N_CAND] = {\n");
+    for (int c = 0; c < nc; c++) {
+        const cost_t *ct = &cost[cand[c]];
+        fprintf(o, "    {%d, {%.0fu, %.0fu}, {%.0fu, %.0fu}}, /* %s */\n", cand[c], fmax(ct->t[0], 1), fmax(ct->t[1], 1),
+                fmax(ct->a[0] * 16, 0), fmax(ct->a[1] * 16, 0), qs_method_name((qs_method)cand[c]));
+    }
+    fprintf(o, "};\nstatic const uint8_t qs_auto_diff[QS_AUTO_N_CAND][QS_AUTO_SIZE_BINS][QS_AUTO_SIG_BINS] = {\n");
+    for (int c = 0; c < nc; c++) {
+        err_tab *et = &tab[c];
+        int dims[2] = {QS_AUTO_SIZE_BINS, QS_AUTO_SIG_BINS};
+        float *v = &et->diff[0][0];
+        for (int i = 0; i < QS_AUTO_SIZE_BINS * QS_AUTO_SIG_BINS; i++)
+            if (!(&et->nd[0][0])[i] || cand[c] == QS_METHOD_FLAT) v[i] = -1;
+        envelope(v, &et->nd[0][0], 2, dims);
+        fprintf(o, "    { /* %s */\n", qs_method_name((qs_method)cand[c]));
+        for (int sb = 0; sb < QS_AUTO_SIZE_BINS; sb++) {
+            fprintf(o, "        {");
+            for (int k = 0; k < QS_AUTO_SIG_BINS; k++) fprintf(o, "%s%u", k ? ", " : "", enc(et->diff[sb][k]));
+            fprintf(o, "},\n");
+        }
+        fprintf(o, "    },\n");
+    }
+    fprintf(o, "};\nstatic const uint8_t qs_auto_spec[QS_AUTO_N_CAND][QS_AUTO_SIZE_BINS][QS_AUTO_Z_BINS][QS_AUTO_P_BINS] = {\n");
+    for (int c = 0; c < nc; c++) {
+        err_tab *et = &tab[c];
+        int dims[3] = {QS_AUTO_SIZE_BINS, QS_AUTO_Z_BINS, QS_AUTO_P_BINS};
+        float *v = &et->spec[0][0][0];
+        for (int i = 0; i < QS_AUTO_SIZE_BINS * QS_AUTO_Z_BINS * QS_AUTO_P_BINS; i++)
+            if (!(&et->ns[0][0][0])[i] || cand[c] == QS_METHOD_FLAT) v[i] = -1;
+        envelope(v, &et->ns[0][0][0], 3, dims);
+        fprintf(o, "    { /* %s */\n", qs_method_name((qs_method)cand[c]));
+        for (int sb = 0; sb < QS_AUTO_SIZE_BINS; sb++) {
+            fprintf(o, "        {");
+            for (int z = 0; z < QS_AUTO_Z_BINS; z++) {
+                fprintf(o, "%s{", z ? ", " : "");
+                for (int p = 0; p < QS_AUTO_P_BINS; p++) fprintf(o, "%s%u", p ? ", " : "", enc(et->spec[sb][z][p]));
+                fprintf(o, "}");
+            }
+            fprintf(o, "},\n");
+        }
+        fprintf(o, "    },\n");
+    }
+    fprintf(o, "};\n#endif\n");
+    fclose(o);
+    /* coverage of the bins, for the report */
+    for (int c = 0; c < nc; c++) {
+        int md = 0, ms2 = 0;
+        for (int i = 0; i < QS_AUTO_SIZE_BINS * QS_AUTO_SIG_BINS; i++) md += (&tab[c].nd[0][0])[i] != 0;
+        for (int i = 0; i < QS_AUTO_SIZE_BINS * QS_AUTO_Z_BINS * QS_AUTO_P_BINS; i++) ms2 += (&tab[c].ns[0][0][0])[i] != 0;
+        printf("%s: diffuse bins measured %d/%d, specular %d/%d\n", qs_method_name((qs_method)cand[c]), md,
+               QS_AUTO_SIZE_BINS * QS_AUTO_SIG_BINS, ms2, QS_AUTO_SIZE_BINS * QS_AUTO_Z_BINS * QS_AUTO_P_BINS);
+    }
+    free(tab);
+    return 0;
+}
+
+/* ---- report ------------------------------------------------------------------------------ */
+
+/* one line per (scene, format, row) of every input file */
+typedef struct {
+    char scene[32], fmt[8], row[32];
+    int max, max_lvl;
+    double mean, psnr, whole, span, wall, wall_ms;
+    long over1, over4, px, over_e, own_over_e, cover_diff, cov_cg;
+    bool have_acc, have_cg, have_wall;
+} rec_t;
+#define MAX_REC 1024
+static rec_t recs[MAX_REC];
+static int n_recs;
+
+static rec_t *rec_get(const char *scene, const char *fmt, const char *row, bool make)
+{
+    for (int i = 0; i < n_recs; i++)
+        if (!strcmp(recs[i].scene, scene) && !strcmp(recs[i].fmt, fmt) && !strcmp(recs[i].row, row)) return &recs[i];
+    if (!make || n_recs == MAX_REC) return NULL;
+    rec_t *r = &recs[n_recs++];
+    memset(r, 0, sizeof *r);
+    snprintf(r->scene, sizeof r->scene, "%s", scene), snprintf(r->fmt, sizeof r->fmt, "%s", fmt);
+    snprintf(r->row, sizeof r->row, "%s", row);
+    return r;
+}
+
+static FILE *open_in(const char *dir, const char *name)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "r");
+    char line[1024];
+    if (f && !fgets(line, sizeof line, f)) { fclose(f); return NULL; } /* header */
+    return f;
+}
+
+/* per-pixel instructions of a record, or NAN */
+static double ipp(const rec_t *r) { return r && r->have_cg && r->cov_cg > 0 ? r->whole / (double)r->cov_cg : NAN; }
+static double spp(const rec_t *r) { return r && r->have_cg && r->cov_cg > 0 ? r->span / (double)r->cov_cg : NAN; }
+
+typedef struct { char target[16], method[32]; double a, px15, px1; } arm_t;
+static arm_t arms[64];
+static int n_arms;
+
+static void read_arm(const char *path)
+{
+    FILE *f = path ? fopen(path, "r") : NULL;
+    char line[1024];
+    while (f && fgets(line, sizeof line, f)) {
+        char *c[20];
+        int nc = 0;
+        for (char *t = strtok(line, "|"); t && nc < 20; t = strtok(NULL, "|")) c[nc++] = t;
+        if (nc < 15 || n_arms == 64) continue;
+        arm_t *a = &arms[n_arms];
+        if (sscanf(c[0], " %15s", a->target) != 1 || sscanf(c[1], " %31s", a->method) != 1) continue;
+        if (sscanf(c[4], "%lf", &a->a) != 1 || sscanf(c[11], "%lf", &a->px15) != 1 || sscanf(c[14], "%lf", &a->px1) != 1)
+            continue;
+        n_arms++;
+    }
+    if (f) fclose(f);
+}
+
+static const arm_t *arm_get(const char *target, const char *method)
+{
+    for (int i = 0; i < n_arms; i++)
+        if (!strcmp(arms[i].target, target) && !strcmp(arms[i].method, method)) return &arms[i];
+    return NULL;
+}
+
+static void cell(FILE *o, double v, const char *fmt)
+{
+    if (isnan(v)) fprintf(o, " - |");
+    else {
+        fprintf(o, " ");
+        fprintf(o, fmt, v);
+        fprintf(o, " |");
+    }
+}
+
+/* Pareto front over the fixed methods of scene/format: lower cost and lower max error. */
+static bool on_front(const char *scene, const char *fmt, const rec_t *r)
+{
+    double c = ipp(r);
+    if (isnan(c) || !r->have_acc) return false;
+    for (int i = 0; i < n_recs; i++) {
+        const rec_t *q = &recs[i];
+        if (q == r || strcmp(q->scene, scene) || strcmp(q->fmt, fmt) || !q->have_acc || !strncmp(q->row, "auto", 4))
+            continue;
+        double cq = ipp(q);
+        if (isnan(cq)) continue;
+        if (cq <= c && q->max <= r->max && (cq < c || q->max < r->max)) return false;
+    }
+    return true;
+}
+
+/* cheapest row (by whole-frame instructions) of scene/format, not auto, whose error meets E */
+static const rec_t *cheapest_meeting(const char *scene, const char *fmt, int e)
+{
+    const rec_t *best = NULL;
+    for (int i = 0; i < n_recs; i++) {
+        const rec_t *q = &recs[i];
+        if (strcmp(q->scene, scene) || strcmp(q->fmt, fmt) || !q->have_acc || !strncmp(q->row, "auto", 4)) continue;
+        bool meets = !strcmp(fmt, "rgb888") ? q->max <= e : q->max_lvl <= 1;
+        if (!meets || isnan(ipp(q))) continue;
+        if (!best || ipp(q) < ipp(best)) best = q;
+    }
+    return best;
+}
+
+/* max abs error (fraction of full scale) over t in [0, 1] (4097 points): worst over n = 1..1000,
+ * how many n stay within 0.03 and the largest of them */
+static void spec_claim(qs_spec_method m, double *worst, unsigned *n_ok, unsigned *n_ok_max)
+{
+    *worst = 0, *n_ok = 0, *n_ok_max = 0;
+    for (unsigned n = 1; n <= 1000; n++) {
+        qs_specular sp;
+        if (qs_specular_setup(&sp, m, n, NULL, 0) != QS_OK) { *worst = NAN; return; }
+        double e = 0;
+        for (int i = 0; i <= 4096; i++) {
+            q1_30_t t = (q1_30_t)((int64_t)i << 18);
+            double v = qs_specular_eval_call(&sp, t) / 1073741824.0, x = pow(i / 4096.0, n);
+            e = fmax(e, fabs(v - x));
+        }
+        if (e > *worst) *worst = e;
+        if (e <= 0.03) (*n_ok)++, *n_ok_max = n;
+    }
+}
+
+static void run_gnuplot(const char *script)
+{
+    char cmd[1200];
+    snprintf(cmd, sizeof cmd, "gnuplot '%s' 2>/dev/null", script);
+    if (system(cmd) != 0) fprintf(stderr, "qshade-trade: gnuplot failed on %s\n", script);
+}
+
+static const char *verdict(double measured, double claim_hold, double claim_partly, bool higher_better)
+{
+    if (isnan(measured)) return "not measured";
+    if (higher_better) return measured >= claim_hold ? "holds" : measured >= claim_partly ? "holds partly" : "does not hold";
+    return measured <= claim_hold ? "holds" : measured <= claim_partly ? "holds partly" : "does not hold";
+}
+
+
+static const char *const auto_doc =
+    "## The `auto` method\n\n"
+    "`--method auto --max-error E` (qshade-sim `run` and `render`), or in C `qs_shade_opts.max_error_q8 = 256 E` "
+    "(Q24.8, 256 = 1/255; 0 = the default 2/255) through `qs_target.opts`, or `qs_exec.opts` for scripts and CAN "
+    "commands. Per triangle auto draws with the cheapest compiled-in method whose error bound for this triangle "
+    "stays under E (`firmware/src/shade/auto.c`):\n\n"
+    "1. **Features** (`auto.h`): the unit vertex normals; their spread s = 1 - min u_i.u_j; the vertex lighting "
+    "(diffuse factor and specular term, also used by the Gouraud choices, which light the vertices themselves); the "
+    "largest specular factor over the triangle p = peak^n with the peak search of adaptive / gouraud-highlight "
+    "(`peak.c`: 1 when H lies in the cone of the normals, else the largest of the vertices and the edge maxima t*); "
+    "n s; the extent and area of the triangle.\n"
+    "2. **Bound of each candidate** = diffuse part D[method][size][s bin] kd max(C) / 255 + specular part "
+    "S[method][size][n s bin][p bin] ks (+ the bound of `mat->spec` when it is an approximation, from "
+    "`qs_specular_bound`) + for the methods that interpolate lit colours a product term max|dC| max|dF| / 3 "
+    "(per-vertex colours times the diffuse factor) and a clamp term (the largest overshoot above 255 of an unclamped "
+    "vertex colour). Lighting is linear in kd C and ks and the clamp is 1-Lipschitz, so the parts add.\n"
+    "3. **Derived candidates**: gouraud-incr of the diffuse-only vertex colours (bound D + product + the whole "
+    "dropped specular term p ks 255: with ks = 0 no specular is computed at all), and flat = the mean of the lit "
+    "vertex colours (bound: gouraud-incr's + the largest distance of a vertex colour from the mean: flat where the "
+    "colours agree).\n"
+    "4. **Choice**: the cheapest candidate (x86 instructions t + a area, per format class) with bound + 1/4 step "
+    "<= E; then every pixel is within E (a value within E - 1/4 of the exact one rounds to within E of the rounded "
+    "exact one). A zero normal or normals outside a hemisphere (the interpolated normal may pass through 0): phong. "
+    "RGB565 targets skip gouraud-evenodd and gouraud-packed565, whose RGB565 kernels round differently from the "
+    "measured RGB888 ones.\n\n"
+    "**The table** `firmware/src/shade/auto_table.h` is generated by `make auto-table` (`sim/bench/auto_table.sh`, "
+    "a few minutes; rerun it when methods change: it measures whatever is compiled in): callgrind of a cost probe "
+    "per method and format (400 triangles of ~9 px, 12 of ~1900 px; t and a solved from the two), then random "
+    "triangles (3..250 px, normal spread 0.002..1.4 rad, n = 1..1000, the centre normal inside, near and far from "
+    "the highlight; `AUTO_SAMPLES`, default 8000) drawn by every method with a diffuse-only (kd 1) and a "
+    "specular-only (ks 1) white material against the double reference: per bin the max of |output - reference| - "
+    "1/2 (the output rounding, which the combined render adds once), in 1/16 step, made monotone over the bins "
+    "(a measured bin takes the max of the measured bins below it, an unmeasured one the min of the measured ones "
+    "above it, else it is never chosen). Bounds are measured maxima, not proofs: the unit test "
+    "(`tests/unit/test_auto.c`) asserts the budget E = 1, 2, 4, 8 on every pixel of sphere-bench frames 0 and 100 "
+    "(each triangle alone), the three 2-D scenes at n = 1, 32, 1000 and 300 other random triangles, with the 1/4 "
+    "step margin of auto's rule as the only slack. Memory: 1 + 48 + 216 bytes of table per candidate method "
+    "(about 4 KB with every method).\n\n"
+    "**Limits**: the bins stop at 250 px triangles (larger ones use the largest bin), the budget is defined on "
+    "8-bit output (RGB565 allows a 565 level), and the cost model is x86 (on Cortex-M the order of the methods is "
+    "mostly the same, see the count table).\n\n";
+
+static int report_main(int argc, char **argv)
+{
+    const char *dir = NULL, *docs = NULL, *plots = NULL, *arm = NULL;
+    bool quick = false;
+    for (int i = 0; i < argc; i++) {
+        if (i + 1 < argc && !strcmp(argv[i], "--dir")) dir = argv[++i];
+        else if (i + 1 < argc && !strcmp(argv[i], "--docs")) docs = argv[++i];
+        else if (i + 1 < argc && !strcmp(argv[i], "--plots")) plots = argv[++i];
+        else if (i + 1 < argc && !strcmp(argv[i], "--arm")) arm = argv[++i];
+        else if (!strcmp(argv[i], "--quick")) quick = true;
+        else return 2;
+    }
+    if (!dir || !docs || !plots) return 2;
+    char sc[64], fm[16], rw[64];
+    FILE *f = open_in(dir, "acc.tsv");
+    if (!f) { fprintf(stderr, "qshade-trade: no %s/acc.tsv\n", dir); return 1; }
+    int mx, fr, ml;
+    double mean, psnr;
+    long o1, o4, px, cd, oe, ooe;
+    while (fscanf(f, "%63s %15s %63s %d %lf %lf %ld %ld %ld %ld %ld %ld %d %d", sc, fm, rw, &mx, &mean, &psnr, &o1, &o4, &px, &cd,
+                  &oe, &ooe, &fr, &ml) == 14) {
+        rec_t *r = rec_get(sc, fm, rw, true);
+        if (!r) break;
+        r->have_acc = true, r->max = mx, r->mean = mean, r->psnr = psnr, r->over1 = o1, r->over4 = o4, r->px = px;
+        r->cover_diff = cd, r->over_e = oe, r->own_over_e = ooe, r->max_lvl = ml;
+    }
+    fclose(f);
+    if ((f = open_in(dir, "wall.tsv"))) {
+        double ms, ratio;
+        int reps;
+        while (fscanf(f, "%63s %15s %63s %lf %lf %d", sc, fm, rw, &ms, &ratio, &reps) == 6) {
+            rec_t *r = rec_get(sc, fm, rw, true);
+            if (r) r->have_wall = true, r->wall = ratio, r->wall_ms = ms;
+        }
+        fclose(f);
+    }
+    if ((f = open_in(dir, "cg.tsv"))) {
+        double w, sp;
+        long cov;
+        int nf;
+        while (fscanf(f, "%63s %15s %63s %lf %lf %ld %d", sc, fm, rw, &w, &sp, &cov, &nf) == 7) {
+            rec_t *r = rec_get(sc, fm, rw, true);
+            if (r) r->have_cg = true, r->whole = w, r->span = sp, r->cov_cg = cov;
+        }
+        fclose(f);
+    }
+    read_arm(arm);
+    char info[4096] = "";
+    {
+        char path[1024];
+        snprintf(path, sizeof path, "%s/info.txt", dir);
+        FILE *fi = fopen(path, "r");
+        if (fi) {
+            size_t k = fread(info, 1, sizeof info - 1, fi);
+            info[k] = 0;
+            fclose(fi);
+        }
+    }
+    FILE *o = fopen(docs, "w");
+    if (!o) { fprintf(stderr, "qshade-trade: cannot write %s\n", docs); return 1; }
+    const char *pl = strrchr(plots, '/') ? strrchr(plots, '/') + 1 : plots; /* relative to the docs */
+    fprintf(o, "# The speed/accuracy trade\n\n"
+               "Generated by `make bench` (issue 10; `sim/bench/bench.sh`, `sim/tools/qshade_trade.c`): every number "
+               "below is measured by that run%s. Do not edit by hand: rerun.\n\n",
+            quick ? " (**--quick**: three scenes, one frame, few repetitions: a smoke test, not the report)" : "");
+    fprintf(o, "Run:\n```\n%s```\n\n", info);
+    fprintf(o, "## How it is measured\n\n"
+               "- **Rows**: every compiled-in method (`qs_method_available`, in enum order) and `auto` at budgets "
+               "E = 1, 2, 4, 8 (`--method auto --max-error E`, `qs_shade_opts.max_error_q8 = 256 E`).\n"
+               "- **Accuracy**: the firmware image against the double-precision per-pixel Blinn-Phong reference of the "
+               "same fixed-point inputs (`sim/ref_scene.h` for 3-D, `qsim_ref_ptri_truth` for 2-D) quantized into the "
+               "same format, over the pixels both cover: max and mean abs error in 1/255 (of the RGB8 read-back: one "
+               "RGB565 level is 8/255 for R and B, 4/255 for G), PSNR, pixels with some channel off by more than 1 and "
+               "more than 4. 3-D scenes: frames 0, 50, 100, 150 (sphere-bench) or 0, 37 (the others), pooled.\n"
+               "- **x86 instructions per covered pixel** (callgrind, deterministic): one process per scene and format "
+               "runs every row in `trade_row` (`--toggle-collect=trade_row --dump-after=trade_row`: one profile per "
+               "row and frame); *whole frame* = clear + (3-D: vertex pass, z clear) + every draw; *span loop* = every "
+               "span callback of the rasterizer's walker (`callgrind_lib.sh`), so per-span work of a method counts, "
+               "its triangle setup does not. 3-D: frames 0 and 1.\n"
+               "- **Wall time**: median over repetitions of one frame per row, the rows interleaved frame by frame "
+               "(rotated each repetition), as a ratio to `gouraud-incr` measured in the same loop. The machine is "
+               "shared: treat ratios within about 10 %% as equal.\n"
+               "- **Cortex-M4 / M0+**: instructions per covered pixel of sphere-bench frame 0 (RGB565, z-buffer) "
+               "from `make count-arm` (QEMU plugin, docs/firmware-targets.md), where its table exists: *span* = the "
+               "fitted per-pixel cost a, *frame* = the whole frame in one band / in 15 bands of 16 rows.\n"
+               "- **Memory**: `-fstack-usage` of each method's entry function (its triangle state lives there) and "
+               "of its span functions, and the static sections of its object file (tables).\n\n");
+    fputs(auto_doc, o);
+    fprintf(o, "## Scenes\n\n| scene | what |\n|---|---|\n");
+    for (int s = 0; s < N_SCENES; s++)
+        if (!quick || scene_quick(s)) fprintf(o, "| `%s` | %s |\n", scene_defs[s].name, scene_defs[s].what);
+    fprintf(o, "\n320x240 each; light (-0.4, 0.5, 1), viewer (0, 0, 1), ka .2 kd .8 ks .5; the 3-D scenes through "
+               "`qs_scene_prepare` / `qs_scene_draw` with back faces culled and the z-buffer on.\n\n");
+
+    /* ---- full tables per scene ---- */
+    fprintf(o, "## Results\n\nPer scene and format; **P** marks the Pareto front of whole-frame instructions against max "
+               "error (no other row is cheaper and at least as accurate).\n");
+    const char *fmts[2] = {"rgb888", "rgb565"};
+    for (int s = 0; s < N_SCENES; s++) {
+        if (quick && !scene_quick(s)) continue;
+        const char *scn = scene_defs[s].name;
+        for (int fi = 0; fi < 2; fi++) {
+            fprintf(o, "\n### %s, %s\n\n| row | P | instr/px whole | instr/px span | wall / gouraud-incr | max | mean | PSNR dB | px > 1 | px > 4 |%s\n"
+                       "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|%s\n",
+                    scn, fmts[fi], fi ? " max 565 levels |" : "", fi ? "---:|" : "");
+            for (int r = 0; r < n_rows; r++) {
+                const rec_t *x = rec_get(scn, fmts[fi], rows[r].name, false);
+                if (!x) continue;
+                fprintf(o, "| %s | %s |", rows[r].name, strncmp(rows[r].name, "auto", 4) && on_front(scn, fmts[fi], x) ? "P" : "");
+                cell(o, ipp(x), "%.1f");
+                cell(o, spp(x), "%.1f");
+                cell(o, x->have_wall ? x->wall : NAN, "%.2f");
+                fprintf(o, " %d | %.3f | %.1f | %ld | %ld |", x->max, x->mean, x->psnr, x->over1, x->over4);
+                if (fi) fprintf(o, " %d |", x->max_lvl);
+                fprintf(o, "\n");
+            }
+        }
+        /* the plot: cost against max error, RGB888 */
+        char dat[1024], gp[1024];
+        snprintf(dat, sizeof dat, "%s/pareto-%s.dat", plots, scn);
+        snprintf(gp, sizeof gp, "%s/pareto-%s.gp", plots, scn);
+        FILE *d = fopen(dat, "w"), *g = fopen(gp, "w");
+        if (!d || !g) return 1;
+        fprintf(d, "# instr/px whole frame, max error (1/255), row, on the front\n");
+        for (int r = 0; r < n_rows; r++) {
+            const rec_t *x = rec_get(scn, "rgb888", rows[r].name, false);
+            if (x && !isnan(ipp(x)) && x->have_acc)
+                fprintf(d, "%.2f %d %s %d\n", ipp(x), x->max, rows[r].name,
+                        strncmp(rows[r].name, "auto", 4) && on_front(scn, "rgb888", x));
+        }
+        fclose(d);
+        fprintf(g, "set terminal pngcairo size 1000,640 font ',9'\nset output '%s/pareto-%s.png'\n"
+                   "set title '%s, RGB888: cost against max error (Pareto front of the fixed methods in red)'\n"
+                   "set xlabel 'x86 instructions per covered pixel, whole frame (log)'\nset ylabel 'max abs error (1/255, log; 0 drawn at 0.5)'\n"
+                   "set logscale xy\nset grid\nset key off\nset yrange [0.4:*]\n"
+                   "plot '< grep -v \"^#\" %s | awk \"\\$4==1\" | sort -g' u 1:($2<0.5?0.5:$2) w lp lc rgb 'red' lw 2 pt 7, "
+                   "'%s' u 1:($2<0.5?0.5:$2) w p pt 6 lc rgb 'blue', '' u 1:($2<0.5?0.5:$2):3 w labels rotate by 40 left offset 0.4,0.4 font ',7'\n",
+                plots, scn, scn, dat, dat);
+        fclose(g);
+        run_gnuplot(gp);
+        fprintf(o, "\n![%s: cost against max error](%s/pareto-%s.png)\n", scn, pl, scn);
+    }
+
+    /* ---- Cortex-M ---- */
+    fprintf(o, "\n## Cortex-M4 and M0+ (sphere-bench frame 0, RGB565, `make count-arm`)\n\n");
+    if (!n_arms) fprintf(o, "No count-arm table was found in this run (`make count-arm`, or `make bench BENCH_ARGS=--arm`).\n");
+    else {
+        fprintf(o, "| method | M4 span /px | M4 frame /px (1 band) | M4 frame /px (15 bands) | M0+ span /px | M0+ frame /px (1 band) | M0+ frame /px (15 bands) |\n|---|---:|---:|---:|---:|---:|---:|\n");
+        for (int r = 0; r < n_rows; r++) {
+            const arm_t *a4 = arm_get("m4", rows[r].name), *a0 = arm_get("m0plus", rows[r].name);
+            if (!a4 && !a0) continue;
+            fprintf(o, "| %s |", rows[r].name);
+            cell(o, a4 ? a4->a : NAN, "%.1f"), cell(o, a4 ? a4->px1 : NAN, "%.0f"), cell(o, a4 ? a4->px15 : NAN, "%.0f");
+            cell(o, a0 ? a0->a : NAN, "%.1f"), cell(o, a0 ? a0->px1 : NAN, "%.0f"), cell(o, a0 ? a0->px15 : NAN, "%.0f");
+            fprintf(o, "\n");
+        }
+        fprintf(o, "\nMethods missing here were not in the count image when `make count-arm` ran (its table is read, "
+                   "not rerun: rerun `make count-arm` after adding methods).\n");
+    }
+
+    /* ---- auto ---- */
+    fprintf(o, "\n## auto against its budget\n\n"
+               "For each scene, format and budget E: auto's max error, the pixels over E (RGB565: pixels more than one "
+               "565 level off, which is what any E <= 8 allows after the reference's own rounding to 565) and, of "
+               "those, the ones where exact `phong` is over E too (the reference's inputs round differently from the "
+               "pipeline's: a property of the scene, not of auto); then auto's cost and the cheapest fixed method whose "
+               "max error on this scene meets E, with its cost (whole frame, x86).\n\n"
+               "| scene | format | E | auto max | px over E | of them also phong | auto instr/px | cheapest fixed meeting E | its instr/px | auto / it |\n"
+               "|---|---|---:|---:|---:|---:|---:|---|---:|---:|\n");
+    long own_total = 0;
+    for (int s = 0; s < N_SCENES; s++) {
+        if (quick && !scene_quick(s)) continue;
+        for (int fi = 0; fi < 2; fi++)
+            for (int e = 1; e <= 8; e *= 2) {
+                char rn[32];
+                snprintf(rn, sizeof rn, "auto-e%d", e);
+                const rec_t *x = rec_get(scene_defs[s].name, fmts[fi], rn, false);
+                if (!x) continue;
+                const rec_t *c = cheapest_meeting(scene_defs[s].name, fmts[fi], e);
+                own_total += x->own_over_e;
+                fprintf(o, "| %s | %s | %d | %d | %ld | %ld |", scene_defs[s].name, fmts[fi], e, fi ? x->max_lvl : x->max,
+                        x->over_e, x->over_e - x->own_over_e);
+                cell(o, ipp(x), "%.1f");
+                fprintf(o, " %s |", c ? c->row : "none");
+                cell(o, c ? ipp(c) : NAN, "%.1f");
+                cell(o, c ? ipp(x) / ipp(c) : NAN, "%.2f");
+                fprintf(o, "\n");
+            }
+    }
+    fprintf(o, "\n(RGB565 rows show the max error in 565 levels.) Pixels over budget where exact phong is within it: "
+               "**%ld** in all. ", own_total);
+    fprintf(o, "auto's choices per triangle on the 2-D scenes (`choice.tsv`):\n\n");
+    if ((f = open_in(dir, "choice.tsv"))) {
+        char line[512];
+        fprintf(o, "| scene | format | row | method chosen | triangles |\n|---|---|---|---|---:|\n");
+        while (fgets(line, sizeof line, f)) {
+            line[strcspn(line, "\n")] = 0;
+            fprintf(o, "| ");
+            for (char *c2 = line; *c2; c2++) {
+                if (*c2 == '\t') fputs(" | ", o);
+                else fputc(*c2, o);
+            }
+            fprintf(o, " |\n");
+        }
+        fclose(f);
+    }
+
+    /* ---- claims ---- */
+    const rec_t *sb_ph = rec_get("sphere-bench", "rgb888", "phong", false), *sb_sl = rec_get("sphere-bench", "rgb888", "phong-slerp", false);
+    const rec_t *sb_in = rec_get("sphere-bench", "rgb888", "gouraud-incr", false), *sb_si = rec_get("sphere-bench", "rgb888", "gouraud-sierpinski", false);
+    const rec_t *sb_eo = rec_get("sphere-bench", "rgb888", "gouraud-evenodd", false);
+    const rec_t *ti_in = rec_get("tri-inside", "rgb888", "gouraud-incr", false), *ti_si = rec_get("tri-inside", "rgb888", "gouraud-sierpinski", false);
+    const rec_t *ti_eo = rec_get("tri-inside", "rgb888", "gouraud-evenodd", false);
+    const rec_t *te_in = rec_get("tri-edge", "rgb888", "gouraud-incr", false), *te_hl = rec_get("tri-edge", "rgb888", "gouraud-highlight", false);
+    const rec_t *ti_ph = rec_get("tri-inside", "rgb888", "phong", false), *ti_sl = rec_get("tri-inside", "rgb888", "phong-slerp", false);
+    fprintf(o, "\n## The paper's claims\n\n| claim | measured (this run) | verdict |\n|---|---|---|\n");
+    {
+        double sp1 = sb_ph && sb_sl ? 1.0 - spp(sb_sl) / spp(sb_ph) : NAN, sp2 = ti_ph && ti_sl ? 1.0 - spp(ti_sl) / spp(ti_ph) : NAN;
+        fprintf(o, "| P4: the slerp recurrence makes Phong up to 40 %% faster | span loop of phong-slerp vs phong: "
+                   "%.0f %% faster on sphere-bench (%.1f vs %.1f instr/px), %.0f %% on tri-inside (long spans); wall "
+                   "ratio to phong on sphere-bench %.2f; max error %d and %d | %s (holds: >= 36 %%, partly: >= 10 %%, "
+                   "on the better scene) |\n",
+                100 * sp1, spp(sb_sl), spp(sb_ph), 100 * sp2,
+                sb_sl && sb_ph && sb_sl->have_wall && sb_ph->have_wall ? sb_sl->wall / sb_ph->wall : NAN, sb_sl ? sb_sl->max : -1,
+                ti_sl ? ti_sl->max : -1, verdict(fmax(sp1, sp2), 0.36, 0.10, true));
+    }
+    {
+        unsigned c1, c3, m1, m3, c1l, c3l, m1l, m3l;
+        double w1, w3, w1l, w3l;
+        spec_claim(QS_SPEC_COSK1_SQRT, &w1, &c1, &m1), spec_claim(QS_SPEC_COSK3_SQRT, &w3, &c3, &m3);
+        spec_claim(QS_SPEC_COSK1_LIN, &w1l, &c1l, &m1l), spec_claim(QS_SPEC_COSK3_LIN, &w3l, &c3l, &m3l);
+        fprintf(o, "| P1: cos^k(c g) approximates cos^n g within 3 %% with k = 1 and 3 | max abs error over t in [0, 1] "
+                   "(4097 points), worst over n = 1..1000: k = 1 %.3f, k = 3 %.3f with c = sqrt(n/k); %.3f and %.3f with "
+                   "c = n/k. Within 0.03 for %u of the 1000 n (largest %u) with k = 1 and %u (largest %u) with k = 3 "
+                   "(sqrt); %u / %u with c = n/k. Relative errors in docs/specular.md | %s |\n",
+                w1, w3, w1l, w3l, c1, m1, c3, m3, c1l, c3l,
+                fmin(w1, w3) <= 0.03 ? "holds" : (c1 + c3 > 0) ? "holds partly: only for small n near k" : "does not hold");
+    }
+    {
+        double r1 = sb_in && sb_si ? ipp(sb_in) / ipp(sb_si) : NAN, r2 = ti_in && ti_si ? ipp(ti_in) / ipp(ti_si) : NAN;
+        fprintf(o, "| G2: the Sierpinski split speeds Gouraud up (four lanes) | scalar x86, whole frame gouraud-incr / "
+                   "sierpinski: %.2fx on sphere-bench, %.2fx on tri-inside (one 24,000 px triangle); the lanes run one "
+                   "after the other here, values bit-identical; a 4-lane estimate is in docs/gouraud-family.md | %s on "
+                   "a scalar CPU |\n",
+                r1, r2, verdict(fmax(r1, r2), 1.5, 1.05, true));
+    }
+    {
+        double r1 = sb_in && sb_eo ? spp(sb_in) / spp(sb_eo) : NAN, r2 = ti_in && ti_eo ? spp(ti_in) / spp(ti_eo) : NAN;
+        const arm_t *a = arm_get("m4", "gouraud-incr"), *b = arm_get("m4", "gouraud-evenodd");
+        fprintf(o, "| G3: even/odd pixels in one register double the span speed | span loop gouraud-incr / evenodd: "
+                   "%.2fx on sphere-bench, %.2fx on tri-inside (x86) | %s (holds: >= 1.8x, partly: >= 1.1x) |\n",
+                r1, r2, verdict(fmax(r1, r2), 1.8, 1.1, true));
+        if (a && b) {
+            fprintf(o, "| G3 on Cortex-M4 | fitted per-pixel cost a: gouraud-incr %.1f, evenodd %.1f instructions: %.2fx | %s |\n",
+                    a->a, b->a, a->a / b->a, verdict(a->a / b->a, 1.8, 1.1, true));
+        }
+    }
+    {
+        double g = te_in && te_hl ? 1.0 - (double)te_hl->max / (double)te_in->max : NAN;
+        fprintf(o, "| G4: splitting at edge highlights improves quality | tri-edge: max error %d -> %d, mean %.2f -> %.2f "
+                   "(gouraud-incr -> gouraud-highlight), cost %.1f -> %.1f instr/px | %s (holds: max error at least "
+                   "halved, partly: reduced by 20 %%) |\n",
+                te_in ? te_in->max : -1, te_hl ? te_hl->max : -1, te_in ? te_in->mean : NAN, te_hl ? te_hl->mean : NAN,
+                ipp(te_in), ipp(te_hl), verdict(g, 0.5, 0.2, true));
+    }
+
+    /* ---- peers ---- */
+    fprintf(o, "\n## Peers on sphere-bench\n\nPeers' figures are those quoted in the issue (measured on this kind of "
+               "machine with gcc -O2); qshade's from this run (x86, callgrind, RGB888, whole frame including clear and "
+               "vertex pass).\n\n| renderer | model | instr / covered px |\n|---|---|---:|\n"
+               "| TinyGL | Gouraud | ~90 |\n| small3dlib | Gouraud | ~130 |\n| llvmpipe | Gouraud | ~128 |\n"
+               "| llvmpipe | per-pixel Blinn-Phong | ~181 |\n");
+    {
+        const char *show[] = {"flat", "gouraud-incr", "gouraud-evenodd", "phong", "phong-segments", "phong-bisect", "phong-slerp",
+                              "phong-pair", "quadratic", "auto-e1", "auto-e2", "auto-e4", "auto-e8"};
+        for (size_t i = 0; i < sizeof show / sizeof show[0]; i++) {
+            const rec_t *x = rec_get("sphere-bench", "rgb888", show[i], false);
+            if (!x || isnan(ipp(x))) continue;
+            fprintf(o, "| qshade | %s (max error %d/255) | %.1f |\n", show[i], x->max, ipp(x));
+        }
+    }
+
+    /* ---- memory ---- */
+    fprintf(o, "\n## Memory\n\nStack frame (bytes, x86-64 gcc -O2 `-fstack-usage`) of each method's entry "
+               "`qs_shade_<name>` (holds the triangle state: planes, setup) and the largest other function of its "
+               "file (the span function with its run state, or helpers); static sections of the file's object "
+               "(tables; the shared span/plane code is not counted). Cortex-M frames are smaller (4-byte pointers).\n\n"
+               "| method | file | entry frame | largest other frame (function) | rodata + data + bss |\n|---|---|---:|---|---:|\n");
+    if ((f = open_in(dir, "stack.tsv"))) {
+        typedef struct { char file[64], fn[96]; long b; } su_t;
+        static su_t su[512];
+        int nsu = 0;
+        char fl[64], fn[96];
+        long b;
+        while (nsu < 512 && fscanf(f, "%63s %95s %ld", fl, fn, &b) == 3)
+            snprintf(su[nsu].file, 64, "%s", fl), snprintf(su[nsu].fn, 96, "%s", fn), su[nsu].b = b, nsu++;
+        fclose(f);
+        for (int m = 0; m < QS_METHOD_COUNT; m++) {
+            if (!qs_method_available((qs_method)m)) continue;
+            char want[96];
+            snprintf(want, sizeof want, "qs_shade_%s", qs_method_name((qs_method)m));
+            for (char *c2 = want; *c2; c2++)
+                if (*c2 == '-') *c2 = '_';
+            int e = -1;
+            for (int i = 0; i < nsu; i++)
+                if (!strcmp(su[i].fn, want)) e = i;
+            if (e < 0) continue;
+            int other = -1;
+            for (int i = 0; i < nsu; i++)
+                if (i != e && !strcmp(su[i].file, su[e].file) && (other < 0 || su[i].b > su[other].b)) other = i;
+            long sect = 0;
+            FILE *fs = open_in(dir, "sections.tsv");
+            long r1, d1, b1;
+            while (fs && fscanf(fs, "%63s %ld %ld %ld", fl, &r1, &d1, &b1) == 4)
+                if (!strcmp(fl, su[e].file)) sect = r1 + d1 + b1;
+            if (fs) fclose(fs);
+            fprintf(o, "| %s | %s | %ld |", qs_method_name((qs_method)m), su[e].file, su[e].b);
+            if (other >= 0) fprintf(o, " %ld (`%s`) |", su[other].b, su[other].fn);
+            else fprintf(o, " - |");
+            fprintf(o, " %ld |\n", sect);
+        }
+    }
+    fprintf(o, "\nauto adds its decision (features: 3 unit normals, vertex terms; about 100 bytes of locals) to the "
+               "chosen method's frame, and its generated table `auto_table.h` (its rodata above).\n");
+
+    /* ---- crops ---- */
+    fprintf(o, "\n## Highlight crops\n\nAround the brightest reference pixel (160 x 120 px), RGB888, tiles left to "
+               "right, top to bottom: ");
+    for (int r = 0; r < n_rows; r++) fprintf(o, "%s%s", r ? ", " : "", rows[r].name);
+    fprintf(o, ", then the reference.\n\n");
+    for (int s = 0; s < N_SCENES; s++) {
+        if (quick && !scene_quick(s)) continue;
+        if (!scene_defs[s].two_d && strcmp(scene_defs[s].name, "sphere-n100")) continue;
+        fprintf(o, "### %s\n\n![%s crops](%s/crops-%s.png)\n\n", scene_defs[s].name, scene_defs[s].name, pl, scene_defs[s].name);
+    }
+    fclose(o);
+    return 0;
+}
+
+static int usage(void)
+{
+    fprintf(stderr, "usage: qshade-trade measure --out DIR [--quick] | frame --scene S --format F [--frames N] |\n"
+                    "       scenes [--quick] | autocost --method M --format F |\n"
+                    "       autotable --costs FILE --out FILE [--samples N] |\n"
+                    "       report --dir DIR --docs FILE --plots DIR [--arm FILE] [--mem FILE] [--quick]\n");
+    return 2;
+}
+
+int main(int argc, char **argv)
+{
+    rows_init();
+    if (argc < 2) return usage();
+    const char *mode = argv[1];
+    int rc = 2;
+    if (!strcmp(mode, "measure")) rc = measure_main(argc - 2, argv + 2);
+    else if (!strcmp(mode, "frame")) rc = frame_main(argc - 2, argv + 2);
+    else if (!strcmp(mode, "autocost")) rc = autocost_main(argc - 2, argv + 2);
+    else if (!strcmp(mode, "autotable")) rc = autotable_main(argc - 2, argv + 2);
+    else if (!strcmp(mode, "report")) rc = report_main(argc - 2, argv + 2);
+    else if (!strcmp(mode, "scenes")) {
+        bool quick = argc > 2 && !strcmp(argv[2], "--quick");
+        for (int s = 0; s < N_SCENES; s++)
+            if (!quick || scene_quick(s)) printf("%s\n", scene_defs[s].name);
+        rc = 0;
+    } else if (!strcmp(mode, "rows")) {
+        for (int r = 0; r < n_rows; r++) printf("%s\n", rows[r].name);
+        rc = 0;
+    }
+    return rc == 2 ? usage() : rc;
+}
