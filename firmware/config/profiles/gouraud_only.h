@@ -13,4 +13,5 @@
 #define QS_CFG_METHOD_GOURAUD_PACKED565 0
 #define QS_CFG_METHOD_GOURAUD_HIGHLIGHT 0
 #define QS_CFG_METHOD_ADAPTIVE 0
+#define QS_CFG_PLANE_DIVLU 0 /* smallest: libgcc's 64-bit division in plane setup */
 #endif

@@ -97,6 +97,13 @@
 #define QS_CFG_DITHER 1
 #endif
 
+/* Plane setup on 32-bit targets: the 64/32 divisions by two 32-bit divides (1: about half the
+ * triangle setup time on Cortex-M0+, ~200 B more flash) or libgcc's 64-bit division (0). Same
+ * values either way. */
+#ifndef QS_CFG_PLANE_DIVLU
+#define QS_CFG_PLANE_DIVLU 1
+#endif
+
 /* 16-bit z-buffer support in the span loops (qs_target.zbuf). */
 #ifndef QS_CFG_ZBUF
 #define QS_CFG_ZBUF 1

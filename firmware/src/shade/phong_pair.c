@@ -129,14 +129,15 @@ static __attribute__((noinline)) void pair_exact_pair(const pair_run *u, uint32_
                u->col[2] + u->dcol[2], c + 3);
 }
 
-/* A pair of the span's tier: EXACT out of line, SHARED and NEWTON here. */
+QS_INLINE void pair_colour_exact(void *run, uint32_t c[6])
+{
+    pair_exact_pair(run, c);
+}
+
+/* A pair of the SHARED or NEWTON tier (u->tier tells them apart). */
 QS_INLINE void pair_colour(void *run, uint32_t c[6])
 {
     pair_run *u = run;
-    if (u->tier == QS_PAIR_EXACT) {
-        pair_exact_pair(u, c);
-        return;
-    }
     const int64_t qo = u->q + u->d;
     int32_t nl0 = 0, nh0 = 0, nl1 = 0, nh1 = 0;
     uint32_t r, r0, r1;
@@ -178,13 +179,15 @@ QS_INLINE void pair_advance(void *run)
     u->col[0] += 2u * u->dcol[0], u->col[1] += 2u * u->dcol[1], u->col[2] += 2u * u->dcol[2];
 }
 
-/* The span loops in frames of their own, one function per format (and, for RGB565, byte
- * order and dither), each with its two loops (depth test or not), called once per span: with
- * all 14 loops inlined into pair_span gcc gave every loop its own spill slots (2248 B of
- * Cortex-M0+ stack at -O2; docs/phong/pair.md, "Stack"). Each function tells gcc which format
- * it serves (QS_ASSUME), so qs_span_run instantiates only that format's loops: every loop is
- * still compiled once. The run is copied field by field into a local that the loop keeps in
- * registers (a struct copy may become a memcpy call). */
+/* The span loops in frames of their own, called once per span (docs/phong/pair.md, "Stack"):
+ * with all 14 loops (formats x dither x depth test) inlined into pair_span gcc gave every
+ * loop its own spill slots, 2248 B of Cortex-M0+ stack at -O2. Now the SHARED/NEWTON kernel
+ * has one noinline function per format (and, for RGB565, byte order and dither) with its two
+ * loops (depth test or not); each tells gcc which format it serves (QS_ASSUME), so qs_span_run
+ * keeps only that format's loops and every loop is still compiled once. The EXACT tier's 14
+ * loops (a call per pair each) share one function: that call inside the hot loops cost 14
+ * instructions per pixel (x86-64) and 120 B of M0+ frame. The run is copied field by field
+ * into a local the loops keep in registers (a struct copy may become a memcpy call). */
 QS_INLINE void pair_run_copy(pair_run *d, const pair_run *s)
 {
     d->mat = s->mat;
@@ -195,19 +198,24 @@ QS_INLINE void pair_run_copy(pair_run *d, const pair_run *s)
     d->tier = s->tier, d->rm = s->rm, d->em = s->em, d->spec = s->spec;
 }
 
-/* a condition the caller guarantees (pair_emit), for gcc to prune the other formats' loops */
+/* a condition the caller (pair_emit) guarantees, for gcc to prune the other formats' loops */
 #define QS_ASSUME(c) ((c) ? (void)0 : __builtin_unreachable())
 
-#define PAIR_LOOP_FN(name, cond)                                                             \
+#define PAIR_LOOP_FN1(name, cond, colour)                                                    \
     static __attribute__((noinline)) void name(const qs_tri_job *job, const qs_span *s,      \
                                                const pair_run *init)                         \
     {                                                                                        \
         const qs_fb *fb = job->fb;                                                           \
+        (void)fb;                                                                            \
         QS_ASSUME(cond);                                                                     \
         pair_run run;                                                                        \
         pair_run_copy(&run, init);                                                           \
-        qs_span_run(job, s, &run, pair_colour, pair_advance, false, 2, QS_ONLY_ANY);         \
+        qs_span_run(job, s, &run, colour, pair_advance, false, 2, QS_ONLY_ANY);              \
     }
+/* the EXACT tier: all formats' loops in one function (each loop holds a call) */
+PAIR_LOOP_FN1(pair_loop_exact, true, pair_colour_exact)
+#define PAIR_LOOP_FN(name, cond) PAIR_LOOP_FN1(name, cond, pair_colour)
+#define PAIR_CALL(name) name(job, s, run)
 #if QS_CFG_FMT_RGB888
 PAIR_LOOP_FN(pair_loop_888, fb->format == QS_FMT_RGB888)
 #endif
@@ -223,32 +231,39 @@ PAIR_LOOP_FN(pair_loop_565be_d, fb->format == QS_FMT_RGB565_BE && fb->dither)
 PAIR_LOOP_FN(pair_loop_gray, fb->format == QS_FMT_GRAY8)
 #endif
 #undef PAIR_LOOP_FN
+#undef PAIR_LOOP_FN1
 
-/* The span's loop function (qs_span_fmt's dispatch: nothing for a format compiled out). */
+/* The span's loop function: EXACT, else by qs_span_fmt's dispatch (nothing for a format
+ * compiled out or unknown). */
 static void pair_emit(const qs_tri_job *job, const qs_span *s, const pair_run *run)
 {
     const qs_fb *fb = job->fb;
     const bool dith = QS_CFG_DITHER && fb->dither;
     (void)dith;
+    if (run->tier == QS_PAIR_EXACT) {
+        pair_loop_exact(job, s, run);
+        return;
+    }
     switch (fb->format) {
 #if QS_CFG_FMT_RGB888
-    case QS_FMT_RGB888: pair_loop_888(job, s, run); break;
+    case QS_FMT_RGB888: PAIR_CALL(pair_loop_888); break;
 #endif
 #if QS_CFG_FMT_RGB565
 #if QS_CFG_DITHER
-    case QS_FMT_RGB565_LE: dith ? pair_loop_565le_d(job, s, run) : pair_loop_565le(job, s, run); break;
-    case QS_FMT_RGB565_BE: dith ? pair_loop_565be_d(job, s, run) : pair_loop_565be(job, s, run); break;
+    case QS_FMT_RGB565_LE: dith ? PAIR_CALL(pair_loop_565le_d) : PAIR_CALL(pair_loop_565le); break;
+    case QS_FMT_RGB565_BE: dith ? PAIR_CALL(pair_loop_565be_d) : PAIR_CALL(pair_loop_565be); break;
 #else
-    case QS_FMT_RGB565_LE: pair_loop_565le(job, s, run); break;
-    case QS_FMT_RGB565_BE: pair_loop_565be(job, s, run); break;
+    case QS_FMT_RGB565_LE: PAIR_CALL(pair_loop_565le); break;
+    case QS_FMT_RGB565_BE: PAIR_CALL(pair_loop_565be); break;
 #endif
 #endif
 #if QS_CFG_FMT_GRAY8
-    case QS_FMT_GRAY8: pair_loop_gray(job, s, run); break;
+    case QS_FMT_GRAY8: PAIR_CALL(pair_loop_gray); break;
 #endif
     default: break;
     }
 }
+#undef PAIR_CALL
 
 /* ---- the tier (phong_pair.h) ------------------------------------------------------------- */
 
