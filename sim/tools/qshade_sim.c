@@ -30,17 +30,20 @@
 static void usage(FILE *f)
 {
     fprintf(f, "usage: qshade-sim run SCRIPT [-o OUT.png|OUT.ppm] [--method M] [--ref] [--specular NAME]\n"
-               "                  [--writes W.pgm] [--metrics] [--max-error E]\n"
+               "                  [--writes W.pgm] [--metrics] [--max-error E] [method options]\n"
                "       qshade-sim --candump FILE.log [-o OUT.png|OUT.ppm] [--node N] [--verbose]\n"
                "       qshade-sim render --mesh FILE|sphere:32:32|torus|cube | --scene sphere-bench\n"
                "                  [--method M] [--size WxH] [--format rgb565|rgb565be|rgb888|gray8]\n"
                "                  [--frames N] [--spin DEG] [--tilt DEG] [--shininess N]\n"
                "                  [--band ROWS] [--specular NAME] [-o OUT.png|OUT.ppm] [--metrics]\n"
-               "                  [--max-error E]\n"
+               "                  [--max-error E] [method options]\n"
                "  --method M   override the script's methods / render's method (");
     for (int m = 0; m < QS_METHOD_COUNT; m++)
         if (qs_method_available((qs_method)m)) fprintf(f, "%s%s", m ? " " : "", qs_method_name((qs_method)m));
     fprintf(f, ")\n  --max-error E  auto's error budget in 1/255 (0 < E <= 255, e.g. 1.5; default 2)\n"
+               "  method options (qs_shade_opts): --segments K (phong-segments: 0 = adaptive rule,\n"
+               "               1..5 = fixed 2^K px), --bisect-tol T (phong-bisect: relative length error,\n"
+               "               e.g. 6.1e-5), --slerp-restart N (phong-slerp: exact restart every N px)\n"
                "  --ref        render with the double-precision reference instead\n"
                "  --writes F   PGM of how many times the firmware wrote each pixel\n"
                "  --metrics    error against the reference: per-pixel truth and same-model\n"
@@ -77,6 +80,45 @@ static int parse_max_error(const char *v)
     }
     sim_opts.max_error_q8 = (uint32_t)lround(e * 256.0);
     return 0;
+}
+/* --segments K, --bisect-tol T, --slerp-restart N (run and render): the other qs_shade_opts
+ * fields. 1 if a was one of them (value parsed, -1 on a bad one), 0 otherwise. */
+static int parse_method_opt(const char *a, const char *v)
+{
+    char *end;
+    if (!strcmp(a, "--segments")) {
+        long k = strtol(v, &end, 10);
+        if (*end || k < 0 || k > 5) {
+            fprintf(stderr, "qshade-sim: --segments '%s': want 0 (adaptive) .. 5\n", v);
+            return -1;
+        }
+        sim_opts.segments_log2 = (uint8_t)k;
+        return 1;
+    }
+    if (!strcmp(a, "--bisect-tol")) {
+        double t = strtod(v, &end);
+        if (*end || !(t > 0.0) || t >= 2.0) {
+            fprintf(stderr, "qshade-sim: --bisect-tol '%s': want 0 < T < 2 (relative, e.g. 6.1e-5)\n", v);
+            return -1;
+        }
+        double q = t * 1073741824.0;
+        sim_opts.bisect_tol_q30 = q < 1.0 ? 1u : (uint32_t)lround(q);
+        return 1;
+    }
+    if (!strcmp(a, "--slerp-restart")) {
+        long n = strtol(v, &end, 10);
+        if (*end || n < 1 || n > 65535) {
+            fprintf(stderr, "qshade-sim: --slerp-restart '%s': want 1 .. 65535 px\n", v);
+            return -1;
+        }
+        sim_opts.slerp_restart_px = (uint16_t)n;
+        return 1;
+    }
+    return 0;
+}
+static bool is_method_opt(const char *a)
+{
+    return !strcmp(a, "--segments") || !strcmp(a, "--bisect-tol") || !strcmp(a, "--slerp-restart");
 }
 static void run_apply_spec(qs_exec *ex)
 {
@@ -144,6 +186,9 @@ static int cmd_run(int argc, char **argv)
         else if (!strcmp(a, "--writes") && i + 1 < argc) writes_path = argv[++i];
         else if (!strcmp(a, "--max-error") && i + 1 < argc) {
             if (parse_max_error(argv[++i]) != 0) return 2;
+        }
+        else if (is_method_opt(a) && i + 1 < argc) {
+            if (parse_method_opt(a, argv[++i]) < 0) return 2;
         }
         else if (!strcmp(a, "--specular") && i + 1 < argc) {
             static qs_spec_method sm;
@@ -439,6 +484,11 @@ static int cmd_render(int argc, char **argv)
         else if (!strcmp(a, "--max-error")) {
             if (i + 1 >= argc) return render_usage("%s needs a value", a);
             if (parse_max_error(argv[++i]) != 0) return 2;
+            continue;
+        }
+        else if (is_method_opt(a)) {
+            if (i + 1 >= argc) return render_usage("%s needs a value", a);
+            if (parse_method_opt(a, argv[++i]) < 0) return 2;
             continue;
         }
         else return render_usage("unexpected argument '%s'", a);

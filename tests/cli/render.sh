@@ -117,5 +117,20 @@ expect_rc 2 "missing value" -- "$sim" render --mesh cube --size
 expect_rc 2 "scene with spin" -- "$sim" render --scene sphere-bench --spin 3
 expect_rc 2 "no subcommand" -- "$sim"
 
+# method options (qs_shade_opts): each changes the image of its method, bad values exit 2
+expect_rc 0 "segments 1" -- "$sim" render --scene sphere-bench --method phong-segments --frames 1 --segments 1 -o "$tmp/seg1.ppm"
+expect_rc 0 "segments 5" -- "$sim" render --scene sphere-bench --method phong-segments --frames 1 --segments 5 -o "$tmp/seg5.ppm"
+cmp -s "$tmp/seg1.ppm" "$tmp/seg5.ppm" && bad "--segments 1 and 5 give the same image" || ok
+expect_rc 0 "slerp restart 1" -- "$sim" render --scene sphere-bench --method phong-slerp --frames 1 --slerp-restart 1 -o "$tmp/sl1.ppm"
+expect_rc 0 "phong" -- "$sim" render --scene sphere-bench --method phong --frames 1 -o "$tmp/ph.ppm"
+cmp -s "$tmp/sl1.ppm" "$tmp/ph.ppm" && ok || bad "--slerp-restart 1 is not bit-identical to phong"
+expect_rc 0 "bisect tol" -- "$sim" render --scene sphere-bench --method phong-bisect --frames 1 --bisect-tol 1e-2 -o "$tmp/bi.ppm"
+expect_rc 0 "bisect default" -- "$sim" render --scene sphere-bench --method phong-bisect --frames 1 -o "$tmp/bi0.ppm"
+cmp -s "$tmp/bi.ppm" "$tmp/bi0.ppm" && bad "--bisect-tol 1e-2 gives the default image" || ok
+expect_rc 2 "segments 6" -- "$sim" render --scene sphere-bench --method phong-segments --segments 6
+expect_err "want 0 \(adaptive\) \.\. 5" "segments range message"
+expect_rc 2 "bisect-tol 0" -- "$sim" render --scene sphere-bench --method phong-bisect --bisect-tol 0
+expect_rc 2 "slerp-restart 0" -- "$sim" render --scene sphere-bench --method phong-slerp --slerp-restart 0
+
 echo "render-cli: $pass passed, $fail failed"
 [ $fail = 0 ]
