@@ -20,6 +20,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "cli.h"
 #include "candump.h"
 #include "image.h"
 #include "qshade/mesh.h"
@@ -46,20 +47,10 @@ static void usage(FILE *f)
 
 static bool parse_long(const char *s, long lo, long hi, long *out)
 {
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 0);
-    if (end == s || *end || errno || v < lo || v > hi) return false;
-    *out = v;
-    return true;
+    return qsim_parse_long(s, 0, lo, hi, out);
 }
 
-static uint64_t mono_us(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
-}
+static uint64_t mono_us(void) { return qsim_mono_us(); }
 static uint64_t wall_us(void)
 {
     struct timespec ts;

@@ -17,6 +17,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "cli.h"
 #include "image.h"
 #include "mesh.h"
 #include "panel_sim.h"
@@ -55,12 +56,7 @@ static void usage(FILE *f)
 
 static bool parse_long(const char *s, long lo, long hi, long *out)
 {
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 0);
-    if (end == s || *end || errno || v < lo || v > hi) return false;
-    *out = v;
-    return true;
+    return qsim_parse_long(s, 0, lo, hi, out);
 }
 
 typedef struct {

@@ -11,6 +11,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "cli.h"
 #include "candump.h"
 #include "image.h"
 #include "mesh.h"
@@ -418,12 +419,7 @@ static bool parse_double(const char *s, double *out)
 
 static bool parse_long(const char *s, long lo, long hi, long *out)
 {
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    if (end == s || *end || errno || v < lo || v > hi) return false;
-    *out = v;
-    return true;
+    return qsim_parse_long(s, 10, lo, hi, out);
 }
 
 static bool parse_format(const char *s, qs_format *f)
