@@ -59,6 +59,20 @@ static void ref_of(qsim_ref_image *img, const qs_light *l, const qs_material *ma
     assert_true(qsim_ref_draw_vtx(img, rv, &sh) >= 0);
 }
 
+/* The method auto picks for v under the budget e_q8 (its own rule, as qs_shade_auto). */
+static int choose(const qs_light *l, const qs_material *mat, const qs_vtx v[3], uint32_t e_q8)
+{
+    qs_pt_q4 p[3] = {v[0].p, v[1].p, v[2].p};
+    int32_t n[3][3];
+    uint32_t c[3][3];
+    for (int i = 0; i < 3; i++)
+        for (int k = 0; k < 3; k++) n[i][k] = v[i].n_q29[k], c[i][k] = v[i].rgb_q16[k];
+    qs_rect clip = {0, 0, W, H};
+    qs_auto_feat f;
+    qs_auto_features(l, mat, p, n, &clip, &f);
+    return qs_auto_choose(mat, c, &f, e_q8, false, NULL);
+}
+
 /* Largest integer error over the covered pixels of v drawn alone by auto with budget e_q8,
  * against the reference img; *chosen: the method auto takes. */
 static int auto_err(const qs_light *l, const qs_material *mat, const qs_vtx v[3], uint32_t e_q8,
@@ -84,15 +98,7 @@ static int auto_err(const qs_light *l, const qs_material *mat, const qs_vtx v[3]
             worst = d > worst ? d : worst;
         }
     }
-    qs_pt_q4 p[3] = {v[0].p, v[1].p, v[2].p};
-    int32_t n[3][3];
-    uint32_t c[3][3];
-    for (int i = 0; i < 3; i++)
-        for (int k = 0; k < 3; k++) n[i][k] = v[i].n_q29[k], c[i][k] = v[i].rgb_q16[k];
-    qs_rect clip = {0, 0, W, H};
-    qs_auto_feat f;
-    qs_auto_features(l, mat, p, n, &clip, &f);
-    *chosen = qs_auto_choose(mat, c, &f, e_q8, false, NULL);
+    *chosen = choose(l, mat, v, e_q8);
     return worst;
 }
 
@@ -292,18 +298,6 @@ static void test_budget_random(void **state)
 
 /* ---- rules ----------------------------------------------------------------------------------- */
 
-static int choose(const qs_light *l, const qs_material *mat, const qs_vtx v[3], uint32_t e_q8)
-{
-    qs_pt_q4 p[3] = {v[0].p, v[1].p, v[2].p};
-    int32_t n[3][3];
-    uint32_t c[3][3];
-    for (int i = 0; i < 3; i++)
-        for (int k = 0; k < 3; k++) n[i][k] = v[i].n_q29[k], c[i][k] = v[i].rgb_q16[k];
-    qs_rect clip = {0, 0, W, H};
-    qs_auto_feat f;
-    qs_auto_features(l, mat, p, n, &clip, &f);
-    return qs_auto_choose(mat, c, &f, e_q8, false, NULL);
-}
 
 static void test_rules(void **state)
 {
