@@ -21,8 +21,9 @@ DEB_PKGS += libgpiod-dev
 WARN := -Wall -Wextra -Wshadow -Wconversion -Wno-sign-conversion -Wstrict-prototypes \
         -Wmissing-prototypes -Wundef -Wcast-align -Wvla
 FW_INC := -Ifirmware/include -Ifirmware/config
-FW_SRC := $(sort $(wildcard firmware/src/*/*.c))
-FW_HDR := $(wildcard firmware/include/qshade/*.h firmware/config/*.h firmware/src/*/*.h)
+FW_SRC := $(sort $(shell find firmware/src -name '*.c'))
+FW_HDR := $(wildcard firmware/include/qshade/*.h firmware/include/qshade/*.def firmware/config/*.h \
+          firmware/config/profiles/*.h) $(shell find firmware/src -name '*.h')
 
 # Host library: optimized (tools, demo, bench) and sanitized (tests).
 HOST_CFLAGS := -std=c11 -O2 -g $(WARN) $(FW_INC)
@@ -39,7 +40,11 @@ SIM_LIBS := $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng) -lassimp
 # every sim/tools/qshade_NAME.c is a tool build/qshade-NAME (underscores become hyphens)
 TOOL_SRC := $(sort $(wildcard sim/tools/qshade_*.c))
 TOOLS := $(foreach t,$(TOOL_SRC),$(B)/$(subst _,-,$(basename $(notdir $(t)))))
-TEST_SRC := $(sort $(wildcard tests/unit/test_*.c))
+TEST_SRC := $(sort $(shell find tests/unit -name 'test_*.c'))
+# unit tests may reach firmware internals (-Ifirmware/src: "shade/kernel/span.h") and the
+# shared test headers (test_rng.h)
+TEST_INC := -Ifirmware/src -Itests/unit
+TEST_HDR := $(shell find tests/unit -name '*.h')
 TEST_BIN := $(patsubst tests/unit/%.c,$(B)/san/tests/%,$(TEST_SRC))
 
 .PHONY: all deps test unit-tests demo check-freestanding clean bench-foundation fuzz
@@ -66,9 +71,9 @@ deps:
 $(B)/obj/%.o: %.c $(FW_HDR) $(SIM_HDR)
 	@mkdir -p $(dir $@)
 	$(CC) $(HOST_CFLAGS) $(SIM_CFLAGS_EXTRA) -c $< -o $@
-$(B)/san/obj/%.o: %.c $(FW_HDR) $(SIM_HDR)
+$(B)/san/obj/%.o: %.c $(FW_HDR) $(SIM_HDR) $(TEST_HDR)
 	@mkdir -p $(dir $@)
-	$(CC) $(SAN_CFLAGS) $(SIM_CFLAGS_EXTRA) -c $< -o $@
+	$(CC) $(SAN_CFLAGS) $(SIM_CFLAGS_EXTRA) $(if $(filter tests/%,$<),$(TEST_INC)) -c $< -o $@
 
 $(B)/libqshade.a: $(patsubst %.c,$(B)/obj/%.o,$(FW_SRC))
 	@rm -f $@; ar rcs $@ $^
@@ -131,14 +136,14 @@ bench-foundation: deps
 	@bash sim/bench/callgrind_foundation.sh $(B)/qshade-bench
 
 # specular implementations (issue 5): fit, measure every n = 1..1000 (errors + callgrind costs);
-# spec-table regenerates firmware/src/spec/spec_{fit,table}.h, spec-report also docs/specular.md
-SPEC_FIT := firmware/src/spec/spec_fit.h
+# spec-table regenerates firmware/src/specular/spec_{fit,table}.h, spec-report also docs/specular.md
+SPEC_FIT := firmware/src/specular/spec_fit.h
 .PHONY: spec-table spec-report
 spec-table spec-report: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) $(B)/qshade-spec
 	@$(B)/qshade-spec fit $(SPEC_FIT)
 	@$(MAKE) --no-print-directory -j$(JOBS) $(B)/qshade-spec
-	@$(B)/qshade-spec report --jobs $(JOBS) --table firmware/src/spec/spec_table.h \
+	@$(B)/qshade-spec report --jobs $(JOBS) --table firmware/src/specular/spec_table.h \
 	  $(if $(filter spec-report,$@),--docs docs/specular.md --plots docs/specular)
 
 # libFuzzer targets (clang): build them and run each for FUZZ_SECONDS

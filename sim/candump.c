@@ -316,7 +316,7 @@ void qsim_can_node_free(qsim_can_node *n)
 {
     if (!n) return;
     free(n->frame), free(n->rx), free(n->scratch), free(n->zbuf);
-    for (unsigned i = 0; i < QS_PROTO_MAX_SLOTS; i++) free(n->slot_mem[i].buf);
+    for (unsigned i = 0; i < QS_CFG_PROTO_MAX_SLOTS; i++) free(n->slot_mem[i].buf);
     memset(n, 0, sizeof *n);
 }
 
@@ -328,7 +328,7 @@ int qsim_can_node_init(qsim_can_node *n, const qsim_can_node_cfg *cfg, char *err
     if (!n->cfg.rx_bytes) n->cfg.rx_bytes = QS_ISOTP_FF_DL_MAX_12BIT;
     if (!n->cfg.n_slots) n->cfg.n_slots = 4;
     if (!n->cfg.slot_bytes) n->cfg.slot_bytes = 1u << 20;
-    if (n->cfg.n_slots > QS_PROTO_MAX_SLOTS || n->cfg.slot_bytes > 0xFFFFFFFFu)
+    if (n->cfg.n_slots > QS_CFG_PROTO_MAX_SLOTS || n->cfg.slot_bytes > 0xFFFFFFFFu)
         return fail(err, errlen, "too many mesh slots");
     n->frame = calloc(SIM_FRAME_BYTES, 1);
     n->rx = malloc(n->cfg.rx_bytes);

@@ -54,7 +54,7 @@ int qsim_proto_print(FILE *out, const char *indent, const uint8_t *msg, size_t l
 typedef struct {
     qs_isotp req, resp;
     qs_hal_can sink;
-    uint8_t req_buf[8192], resp_buf[QS_PROTO_REPLY_MAX + 64];
+    uint8_t req_buf[8192], resp_buf[QS_CFG_PROTO_REPLY_MAX + 64];
 } qsim_proto_listener;
 void qsim_proto_listener_init(qsim_proto_listener *l, uint8_t node);
 /* Feed a frame (any ID; others are skipped) at t_us; prints "request N bytes at T" + the
@@ -84,7 +84,7 @@ typedef struct {
     uint8_t *frame, *rx;
     void *scratch;
     uint16_t *zbuf;
-    qs_proto_slot_mem slot_mem[QS_PROTO_MAX_SLOTS];
+    qs_proto_slot_mem slot_mem[QS_CFG_PROTO_MAX_SLOTS];
     qs_node node;
     qs_hal_can can;
     qs_hal_time time;

@@ -292,10 +292,10 @@ void qsim_ref_state_free(qsim_ref_state *st)
 static bool format_available(qs_format f)
 {
     switch (f) {
-    case QS_FMT_RGB888: return QS_CFG_FMT_RGB888 != 0;
+    case QS_FMT_RGB888: return QS_CFG_FB_RGB888 != 0;
     case QS_FMT_RGB565_LE:
-    case QS_FMT_RGB565_BE: return QS_CFG_FMT_RGB565 != 0;
-    case QS_FMT_GRAY8: return QS_CFG_FMT_GRAY8 != 0;
+    case QS_FMT_RGB565_BE: return QS_CFG_FB_RGB565 != 0;
+    case QS_FMT_GRAY8: return QS_CFG_FB_GRAY8 != 0;
     default: return false;
     }
 }
@@ -504,7 +504,7 @@ static void do_ptri(qsim_ref_state *st, const qs_nvtx v[3])
     bool adaptive = st->model == QSIM_REF_METHOD && st->method == QS_METHOD_ADAPTIVE;
     bool spec = adaptive && qsim_ref_adaptive_specular(&st->mat, st->h, (const double(*)[3])n);
     if (st->model == QSIM_REF_METHOD && (st->method == QS_METHOD_GOURAUD_HIGHLIGHT ||
-                                         (spec && QS_CFG_METHOD_ADAPTIVE_HIGHLIGHT))) {
+                                         (spec && QS_CFG_SHADE_ADAPTIVE_HIGHLIGHT))) {
         sh.kind = QSIM_REF_SHADE_HIGHLIGHT;
         memcpy(sh.a, n, sizeof n);
     } else if (adaptive && !spec) { /* diffuse-only vertex lighting interpolated */

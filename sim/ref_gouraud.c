@@ -96,7 +96,7 @@ void qsim_hl_model_make(qsim_hl_model *hm, const qsim_ref_material *m, const dou
             double g = (1 - t) * hm->val[a][c] + t * hm->val[b][c];
             if (pk[c] - g > ex) ex = pk[c] - g;
         }
-        if (ex > QS_CFG_METHOD_HIGHLIGHT_SPLIT_Q16 / 65536.0) {
+        if (ex > QS_CFG_SHADE_HIGHLIGHT_SPLIT_Q16 / 65536.0) {
             split[k] = true, excess[k] = ex, n_split++;
             hm->px[3 + k] = (1 - t) * p[a].x_q4 + t * p[b].x_q4;
             hm->py[3 + k] = (1 - t) * p[a].y_q4 + t * p[b].y_q4;
@@ -182,7 +182,7 @@ bool qsim_ref_adaptive_specular(const qsim_ref_material *m, const double h[3], c
     double w0 = det3(h, u[1], u[2]), w1 = det3(u[0], h, u[2]), w2 = det3(u[0], u[1], h);
     if (d != 0 && w0 / d >= 0 && w1 / d >= 0 && w2 / d >= 0) best = 1.0;
     else best = fmax(arc_max(u[0], u[1], h), fmax(arc_max(u[1], u[2], h), arc_max(u[2], u[0], h)));
-    return m->ks * pow(fmax(best, 0.0), (double)m->n) * 255.0 >= QS_CFG_METHOD_ADAPTIVE_SPEC_Q16 / 65536.0;
+    return m->ks * pow(fmax(best, 0.0), (double)m->n) * 255.0 >= QS_CFG_SHADE_ADAPTIVE_SPEC_Q16 / 65536.0;
 }
 
 int qsim_ref_ptri_truth(qsim_ref_image *img, const qs_light *l, const qs_material *mat, const qs_nvtx (*t)[3],

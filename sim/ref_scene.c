@@ -116,7 +116,7 @@ static long draw_piece(qsim_ref_image *img, const ctx *c, const cvert *cv[3],
     for (int k = 0; k < 3; k++)
         memcpy(nn[k], cv[k]->n, sizeof nn[k]);
     bool spec = adaptive && qsim_ref_adaptive_specular(&c->mat, c->h, (const double(*)[3])nn);
-    if (method && (c->method == QS_METHOD_GOURAUD_HIGHLIGHT || (spec && QS_CFG_METHOD_ADAPTIVE_HIGHLIGHT))) {
+    if (method && (c->method == QS_METHOD_GOURAUD_HIGHLIGHT || (spec && QS_CFG_SHADE_ADAPTIVE_HIGHLIGHT))) {
         sh.kind = QSIM_REF_SHADE_HIGHLIGHT; /* G4's model of the normals and base colours */
         sh.vertex_rgb = true;
         for (int k = 0; k < 3; k++)

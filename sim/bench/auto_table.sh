@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerate firmware/src/shade/auto_table.h (make auto-table): the auto method's cost model and
+# Regenerate firmware/src/shade/auto/auto_table.h (make auto-table): the auto method's cost model and
 # error bounds, measured on whatever methods are compiled in.
 #   bash sim/bench/auto_table.sh TRADE_BINARY OUT_DIR [SAMPLES]
 # 1. cost: for every method (but auto) and format, callgrind over auto's probe (qshade-trade
@@ -47,6 +47,6 @@ for m in "${methods[@]}"; do
               printf "%s %s %.0f %.3f\n", m, f, t, a }' >>"$out/costs.txt"
     done
 done
-"$bin" autotable --costs "$out/costs.txt" --out firmware/src/shade/auto_table.h --samples "$samples" | tee "$out/bins.txt"
+"$bin" autotable --costs "$out/costs.txt" --out firmware/src/shade/auto/auto_table.h --samples "$samples" | tee "$out/bins.txt"
 cp "$out/costs.txt" "$out/costs.final.txt"
-echo "auto-table: firmware/src/shade/auto_table.h written in $((SECONDS - start)) s (costs in $out/costs.txt)"
+echo "auto-table: firmware/src/shade/auto/auto_table.h written in $((SECONDS - start)) s (costs in $out/costs.txt)"

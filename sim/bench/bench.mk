@@ -6,7 +6,7 @@
 #                                     count-arm` has run, or run here with BENCH_ARGS=--arm),
 #                                     regenerate docs/tradeoffs.md and docs/tradeoffs/*.png
 #   make auto-table [AUTO_SAMPLES=N]  measure the auto method's costs and error bounds on the
-#                                     compiled-in methods, rewrite firmware/src/shade/auto_table.h
+#                                     compiled-in methods, rewrite firmware/src/shade/auto/auto_table.h
 # Outputs of the runs under $(B)/bench/trade/ and $(B)/bench/autotable/.
 BENCH_ARGS ?=
 AUTO_SAMPLES ?= 8000

@@ -92,7 +92,7 @@ echo "bench: 4/5 memory (stack frames, tables)" >&2
 mkdir -p "$out/su"
 printf 'file\tfunction\tstack\n' >"$out/stack.tsv"
 printf 'file\trodata\tdata\tbss\n' >"$out/sections.tsv"
-for c in firmware/src/shade/*.c; do
+for c in $(find firmware/src/shade -name "*.c" | sort); do
     o="$out/su/$(basename "${c%.c}").o"
     ${CC:-cc} -std=c11 -O2 -Ifirmware/include -Ifirmware/config -fstack-usage -c "$c" -o "$o"
     awk -F'\t' -v f="$(basename "$c")" '{ split($1, a, ":"); printf "%s\t%s\t%s\n", f, a[length(a)], $2 }' "${o%.o}.su" >>"$out/stack.tsv"

@@ -48,7 +48,7 @@
 #include "ref_gouraud.h"
 #include "ref_scene.h"
 #include "scene_defs.h"
-#include "../../firmware/src/shade/span.h" /* qs_sierpinski_splits: G2's size rule */
+#include "qshade/introspect.h" /* qs_sierpinski_splits: G2's size rule */
 
 #if defined(__GNUC__) && !defined(__clang__)
 #define BENCH_NOINLINE __attribute__((noinline, noipa))

@@ -238,7 +238,7 @@ static int cl_exchange(client *c, const uint8_t *msg, size_t len, uint8_t *reply
             uint64_t t = mono_us();
             if (t >= end || stop) { snprintf(err, errlen, "no reply within %ld ms", o->timeout_ms); return -1; }
             size_t n = 0;
-            qs_err e = qs_linux_isotp_recv(&c->kis, reply, QS_PROTO_REPLY_MAX, &n, (int)((end - t + 999) / 1000), &reason);
+            qs_err e = qs_linux_isotp_recv(&c->kis, reply, QS_CFG_PROTO_REPLY_MAX, &n, (int)((end - t + 999) / 1000), &reason);
             if (e == QS_EPROTO) { snprintf(err, errlen, "reply: %s", qs_isotp_reason_name((qs_isotp_reason)reason)); return -1; }
             if (e != QS_OK) { snprintf(err, errlen, "CAN_ISOTP read failed"); return -2; }
             if (n) {
@@ -462,7 +462,7 @@ static int run_messages(client *c, const msg_list *l, src_name_fn name, void *us
         uint8_t end_seq = (uint8_t)(m->first_seq + m->n_records);
         int tries = 0;
         for (;;) {
-            uint8_t reply[QS_PROTO_REPLY_MAX];
+            uint8_t reply[QS_CFG_PROTO_REPLY_MAX];
             size_t rl = 0;
             uint64_t lat = 0;
             char err[256] = "";
@@ -836,7 +836,7 @@ int main(int argc, char **argv)
         struct { const char *name; long *slot; long lo, hi; } nums[] = {
             {"--node", &o.node, 1, 127}, {"--bs", &o.bs, 0, 255}, {"--stmin", &o.stmin, 0, 255},
             {"--msg-bytes", &o.msg_bytes, 44, QS_ISOTP_FF_DL_MAX_12BIT}, {"--timeout", &o.timeout_ms, 1, 600000},
-            {"--retries", &o.retries, 0, 100}, {"--slot", &o.slot, 0, QS_PROTO_MAX_SLOTS - 1},
+            {"--retries", &o.retries, 0, 100}, {"--slot", &o.slot, 0, QS_CFG_PROTO_MAX_SLOTS - 1},
             {"--count", &o.count, 1, 1000000000}};
         bool done = false;
         for (size_t k = 0; k < sizeof nums / sizeof *nums && !done; k++)

@@ -155,7 +155,7 @@ int main(int argc, char **argv)
         const char *v = argv[++i];
         struct { const char *name; long *slot; long lo, hi; } nums[] = {
             {"--node", &node_l, 1, 127}, {"--bs", &bs, 0, 255}, {"--stmin", &stmin, 0, 255},
-            {"--slots", &slots, 0, QS_PROTO_MAX_SLOTS}, {"--slot-kb", &slot_kb, 1, 1344},
+            {"--slots", &slots, 0, QS_CFG_PROTO_MAX_SLOTS}, {"--slot-kb", &slot_kb, 1, 1344},
             {"--max-msgs", &max_msgs, 1, 1000000000},
             {"--dc", &lines_l[QS_GPIO_DC], 0, 65535}, {"--reset", &lines_l[QS_GPIO_RESET], 0, 65535},
             {"--backlight", &lines_l[QS_GPIO_BACKLIGHT], 0, 65535}, {"--cs", &lines_l[QS_GPIO_CS], 0, 65535},
@@ -230,7 +230,7 @@ int main(int argc, char **argv)
     uint8_t *frame = calloc(FRAME_BYTES, 1), *rx = malloc(8192), *bandbuf[2] = {NULL, NULL};
     void *scratch = malloc((size_t)MAX_VERT * QS_SCENE_VTX_BYTES);
     uint16_t *zbuf = malloc((size_t)QS_FB_MAX_DIM * QS_FB_MAX_DIM * sizeof *zbuf);
-    qs_proto_slot_mem smem[QS_PROTO_MAX_SLOTS];
+    qs_proto_slot_mem smem[QS_CFG_PROTO_MAX_SLOTS];
     memset(smem, 0, sizeof smem);
     qs_exec *ex = calloc(1, sizeof *ex);
     qs_node *qn = calloc(1, sizeof *qn);
@@ -350,7 +350,7 @@ int main(int argc, char **argv)
             if (e == QS_EPROTO) qs_proto_node_transport_error(pn, (qs_isotp_reason)reason);
             else if (e != QS_OK) { snprintf(err, sizeof err, "%s: CAN_ISOTP read failed", ifname); goto fail; }
             else if (len) (void)qs_proto_node_handle(pn, rx, len);
-            uint8_t reply[QS_PROTO_REPLY_MAX];
+            uint8_t reply[QS_CFG_PROTO_REPLY_MAX];
             size_t rl = qs_proto_node_take_reply(pn, reply, sizeof reply);
             if (rl && qs_linux_isotp_send(&kis, reply, rl, &reason) != QS_OK && !quiet)
                 fprintf(stderr, "qshade-node: reply not sent: %s\n", qs_isotp_reason_name((qs_isotp_reason)reason));
@@ -406,7 +406,7 @@ out:
     qs_linux_gpio_close(&lgpio);
     qs_linux_spi_close(&lspi);
     qsim_panel_free(&glass);
-    for (unsigned i = 0; i < QS_PROTO_MAX_SLOTS; i++) free(smem[i].buf);
+    for (unsigned i = 0; i < QS_CFG_PROTO_MAX_SLOTS; i++) free(smem[i].buf);
     free(frame), free(rx), free(scratch), free(zbuf), free(ex), free(qn), free(pn), free(bandbuf[0]), free(bandbuf[1]);
     return rc;
 }

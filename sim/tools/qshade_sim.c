@@ -595,7 +595,7 @@ static int cmd_render(int argc, char **argv)
         if (se == QS_OK) se = qs_specular_setup(&spec, sm, sc.mat.n, spec_lut, 256);
         if (se != QS_OK) {
             fprintf(stderr, "qshade-sim render: --specular '%s': %s\n", spec_s,
-                    se == QS_ENOTSUP ? "not compiled in" : "unknown (see qshade/spec.h names)");
+                    se == QS_ENOTSUP ? "not compiled in" : "unknown (see qshade/specular.h names)");
             qsim_mesh_free(&mesh);
             return 1;
         }

@@ -29,14 +29,14 @@
 #include "qshade/light.h"
 #include "qshade/scene.h"
 #include "qshade/shade.h"
-#include "qshade/spec.h"
+#include "qshade/specular.h"
 #include "image.h"
 #include "mesh.h"
 #include "metrics.h"
 #include "ref.h"
 #include "ref_scene.h"
 #include "scene_defs.h"
-#include "../../firmware/src/shade/phong_slerp.h"
+#include "qshade/introspect.h"
 
 #if defined(__GNUC__) && !defined(__clang__)
 #define TOOL_NOINLINE __attribute__((noinline, noipa))

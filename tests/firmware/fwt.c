@@ -102,7 +102,7 @@ static bool format_available(const fmt_variant *f)
     uint8_t probe[4];
     qs_fb fb;
     if (qs_fb_init(&fb, probe, sizeof probe, f->fmt, 1, 1, 0, 1, 0) != QS_OK) return false;
-    return !f->dither || QS_CFG_DITHER;
+    return !f->dither || QS_CFG_FB_DITHER;
 }
 
 static void fail_line(const char *what, const char *scene, qs_method m, const char *fmt, uint32_t a,

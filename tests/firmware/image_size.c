@@ -19,7 +19,7 @@
 #define H 240
 #define BAND 16
 
-#if QS_CFG_FMT_RGB888
+#if QS_CFG_FB_RGB888
 #define BPP 3
 #else
 #define BPP 2

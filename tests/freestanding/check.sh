@@ -11,7 +11,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 out=${OUT:-build/freestanding}
 rm -rf "$out"; mkdir -p "$out/host" "$out/m0"
-srcs=(firmware/src/*/*.c "$@")
+mapfile -t srcs < <(find firmware/src -name "*.c" | sort); srcs+=("$@")
 inc=(-Ifirmware/include -Ifirmware/config)
 cfg=()
 [ -n "${QS_CONFIG_FILE:-}" ] && cfg=("-DQS_CONFIG_FILE=\"$QS_CONFIG_FILE\"")

@@ -37,7 +37,7 @@ static uint16_t slot_buf[2][SLOT_BYTES / 2], slot_snap[2][SLOT_BYTES / 2];
 static qs_proto_slot_mem mem[2];
 static qs_exec ex, ex_snap;
 static qs_proto_node node;
-static qs_proto_slot slots_snap[QS_PROTO_MAX_SLOTS];
+static qs_proto_slot slots_snap[QS_CFG_PROTO_MAX_SLOTS];
 static int present_calls;
 
 static uint8_t tetra[256];
@@ -84,7 +84,7 @@ static void setup(uint8_t band_y0)
 
 static void check_replies(void)
 {
-    uint8_t out[QS_PROTO_REPLY_MAX];
+    uint8_t out[QS_CFG_PROTO_REPLY_MAX];
     size_t len = qs_proto_node_take_reply(&node, out, sizeof out);
     if (len == 0) return;
     qs_proto_reader rd;

@@ -1,17 +1,11 @@
-/* Profile: gouraud-incr only, RGB565 only (smallest MCU build). The paper's other Gouraud
- * methods default to gouraud-incr's switch: switched off here, switch one back on to use it. */
+/* Profile: gouraud-incr only, RGB565 only (smallest MCU build). A profile lists what it uses:
+ * every method not switched on here is off (QS_CFG_METHOD_DEFAULT 0). */
 #ifndef QSHADE_PROFILE_GOURAUD_ONLY_H
 #define QSHADE_PROFILE_GOURAUD_ONLY_H
-#define QS_CFG_METHOD_FLAT 0
-#define QS_CFG_METHOD_GOURAUD 0
-#define QS_CFG_METHOD_PHONG 0
-#define QS_CFG_FMT_RGB888 0
-#define QS_CFG_FMT_GRAY8 0
-#define QS_CFG_WRITE_COUNT 0
-#define QS_CFG_METHOD_GOURAUD_SIERPINSKI 0
-#define QS_CFG_METHOD_GOURAUD_EVENODD 0
-#define QS_CFG_METHOD_GOURAUD_PACKED565 0
-#define QS_CFG_METHOD_GOURAUD_HIGHLIGHT 0
-#define QS_CFG_METHOD_ADAPTIVE 0
-#define QS_CFG_PLANE_DIVLU 0 /* smallest: libgcc's 64-bit division in plane setup */
+#define QS_CFG_METHOD_DEFAULT 0
+#define QS_CFG_METHOD_GOURAUD_INCR 1
+#define QS_CFG_FB_RGB888 0
+#define QS_CFG_FB_GRAY8 0
+#define QS_CFG_SHADE_WRITE_COUNT 0
+#define QS_CFG_RASTER_PLANE_DIVLU 0 /* smallest: libgcc's 64-bit division in plane setup */
 #endif

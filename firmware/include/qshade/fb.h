@@ -30,7 +30,7 @@ typedef struct {
     qs_format format;
     bool dither;          /* 4x4 ordered dither when reducing to RGB565 (ignored otherwise) */
     uint8_t *write_count; /* optional (NULL): one byte per band pixel, +1 (saturating) per
-                             pixel write; for tests and `--writes`; QS_CFG_WRITE_COUNT */
+                             pixel write; for tests and `--writes`; QS_CFG_SHADE_WRITE_COUNT */
 } qs_fb;
 
 #define QS_FB_MAX_DIM 2048

@@ -29,6 +29,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+#include "qshade/config.h"
 #include "qshade/err.h"
 #include "qshade/hal.h"
 
@@ -36,9 +37,6 @@
 #define QS_ISOTP_MSG_MAX 0xFFFFFFFFu      /* largest message of the 32-bit escape */
 #define QS_ISOTP_TIMEOUT_DEFAULT_US 1000000u /* N_As, N_Bs, N_Cr of ISO 15765-2: 1000 ms */
 #define QS_ISOTP_PAD_DEFAULT 0xCCu        /* the pad byte ISO 15765-2 recommends */
-#ifndef QS_ISOTP_TX_BURST_DEFAULT
-#define QS_ISOTP_TX_BURST_DEFAULT 16u     /* frames queued per on_frame/poll call at most */
-#endif
 
 /* Why a frame was ignored or a transfer aborted (values are stable: they travel in protocol
  * error records as 0x40 + reason). */

@@ -11,7 +11,7 @@
 #include <stdint.h>
 #include "qshade/err.h"
 #include "qshade/fixed.h"
-#include "qshade/spec.h"
+#include "qshade/specular.h"
 #include "qshade/vec.h"
 
 #define QS_SHININESS_MAX 1000u
@@ -27,7 +27,7 @@ typedef struct {
     uint16_t n;          /* shininess, 1..QS_SHININESS_MAX */
     uint8_t rgb[3];      /* base colour C */
     const qs_specular *spec; /* NULL: exact t^n (qs_powi_q30); else an approximation set up
-                                by qs_specular_setup for this n (qshade/spec.h), kept by the
+                                by qs_specular_setup for this n (qshade/specular.h), kept by the
                                 caller; qs_material_set resets it to NULL */
 } qs_material;
 

@@ -23,6 +23,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+#include "qshade/config.h"
 #include "qshade/err.h"
 #include "qshade/exec.h"
 #include "qshade/hal.h"
@@ -41,12 +42,6 @@
 #define QS_PROTO_ID_REQ(node) (0x600u + (uint32_t)(node))
 #define QS_PROTO_ID_RESP(node) (0x680u + (uint32_t)(node))
 
-#ifndef QS_PROTO_MAX_SLOTS
-#define QS_PROTO_MAX_SLOTS 8u          /* mesh pool slots a node can have */
-#endif
-#ifndef QS_PROTO_REPLY_MAX
-#define QS_PROTO_REPLY_MAX 192u        /* bytes of pending replies (version byte included) */
-#endif
 
 typedef enum {
     /* requests (client -> node); payload layout after each name, LE */
@@ -232,7 +227,7 @@ typedef struct {
 
 typedef struct {
     qs_exec *ex;                    /* initialized by the caller (qs_exec_init, scene memory) */
-    const qs_proto_slot_mem *slots; /* mesh pool, n_slots <= QS_PROTO_MAX_SLOTS (may be 0) */
+    const qs_proto_slot_mem *slots; /* mesh pool, n_slots <= QS_CFG_PROTO_MAX_SLOTS (may be 0) */
     uint8_t n_slots;
     qs_proto_present_fn present;    /* optional: PRESENT is refused without it */
     void *present_user;
@@ -250,17 +245,17 @@ typedef struct {
 typedef struct {
     qs_proto_node_cfg cfg;
     qs_exec staged;                                /* the dry-run copy of *cfg.ex */
-    qs_proto_slot slot[QS_PROTO_MAX_SLOTS];
-    qs_proto_slot staged_slot[QS_PROTO_MAX_SLOTS];
+    qs_proto_slot slot[QS_CFG_PROTO_MAX_SLOTS];
+    qs_proto_slot staged_slot[QS_CFG_PROTO_MAX_SLOTS];
     uint8_t next_seq, reply_seq;
     bool synced;                                   /* next_seq is known */
     qs_proto_stats stats;
-    uint8_t reply[QS_PROTO_REPLY_MAX];             /* pending reply records (+ room for the CRC) */
+    uint8_t reply[QS_CFG_PROTO_REPLY_MAX];             /* pending reply records (+ room for the CRC) */
     size_t reply_len;                              /* 0: nothing pending */
 } qs_proto_node;
 
 /* Start a node: every slot empty, counters 0, sequence unsynchronised (the first message sets
- * it). QS_EINVAL for NULL ex, n_slots > QS_PROTO_MAX_SLOTS, a slot NULL or not 2-byte
+ * it). QS_EINVAL for NULL ex, n_slots > QS_CFG_PROTO_MAX_SLOTS, a slot NULL or not 2-byte
  * aligned. O(slots). Memory: sizeof(qs_proto_node), 1172 bytes on Cortex-M0+. */
 qs_err qs_proto_node_init(qs_proto_node *n, const qs_proto_node_cfg *cfg);
 
@@ -277,7 +272,7 @@ qs_err qs_proto_node_handle(qs_proto_node *n, const uint8_t *msg, size_t len);
  * reason QS_PROTO_R_TRANSPORT + r, and count it. O(1). */
 void qs_proto_node_transport_error(qs_proto_node *n, qs_isotp_reason r);
 
-/* Move the pending reply message, CRC appended, into out (cap >= QS_PROTO_REPLY_MAX is always
+/* Move the pending reply message, CRC appended, into out (cap >= QS_CFG_PROTO_REPLY_MAX is always
  * enough) and return its length; 0 if none is pending or it does not fit (then it stays).
  * O(reply). */
 size_t qs_proto_node_take_reply(qs_proto_node *n, uint8_t *out, size_t cap);
@@ -297,7 +292,7 @@ typedef struct {
 typedef struct {
     qs_proto_node proto;
     qs_isotp link;
-    uint8_t tx[QS_PROTO_REPLY_MAX]; /* the reply being sent */
+    uint8_t tx[QS_CFG_PROTO_REPLY_MAX]; /* the reply being sent */
 } qs_node;
 
 /* ISO-TP defaults for node_id (1..127): the node side (node = true: send on RESP, receive on

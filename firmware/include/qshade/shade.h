@@ -13,34 +13,24 @@
 #include "qshade/light.h"
 #include "qshade/raster.h"
 
+/* Method flags (the FLAGS column of qshade/methods.def): one family, plus what it takes. */
+#define QS_MF_FAMILY_FLAT 0x01u      /* one colour per triangle */
+#define QS_MF_FAMILY_GOURAUD 0x02u   /* interpolated colours (docs/gouraud-family.md) */
+#define QS_MF_FAMILY_PHONG 0x04u     /* interpolated normals, lit per pixel (docs/phong-family.md) */
+#define QS_MF_FAMILY_QUADRATIC 0x08u /* colours fitted per triangle from exact samples */
+#define QS_MF_FAMILY_AUTO 0x10u      /* chooses another method per triangle */
+#define QS_MF_NORMALS 0x100u         /* lights the triangle itself from normals and base colours */
+#define QS_MF_TRI_COLOUR 0x200u      /* one lit colour per triangle from the mean normal */
+
+/* The methods, values as on the wire (qshade/methods.def). */
 typedef enum {
-    QS_METHOD_FLAT = 0,         /* one colour per triangle (centroid colour / centroid normal) */
-    QS_METHOD_GOURAUD = 1,      /* classic: edge interpolation, one division per span */
-    QS_METHOD_GOURAUD_INCR = 2, /* G1: constant plane increments, no division per span */
-    QS_METHOD_PHONG = 3,        /* per pixel: interpolated normal, normalized, exact t^n */
-    /* the paper's Gouraud methods (docs/gouraud-family.md); numbers above stay as they are */
-    QS_METHOD_GOURAUD_SIERPINSKI = 4, /* G2: four half-size lanes at the edge midpoints, values
-                                         bit-identical to gouraud-incr */
-    QS_METHOD_GOURAUD_EVENODD = 5,    /* G3: even and odd pixels in two 16-bit fields of one
-                                         32-bit add per channel */
-    QS_METHOD_GOURAUD_PACKED565 = 6,  /* G3 variant: R, G, B of an RGB565 pixel in one 32-bit
-                                         accumulator, one add per pixel (RGB565 targets) */
-    QS_METHOD_GOURAUD_HIGHLIGHT = 7,  /* G4: split at the specular peak of each edge (t*), exact
-                                         lighting there, Gouraud on the parts */
-    QS_METHOD_ADAPTIVE = 8,           /* G5: per triangle diffuse-only gouraud-incr where the
-                                         specular term stays below a threshold, else phong */
-    /* the paper's Phong methods (docs/phong-family.md) */
-    QS_METHOD_PHONG_SEGMENTS = 9,     /* P2: exact Phong at the ends of 2^k px segments, linear
-                                         inside; k per span (adaptive) or fixed (qs_shade_opts) */
-    QS_METHOD_PHONG_BISECT = 10,      /* P3: normalize only at bisection points (z recurrence),
-                                         linear in between, to an error bound */
-    QS_METHOD_PHONG_SLERP = 11,       /* P4: N.L and N.H along the span by the slerp recurrence */
-    QS_METHOD_PHONG_PAIR = 12,        /* P5: two neighbouring pixels per step */
-    QS_METHOD_QUADRATIC = 13,         /* Q1: quadratic fitted from six exact samples, forward
-                                         differences */
-    QS_METHOD_AUTO = 14,              /* per triangle the cheapest method whose error bound meets
-                                         qs_shade_opts.max_error_q8 (docs/tradeoffs.md) */
-    QS_METHOD_COUNT
+#define QS_METHOD_DEF(ID, WIRE, NAME, FLAGS, ENTRY) QS_METHOD_##ID = WIRE,
+#include "qshade/methods.def"
+#undef QS_METHOD_DEF
+    QS_METHOD_COUNT = 0
+#define QS_METHOD_DEF(ID, WIRE, NAME, FLAGS, ENTRY) +1
+#include "qshade/methods.def"
+#undef QS_METHOD_DEF
 } qs_method;
 
 /* Coloured vertex for qs_draw_tri: position 28.4, colour 0..255. */
@@ -95,6 +85,19 @@ bool qs_method_is_phong_family(qs_method m);
  * normal in n_q29, and qs_scene_prepare passes both instead of a lit colour. Those of them
  * outside the Phong family draw qs_draw_tri colours as gouraud-incr (no normal, no highlight). */
 bool qs_method_needs_normals(qs_method m);
+/* The QS_MF_* flags of m (qshade/methods.def); 0 for an invalid value. Cannot fail. */
+uint32_t qs_method_flags(qs_method m);
+/* true if qs_scene_prepare keeps base colours and normals in qs_vtx for m instead of lit
+ * colours: the methods of qs_method_needs_normals and those with one colour per triangle. */
+bool qs_method_takes_base(qs_method m);
+/* The per-triangle colour step for vertices v holding base colours and normals (as for
+ * qs_method_takes_base): for a method with one colour per triangle (flat) every rgb_q16 of v
+ * becomes the lighting of the normalized mean of the unit vertex normals with the mean base
+ * colour (rounded to 0..255); v is unchanged for the other methods and for NULLs. Cannot fail. */
+void qs_method_tri_colour(qs_method m, const qs_light *light, const qs_material *mat, qs_vtx v[3]);
+/* As qs_draw_ptri, into a target (depth buffer, method options). */
+qs_err qs_draw_ptri_target(const qs_target *tg, qs_method m, const qs_light *light,
+                           const qs_material *mat, const qs_nvtx v[3]);
 
 /* Draw a triangle with per-vertex colours (flat: their mean; gouraud-highlight and adaptive:
  * as gouraud-incr). QS_EINVAL for a Phong-family method, QS_ENOTSUP if compiled out,
@@ -130,7 +133,7 @@ qs_err qs_draw_ptri(const qs_fb *fb, qs_method m, const qs_light *light, const q
 int qs_highlight_split_count(const qs_light *light, const qs_material *mat, const qs_vtx v[3]);
 
 /* true if adaptive shades v with its specular method (phong, or gouraud-highlight when
- * QS_CFG_METHOD_ADAPTIVE_HIGHLIGHT), false if diffuse-only gouraud-incr; false for NULLs.
+ * QS_CFG_SHADE_ADAPTIVE_HIGHLIGHT), false if diffuse-only gouraud-incr; false for NULLs.
  * Cannot fail. Cost: 3 normalizations, a cone test and up to 3 edge maxima. */
 bool qs_adaptive_needs_specular(const qs_light *light, const qs_material *mat, const qs_vtx v[3]);
 

@@ -131,7 +131,7 @@ static qs_err mesh_cmd(qs_exec *ex, const qs_cmd *c, bool draw)
     if (e != QS_OK) return e;
     size_t band_px = (size_t)ex->fb.width_px * ex->fb.band_rows;
     if (flags && (!ex->zbuf || ex->zbuf_px < band_px)) return QS_ENOSPC;
-#if !QS_CFG_ZBUF
+#if !QS_CFG_SHADE_ZBUF
     if (flags & QS_EXEC_MESH_ZTEST) return QS_ENOTSUP;
 #endif
     if (!ex->scratch || (size_t)m->n_vert * QS_SCENE_VTX_BYTES > ex->scratch_bytes) return QS_ENOSPC;
@@ -154,27 +154,6 @@ static qs_err mesh_cmd(qs_exec *ex, const qs_cmd *c, bool draw)
     e = qs_scene_draw(&tg, &sp, m, ex->scratch, ex->scratch_bytes, &st);
     if (e == QS_OK) ex->tris_drawn += st.tris_drawn;
     return e;
-}
-
-/* PTRI for a method that lights from normals, with ex->opts: qs_draw_ptri's conversion (Q1.14
- * normals << 15 = Q2.29, base colour mat.rgb << 16) into qs_draw_vtx with the options. */
-static qs_err ptri_opts(const qs_exec *ex, const qs_fb *fb, const qs_nvtx *v)
-{
-    qs_vtx q[3];
-    for (int i = 0; i < 3; i++) {
-        q[i].p.x_q4 = v[i].p.x_q4;
-        q[i].p.y_q4 = v[i].p.y_q4;
-        q[i].depth_q8 = 0;
-        for (int k = 0; k < 3; k++) {
-            q[i].n_q29[k] = (int32_t)v[i].n[k] * (1 << 15);
-            q[i].rgb_q16[k] = (uint32_t)ex->mat.rgb[k] << 16;
-        }
-    }
-    qs_target tg;
-    tg.fb = fb;
-    tg.zbuf = 0;
-    tg.opts = ex->opts;
-    return qs_draw_vtx(&tg, ex->method, &ex->light, &ex->mat, q);
 }
 
 /* Validate c and apply it (draw) or only update the state (!draw: no pixel written). */
@@ -228,10 +207,9 @@ static qs_err apply(qs_exec *ex, const qs_cmd *c, bool draw)
         qs_fb none;
         const qs_fb *fb = &ex->fb;
         if (!draw) empty_band(ex, &none), fb = &none;
+        qs_target tg = {fb, 0, ex->opts};
         qs_err e = c->type == QS_CMD_TRI ? qs_draw_tri(fb, ex->method, c->u.tri)
-                   : ex->opts && qs_method_needs_normals(ex->method)
-                       ? ptri_opts(ex, fb, c->u.ptri)
-                       : qs_draw_ptri(fb, ex->method, &ex->light, &ex->mat, c->u.ptri);
+                                         : qs_draw_ptri_target(&tg, ex->method, &ex->light, &ex->mat, c->u.ptri);
         if (e == QS_OK && draw) ex->tris_drawn++;
         return e;
     }

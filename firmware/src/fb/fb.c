@@ -6,10 +6,10 @@
 static bool format_available(qs_format f)
 {
     switch (f) {
-    case QS_FMT_RGB888: return QS_CFG_FMT_RGB888;
+    case QS_FMT_RGB888: return QS_CFG_FB_RGB888;
     case QS_FMT_RGB565_LE:
-    case QS_FMT_RGB565_BE: return QS_CFG_FMT_RGB565;
-    case QS_FMT_GRAY8: return QS_CFG_FMT_GRAY8;
+    case QS_FMT_RGB565_BE: return QS_CFG_FB_RGB565;
+    case QS_FMT_GRAY8: return QS_CFG_FB_GRAY8;
     default: return false;
     }
 }

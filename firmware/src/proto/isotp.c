@@ -59,7 +59,7 @@ void qs_isotp_cfg_default(qs_isotp_cfg *c, uint32_t tx_id, uint32_t rx_id)
     c->bs = 0u;
     c->stmin = 0u;
     c->wft_max = 8u;
-    c->tx_burst = QS_ISOTP_TX_BURST_DEFAULT;
+    c->tx_burst = QS_CFG_PROTO_ISOTP_TX_BURST;
     c->n_as_us = QS_ISOTP_TIMEOUT_DEFAULT_US;
     c->n_bs_us = QS_ISOTP_TIMEOUT_DEFAULT_US;
     c->n_cr_us = QS_ISOTP_TIMEOUT_DEFAULT_US;

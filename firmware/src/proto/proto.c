@@ -17,7 +17,7 @@ enum { SLOT_EMPTY = 0, SLOT_LOADING = 1, SLOT_READY = 2 };
 static uint8_t *reply_rec(qs_proto_node *n, uint8_t type, size_t len)
 {
     if (n->reply_len == 0u) n->reply[0] = QS_PROTO_VERSION, n->reply_len = 1u;
-    if (QS_PROTO_REPLY_MAX - n->reply_len < QS_PROTO_REC_HDR + len + QS_PROTO_CRC_BYTES) {
+    if (QS_CFG_PROTO_REPLY_MAX - n->reply_len < QS_PROTO_REC_HDR + len + QS_PROTO_CRC_BYTES) {
         n->stats.replies_dropped++;
         return 0;
     }
@@ -104,7 +104,7 @@ static void slot_empty(qs_proto_slot *s)
 
 qs_err qs_proto_node_init(qs_proto_node *n, const qs_proto_node_cfg *cfg)
 {
-    if (!n || !cfg || !cfg->ex || cfg->n_slots > QS_PROTO_MAX_SLOTS || (cfg->n_slots && !cfg->slots))
+    if (!n || !cfg || !cfg->ex || cfg->n_slots > QS_CFG_PROTO_MAX_SLOTS || (cfg->n_slots && !cfg->slots))
         return QS_EINVAL;
     for (unsigned i = 0; i < cfg->n_slots; i++)
         if (!cfg->slots[i].buf || ((uintptr_t)cfg->slots[i].buf & 1u)) return QS_EINVAL;
@@ -114,7 +114,7 @@ qs_err qs_proto_node_init(qs_proto_node *n, const qs_proto_node_cfg *cfg)
     n->cfg.present = cfg->present;
     n->cfg.present_user = cfg->present_user;
     n->cfg.time = cfg->time;
-    for (unsigned i = 0; i < QS_PROTO_MAX_SLOTS; i++) {
+    for (unsigned i = 0; i < QS_CFG_PROTO_MAX_SLOTS; i++) {
         n->slot[i].buf = i < cfg->n_slots ? cfg->slots[i].buf : 0;
         n->slot[i].cap = i < cfg->n_slots ? cfg->slots[i].cap : 0u;
         slot_empty(&n->slot[i]);

@@ -62,7 +62,7 @@ static uint32_t div128_rn_low32(u128 n, uint64_t d)
  * with two 32-by-32 divisions of 16-bit digits (Knuth's algorithm D, as in Hacker's Delight's
  * divlu): a hardware divide each on Cortex-M3/M4/M7 and RV32IM, against a libgcc 64-bit
  * division. Exact; every intermediate stays below 2^32 (rhat < 2^16 in the tests). */
-#if UINTPTR_MAX <= 0xFFFFFFFFu && QS_CFG_PLANE_DIVLU
+#if UINTPTR_MAX <= 0xFFFFFFFFu && QS_CFG_RASTER_PLANE_DIVLU
 #define QS_PLANE_DIVLU 1
 static uint32_t divlu(uint32_t u1, uint32_t u0, uint32_t v, uint32_t *rem)
 {

@@ -247,9 +247,9 @@ qs_err qs_scene_prepare(const qs_scene_params *sp, const qs_mesh *m, void *scrat
     if (e == QS_OK) e = qs_mesh_check(m);
     if (e != QS_OK) return e;
     const qs_xform *x = sp->mv;
-    /* a lit colour per vertex, or the base colour (with the normal, always kept) for flat and
-     * the methods that light the triangle themselves (Phong family, G4, G5) */
-    bool base = qs_method_needs_normals(sp->method) || sp->method == QS_METHOD_FLAT;
+    /* a lit colour per vertex, or the base colour (with the normal, always kept) for the
+     * methods that light the triangle themselves */
+    bool base = qs_method_takes_base(sp->method);
     scene_vtx *out = (scene_vtx *)scratch;
     int32_t eye[3];
     /* an error leaves the scratch untouched: check every vertex first unless a bound proves
@@ -380,26 +380,6 @@ static void to_vtx(const scene_vtx *s, qs_vtx *d)
 
 /* flat: lighting of the normalized mean of the normalized vertex normals, with the mean base
  * colour (held in rgb_q16 by the vertex pass) */
-static void flat_colour(const qs_scene_params *sp, qs_vtx v[3])
-{
-    int32_t s[3] = {0, 0, 0};
-    uint32_t base[3] = {0, 0, 0};
-    for (int i = 0; i < 3; i++) {
-        qs_vec3_q30 u;
-        for (int k = 0; k < 3; k++) base[k] += v[i].rgb_q16[k] >> 16;
-        if (qs_vec3_normalize_q30(v[i].n_q29[0], v[i].n_q29[1], v[i].n_q29[2], &u) != QS_OK) continue;
-        s[0] += u.x / 4, s[1] += u.y / 4, s[2] += u.z / 4; /* quarters: the sum fits int32 */
-    }
-    uint8_t rgb[3];
-    for (int k = 0; k < 3; k++) rgb[k] = (uint8_t)((base[k] + 1u) / 3u);
-    qs_material mv;
-    material_with(&mv, sp->mat, rgb);
-    uint32_t c[3];
-    qs_light_normal(sp->light, &mv, s[0], s[1], s[2], c);
-    for (int i = 0; i < 3; i++)
-        for (int k = 0; k < 3; k++) v[i].rgb_q16[k] = c[k];
-}
-
 /* The band a draw writes: rows [y0, y1) of a w px wide frame. */
 typedef struct { int32_t y0, y1, w; } band_rows;
 
@@ -441,7 +421,7 @@ static void draw_one(const qs_target *tg, const qs_scene_params *sp, const scene
     }
     qs_vtx v[3];
     to_vtx(a, &v[0]), to_vtx(b, &v[1]), to_vtx(c, &v[2]);
-    if (sp->method == QS_METHOD_FLAT) flat_colour(sp, v);
+    qs_method_tri_colour(sp->method, sp->light, sp->mat, v); /* a method's per-triangle colour */
     if (qs_draw_vtx(tg, sp->method, sp->light, sp->mat, v) == QS_OK) st->tris_drawn++;
 }
 

@@ -1,0 +1,56 @@
+/* gouraud-incr (method G1): per channel one plane, constant increments dI/dx, dI/dy fixed once
+ * per triangle; a span starts at an exact plane value (two multiplies) and adds dI/dx per
+ * pixel. No division after setup. Error <= 1/32 of an 8-bit step inside a 2048 px clip
+ * (raster.h plane bound: 0.5 + 2048 units of 2^-16). The state and span are shared with the
+ * methods built on G1 (gouraud_incr.h). */
+#include "qshade/config.h"
+#include "../kernel/span.h"
+#include "../method.h"
+#include "../needs.h"
+#include "gouraud_incr.h"
+#if QS_NEED_INCR
+
+/* running plane values (biased Q8.16) and their per-pixel increments */
+typedef struct { uint32_t r, g, b, dr, dg, db; } incr_run;
+
+QS_INLINE void incr_colour(void *run, uint32_t c[3])
+{
+    const incr_run *u = run;
+    c[0] = u->r >> 8, c[1] = u->g >> 8, c[2] = u->b >> 8;
+}
+QS_INLINE void incr_advance(void *run)
+{
+    incr_run *u = run;
+    u->r += u->dr, u->g += u->dg, u->b += u->db;
+}
+
+void qs_incr_span(void *user, const qs_span *s)
+{
+    const qs_incr_st *g = user;
+    incr_run run = {qs_plane_at(&g->pl[0], s->x0, s->y), qs_plane_at(&g->pl[1], s->x0, s->y),
+                    qs_plane_at(&g->pl[2], s->x0, s->y), g->pl[0].dx, g->pl[1].dx, g->pl[2].dx};
+    qs_span_emit(g->job, s, &run, incr_colour, incr_advance);
+}
+
+void qs_incr_setup(qs_incr_st *g, const qs_tri_job *job, const uint32_t rgb_q16[3][3])
+{
+    g->job = job;
+    for (int k = 0; k < 3; k++) {
+        int32_t val[3];
+        for (int i = 0; i < 3; i++) val[i] = (int32_t)(rgb_q16[i][k] + QS_PLANE_BIAS_Q16);
+        qs_plane_setup(&g->pl[k], job->t, val);
+    }
+}
+
+void qs_incr_draw(const qs_tri_job *job, const uint32_t rgb_q16[3][3])
+{
+    qs_incr_st g;
+    qs_incr_setup(&g, job, rgb_q16);
+    qs_raster_walk(job->t, qs_incr_span, &g);
+}
+
+void qs_shade_gouraud_incr(const qs_tri_job *job, const qs_tri_in *in)
+{
+    qs_incr_draw(job, in->rgb_q16);
+}
+#endif

@@ -1,0 +1,283 @@
+/* Internal: the span loop every method composes with its colour source.
+ *
+ * Per span, a method fills a small LOCAL run state (start values, increments) and calls
+ * qs_span_emit() with two inline functions over it:
+ *   colour(run, c)  the current pixel's biased Q8.8 channels (fb/pack.h) into c
+ *   advance(run)    step to the next pixel
+ * emit is force-inlined with them as constants and dispatches once per span to one loop per
+ * (format, dither, depth test), so gcc inlines everything into short loops and keeps the run
+ * in registers (a run inside the method's triangle state would be reloaded per pixel: the
+ * pixel stores through uint8_t * may alias it). With a z-buffer, a pixel that fails the depth
+ * test only advances (Phong pays its per-pixel work only for visible pixels). */
+#ifndef QSHADE_SRC_SHADE_SPAN_H
+#define QSHADE_SRC_SHADE_SPAN_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "qshade/config.h"
+#include "qshade/fb.h"
+#include "qshade/light.h"
+#include "qshade/raster.h"
+#include "qshade/shade.h"
+#include "../../fb/pack.h"
+#include "job.h"
+
+#define QS_INLINE static inline __attribute__((always_inline))
+
+typedef void (*qs_colour_fn)(void *run, uint32_t c[3]);
+typedef void (*qs_advance_fn)(void *run);
+
+/* uint32 plane value to int32 without implementation-defined conversion (compiles to nothing) */
+QS_INLINE int32_t qs_u2s(uint32_t v)
+{
+    return v <= (uint32_t)INT32_MAX ? (int32_t)v : -(int32_t)(~v) - 1;
+}
+
+/* Depth state of one span: value (Q16.8, modulo 2^32), increment, row of the z-buffer. */
+typedef struct {
+    uint32_t d, dd;
+    uint16_t *zrow;
+} qs_depth_run;
+
+/* One pixel of channels c (biased Q8.8) into p in fmt. raw (the G3 kernels): c holds the
+ * finished values, bytes for RGB888, the 16-bit pixel in c[0] for RGB565. */
+QS_INLINE void qs_store_px(qs_format fmt, bool dither, bool raw, uint8_t *p, uint32_t x, uint32_t y,
+                           const uint32_t c[3])
+{
+    switch (fmt) {
+    case QS_FMT_RGB888:
+        if (raw) p[0] = (uint8_t)c[0], p[1] = (uint8_t)c[1], p[2] = (uint8_t)c[2];
+        else qs_pack_888(p, c[0], c[1], c[2]);
+        break;
+    case QS_FMT_RGB565_LE:
+    case QS_FMT_RGB565_BE: {
+        /* without dither the rounded fields cannot exceed 31/63 (pack.h): no clamp */
+        uint32_t v = raw ? c[0]
+                   : dither ? qs_pack_565(c[0], c[1], c[2], qs_bayer_half(x, y))
+                            : qs_pack_565_round(c[0], c[1], c[2]);
+        if (fmt == QS_FMT_RGB565_BE) qs_put16_be(p, v);
+        else qs_put16_le(p, v);
+        break;
+    }
+    default: *p = qs_pack_gray(c[0], c[1], c[2]); break;
+    }
+}
+
+/* Whole-word stores of finished RGB565 pixels: one pixel to a 2-byte aligned p, two (x in
+ * the low half) to a 4-byte aligned p. One store on little-endian gcc/clang targets
+ * (Cortex-M, x86), byte stores otherwise. */
+#if defined(__GNUC__) && defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+typedef uint32_t qs_word_alias __attribute__((may_alias));
+typedef uint16_t qs_half_alias __attribute__((may_alias));
+QS_INLINE void qs_put_pair565(qs_format fmt, uint8_t *p, uint32_t w)
+{
+    if (fmt == QS_FMT_RGB565_BE) w = ((w >> 8) & 0x00FF00FFu) | ((w & 0x00FF00FFu) << 8);
+    *(qs_word_alias *)(void *)p = w;
+}
+QS_INLINE void qs_put_px565(qs_format fmt, uint8_t *p, uint32_t v)
+{
+    if (fmt == QS_FMT_RGB565_BE) v = (v >> 8) | (v << 8);
+    *(qs_half_alias *)(void *)p = (uint16_t)v;
+}
+#else
+QS_INLINE void qs_put_pair565(qs_format fmt, uint8_t *p, uint32_t w)
+{
+    if (fmt == QS_FMT_RGB565_BE) qs_put16_be(p, w & 0xFFFFu), qs_put16_be(p + 2, w >> 16);
+    else qs_put16_le(p, w & 0xFFFFu), qs_put16_le(p + 2, w >> 16);
+}
+QS_INLINE void qs_put_px565(qs_format fmt, uint8_t *p, uint32_t v)
+{
+    if (fmt == QS_FMT_RGB565_BE) qs_put16_be(p, v);
+    else qs_put16_le(p, v);
+}
+#endif
+
+/* Depth test of pixel x: advances the depth, stores and counts the pixel when it passes. */
+QS_INLINE bool qs_depth_pass(qs_depth_run *depth, int32_t x, uint8_t *wc)
+{
+    uint32_t z = depth->d >> 8; /* depth plane stays in [0, 2^24): 16-bit result */
+    depth->d += depth->dd;
+    if (z <= depth->zrow[x]) return false;
+    depth->zrow[x] = (uint16_t)z;
+#if QS_CFG_SHADE_WRITE_COUNT
+    if (wc && wc[x] < 255u) wc[x]++;
+#endif
+    (void)wc;
+    return true;
+}
+
+/* Pixels [x, x1) of row y starting at p. fmt, dither, raw, group, align and depth != NULL
+ * are constants at each call site, so every combination is its own short loop. wc: write
+ * counters or NULL. group 1: colour() gives one pixel, advance() steps one; a pixel failing
+ * the depth test skips colour(). group 2 (G3): colour() gives the pixels x and x + 1 (c[0..2]
+ * and c[3..5]; raw RGB565: both in the word c[0], x in the low half), advance() steps two;
+ * an odd last pixel uses the first half. align (raw RGB565 only): p is 2- or 4-byte aligned,
+ * so a pixel takes one 16-bit store and (4, no depth test) a pair one 32-bit store; 0: bytes. */
+QS_INLINE void qs_span_loop(uint8_t *p, int32_t x, int32_t x1, uint32_t y, void *run,
+                            qs_colour_fn colour, qs_advance_fn advance, qs_depth_run *depth,
+                            uint8_t *wc, qs_format fmt, bool dither, bool raw, int group,
+                            int align)
+{
+    const uint32_t bpp = fmt == QS_FMT_RGB888 ? 3u : fmt == QS_FMT_GRAY8 ? 1u : 2u;
+    if (group == 1) {
+        for (; x < x1; x++, p += bpp) {
+            if (depth && !qs_depth_pass(depth, x, wc)) {
+                advance(run);
+                continue;
+            }
+            uint32_t c[3];
+            colour(run, c);
+            advance(run);
+            if (raw && bpp == 2u && align) qs_put_px565(fmt, p, c[0]);
+            else qs_store_px(fmt, dither, raw, p, (uint32_t)x, y, c);
+        }
+        return;
+    }
+    const bool word = raw && bpp == 2u;
+    for (; x < x1; x += 2, p += 2 * bpp) {
+        uint32_t c[6];
+        colour(run, c);
+        advance(run);
+        if (word && align == 4 && !depth && x + 1 < x1) {
+            qs_put_pair565(fmt, p, c[0]);
+            continue;
+        }
+        if (word && align) {
+            if (!depth || qs_depth_pass(depth, x, wc)) qs_put_px565(fmt, p, c[0] & 0xFFFFu);
+            if (x + 1 < x1 && (!depth || qs_depth_pass(depth, x + 1, wc))) qs_put_px565(fmt, p + 2, c[0] >> 16);
+            continue;
+        }
+        if (word) c[3] = c[0] >> 16, c[0] &= 0xFFFFu;
+        if (!depth || qs_depth_pass(depth, x, wc)) qs_store_px(fmt, dither, raw, p, (uint32_t)x, y, c);
+        if (x + 1 < x1 && (!depth || qs_depth_pass(depth, x + 1, wc)))
+            qs_store_px(fmt, dither, raw, p + bpp, (uint32_t)x + 1u, y, c + 3);
+    }
+}
+
+/* Which formats a call site instantiates loops for: all compiled in, or only the one the
+ * caller has checked (raw kernels are format-specific; unused loops would only take flash). */
+typedef enum { QS_ONLY_ANY = 0, QS_ONLY_888 = 1, QS_ONLY_565 = 2 } qs_fmt_only;
+
+/* The span loop of fb's format (raw: RGB888 and the two RGB565 orders, no dither: the caller
+ * checks qs_span_raw_class and passes it as `only`). */
+QS_INLINE void qs_span_fmt(const qs_tri_job *job, const qs_span *s, void *run, qs_colour_fn colour,
+                           qs_advance_fn advance, qs_depth_run *depth, uint8_t *wc, bool raw,
+                           int group, qs_fmt_only only)
+{
+    const qs_fb *fb = job->fb;
+    uint8_t *p = fb->pixels + (size_t)(s->y - fb->band_y0) * fb->pitch_bytes;
+    const uint32_t y = (uint32_t)s->y;
+    const int32_t x = s->x0, x1 = s->x1;
+    const bool any = only == QS_ONLY_ANY, f888 = any || only == QS_ONLY_888, f565 = any || only == QS_ONLY_565;
+    (void)f888, (void)f565; /* a format compiled out leaves one unused */
+#define QS_LOOP(F, D, BPP, A) \
+    qs_span_loop(p + (size_t)x * (BPP), x, x1, y, run, colour, advance, depth, wc, F, D, raw, group, A)
+    switch (fb->format) {
+#if QS_CFG_FB_RGB888
+    case QS_FMT_RGB888:
+        if (f888) QS_LOOP(QS_FMT_RGB888, false, 3u, 0);
+        break;
+#endif
+#if QS_CFG_FB_RGB565
+    case QS_FMT_RGB565_LE:
+    case QS_FMT_RGB565_BE: {
+        if (!f565) break;
+        const bool be = fb->format == QS_FMT_RGB565_BE;
+        if (raw) { /* whole-word stores: a loop per alignment of the span's first pixel */
+            uintptr_t a = ((uintptr_t)p + (size_t)x * 2u) & 3u;
+            int align = a == 0 && group == 2 ? 4 : (a & 1u) == 0 ? 2 : 0;
+            if (be && align == 4) QS_LOOP(QS_FMT_RGB565_BE, false, 2u, 4);
+            else if (be && align == 2) QS_LOOP(QS_FMT_RGB565_BE, false, 2u, 2);
+            else if (be) QS_LOOP(QS_FMT_RGB565_BE, false, 2u, 0);
+            else if (align == 4) QS_LOOP(QS_FMT_RGB565_LE, false, 2u, 4);
+            else if (align == 2) QS_LOOP(QS_FMT_RGB565_LE, false, 2u, 2);
+            else QS_LOOP(QS_FMT_RGB565_LE, false, 2u, 0);
+        } else if (QS_CFG_FB_DITHER && fb->dither) {
+            if (be) QS_LOOP(QS_FMT_RGB565_BE, true, 2u, 0);
+            else QS_LOOP(QS_FMT_RGB565_LE, true, 2u, 0);
+        } else {
+            if (be) QS_LOOP(QS_FMT_RGB565_BE, false, 2u, 0);
+            else QS_LOOP(QS_FMT_RGB565_LE, false, 2u, 0);
+        }
+        break;
+    }
+#endif
+#if QS_CFG_FB_GRAY8
+    case QS_FMT_GRAY8:
+        if (any && !raw) QS_LOOP(QS_FMT_GRAY8, false, 1u, 0);
+        break;
+#endif
+    default: break;
+    }
+#undef QS_LOOP
+}
+
+/* Depth row and write counters of the span, then the loop. */
+QS_INLINE void qs_span_run(const qs_tri_job *job, const qs_span *s, void *run, qs_colour_fn colour,
+                           qs_advance_fn advance, bool raw, int group, qs_fmt_only only)
+{
+    const qs_fb *fb = job->fb;
+    uint8_t *wc = 0;
+#if QS_CFG_SHADE_WRITE_COUNT
+    if (fb->write_count) wc = fb->write_count + (size_t)(s->y - fb->band_y0) * fb->width_px;
+#endif
+#if QS_CFG_SHADE_ZBUF
+    if (job->zbuf) {
+        qs_depth_run dr = {qs_plane_at(&job->depth, s->x0, s->y), job->depth.dx,
+                           job->zbuf + (size_t)(s->y - fb->band_y0) * fb->width_px};
+        qs_span_fmt(job, s, run, colour, advance, &dr, wc, raw, group, only);
+        return;
+    }
+#endif
+    qs_span_fmt(job, s, run, colour, advance, 0, 0, raw, group, only);
+#if QS_CFG_SHADE_WRITE_COUNT
+    if (wc) /* without depth test every pixel of the span is written */
+        for (int32_t x = s->x0; x < s->x1; x++)
+            if (wc[x] < 255u) wc[x]++;
+#endif
+}
+
+/* The one entry methods call per span (one pixel per colour/advance, biased Q8.8 channels). */
+QS_INLINE void qs_span_emit(const qs_tri_job *job, const qs_span *s, void *run, qs_colour_fn colour,
+                            qs_advance_fn advance)
+{
+    qs_span_run(job, s, run, colour, advance, false, 1, QS_ONLY_ANY);
+}
+
+/* Finished values (see qs_store_px raw) for group 1 or 2 pixels per colour/advance, into an
+ * fb of the class `only` (QS_ONLY_888 or QS_ONLY_565, from qs_span_raw_class). */
+QS_INLINE void qs_span_emit_raw(const qs_tri_job *job, const qs_span *s, void *run,
+                                qs_colour_fn colour, qs_advance_fn advance, int group,
+                                qs_fmt_only only)
+{
+    qs_span_run(job, s, run, colour, advance, true, group, only);
+}
+
+/* Hand s to piece() in pieces of at most n px, left to right (kernels whose error grows with
+ * the distance from a span's start restart there). */
+QS_INLINE void qs_span_pieces(const qs_span *s, int32_t n, qs_span_fn piece, void *user)
+{
+    qs_span sub;
+    sub.y = s->y;
+    for (int32_t x = s->x0; x < s->x1; x += n) {
+        sub.x0 = x;
+        sub.x1 = s->x1 - x > n ? x + n : s->x1;
+        piece(user, &sub);
+    }
+}
+
+/* The raw class of fb: RGB888, RGB565 without dither, or QS_ONLY_ANY (none: GRAY8, dither). */
+QS_INLINE qs_fmt_only qs_span_raw_class(const qs_fb *fb)
+{
+    if (QS_CFG_FB_RGB888 && fb->format == QS_FMT_RGB888) return QS_ONLY_888;
+    if (QS_CFG_FB_RGB565 && (fb->format == QS_FMT_RGB565_LE || fb->format == QS_FMT_RGB565_BE) &&
+        !(QS_CFG_FB_DITHER && fb->dither))
+        return QS_ONLY_565;
+    return QS_ONLY_ANY;
+}
+
+/* Vertex value to the biased plane units: Q16.16 colour + bias so that V >> 8 is the biased,
+ * rounded Q8.8 channel (QS_PACK_BIAS_Q8 << 8 for the bias, 2^7 for rn to Q8.8). */
+#define QS_PLANE_BIAS_Q16 ((QS_PACK_BIAS_Q8 << 8) + 128u)
+
+#endif

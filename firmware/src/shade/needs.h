@@ -1,0 +1,27 @@
+/* Internal: which shared kernels the configuration compiles in. A method may be switched off
+ * while another draws with its code: gouraud-incr's span serves G2, G3, G4, adaptive and
+ * auto; phong's serves adaptive, quadratic and auto; the peak search serves G4, adaptive,
+ * phong-segments and auto. */
+#ifndef QSHADE_SRC_SHADE_NEEDS_H
+#define QSHADE_SRC_SHADE_NEEDS_H
+
+#include "qshade/config.h"
+
+#define QS_NEED_INCR                                                                        \
+    (QS_CFG_METHOD_GOURAUD_INCR || QS_CFG_METHOD_GOURAUD_SIERPINSKI ||                       \
+     QS_CFG_METHOD_GOURAUD_EVENODD || QS_CFG_METHOD_GOURAUD_PACKED565 ||                     \
+     QS_CFG_METHOD_GOURAUD_HIGHLIGHT || QS_CFG_METHOD_ADAPTIVE || QS_CFG_METHOD_AUTO)
+#define QS_NEED_PHONG \
+    (QS_CFG_METHOD_PHONG || (QS_CFG_METHOD_ADAPTIVE && !QS_CFG_SHADE_ADAPTIVE_HIGHLIGHT) || \
+     QS_CFG_METHOD_AUTO || QS_CFG_METHOD_QUADRATIC)
+/* the Phong family's base (phong/phong_base.c): every Phong-family method and phong's users */
+#define QS_NEED_PHONG_BASE                                                                   \
+    (QS_NEED_PHONG || QS_CFG_METHOD_PHONG_SEGMENTS || QS_CFG_METHOD_PHONG_BISECT ||           \
+     QS_CFG_METHOD_PHONG_SLERP || QS_CFG_METHOD_PHONG_PAIR)
+#define QS_NEED_HIGHLIGHT \
+    (QS_CFG_METHOD_GOURAUD_HIGHLIGHT || (QS_CFG_METHOD_ADAPTIVE && QS_CFG_SHADE_ADAPTIVE_HIGHLIGHT))
+#define QS_NEED_PEAK \
+    (QS_CFG_METHOD_GOURAUD_HIGHLIGHT || QS_CFG_METHOD_ADAPTIVE || QS_CFG_METHOD_PHONG_SEGMENTS || \
+     QS_CFG_METHOD_AUTO)
+
+#endif

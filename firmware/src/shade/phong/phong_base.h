@@ -1,0 +1,60 @@
+/* Internal: the Phong family's base - a triangle's normal and base-colour planes and phong's
+ * exact per-pixel lighting over them, written once for every Phong-family method.
+ *
+ * Normals are interpolated as exact planes (Q2.29, modulo 2^32; their length does not matter:
+ * normalized per pixel), the base colour C per channel (Q16.16) too, so per-vertex colours
+ * work. The exact pixel: normalize (rsqrt), N.L and N.H, t^n (or mat->spec), the lighting
+ * formula, rounded to the biased Q8.8 of fb/pack.h. */
+#ifndef QSHADE_SRC_SHADE_PHONG_BASE_H
+#define QSHADE_SRC_SHADE_PHONG_BASE_H
+
+#include <stdint.h>
+#include "qshade/light.h"
+#include "qshade/raster.h"
+#include "../kernel/span.h"
+
+/* Planes pl (normal components, each vertex component scaled by 2^n_shift: n_shift < 0 shifts
+ * right) and col (base colour) of triangle t; n_q29 any length, rgb_q16 <= 255 << 16. A left
+ * shift must keep every component inside int32 (the caller's bound). */
+void qs_phong_planes(qs_plane pl[3], qs_plane col[3], const qs_raster_tri *t, const int32_t n_q29[3][3],
+                     const uint32_t rgb_q16[3][3], int32_t n_shift);
+
+/* The running state of the exact kernel along a span. */
+typedef struct {
+    const qs_light *light;
+    const qs_material *mat;
+    uint32_t n[3], dn[3]; /* normal, Q2.29 modulo 2^32, and its per-pixel step */
+    uint32_t c[3], dc[3]; /* base colour, Q16.16, and its step */
+} qs_phong_run;
+
+/* The run at the first pixel of s. */
+QS_INLINE void qs_phong_run_at(qs_phong_run *u, const qs_light *light, const qs_material *mat,
+                               const qs_plane pl[3], const qs_plane col[3], const qs_span *s)
+{
+    u->light = light, u->mat = mat;
+    for (int k = 0; k < 3; k++) {
+        u->n[k] = qs_plane_at(&pl[k], s->x0, s->y), u->dn[k] = pl[k].dx;
+        u->c[k] = qs_plane_at(&col[k], s->x0, s->y), u->dc[k] = col[k].dx;
+    }
+}
+
+/* The exact pixel of run u (a span.h colour function): biased Q8.8 channels. */
+QS_INLINE void qs_phong_colour(void *run, uint32_t c[3])
+{
+    const qs_phong_run *u = run;
+    uint32_t out[3];
+    int32_t diff, spec;
+    qs_light_normal_terms(u->light, u->mat, qs_u2s(u->n[0]), qs_u2s(u->n[1]), qs_u2s(u->n[2]), &diff, &spec);
+    qs_light_combine(u->c, diff, spec, out);
+    for (int k = 0; k < 3; k++) c[k] = ((out[k] + 128u) >> 8) + QS_PACK_BIAS_Q8; /* out <= 255 << 16 */
+}
+
+/* One pixel to the right (a span.h advance function). */
+QS_INLINE void qs_phong_advance(void *run)
+{
+    qs_phong_run *u = run;
+    u->n[0] += u->dn[0], u->n[1] += u->dn[1], u->n[2] += u->dn[2];
+    u->c[0] += u->dc[0], u->c[1] += u->dc[1], u->c[2] += u->dc[2];
+}
+
+#endif
