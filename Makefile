@@ -47,7 +47,7 @@ TEST_INC := -Ifirmware/src -Itests/unit
 TEST_HDR := $(shell find tests/unit -name '*.h')
 TEST_BIN := $(patsubst tests/unit/%.c,$(B)/san/tests/%,$(TEST_SRC))
 
-.PHONY: all deps test unit-tests demo check-freestanding clean bench-foundation fuzz
+.PHONY: all deps test unit-tests demo check-freestanding clean bench-foundation fuzz check-layering
 all: $(B)/libqshade.a $(B)/libqshade_sim.a $(TOOLS)
 
 # ---- dependencies --------------------------------------------------------------------
@@ -102,6 +102,7 @@ unit-tests: $(TEST_BIN) $(B)/san/qshade-sim
 	done; exit $$fail
 
 test: deps
+	@$(MAKE) --no-print-directory check-layering
 	@$(MAKE) --no-print-directory -j$(JOBS) $(TEST_BIN) $(B)/san/qshade-sim $(TOOLS)
 	@$(MAKE) --no-print-directory unit-tests
 	@QS_SIM=$(B)/san/qshade-sim bash tests/cli/run.sh
@@ -116,6 +117,14 @@ test: deps
 	@$(MAKE) --no-print-directory firmware-test
 	@$(MAKE) --no-print-directory test-kernel   # skips (says why) unless root or the packages are there
 	@echo "make test: all suites passed"
+
+# ---- structure ---------------------------------------------------------------------------
+# the firmware's module order (tests/layering/modules.txt): no upward include, no include
+# circle; the check is shown to fail on planted faults
+.PHONY: check-layering
+check-layering:
+	@bash tests/layering/check.sh
+	@bash tests/layering/plant_test.sh
 
 # ---- freestanding proof ------------------------------------------------------------------
 check-freestanding: deps
@@ -135,7 +144,7 @@ bench-foundation: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) $(B)/qshade-bench
 	@bash sim/bench/callgrind_foundation.sh $(B)/qshade-bench
 
-# specular implementations (issue 5): fit, measure every n = 1..1000 (errors + callgrind costs);
+# specular implementations: fit, measure every n = 1..1000 (errors + callgrind costs);
 # spec-table regenerates firmware/src/specular/spec_{fit,table}.h, spec-report also docs/specular.md
 SPEC_FIT := firmware/src/specular/spec_fit.h
 .PHONY: spec-table spec-report

@@ -24,7 +24,7 @@ static bool before(const qs_pt_q4 *a, const qs_pt_q4 *b)
     return a->y_q4 < b->y_q4 || (a->y_q4 == b->y_q4 && a->x_q4 < b->x_q4);
 }
 
-/* t* of card G4 for unit a, b; false where the firmware finds no interior peak. */
+/* t* of gouraud-highlight (G4) for unit a, b; false where the firmware finds no interior peak. */
 static bool peak_t(const double a[3], const double b[3], const double h[3], double *t)
 {
     double ca = dot(a, h), cb = dot(b, h), f = dot(a, b);

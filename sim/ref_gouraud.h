@@ -6,7 +6,7 @@
  * [1/32, 31/32], an interior maximum, the triangle within 4095 px of its top vertex; split
  * where the exact lighting of the interpolated normal beats the interpolated colour by more
  * than QS_CFG_SHADE_HIGHLIGHT_SPLIT_Q16 / 65536 (0..255 scale); leaves and inner lines as in
- * firmware/src/shade/highlight.c; each pixel interpolates its leaf's exact point values
+ * firmware/src/shade/gouraud/highlight.c; each pixel interpolates its leaf's exact point values
  * (barycentric, double). adaptive: the largest N.H / |N| over the triangle (1 with H in the
  * cone of the unit normals; else vertices and great-circle edge maxima) decides, with
  * QS_CFG_SHADE_ADAPTIVE_SPEC_Q16, between diffuse-only vertex lighting interpolated and the

@@ -33,7 +33,7 @@ typedef struct {
 /* Degrees to a binary angle: lround(deg / 360 * 2^32) modulo 2^32 (negative angles wrap). */
 qs_bangle_t qsim_deg_to_bangle(double deg);
 
-/* The standard benchmark `sphere-bench` (issue 3): 320x240, UV sphere 32x32 radius 1 with
+/* The standard benchmark `sphere-bench`: 320x240, UV sphere 32x32 radius 1 with
  * per-vertex colour (0.6 + 0.4 p), eye distance 2.1, fovy 60 deg, near 0.5, far 10, tilt 20
  * deg about X, spin 2 pi / 512 per frame about Y, light (-0.4, 0.5, 1.0) and viewer (0, 0, 1)
  * in eye space, ka .2 kd .8 ks .5 n 32, back faces culled, z-buffer on, 200 frames.
@@ -62,7 +62,7 @@ int qsim_scene_xform(const qsim_scene *s, uint32_t frame, qs_xform *mv);
 void qsim_scene_params(const qsim_scene *s, const qs_xform *mv, qs_method method,
                        qs_scene_params *out);
 
-/* ---- 2-D scenes (issue 10): triangles as qs_draw_ptri takes them, 320x240 ----------------- */
+/* ---- 2-D scenes: triangles as qs_draw_ptri takes them, 320x240 ----------------- */
 #define QSIM_SCENE2D_W 320
 #define QSIM_SCENE2D_H 240
 #define QSIM_SCENE2D_MAX_TRIS 256

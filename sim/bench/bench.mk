@@ -1,4 +1,4 @@
-# sim/bench/bench.mk - the speed/accuracy benchmark (issue 10), included by the Makefile.
+# sim/bench/bench.mk - the speed/accuracy benchmark, included by the Makefile.
 #
 #   make bench [BENCH_ARGS=--quick]   build qshade-trade and qshade-bench, measure every method on
 #                                     every scene (accuracy, callgrind, wall time; M4/M0+ counts

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The speed/accuracy benchmark (make bench, issue 10): measure, count, report.
+# The speed/accuracy benchmark (make bench): measure, count, report.
 #   bash sim/bench/bench.sh TRADE_BINARY OUT_DIR [--quick] [--arm]
 # 1. qshade-trade measure: accuracy against the double reference, wall time (medians, rows
 #    interleaved, ratio to gouraud-incr), auto's choices, crops          -> OUT/acc.tsv ...

@@ -1,4 +1,4 @@
-/* qshade-spec - measures the specular implementations of qshade/specular.h (issue 5, card P1).
+/* qshade-spec - measures the specular implementations of qshade/specular.h (P1).
  *
  *   qshade-spec fit OUT.h       fit the per-n constants of "schlick-mod" (numerator exponent
  *                               m = 2^j) and "poly2-fit"/"poly3-fit" (slope factor a) on the

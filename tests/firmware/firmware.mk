@@ -1,4 +1,4 @@
-# tests/firmware/firmware.mk - firmware on real targets (issue 6), included by the Makefile.
+# tests/firmware/firmware.mk - firmware on real targets, included by the Makefile.
 #
 #   make firmware       library (-O2, every method and format) + test, count and fault images
 #                       for every target, the board images, the host program, the count plugin,

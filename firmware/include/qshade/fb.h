@@ -62,4 +62,8 @@ uint32_t qs_fb_pack_rgb888(qs_format fmt, uint8_t r, uint8_t g, uint8_t b, uint8
 uint32_t qs_px_pack_q8(qs_format fmt, bool dither, uint16_t x, uint16_t y, uint32_t r_q8,
                        uint32_t g_q8, uint32_t b_q8, uint8_t *dst);
 
+/* Fill a 16-bit z-buffer band (qs_target.zbuf) of n_px entries with 0 (farthest), two
+ * entries per 32-bit store. Does nothing for NULL. Cannot fail. */
+void qs_zbuf_clear(uint16_t *zbuf, size_t n_px);
+
 #endif

@@ -10,6 +10,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+#include "qshade/crc.h" /* the blob's check */
 #include "qshade/err.h"
 #include "qshade/fixed.h"
 
@@ -49,9 +50,5 @@ qs_err qs_mesh_from_blob(qs_mesh *m, const uint8_t *blob, size_t len);
  * 2-byte aligned; QS_ERANGE for n_vert == 0, scale <= 0, |pos * scale| >= 2^31 for some
  * component, or an index >= n_vert. rgb may be NULL. O(n_vert + n_tri). */
 qs_err qs_mesh_check(const qs_mesh *m);
-
-/* CRC-32 (IEEE 802.3, reflected, init and xorout 0xFFFFFFFF) of len bytes: the blob's check.
- * Bitwise, no table (small flash); O(len). Cannot fail. */
-uint32_t qs_crc32(const uint8_t *p, size_t len);
 
 #endif

@@ -100,8 +100,4 @@ qs_err qs_scene_prepare(const qs_scene_params *sp, const qs_mesh *m, void *scrat
 qs_err qs_scene_draw(const qs_target *tg, const qs_scene_params *sp, const qs_mesh *m,
                      const void *scratch, size_t scratch_bytes, qs_scene_stats *stats);
 
-/* Fill a z-buffer band of n_px entries with 0 (farthest), two entries per 32-bit store.
- * Does nothing for NULL. Cannot fail. */
-void qs_zbuf_clear(uint16_t *zbuf, size_t n_px);
-
 #endif

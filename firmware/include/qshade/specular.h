@@ -1,6 +1,6 @@
 /* qshade/specular.h - the specular factor s(t) ~ t^n, t = N.H, exact and approximated.
  *
- * Method card P1 (issue 5). One material sets up a qs_specular once (qs_specular_setup: every
+ * One material sets up a qs_specular once (qs_specular_setup: every
  * per-n constant and table), then the span loops call qs_specular_eval(&spec, t) per pixel.
  *
  * Formats: t is Q1.30 (any int32; t <= 0 gives 0, t >= 2^30 gives 2^30), s is Q1.30 in
@@ -108,7 +108,7 @@ qs_err qs_specular_parse(const char *name, qs_spec_method *out);
 
 /* ---- choosing by measured error and cost (QS_CFG_SPECULAR_CHOOSE) ---------------------------
  * Error bounds and costs come from sim/tools/qshade_spec.c (make spec-table), generated into
- * firmware/src/spec/spec_table.h: for each method (and table size for "lut"), per range of n,
+ * firmware/src/specular/spec_table.h: for each method (and table size for "lut"), per range of n,
  * the max over the range of the measured max abs error, + 1 % + 1 unit, in units of
  * 1/256 of an 8-bit step (1/65280 of full scale), and x86 instructions per eval (callgrind).
  * "lut" is measured with 16, 32, ..., 1024 entries; a larger table gets the bound of the

@@ -13,6 +13,7 @@
 #include <stdint.h>
 
 #include "qshade/err.h"
+#include "qshade/crc.h"
 #include "qshade/mesh.h"
 
 #if defined(__BYTE_ORDER__) && defined(__ORDER_BIG_ENDIAN__)
@@ -52,20 +53,6 @@ size_t qs_mesh_blob_bytes(uint16_t n_vert, uint16_t n_tri, bool has_rgb)
     blob_layout l;
     layout(n_vert, n_tri, has_rgb, &l);
     return l.total;
-}
-
-uint32_t qs_crc32(const uint8_t *p, size_t len)
-{
-    /* Bitwise reflected CRC-32, polynomial 0xEDB88320; 8 steps per byte, O(len). */
-    uint32_t c = 0xFFFFFFFFu;
-    if (!p)
-        return 0u; /* CRC of nothing: 0xFFFFFFFF ^ 0xFFFFFFFF */
-    for (size_t i = 0; i < len; i++) {
-        c ^= p[i];
-        for (unsigned k = 0; k < 8u; k++)
-            c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
-    }
-    return c ^ 0xFFFFFFFFu;
 }
 
 static uint16_t rd16(const uint8_t *p)

@@ -2,6 +2,7 @@
  * Pure functions over caller buffers; every read is bounds-checked against the record. */
 #include "qshade/config.h"
 #include "qshade/mesh.h"
+#include "qshade/crc.h"
 #include "qshade/proto.h"
 #include "qshade/raster.h"
 #include "proto_wire.h"

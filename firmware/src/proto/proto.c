@@ -2,6 +2,7 @@
  * (executor and mesh-slot metadata), then applied; replies collect in the node's buffer. */
 #include "qshade/config.h"
 #include "qshade/mesh.h"
+#include "qshade/crc.h"
 #include "qshade/proto.h"
 #include "proto_wire.h"
 

@@ -493,19 +493,3 @@ qs_err qs_scene_draw(const qs_target *tg, const qs_scene_params *sp, const qs_me
     st->tris_outside += n_out;
     return e2;
 }
-
-/* Word stores (two pixels each, four words a step): ~0.6 instructions a pixel on Cortex-M4
- * against 4.6 for 16-bit stores. zbuf is 2-byte aligned (uint16_t); a leading pixel aligns it
- * to 4. may_alias: the uint16_t objects written through a uint32_t lvalue. */
-typedef uint32_t __attribute__((may_alias)) zbuf_word;
-
-QS_NO_LIBC_IDIOMS void qs_zbuf_clear(uint16_t *zbuf, size_t n_px)
-{
-    if (!zbuf || n_px == 0) return;
-    if ((uintptr_t)zbuf & 2u) *zbuf++ = 0, n_px--;
-    zbuf_word *w = (zbuf_word *)(void *)zbuf;
-    size_t nw = n_px / 2, k = 0;
-    for (; k + 4 <= nw; k += 4) w[k] = 0, w[k + 1] = 0, w[k + 2] = 0, w[k + 3] = 0;
-    for (; k < nw; k++) w[k] = 0;
-    if (n_px & 1u) zbuf[n_px - 1] = 0;
-}

@@ -1,4 +1,4 @@
-/* tests/unit/test_mesh.c - qshade/mesh.h (blob decoder, checks, CRC) and sim/mesh.h (procedural
+/* tests/unit/mesh/test_mesh.c - qshade/mesh.h (blob decoder, checks, CRC) and sim/mesh.h (procedural
  * meshes, assimp import and repair, header and blob output).
  *
  * The blob decoder gets every truncation and every single-bit flip of a small blob, each in a

@@ -1,4 +1,4 @@
-/* tests/unit/test_panel.c - panel drivers (firmware/src/panel) through hal/sim into the
+/* tests/unit/panel/test_panel.c - panel drivers (firmware/src/panel) through hal/sim into the
  * simulated controller (sim/panel_sim): the image on the simulated glass equals the library's
  * framebuffer render for every module, rotation, mirror, band height and buffering mode; the
  * bytes and transactions per frame; partial updates; the protocol checker on planted misuse;

@@ -1,4 +1,4 @@
-/* tests/unit/isotp_harness.h - a simulated CAN bus between two ISO-TP endpoints, with fault
+/* tests/unit/proto/isotp_harness.h - a simulated CAN bus between two ISO-TP endpoints, with fault
  * injection (drop, duplicate, hold = reorder, delay, corrupt), for test_isotp.c and
  * test_proto.c. Header-only (static functions): include it in one test file. Time is simulated
  * in microseconds and jumps to the next deadline when nothing is on the bus. */

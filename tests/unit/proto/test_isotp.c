@@ -1,4 +1,4 @@
-/* tests/unit/test_isotp.c - qshade/isotp.h: sender against receiver (every size 1..4095,
+/* tests/unit/proto/test_isotp.c - qshade/isotp.h: sender against receiver (every size 1..4095,
  * classic and CAN FD, block sizes and STmin codes, the > 4095 escape), hand-written frame
  * sequences in the formats of ISO 15765-2, every malformed frame (ignored or aborting, with its
  * reason), flow control WAIT/OVFLW, N_As/N_Bs/N_Cr timeouts, and fault injection (drop,

@@ -1,4 +1,4 @@
-/* tests/unit/test_proto.c - qshade/proto.h and the executor's dry run (qs_exec_check):
+/* tests/unit/proto/test_proto.c - qshade/proto.h and the executor's dry run (qs_exec_check):
  * codecs (every record type, limits, the documented hex example), the node's all-or-nothing
  * messages (a bad record anywhere refuses the whole message: state, pixels and mesh slots
  * unchanged), sequence numbers, mesh upload/draw, present/stats/reset, a property test (random

@@ -1,4 +1,4 @@
-/* tests/unit/phong_harness.h - shared harness of the Phong-method tests (test_phong_pair.c,
+/* tests/unit/shade/phong_harness.h - shared harness of the Phong-method tests (test_phong_pair.c,
  * test_phong_segments.c): guarded targets, a double per-pixel Blinn-Phong reference, error
  * counting against it, random lit triangles. Include after cmocka.h, <math.h> and test_rng.h. */
 #ifndef QSHADE_TESTS_PHONG_HARNESS_H

@@ -1,4 +1,4 @@
-/* tests/unit/test_auto.c - the auto method (issue 10, docs/tradeoffs.md).
+/* tests/unit/shade/test_auto.c - the auto method (docs/tradeoffs.md).
  *
  * What is asserted:
  *   budget  for E = 1, 2, 4, 8 (1/255) every covered pixel of every triangle drawn by auto is

@@ -1,4 +1,4 @@
-/* tests/unit/test_phong_bisect.c - phong-bisect (P3, docs/phong/bisect.md).
+/* tests/unit/shade/test_phong_bisect.c - phong-bisect (P3, docs/phong/bisect.md).
  *
  * What is asserted:
  *   plan     the stop test: E_L = 1 - cos(psi / 2^(L+1)) < tol (+ 2^-29) whenever a level is

@@ -1,4 +1,4 @@
-/* tests/unit/test_phong_pair.c - phong-pair (method card P5, docs/phong/pair.md).
+/* tests/unit/shade/test_phong_pair.c - phong-pair (P5, docs/phong/pair.md).
  *
  * What is asserted:
  *   - within 2/255 of the double per-pixel Blinn-Phong reference (phong_pair.h's budget:

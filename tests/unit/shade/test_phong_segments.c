@@ -1,4 +1,4 @@
-/* tests/unit/test_phong_segments.c - phong-segments (method card P2, docs/phong/segments.md).
+/* tests/unit/shade/test_phong_segments.c - phong-segments (P2, docs/phong/segments.md).
  *
  * What is asserted:
  *   - every sample pixel (x0 + j 2^k and the span's last pixel) is bit-identical to phong, for

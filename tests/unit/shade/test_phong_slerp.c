@@ -1,4 +1,4 @@
-/* tests/unit/test_phong_slerp.c - phong-slerp (P4, docs/phong/slerp.md).
+/* tests/unit/shade/test_phong_slerp.c - phong-slerp (P4, docs/phong/slerp.md).
  *
  * What is asserted, each bound of firmware/src/shade/phong_slerp.{h,c} at its limit:
  *   kernel   N.L, N.H along a piece within 1e-8 + 1.5e-9 L of the double slerp of the same

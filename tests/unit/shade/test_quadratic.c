@@ -1,4 +1,4 @@
-/* tests/unit/test_quadratic.c - method `quadratic` (Q1, firmware/src/shade/quadratic.c,
+/* tests/unit/shade/test_quadratic.c - method `quadratic` (Q1, firmware/src/shade/quadratic/quadratic.c,
  * docs/phong/quadratic.md).
  *
  * What is asserted:

@@ -1,4 +1,4 @@
-/* tests/unit/test_candump.c - sim/candump: the candump log parser (good and malformed lines),
+/* tests/unit/sim/test_candump.c - sim/candump: the candump log parser (good and malformed lines),
  * the formatter (round trip), and the replay into the simulated node (docs/protocol.md's
  * example frames, a corrupted frame, a malformed line). */
 #include <stdarg.h>

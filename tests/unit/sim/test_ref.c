@@ -1,4 +1,4 @@
-/* tests/unit/test_ref.c - the host reference renderer (sim/ref), image files (sim/image) and
+/* tests/unit/sim/test_ref.c - the host reference renderer (sim/ref), image files (sim/image) and
  * metrics (sim/metrics): fill-rule properties, lighting spot values, quantization through the
  * firmware packer, file round trips. */
 #define _XOPEN_SOURCE 700 /* mkdtemp, truncate, access */

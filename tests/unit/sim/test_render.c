@@ -1,4 +1,4 @@
-/* tests/unit/test_render.c - the 3-D pipeline (firmware/src/scene) against the double
+/* tests/unit/sim/test_render.c - the 3-D pipeline (firmware/src/scene) against the double
  * reference (sim/ref_scene), band rendering, limits, and the sphere-bench scene (sim/scene_defs).
  *
  * Firmware and reference get the same fixed-point inputs; they differ only by the firmware's
@@ -255,7 +255,7 @@ static void test_torus_cube_vs_ref(void **state)
     }
 }
 
-/* sphere-bench covers about 39,580 px per frame (issue 3); the exact disc of the true sphere
+/* sphere-bench covers about 39,580 px per frame; the exact disc of the true sphere
  * would be pi * (f tan(asin(1/2.1)))^2 = 39,820 px, the 32x32 polygon is a little smaller. */
 static void test_sphere_bench_covered(void **state)
 {

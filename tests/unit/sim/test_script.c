@@ -1,4 +1,4 @@
-/* tests/unit/test_script.c - the .qss text-script parser (sim/script.c). */
+/* tests/unit/sim/test_script.c - the .qss text-script parser (sim/script.c). */
 #define _POSIX_C_SOURCE 200809L
 #include <stdarg.h>
 #include <stddef.h>

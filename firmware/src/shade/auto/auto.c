@@ -274,21 +274,17 @@ int qs_auto_choose(const qs_material *mat, const uint32_t rgb_q16[3][3], const q
 
 void qs_shade_auto(const qs_tri_job *job, const qs_tri_in *in)
 {
-    const qs_light *light = in->light;
-    const qs_material *mat = in->mat;
-    const int32_t(*n_q29)[3] = in->n_q29;
-    const uint32_t(*rgb_q16)[3] = in->rgb_q16;
     const qs_raster_tri *t = job->t;
-    qs_pt_q4 p[3]; /* the input order of n_q29 and rgb_q16 */
+    qs_pt_q4 p[3]; /* the input order of in->n_q29 and in->rgb_q16 */
     for (int k = 0; k < 3; k++) p[t->order[k]].x_q4 = t->v[k].x_q4, p[t->order[k]].y_q4 = t->v[k].y_q4;
     qs_auto_feat f;
-    qs_auto_features(light, mat, p, n_q29, &t->clip, &f);
+    qs_auto_features(in->light, in->mat, p, in->n_q29, &t->clip, &f);
     qs_format fmt = job->fb->format;
-    int m = qs_auto_choose(mat, rgb_q16, &f, job->opts->max_error_q8, fmt != QS_FMT_RGB888, 0);
+    int m = qs_auto_choose(in->mat, in->rgb_q16, &f, job->opts->max_error_q8, fmt != QS_FMT_RGB888, 0);
     uint32_t lit[3][3];
     const qs_tri_in lit_in = {0, 0, 0, (const uint32_t(*)[3])lit}; /* lit colours, no normals */
     if (m == QS_AUTO_DIFFUSE_ONLY) {
-        for (int i = 0; i < 3; i++) qs_light_combine(rgb_q16[i], f.diff_q24[i], 0, lit[i]);
+        for (int i = 0; i < 3; i++) qs_light_combine(in->rgb_q16[i], f.diff_q24[i], 0, lit[i]);
         qs_shade_gouraud_incr(job, &lit_in);
         return;
     }
@@ -300,7 +296,7 @@ void qs_shade_auto(const qs_tri_job *job, const qs_tri_in *in)
         entry(job, in);
         return;
     }
-    for (int i = 0; i < 3; i++) qs_light_combine(rgb_q16[i], f.diff_q24[i], f.spec_q24[i], lit[i]);
+    for (int i = 0; i < 3; i++) qs_light_combine(in->rgb_q16[i], f.diff_q24[i], f.spec_q24[i], lit[i]);
     entry(job, &lit_in);
 }
 #endif

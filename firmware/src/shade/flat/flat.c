@@ -29,10 +29,10 @@ static void flat_span(void *user, const qs_span *s)
 
 void qs_shade_flat(const qs_tri_job *job, const qs_tri_in *in)
 {
-    const uint32_t(*c)[3] = in->rgb_q16;
     flat_st f;
     f.job = job;
     /* centroid colour: sum < 2^26, one division per triangle */
+    const uint32_t(*c)[3] = in->rgb_q16;
     for (int k = 0; k < 3; k++) f.c[k] = (((c[0][k] + c[1][k] + c[2][k] + 1u) / 3u) + QS_PLANE_BIAS_Q16) >> 8;
     qs_raster_walk(job->t, flat_span, &f);
 }

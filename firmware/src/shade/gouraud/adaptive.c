@@ -39,11 +39,7 @@ bool qs_adaptive_specular(const qs_light *light, const qs_material *mat, const i
 
 void qs_shade_adaptive(const qs_tri_job *job, const qs_tri_in *in)
 {
-    const qs_light *light = in->light;
-    const qs_material *mat = in->mat;
-    const int32_t(*n_q29)[3] = in->n_q29;
-    const uint32_t(*rgb_q16)[3] = in->rgb_q16;
-    if (qs_adaptive_specular(light, mat, n_q29)) {
+    if (qs_adaptive_specular(in->light, in->mat, in->n_q29)) {
 #if QS_CFG_SHADE_ADAPTIVE_HIGHLIGHT
         qs_shade_gouraud_highlight(job, in);
 #else
@@ -54,8 +50,8 @@ void qs_shade_adaptive(const qs_tri_job *job, const qs_tri_in *in)
     uint32_t lit[3][3];
     for (int i = 0; i < 3; i++) {
         int32_t diff, spec;
-        qs_light_normal_terms(light, mat, n_q29[i][0], n_q29[i][1], n_q29[i][2], &diff, &spec);
-        qs_light_combine(rgb_q16[i], diff, 0, lit[i]);
+        qs_light_normal_terms(in->light, in->mat, in->n_q29[i][0], in->n_q29[i][1], in->n_q29[i][2], &diff, &spec);
+        qs_light_combine(in->rgb_q16[i], diff, 0, lit[i]);
     }
     qs_incr_draw(job, lit);
 }

@@ -88,12 +88,11 @@ static void gouraud_span(void *user, const qs_span *s)
 
 void qs_shade_gouraud(const qs_tri_job *job, const qs_tri_in *in)
 {
-    const uint32_t(*rgb_q16)[3] = in->rgb_q16;
     gouraud_st g;
     const qs_raster_tri *t = job->t;
     uint32_t c[3][3];
     for (int i = 0; i < 3; i++)
-        for (int k = 0; k < 3; k++) c[i][k] = rgb_q16[t->order[i]][k] + QS_PLANE_BIAS_Q16;
+        for (int k = 0; k < 3; k++) c[i][k] = in->rgb_q16[t->order[i]][k] + QS_PLANE_BIAS_Q16;
     g.job = job;
     edge_interp_setup(&g.e[0], &t->v[0], &t->v[2], c[0], c[2]);
     edge_interp_setup(&g.e[1], &t->v[0], &t->v[1], c[0], c[1]);

@@ -138,9 +138,8 @@ static void eo_span565(void *user, const qs_span *s)
 
 void qs_shade_gouraud_evenodd(const qs_tri_job *job, const qs_tri_in *in)
 {
-    const uint32_t(*rgb_q16)[3] = in->rgb_q16;
     eo_st e;
-    qs_incr_setup(&e.g, job, rgb_q16);
+    qs_incr_setup(&e.g, job, in->rgb_q16);
     qs_fmt_only cls = qs_span_raw_class(job->fb);
     if (cls == QS_ONLY_ANY) {
         qs_raster_walk(job->t, qs_incr_span, &e.g);

@@ -60,9 +60,8 @@ static void p565_span(void *user, const qs_span *s) { qs_span_pieces(s, P565_MAX
 
 void qs_shade_gouraud_packed565(const qs_tri_job *job, const qs_tri_in *in)
 {
-    const uint32_t(*rgb_q16)[3] = in->rgb_q16;
     p565_st e;
-    qs_incr_setup(&e.g, job, rgb_q16);
+    qs_incr_setup(&e.g, job, in->rgb_q16);
     if (qs_span_raw_class(job->fb) != QS_ONLY_565) {
         qs_raster_walk(job->t, qs_incr_span, &e.g);
         return;

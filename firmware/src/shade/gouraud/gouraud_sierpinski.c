@@ -56,9 +56,8 @@ bool qs_sierpinski_splits(const qs_raster_tri *t)
 
 void qs_shade_gouraud_sierpinski(const qs_tri_job *job, const qs_tri_in *in)
 {
-    const uint32_t(*rgb_q16)[3] = in->rgb_q16;
     qs_incr_st g;
-    qs_incr_setup(&g, job, rgb_q16);
+    qs_incr_setup(&g, job, in->rgb_q16);
     if (!qs_sierpinski_splits(job->t)) {
         qs_raster_walk(job->t, qs_incr_span, &g);
         return;

@@ -315,15 +315,11 @@ static void hl_span(void *user, const qs_span *s) { hl_cut(user, 0, s); }
 
 void qs_shade_gouraud_highlight(const qs_tri_job *job, const qs_tri_in *in)
 {
-    const qs_light *light = in->light;
-    const qs_material *mat = in->mat;
-    const int32_t(*n_q29)[3] = in->n_q29;
-    const uint32_t(*rgb_q16)[3] = in->rgb_q16;
     const qs_raster_tri *t = job->t;
     qs_pt_q4 p[3];
     for (int k = 0; k < 3; k++) p[t->order[k]] = t->v[k];
     qs_hl_plan pl;
-    qs_hl_plan_make(light, mat, p, n_q29, rgb_q16, QS_CFG_SHADE_HIGHLIGHT_SPLIT_Q16, &pl);
+    qs_hl_plan_make(in->light, in->mat, p, in->n_q29, in->rgb_q16, QS_CFG_SHADE_HIGHLIGHT_SPLIT_Q16, &pl);
     hl_st h;
     h.job = job;
     h.x0_q4 = t->v[0].x_q4, h.y0_q4 = t->v[0].y_q4;

@@ -1,4 +1,4 @@
-/* Internal: gouraud-highlight's per-triangle plan (method card G4), exposed for adaptive and
+/* Internal: gouraud-highlight's per-triangle plan (G4), exposed for adaptive and
  * the tests. */
 #ifndef QSHADE_SRC_SHADE_HIGHLIGHT_H
 #define QSHADE_SRC_SHADE_HIGHLIGHT_H

@@ -1,5 +1,5 @@
 /* Internal: where the specular term N.H / |N| peaks over an edge or a triangle whose normals
- * are interpolated linearly (method cards G4, G5), shared by gouraud-highlight and adaptive.
+ * are interpolated linearly (G4, G5), shared by gouraud-highlight and adaptive.
  * All Q1.30, integer, no division except the one per edge for t*. */
 #ifndef QSHADE_SRC_SHADE_PEAK_H
 #define QSHADE_SRC_SHADE_PEAK_H

@@ -510,25 +510,21 @@ void qs_bisect_span_dots(const q1_30_t nl[2], const q1_30_t nh[2], int32_t w_px,
 
 void qs_shade_phong_bisect(const qs_tri_job *job, const qs_tri_in *in)
 {
-    const qs_light *light = in->light;
-    const qs_material *mat = in->mat;
-    const int32_t(*n_q29)[3] = in->n_q29;
-    const uint32_t(*rgb_q16)[3] = in->rgb_q16;
     bis_st p;
     p.job = job;
-    p.light = light;
-    p.mat = mat;
-    qs_phong_planes(p.pl, p.col, job->t, n_q29, rgb_q16, 0);
+    p.light = in->light;
+    p.mat = in->mat;
+    qs_phong_planes(p.pl, p.col, job->t, in->n_q29, in->rgb_q16, 0);
     p.tol_q30 = job->opts->bisect_tol_q30;
-    p.sqrtn_q16 = qs_isqrt64((uint64_t)mat->n << 32);
-    if (mat->spec) { /* approximations: never culled, the default rule takes tmax = 1 */
+    p.sqrtn_q16 = qs_isqrt64((uint64_t)in->mat->n << 32);
+    if (in->mat->spec) { /* approximations: never culled, the default rule takes tmax = 1 */
         p.cut_q30 = INT32_MIN;
-        p.tol_lo_q30 = qs_bisect_default_tol_q30(mat, QS_Q30_ONE);
+        p.tol_lo_q30 = qs_bisect_default_tol_q30(in->mat, QS_Q30_ONE);
     } else {
         /* t <= 1 - 10/n: t^n <= e^-10, ks t^n 255 < 1/64 step (n <= 10: cull only t <= 0) */
-        uint32_t n = mat->n;
+        uint32_t n = in->mat->n;
         p.cut_q30 = n <= 10u ? 0 : QS_Q30_ONE - (int32_t)((10u * (uint64_t)QS_Q30_ONE + n - 1u) / n);
-        p.tol_lo_q30 = qs_bisect_default_tol_q30(mat, p.cut_q30);
+        p.tol_lo_q30 = qs_bisect_default_tol_q30(in->mat, p.cut_q30);
     }
     qs_raster_walk(job->t, bis_span, &p);
 }

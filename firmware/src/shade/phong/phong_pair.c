@@ -1,4 +1,4 @@
-/* phong-pair (method card P5): two neighbouring pixels per step on the Phong path, sharing
+/* phong-pair (P5): two neighbouring pixels per step on the Phong path, sharing
  * one normalization (phong_pair.h: formats, the per-span tiers and the error budget).
  *
  * Instead of interpolating N and normalizing it per pixel (phong: a 3-vector normalize, two
@@ -360,27 +360,23 @@ static void pair_span(void *user, const qs_span *s)
 
 void qs_shade_phong_pair(const qs_tri_job *job, const qs_tri_in *in)
 {
-    const qs_light *light = in->light;
-    const qs_material *mat = in->mat;
-    const int32_t(*n_q29)[3] = in->n_q29;
-    const uint32_t(*rgb_q16)[3] = in->rgb_q16;
     pair_st p;
     p.job = job;
-    p.mat = mat;
-    p.l = light->l;
-    p.h = light->h;
+    p.mat = in->mat;
+    p.l = in->light->l;
+    p.h = in->light->h;
     /* one scale for the three normals: the largest component to [2^26, 2^27) */
     uint32_t m = 0;
     for (int i = 0; i < 3; i++)
-        for (int k = 0; k < 3; k++) m |= uabs32(n_q29[i][k]);
+        for (int k = 0; k < 3; k++) m |= uabs32(in->n_q29[i][k]);
     int32_t sh = m ? __builtin_clz(m) - 5 : 0; /* left shift; negative: right */
-    qs_phong_planes(p.pl, p.col, job->t, n_q29, rgb_q16, sh); /* |n| < 2^27: differences < 2^28 */
+    qs_phong_planes(p.pl, p.col, job->t, in->n_q29, in->rgb_q16, sh); /* |n| < 2^27: differences < 2^28 */
     uint32_t cmax = 0;
     for (int k = 0; k < 3; k++)
-        for (int i = 0; i < 3; i++) cmax = rgb_q16[i][k] > cmax ? rgb_q16[i][k] : cmax;
+        for (int i = 0; i < 3; i++) cmax = in->rgb_q16[i][k] > cmax ? in->rgb_q16[i][k] : cmax;
     /* W = kd Cmax + 255 ks n in 8-bit steps Q8: kd Cmax < 2^40 >> 24; 255 ks n < 2^34 >> 8 */
-    p.w_q8 = (uint32_t)(((uint64_t)(uint32_t)mat->kd * cmax) >> 24) +
-             (uint32_t)(((uint64_t)255u * (uint32_t)mat->ks * mat->n) >> 8);
+    p.w_q8 = (uint32_t)(((uint64_t)(uint32_t)in->mat->kd * cmax) >> 24) +
+             (uint32_t)(((uint64_t)255u * (uint32_t)in->mat->ks * in->mat->n) >> 8);
     qs_raster_walk(job->t, pair_span, &p);
 }
 #endif

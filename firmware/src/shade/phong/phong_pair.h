@@ -1,4 +1,4 @@
-/* Internal: phong-pair (method card P5), its formats and error budget, for the method and
+/* Internal: phong-pair (P5), its formats and error budget, for the method and
  * its tests.
  *
  * Per triangle the vertex normals get one common power-of-two scale (the largest component

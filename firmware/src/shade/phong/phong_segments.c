@@ -1,4 +1,4 @@
-/* phong-segments (method card P2): exact Phong at the ends of 2^k px segments of each span,
+/* phong-segments (P2): exact Phong at the ends of 2^k px segments of each span,
  * linear in between (phong_segments.h: segment layout, interpolation bound, the rule).
  *
  * k: opts->segments_log2 1..5 fixed (above 5: 5), 0 = the rule per span (qs_seg_rule_k,
@@ -263,25 +263,21 @@ static void seg_span(void *user, const qs_span *sp)
 
 void qs_shade_phong_segments(const qs_tri_job *job, const qs_tri_in *in)
 {
-    const qs_light *light = in->light;
-    const qs_material *mat = in->mat;
-    const int32_t(*n_q29)[3] = in->n_q29;
-    const uint32_t(*rgb_q16)[3] = in->rgb_q16;
     seg_st p;
     p.job = job;
-    p.light = light;
-    p.mat = mat;
+    p.light = in->light;
+    p.mat = in->mat;
     uint32_t cmax = 0;
-    qs_phong_planes(p.pl, p.col, job->t, n_q29, rgb_q16, 0);
+    qs_phong_planes(p.pl, p.col, job->t, in->n_q29, in->rgb_q16, 0);
     for (int k = 0; k < 3; k++)
-        for (int i = 0; i < 3; i++) cmax = rgb_q16[i][k] > cmax ? rgb_q16[i][k] : cmax;
+        for (int i = 0; i < 3; i++) cmax = in->rgb_q16[i][k] > cmax ? in->rgb_q16[i][k] : cmax;
     uint32_t k = job->opts->segments_log2;
     p.k_fixed = k > QS_SEG_K_MAX ? QS_SEG_K_MAX : k;
     /* kd (<= 2^16) * Cmax (<= 255 << 16) < 2^40 -> 8-bit steps Q8 (<= 2^16) */
-    p.rule.kdc_q8 = (uint32_t)(((uint64_t)(uint32_t)mat->kd * cmax) >> 24);
-    p.rule.n255 = 255u * mat->n;
-    p.rule.ks_q16 = (uint32_t)mat->ks;
-    p.rule.n = mat->n;
+    p.rule.kdc_q8 = (uint32_t)(((uint64_t)(uint32_t)in->mat->kd * cmax) >> 24);
+    p.rule.n255 = 255u * in->mat->n;
+    p.rule.ks_q16 = (uint32_t)in->mat->ks;
+    p.rule.n = in->mat->n;
     qs_raster_walk(job->t, seg_span, &p);
 }
 

@@ -1,4 +1,4 @@
-/* Internal: phong-segments' rule (method card P2), for the method and its tests.
+/* Internal: phong-segments' rule (P2), for the method and its tests.
  *
  * A span [x0, x1) is cut into segments of 2^k px from x0; the last segment ends at x1 - 1 and
  * has m <= 2^k steps. Segment ends are lit exactly (bit-identical to phong at those pixels),

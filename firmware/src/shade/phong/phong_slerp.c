@@ -321,18 +321,14 @@ static void slerp_span(void *user, const qs_span *s)
 
 void qs_shade_phong_slerp(const qs_tri_job *job, const qs_tri_in *in)
 {
-    const qs_light *light = in->light;
-    const qs_material *mat = in->mat;
-    const int32_t(*n_q29)[3] = in->n_q29;
-    const uint32_t(*rgb_q16)[3] = in->rgb_q16;
     slerp_st p;
     p.job = job;
-    p.light = light;
-    p.mat = mat;
+    p.light = in->light;
+    p.mat = in->mat;
     uint32_t r = job->opts->slerp_restart_px ? job->opts->slerp_restart_px : QS_SLERP_RESTART_DEFAULT;
     p.restart = (int32_t)(r > QS_SLERP_RESTART_MAX ? QS_SLERP_RESTART_MAX : r);
-    p.emax_q20 = qs_slerp_emax_q20(mat);
-    qs_phong_planes(p.pl, p.col, job->t, n_q29, rgb_q16, 0);
+    p.emax_q20 = qs_slerp_emax_q20(in->mat);
+    qs_phong_planes(p.pl, p.col, job->t, in->n_q29, in->rgb_q16, 0);
     /* Cost rule (not accuracy: the piece rule keeps the bound): where the normal turns so fast
      * per px (w ~ |dN/dx| / |N|, from the planes and the vertex normals) that w^2 > E_max, short
      * pieces already fail the model bound (E ~ phi |rho - 1| / 4 with phi, rho - 1 ~ n w) and
@@ -345,7 +341,7 @@ void qs_shade_phong_slerp(const qs_tri_job *job, const qs_tri_in *in)
         uint64_t ad = dx < 0 ? 0u - (uint64_t)(int64_t)dx : (uint64_t)dx;
         g = ad > g ? ad : g;
         for (int v = 0; v < 3; v++) {
-            uint64_t an = n_q29[v][k] < 0 ? 0u - (uint64_t)(int64_t)n_q29[v][k] : (uint64_t)n_q29[v][k];
+            uint64_t an = in->n_q29[v][k] < 0 ? 0u - (uint64_t)(int64_t)in->n_q29[v][k] : (uint64_t)in->n_q29[v][k];
             nmax = an > nmax ? an : nmax;
         }
     }

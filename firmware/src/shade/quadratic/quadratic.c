@@ -1,4 +1,4 @@
-/* quadratic (method card Q1): per channel a quadratic through six exact lighting samples (the
+/* quadratic (Q1): per channel a quadratic through six exact lighting samples (the
  * vertices and edge midpoints, normals and base colours interpolated as phong does there),
  * fitted on the unit right triangle and rasterized by forward differences: two 32-bit adds per
  * pixel per channel (docs/phong/quadratic.md: derivation, bounds, measurements).
@@ -276,10 +276,6 @@ static void quad_light(const qs_light *light, const qs_material *mat, int32_t nx
 
 void qs_shade_quadratic(const qs_tri_job *job, const qs_tri_in *in)
 {
-    const qs_light *light = in->light;
-    const qs_material *mat = in->mat;
-    const int32_t(*n_q29)[3] = in->n_q29;
-    const uint32_t(*rgb_q16)[3] = in->rgb_q16;
 #if QS_NEED_PHONG
     /* det_q8: twice the area in 1/256 px^2, |det_q8| < 2^41 */
     const int64_t twice_area_q8 = job->t->det_q8 < 0 ? -job->t->det_q8 : job->t->det_q8;
@@ -291,14 +287,14 @@ void qs_shade_quadratic(const qs_tri_job *job, const qs_tri_in *in)
     static const uint8_t ea[3] = {0, 1, 2}, eb[3] = {1, 2, 0};
     int32_t s[6][3];
     for (int i = 0; i < 3; i++)
-        quad_light(light, mat, n_q29[i][0], n_q29[i][1], n_q29[i][2], rgb_q16[i], s[i]);
+        quad_light(in->light, in->mat, in->n_q29[i][0], in->n_q29[i][1], in->n_q29[i][2], in->rgb_q16[i], s[i]);
     for (int e = 0; e < 3; e++) {
         /* the edge midpoint: phong's interpolated normal and base colour there (halves of
          * int32 do not overflow; the normal's scale does not matter) */
-        const int32_t *na = n_q29[ea[e]], *nb = n_q29[eb[e]];
+        const int32_t *na = in->n_q29[ea[e]], *nb = in->n_q29[eb[e]];
         uint32_t base[3];
-        for (int k = 0; k < 3; k++) base[k] = (rgb_q16[ea[e]][k] + rgb_q16[eb[e]][k] + 1u) >> 1;
-        quad_light(light, mat, na[0] / 2 + nb[0] / 2, na[1] / 2 + nb[1] / 2, na[2] / 2 + nb[2] / 2,
+        for (int k = 0; k < 3; k++) base[k] = (in->rgb_q16[ea[e]][k] + in->rgb_q16[eb[e]][k] + 1u) >> 1;
+        quad_light(in->light, in->mat, na[0] / 2 + nb[0] / 2, na[1] / 2 + nb[1] / 2, na[2] / 2 + nb[2] / 2,
                    base, s[3 + e]);
     }
     qs_quad_draw(job, s);

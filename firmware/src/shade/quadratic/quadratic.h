@@ -1,4 +1,4 @@
-/* Internal: quadratic (method card Q1), exposed for the tests (docs/phong/quadratic.md).
+/* Internal: quadratic (Q1), exposed for the tests (docs/phong/quadratic.md).
  *
  * Per channel I(u, v) = c0 + c1 u + c2 v + c3 u^2 + c4 u v + c5 v^2 on the unit right triangle
  * (u, v >= 0, u + v <= 1), through six samples: the vertices (0,0), (1,0), (0,1) and the edge
