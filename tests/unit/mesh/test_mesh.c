@@ -527,7 +527,7 @@ static void test_header_compiles(void **state)
              "-Wmissing-prototypes -Wundef -Werror -Ifirmware/include -Ifirmware/config -I%s "
              "-c %s -o %s && "
              "cc -std=c11 -Wall -Werror -Ifirmware/include -Ifirmware/config -I%s %s %s "
-             "firmware/src/mesh/mesh.c -o %s && %s > %s",
+             "firmware/src/mesh/mesh.c firmware/src/crc/crc32.c -o %s && %s > %s",
              g_tmp, tmp_path("main.c"), tmp_path("main.o"), g_tmp, tmp_path("main.c"),
              tmp_path("other.c"), tmp_path("prog"), tmp_path("prog"), tmp_path("out.txt"));
     int rc = system(cmd);
