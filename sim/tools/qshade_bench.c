@@ -390,6 +390,7 @@ static bool parse_fmt(const char *s, qs_format *f)
 {
     if (!strcmp(s, "rgb888")) *f = QS_FMT_RGB888;
     else if (!strcmp(s, "rgb565")) *f = QS_FMT_RGB565_LE;
+    else if (!strcmp(s, "rgb565be")) *f = QS_FMT_RGB565_BE;
     else return false;
     return true;
 }

@@ -67,6 +67,35 @@ qs_err qs_raster_setup_fine(qs_raster_tri *t, const qs_pt_q4 v[3], int sub_bits,
  * clip height rows. Cannot fail; does nothing for an empty t. */
 void qs_raster_walk(const qs_raster_tri *t, qs_span_fn fn, void *user);
 
+/* The edges of a triangle's walk, for walkers that carry values down the left edge (the
+ * shade module's fused span loops): rows [j0, jm) lie between lng and top, rows [jm, j1)
+ * between lng and bot (lng continues across jm); lng is the left edge when long_left. Each
+ * row's span is [left.px, right.px) clipped to t->clip; qs_edge_step moves an edge one row
+ * down. Exactly the spans of qs_raster_walk. */
+typedef struct {
+    qs_edge_dda lng, top, bot;
+    int32_t j0, jm, j1;
+    bool long_left;
+} qs_raster_edges;
+
+/* Start the edges of t (not empty). Cost: two or three exact edge setups (one 32-bit
+ * division each in a 2048 px viewport). Cannot fail. */
+void qs_raster_edges_start(const qs_raster_tri *t, qs_raster_edges *e);
+
+/* Next row: N += step_px * den + step_err, keeping err = px * den - N in [0, den); true when
+ * the remainder wrapped (px moved by step_px + 1). */
+static inline bool qs_edge_step(qs_edge_dda *e)
+{
+    e->px += e->step_px;
+    e->err -= e->step_err;
+    if (e->err < 0) {
+        e->px += 1;
+        e->err += e->den;
+        return true;
+    }
+    return false;
+}
+
 /* Twice the signed area of (a, b, c) in 1/256 px^2 (positive when c is clockwise of a->b on
  * screen, y down, i.e. counter-clockwise in math orientation). Exact for coords in range. */
 int64_t qs_edge_q8(const qs_pt_q4 *a, const qs_pt_q4 *b, const qs_pt_q4 *c);

@@ -71,17 +71,6 @@ static void edge_start(qs_edge_dda *e, const qs_pt_q4 *a, const qs_pt_q4 *b, int
     e->den = (int32_t)den;
 }
 
-/* Next row: N += step_px*den + step_err, keep err = px*den - N in [0, den). */
-static inline void edge_step(qs_edge_dda *e)
-{
-    e->px += e->step_px;
-    e->err -= e->step_err;
-    if (e->err < 0) {
-        e->px += 1;
-        e->err += e->den;
-    }
-}
-
 static bool pt_below(const qs_pt_q4 *a, const qs_pt_q4 *b)
 {
     return a->y_q4 > b->y_q4 || (a->y_q4 == b->y_q4 && a->x_q4 > b->x_q4);
@@ -149,8 +138,8 @@ static void walk_part(const qs_raster_tri *t, qs_edge_dda *l, qs_edge_dda *r, in
             s.y = j;
             fn(user, &s);
         }
-        edge_step(l);
-        edge_step(r);
+        (void)qs_edge_step(l);
+        (void)qs_edge_step(r);
     }
 }
 
@@ -175,4 +164,18 @@ void qs_raster_walk(const qs_raster_tri *t, qs_span_fn fn, void *user)
         edge_start(&shrt, &v[1], &v[2], mid, one);
         walk_part(t, l, r, mid, t->row1, fn, user);
     }
+}
+
+void qs_raster_edges_start(const qs_raster_tri *t, qs_raster_edges *e)
+{
+    const qs_pt_q4 *v = t->v;
+    int32_t mid = t->row_mid;
+    if (mid < t->row0) mid = t->row0;
+    if (mid > t->row1) mid = t->row1;
+    const int32_t one = (int32_t)1 << t->sub_bits;
+    e->j0 = t->row0, e->jm = mid, e->j1 = t->row1;
+    e->long_left = t->long_edge_left;
+    edge_start(&e->lng, &v[0], &v[2], t->row0, one);
+    if (t->row0 < mid) edge_start(&e->top, &v[0], &v[1], t->row0, one);
+    if (mid < t->row1) edge_start(&e->bot, &v[1], &v[2], mid, one);
 }

@@ -42,11 +42,39 @@ void qs_incr_setup(qs_incr_st *g, const qs_tri_job *job, const uint32_t rgb_q16[
     }
 }
 
+/* The same kernel over the fused walker's run (span.h: qs_tri_walk). RGB888 takes the bytes
+ * straight from the planes: the quantizer's rounding and bias, (floor(V / 2^8) + 128 -
+ * QS_PACK_BIAS_Q8) >> 8 = (V + (128 - QS_PACK_BIAS_Q8) 2^8) >> 16 exactly (nested floors),
+ * folded into the planes' constant (a constant added to every vertex value moves v_ref by
+ * exactly that and leaves the steps: the same pixels, one shift per channel). */
+#define INCR_888_FOLD_Q16 ((128u - QS_PACK_BIAS_Q8) << 8)
+
+QS_INLINE void incr_colour_w(void *run, uint32_t c[3])
+{
+    const qs_prun *u = run;
+    c[0] = u->v[0] >> 8, c[1] = u->v[1] >> 8, c[2] = u->v[2] >> 8;
+}
+QS_INLINE void incr_bytes_w(void *run, uint32_t c[3])
+{
+    const qs_prun *u = run; /* V + fold <= (255.5 << 16) + 2^15: the byte, no mask needed */
+    c[0] = u->v[0] >> 16, c[1] = u->v[1] >> 16, c[2] = u->v[2] >> 16;
+}
+QS_INLINE void incr_advance_w(void *run)
+{
+    qs_prun *u = run;
+    u->v[0] += u->d[0], u->v[1] += u->d[1], u->v[2] += u->d[2];
+}
+
 void qs_incr_draw(const qs_tri_job *job, const uint32_t rgb_q16[3][3])
 {
     qs_incr_st g;
     qs_incr_setup(&g, job, rgb_q16);
-    qs_raster_walk(job->t, qs_incr_span, &g);
+    if (QS_CFG_FB_RGB888 && job->fb->format == QS_FMT_RGB888) {
+        for (int k = 0; k < 3; k++) g.pl[k].v_ref += INCR_888_FOLD_Q16;
+        qs_tri_walk_raw(job, g.pl, 3, 0, incr_bytes_w, incr_advance_w, QS_WALK_888, true);
+        return;
+    }
+    qs_tri_walk_raw(job, g.pl, 3, 0, incr_colour_w, incr_advance_w, QS_WALK_ALL & ~QS_WALK_888, false);
 }
 
 void qs_shade_gouraud_incr(const qs_tri_job *job, const qs_tri_in *in)

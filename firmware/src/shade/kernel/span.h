@@ -23,6 +23,12 @@
 #include "job.h"
 
 #define QS_INLINE static inline __attribute__((always_inline))
+/* fully unroll a loop over a constant, small count (gcc keeps short arrays in memory otherwise) */
+#if defined(__GNUC__) && !defined(__clang__)
+#define QS_UNROLL _Pragma("GCC unroll 8")
+#else
+#define QS_UNROLL
+#endif
 
 typedef void (*qs_colour_fn)(void *run, uint32_t c[3]);
 typedef void (*qs_advance_fn)(void *run);
@@ -274,6 +280,190 @@ QS_INLINE qs_fmt_only qs_span_raw_class(const qs_fb *fb)
         !(QS_CFG_FB_DITHER && fb->dither))
         return QS_ONLY_565;
     return QS_ONLY_ANY;
+}
+
+/* ---- the fused walker: edges, carried plane values and the span loop, inline -------------
+ * A plane-based kernel keeps its per-pixel state in a qs_prun: the values of up to
+ * QS_PRUN_MAX planes at the current pixel, their per-pixel steps and the kernel's constants k;
+ * its colour() reads the run, its advance() adds d to v. qs_tri_walk carries every plane's
+ * value down the left edge by adds - exact, planes being modulo 2^32: value(px + s, j + 1) =
+ * value(px, j) + dy + s dx - so a span starts without a multiply (unless clipped on the left),
+ * and the format, dither, depth test and write counter are chosen once per triangle, each
+ * combination its own loop with no call inside. Pixels equal qs_raster_walk + qs_span_emit. */
+#define QS_PRUN_MAX 6
+
+typedef struct {
+    uint32_t v[QS_PRUN_MAX]; /* plane values at the current pixel (the kernel's units) */
+    uint32_t d[QS_PRUN_MAX]; /* their per-pixel steps */
+    const void *k;           /* the kernel's constants */
+} qs_prun;
+
+QS_INLINE void qs_edge_get(qs_edge_dda *d, const qs_edge_dda *s)
+{
+    d->px = s->px, d->err = s->err, d->step_px = s->step_px, d->step_err = s->step_err, d->den = s->den;
+}
+
+/* Rows [ja, jb) between edges l and r (local copies: the pixel stores may alias memory, not
+ * registers). n planes pl (+ the depth plane when depth), constants of one instantiation. */
+QS_INLINE void qs_walk_rows(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
+                            qs_colour_fn colour, qs_advance_fn advance, qs_edge_dda *l, qs_edge_dda *r,
+                            int32_t ja, int32_t jb, bool depth, bool wcount, qs_format fmt, bool dither,
+                            bool raw)
+{
+    const qs_fb *fb = job->fb;
+    const int32_t cx0 = job->t->clip.x0, cx1 = job->t->clip.x1;
+    const uint32_t bpp = fmt == QS_FMT_RGB888 ? 3u : fmt == QS_FMT_GRAY8 ? 1u : 2u;
+    const int nz = n + (depth ? 1 : 0);
+    uint32_t lv[QS_PRUN_MAX + 1], lo[QS_PRUN_MAX + 1], hi[QS_PRUN_MAX + 1], dx[QS_PRUN_MAX + 1];
+    QS_UNROLL
+    for (int i = 0; i < nz; i++) {
+        const qs_plane *q = i < n ? &pl[i] : &job->depth;
+        lv[i] = qs_plane_at(q, l->px, ja); /* the value at the left edge's pixel */
+        dx[i] = q->dx;
+        lo[i] = q->dy + q->dx * (uint32_t)l->step_px; /* per row; hi when the edge wraps */
+        hi[i] = lo[i] + q->dx;
+    }
+    qs_edge_dda L, R;
+    qs_edge_get(&L, l), qs_edge_get(&R, r);
+    const size_t row0 = (size_t)(ja - fb->band_y0);
+    uint8_t *row = fb->pixels + row0 * fb->pitch_bytes;
+    uint16_t *zrow = depth ? job->zbuf + row0 * fb->width_px : 0;
+    uint8_t *wrow = 0;
+#if QS_CFG_SHADE_WRITE_COUNT
+    if (wcount) wrow = fb->write_count + row0 * fb->width_px;
+#endif
+    (void)wcount;
+    for (int32_t j = ja; j < jb; j++) {
+        int32_t x0 = L.px < cx0 ? cx0 : L.px, x1 = R.px > cx1 ? cx1 : R.px;
+        if (x0 < x1) {
+            qs_prun run;
+            run.k = k;
+            const uint32_t off = (uint32_t)(x0 - L.px); /* > 0 only where clipped on the left */
+            QS_UNROLL
+            for (int i = 0; i < n; i++) run.v[i] = lv[i], run.d[i] = dx[i];
+            qs_depth_run dr = {depth ? lv[n] : 0u, depth ? dx[n] : 0u, zrow};
+            if (off) {
+                QS_UNROLL
+                for (int i = 0; i < n; i++) run.v[i] += dx[i] * off;
+                if (depth) dr.d += dr.dd * off;
+            }
+            qs_span_loop(row + (size_t)x0 * bpp, x0, x1, (uint32_t)j, &run, colour, advance,
+                         depth ? &dr : 0, wrow, fmt, dither, raw, 1, raw && bpp == 2u ? 2 : 0);
+#if QS_CFG_SHADE_WRITE_COUNT
+            if (wcount && !depth) /* without depth test every pixel of the span is written */
+                for (int32_t x = x0; x < x1; x++)
+                    if (wrow[x] < 255u) wrow[x]++;
+#endif
+        }
+        const uint32_t *st = qs_edge_step(&L) ? hi : lo;
+        (void)qs_edge_step(&R);
+        QS_UNROLL
+        for (int i = 0; i < nz; i++) lv[i] += st[i];
+        row += fb->pitch_bytes;
+        if (depth) zrow += fb->width_px;
+#if QS_CFG_SHADE_WRITE_COUNT
+        if (wcount) wrow += fb->width_px;
+#endif
+    }
+    qs_edge_get(l, &L), qs_edge_get(r, &R); /* the long edge goes on below the middle row */
+}
+
+/* Both parts of the triangle through one instantiation. */
+QS_INLINE void qs_walk_parts(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
+                             qs_colour_fn colour, qs_advance_fn advance, qs_raster_edges *e, bool depth,
+                             bool wcount, qs_format fmt, bool dither, bool raw)
+{
+    for (int part = 0; part < 2; part++) {
+        const int32_t ja = part ? e->jm : e->j0, jb = part ? e->j1 : e->jm;
+        if (ja >= jb) continue;
+        qs_edge_dda *s = part ? &e->bot : &e->top;
+        qs_walk_rows(job, pl, n, k, colour, advance, e->long_left ? &e->lng : s, e->long_left ? s : &e->lng,
+                     ja, jb, depth, wcount, fmt, dither, raw);
+    }
+}
+
+/* The loop of one format for the depth test and write counter of job. */
+QS_INLINE void qs_walk_fmt(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
+                           qs_colour_fn colour, qs_advance_fn advance, qs_raster_edges *e, qs_format fmt,
+                           bool dither, bool raw)
+{
+#if QS_CFG_SHADE_WRITE_COUNT
+    if (job->fb->write_count) { /* test builds: the counter is its own loop */
+        if (QS_CFG_SHADE_ZBUF && job->zbuf) qs_walk_parts(job, pl, n, k, colour, advance, e, true, true, fmt, dither, raw);
+        else qs_walk_parts(job, pl, n, k, colour, advance, e, false, true, fmt, dither, raw);
+        return;
+    }
+#endif
+    if (QS_CFG_SHADE_ZBUF && job->zbuf) qs_walk_parts(job, pl, n, k, colour, advance, e, true, false, fmt, dither, raw);
+    else qs_walk_parts(job, pl, n, k, colour, advance, e, false, false, fmt, dither, raw);
+}
+
+/* The formats a qs_tri_walk call site instantiates loops for (a kernel written for some
+ * formats only, e.g. raw bytes, leaves the others' loops out of the link). */
+#define QS_WALK_888 1u       /* RGB888 */
+#define QS_WALK_565 2u       /* RGB565, both byte orders, no dither */
+#define QS_WALK_565_DITHER 4u /* RGB565 with the ordered dither */
+#define QS_WALK_GRAY 8u      /* GRAY8 */
+#define QS_WALK_ALL 15u
+
+/* The qs_walk_* class of fb (which of the masks above its format and dither fall in). */
+QS_INLINE unsigned qs_walk_class(const qs_fb *fb)
+{
+    switch (fb->format) {
+    case QS_FMT_RGB888: return QS_WALK_888;
+    case QS_FMT_RGB565_LE:
+    case QS_FMT_RGB565_BE: return QS_CFG_FB_DITHER && fb->dither ? QS_WALK_565_DITHER : QS_WALK_565;
+    case QS_FMT_GRAY8: return QS_WALK_GRAY;
+    default: return 0;
+    }
+}
+
+/* Draw job's triangle with a plane-based kernel: n (<= QS_PRUN_MAX) planes pl over the
+ * triangle, constants k, colour() and advance() over a qs_prun, for the formats of mask
+ * (constant; fb must be of one of them, else nothing is drawn). colour() gives biased Q8.8
+ * channels (qs_span_emit's), or, raw, the finished values of qs_store_px (bytes for RGB888,
+ * the pixel in c[0] for RGB565: raw needs a mask without dither and GRAY8). */
+QS_INLINE void qs_tri_walk_raw(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
+                               qs_colour_fn colour, qs_advance_fn advance, unsigned mask, bool raw)
+{
+    qs_raster_edges e;
+    qs_raster_edges_start(job->t, &e);
+    const qs_fb *fb = job->fb;
+    const bool dither = QS_CFG_FB_DITHER && fb->dither;
+    switch (fb->format) {
+#if QS_CFG_FB_RGB888
+    case QS_FMT_RGB888:
+        if (mask & QS_WALK_888) qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_RGB888, false, raw);
+        break;
+#endif
+#if QS_CFG_FB_RGB565
+    case QS_FMT_RGB565_LE:
+        if (dither && (mask & QS_WALK_565_DITHER) && !raw)
+            qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_RGB565_LE, true, false);
+        else if (!dither && (mask & QS_WALK_565))
+            qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_RGB565_LE, false, raw);
+        break;
+    case QS_FMT_RGB565_BE:
+        if (dither && (mask & QS_WALK_565_DITHER) && !raw)
+            qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_RGB565_BE, true, false);
+        else if (!dither && (mask & QS_WALK_565))
+            qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_RGB565_BE, false, raw);
+        break;
+#endif
+#if QS_CFG_FB_GRAY8
+    case QS_FMT_GRAY8:
+        if ((mask & QS_WALK_GRAY) && !raw) qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_GRAY8, false, false);
+        break;
+#endif
+    default: break;
+    }
+}
+
+/* qs_tri_walk_raw for every format, biased Q8.8 channels. */
+QS_INLINE void qs_tri_walk(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
+                           qs_colour_fn colour, qs_advance_fn advance)
+{
+    qs_tri_walk_raw(job, pl, n, k, colour, advance, QS_WALK_ALL, false);
 }
 
 /* Vertex value to the biased plane units: Q16.16 colour + bias so that V >> 8 is the biased,
