@@ -112,6 +112,24 @@ typedef struct {
     int32_t ref_x, ref_y;
 } qs_plane;
 
+/* What every plane of one triangle shares, set up once (qs_plane_basis_init): the sorted
+ * edges (negated when the triangle winds negatively, so every gradient comes out with the
+ * sign of a positive determinant), |det|, the reference pixel and its offset from v[0]. */
+typedef struct {
+    int64_t e1x, e1y, e2x, e2y; /* v1 - v0, v2 - v0 in sub-pixel units, |.| < 2^21 */
+    int64_t det;                /* |e1 x e2| > 0, < 2^42 */
+    int64_t ox, oy;             /* reference pixel centre - v0, |.| < 2^21 */
+    int32_t ref_x, ref_y;
+    uint8_t order[3];
+} qs_plane_basis;
+
+/* The basis of t (not empty). Cannot fail. */
+void qs_plane_basis_init(qs_plane_basis *b, const qs_raster_tri *t);
+
+/* The plane through val (as qs_plane_setup) on basis b: the same values as qs_plane_setup on
+ * b's triangle, without repeating the shared work. Cannot fail. */
+void qs_plane_fit(qs_plane *p, const qs_plane_basis *b, const int32_t val[3]);
+
 /* Fit the plane through the vertex values val[k] (for input vertex k of t's source, any int32
  * with |val[a] - val[b]| < 2^31), in the units of val. t must not be empty. Cannot fail. */
 void qs_plane_setup(qs_plane *p, const qs_raster_tri *t, const int32_t val[3]);

@@ -140,29 +140,56 @@ static uint32_t lin2_div_rn_mod32(int64_t a1, int64_t b1, int64_t a2, int64_t b2
 
 static int32_t clamp32(int32_t v, int32_t lo, int32_t hi) { return v < lo ? lo : v > hi ? hi : v; }
 
-void qs_plane_setup(qs_plane *p, const qs_raster_tri *t, const int32_t val[3])
+void qs_plane_basis_init(qs_plane_basis *b, const qs_raster_tri *t)
 {
     const qs_pt_q4 *v = t->v;
-    int64_t v0 = val[t->order[0]];
-    int64_t d1 = (int64_t)val[t->order[1]] - v0, d2 = (int64_t)val[t->order[2]] - v0;
     int64_t e1x = (int64_t)v[1].x_q4 - v[0].x_q4, e1y = (int64_t)v[1].y_q4 - v[0].y_q4;
     int64_t e2x = (int64_t)v[2].x_q4 - v[0].x_q4, e2y = (int64_t)v[2].y_q4 - v[0].y_q4;
-    int64_t det = e1x * e2y - e1y * e2x;
-    int64_t gx = d1 * e2y - d2 * e1y, gy = d2 * e1x - d1 * e2x;
-    if (det < 0) { det = -det; gx = -gx; gy = -gy; }
-
+    int64_t det = e1x * e2y - e1y * e2x; /* = t->det_q8 for the 28.4 triangles planes fit */
+    if (det < 0) det = -det, e1x = -e1x, e1y = -e1y, e2x = -e2x, e2y = -e2y;
+    b->e1x = e1x, b->e1y = e1y, b->e2x = e2x, b->e2y = e2y, b->det = det;
     /* reference pixel: the top vertex's pixel clamped into [0, 2048)^2. Not into the clip: the
      * values must not depend on the band, or banded frames would differ from full ones. Every
      * pixel of any viewport is then within 2047 px of it on each axis (the bound in raster.h). */
-    int32_t rx = clamp32(v[0].x_q4 >> QS_SUBPIXEL_BITS, 0, QS_FB_MAX_DIM - 1);
-    int32_t ry = clamp32(v[0].y_q4 >> QS_SUBPIXEL_BITS, 0, QS_FB_MAX_DIM - 1);
-    int64_t dx = (int64_t)rx * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2 - v[0].x_q4;
-    int64_t dy = (int64_t)ry * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2 - v[0].y_q4;
+    b->ref_x = clamp32(v[0].x_q4 >> QS_SUBPIXEL_BITS, 0, QS_FB_MAX_DIM - 1);
+    b->ref_y = clamp32(v[0].y_q4 >> QS_SUBPIXEL_BITS, 0, QS_FB_MAX_DIM - 1);
+    b->ox = (int64_t)b->ref_x * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2 - v[0].x_q4;
+    b->oy = (int64_t)b->ref_y * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2 - v[0].y_q4;
+    for (int k = 0; k < 3; k++) b->order[k] = t->order[k];
+}
 
-    p->ref_x = rx;
-    p->ref_y = ry;
-    p->v_ref = (uint32_t)v0 + lin2_div_rn_mod32(gx, dx, gy, dy, det);
+/* rn(n / d) modulo 2^32 for the common case (|n| < 2^62, d < 2^62). */
+static inline uint32_t div_rn_mod32(int64_t n, int64_t d)
+{
+    uint32_t q = udiv_rn_low32(abs64(n), (uint64_t)d);
+    return n < 0 ? 0u - q : q;
+}
+
+void qs_plane_fit(qs_plane *p, const qs_plane_basis *b, const int32_t val[3])
+{
+    int64_t v0 = val[b->order[0]];
+    int64_t d1 = (int64_t)val[b->order[1]] - v0, d2 = (int64_t)val[b->order[2]] - v0;
+    /* with the basis' signs the gradients of a positive determinant: |g| < 2^53 */
+    int64_t gx = d1 * b->e2y - d2 * b->e1y, gy = d2 * b->e1x - d1 * b->e2x;
+    p->ref_x = b->ref_x;
+    p->ref_y = b->ref_y;
+    const int64_t A = (int64_t)1 << 40;
+    if (gx > -A && gx < A && gy > -A && gy < A) {
+        /* every triangle within a 2048 px viewport: |g o| < 2^61, the sum < 2^62, 16 g < 2^44 */
+        p->v_ref = (uint32_t)v0 + div_rn_mod32(gx * b->ox + gy * b->oy, b->det);
+        p->dx = div_rn_mod32(gx * QS_SUBPIXEL_ONE, b->det);
+        p->dy = div_rn_mod32(gy * QS_SUBPIXEL_ONE, b->det);
+        return;
+    }
+    p->v_ref = (uint32_t)v0 + lin2_div_rn_mod32(gx, b->ox, gy, b->oy, b->det);
     /* per-pixel gradients: 16 * g < 2^57, one rounded division each */
-    p->dx = lin2_div_rn_mod32(gx, QS_SUBPIXEL_ONE, 0, 0, det);
-    p->dy = lin2_div_rn_mod32(gy, QS_SUBPIXEL_ONE, 0, 0, det);
+    p->dx = lin2_div_rn_mod32(gx, QS_SUBPIXEL_ONE, 0, 0, b->det);
+    p->dy = lin2_div_rn_mod32(gy, QS_SUBPIXEL_ONE, 0, 0, b->det);
+}
+
+void qs_plane_setup(qs_plane *p, const qs_raster_tri *t, const int32_t val[3])
+{
+    qs_plane_basis b;
+    qs_plane_basis_init(&b, t);
+    qs_plane_fit(p, &b, val);
 }

@@ -54,9 +54,10 @@ static qs_err draw(const qs_target *tg, qs_method m, const qs_light *light, cons
     job.t = &t;
     job.zbuf = tg->zbuf;
     job.opts = tg->opts ? tg->opts : &default_opts;
+    qs_plane_basis_init(&job.basis, &t);
     if (tg->zbuf) {
         int32_t d[3] = {(int32_t)v[0].depth_q8, (int32_t)v[1].depth_q8, (int32_t)v[2].depth_q8};
-        qs_plane_setup(&job.depth, &t, d);
+        qs_plane_fit(&job.depth, &job.basis, d);
     }
     uint32_t c[3][3];
     int32_t n[3][3]; /* the normals, for the methods that light (copied only for them) */

@@ -110,7 +110,7 @@ static void gfb_free(gfb *g)
     free(g->raw), free(g->wc), free(g->z);
 }
 
-/* qs_quad_draw of triangle p with samples s into g's band (shade.c's job, without depth) */
+/* qs_quad_draw of triangle p with samples s into g's band (draw.c's job, without depth) */
 static void draw_quad(gfb *g, const qs_pt_q4 p[3], const int32_t s[6][3])
 {
     static const qs_shade_opts opts;
@@ -121,6 +121,7 @@ static void draw_quad(gfb *g, const qs_pt_q4 p[3], const int32_t s[6][3])
     qs_tri_job job;
     memset(&job, 0, sizeof job);
     job.fb = &g->fb, job.t = &t, job.zbuf = NULL, job.opts = &opts;
+    qs_plane_basis_init(&job.basis, &t);
     qs_quad_draw(&job, s);
 }
 

@@ -38,7 +38,7 @@ void qs_incr_setup(qs_incr_st *g, const qs_tri_job *job, const uint32_t rgb_q16[
     for (int k = 0; k < 3; k++) {
         int32_t val[3];
         for (int i = 0; i < 3; i++) val[i] = (int32_t)(rgb_q16[i][k] + QS_PLANE_BIAS_Q16);
-        qs_plane_setup(&g->pl[k], job->t, val);
+        qs_plane_fit(&g->pl[k], &job->basis, val);
     }
 }
 

@@ -207,7 +207,7 @@ static bool leaf_make(hl_st *h, int k, const hl_point *a, const hl_point *b, con
             if (l >= ((int64_t)1 << 29) || l <= -((int64_t)1 << 29)) return false;
             val[v] = (int32_t)((int64_t)lit_q16[v][ch] + QS_PLANE_BIAS_Q16 + l);
         }
-        qs_plane_setup(&h->leaf[k].pl[ch], h->job->t, val);
+        qs_plane_fit(&h->leaf[k].pl[ch], &h->job->basis, val);
     }
     return true;
 }

@@ -14,6 +14,7 @@ typedef struct {
     const qs_fb *fb;
     const qs_raster_tri *t; /* set up, not empty */
     uint16_t *zbuf;         /* band z-buffer or NULL */
+    qs_plane_basis basis;   /* what every plane of the triangle shares (qs_plane_fit) */
     qs_plane depth;         /* depth in Q16.8 when zbuf */
     const qs_shade_opts *opts; /* never NULL (the defaults when the target has none) */
 } qs_tri_job;

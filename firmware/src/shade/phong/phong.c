@@ -31,7 +31,7 @@ void qs_shade_phong(const qs_tri_job *job, const qs_tri_in *in)
     p.job = job;
     p.light = in->light;
     p.mat = in->mat;
-    qs_phong_planes(p.pl, p.col, job->t, in->n_q29, in->rgb_q16, 0);
+    qs_phong_planes(p.pl, p.col, &job->basis, in->n_q29, in->rgb_q16, 0);
     qs_raster_walk(job->t, phong_span, &p);
 }
 #endif

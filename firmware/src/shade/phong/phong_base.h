@@ -14,9 +14,9 @@
 #include "../kernel/span.h"
 
 /* Planes pl (normal components, each vertex component scaled by 2^n_shift: n_shift < 0 shifts
- * right) and col (base colour) of triangle t; n_q29 any length, rgb_q16 <= 255 << 16. A left
+ * right) and col (base colour) on the triangle's basis b; n_q29 any length, rgb_q16 <= 255 << 16. A left
  * shift must keep every component inside int32 (the caller's bound). */
-void qs_phong_planes(qs_plane pl[3], qs_plane col[3], const qs_raster_tri *t, const int32_t n_q29[3][3],
+void qs_phong_planes(qs_plane pl[3], qs_plane col[3], const qs_plane_basis *b, const int32_t n_q29[3][3],
                      const uint32_t rgb_q16[3][3], int32_t n_shift);
 
 /* The running state of the exact kernel along a span. */

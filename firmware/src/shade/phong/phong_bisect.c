@@ -514,7 +514,7 @@ void qs_shade_phong_bisect(const qs_tri_job *job, const qs_tri_in *in)
     p.job = job;
     p.light = in->light;
     p.mat = in->mat;
-    qs_phong_planes(p.pl, p.col, job->t, in->n_q29, in->rgb_q16, 0);
+    qs_phong_planes(p.pl, p.col, &job->basis, in->n_q29, in->rgb_q16, 0);
     p.tol_q30 = job->opts->bisect_tol_q30;
     p.sqrtn_q16 = qs_isqrt64((uint64_t)in->mat->n << 32);
     if (in->mat->spec) { /* approximations: never culled, the default rule takes tmax = 1 */

@@ -370,7 +370,7 @@ void qs_shade_phong_pair(const qs_tri_job *job, const qs_tri_in *in)
     for (int i = 0; i < 3; i++)
         for (int k = 0; k < 3; k++) m |= uabs32(in->n_q29[i][k]);
     int32_t sh = m ? __builtin_clz(m) - 5 : 0; /* left shift; negative: right */
-    qs_phong_planes(p.pl, p.col, job->t, in->n_q29, in->rgb_q16, sh); /* |n| < 2^27: differences < 2^28 */
+    qs_phong_planes(p.pl, p.col, &job->basis, in->n_q29, in->rgb_q16, sh); /* |n| < 2^27: differences < 2^28 */
     uint32_t cmax = 0;
     for (int k = 0; k < 3; k++)
         for (int i = 0; i < 3; i++) cmax = in->rgb_q16[i][k] > cmax ? in->rgb_q16[i][k] : cmax;

@@ -268,7 +268,7 @@ void qs_shade_phong_segments(const qs_tri_job *job, const qs_tri_in *in)
     p.light = in->light;
     p.mat = in->mat;
     uint32_t cmax = 0;
-    qs_phong_planes(p.pl, p.col, job->t, in->n_q29, in->rgb_q16, 0);
+    qs_phong_planes(p.pl, p.col, &job->basis, in->n_q29, in->rgb_q16, 0);
     for (int k = 0; k < 3; k++)
         for (int i = 0; i < 3; i++) cmax = in->rgb_q16[i][k] > cmax ? in->rgb_q16[i][k] : cmax;
     uint32_t k = job->opts->segments_log2;

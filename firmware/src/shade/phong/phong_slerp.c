@@ -328,7 +328,7 @@ void qs_shade_phong_slerp(const qs_tri_job *job, const qs_tri_in *in)
     uint32_t r = job->opts->slerp_restart_px ? job->opts->slerp_restart_px : QS_SLERP_RESTART_DEFAULT;
     p.restart = (int32_t)(r > QS_SLERP_RESTART_MAX ? QS_SLERP_RESTART_MAX : r);
     p.emax_q20 = qs_slerp_emax_q20(in->mat);
-    qs_phong_planes(p.pl, p.col, job->t, in->n_q29, in->rgb_q16, 0);
+    qs_phong_planes(p.pl, p.col, &job->basis, in->n_q29, in->rgb_q16, 0);
     /* Cost rule (not accuracy: the piece rule keeps the bound): where the normal turns so fast
      * per px (w ~ |dN/dx| / |N|, from the planes and the vertex normals) that w^2 > E_max, short
      * pieces already fail the model bound (E ~ phi |rho - 1| / 4 with phi, rho - 1 ~ n w) and

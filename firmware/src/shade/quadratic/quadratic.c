@@ -231,9 +231,9 @@ void qs_quad_draw(const qs_tri_job *job, const int32_t s_q16[6][3])
     q.job = job;
     int32_t val[3];
     val[0] = 0, val[1] = QUAD_ONE_Q30, val[2] = 0;
-    qs_plane_setup(&q.pu, job->t, val);
+    qs_plane_fit(&q.pu, &job->basis, val);
     val[1] = 0, val[2] = QUAD_ONE_Q30;
-    qs_plane_setup(&q.pv, job->t, val);
+    qs_plane_fit(&q.pv, &job->basis, val);
     int32_t du = qs_u2s(q.pu.dx), dv = qs_u2s(q.pv.dx);
     if (du > QUAD_ONE_Q30 || du < -QUAD_ONE_Q30 || dv > QUAD_ONE_Q30 || dv < -QUAD_ONE_Q30)
         du = 0, dv = 0; /* a gradient above 1 per px: only 1 px spans, increments unused */
