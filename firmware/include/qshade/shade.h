@@ -118,6 +118,26 @@ qs_err qs_draw_tri_q16(const qs_fb *fb, qs_method m, const qs_pt_q4 p[3],
 qs_err qs_draw_vtx(const qs_target *tg, qs_method m, const qs_light *light, const qs_material *mat,
                    const qs_vtx v[3]);
 
+/* Many qs_draw_vtx calls into one target with one method and lighting, their common checks
+ * made once (the scene pipeline draws a band's triangles through one). */
+typedef struct {
+    const qs_target *tg;
+    qs_method m;
+    const qs_light *light;
+    const qs_material *mat;
+    bool lights; /* m lights from normals: qs_vtx carries base colours and normals */
+} qs_draw_batch;
+
+/* Check tg, m, light and mat once, as qs_draw_vtx does; errors as qs_draw_vtx's. */
+qs_err qs_draw_batch_begin(qs_draw_batch *b, const qs_target *tg, qs_method m, const qs_light *light,
+                           const qs_material *mat);
+
+/* qs_draw_vtx with b's target, method and lighting for v that the caller has proved in range
+ * (coordinates within +-QS_COORD_MAX_Q4, colours <= 255 << 16, depths < 2^24 with a
+ * z-buffer; n_q29 read only when b->lights): nothing rechecked. true when qs_draw_vtx would
+ * return QS_OK (also for a zero-area triangle or one outside the band: nothing drawn). */
+bool qs_draw_batch_vtx(const qs_draw_batch *b, const qs_vtx v[3]);
+
 /* Draw a lit triangle: Gouraud-family methods light each vertex, Phong-family methods light
  * each pixel, flat lights the normalized mean normal, gouraud-highlight and adaptive as in
  * qs_draw_vtx (base colour mat->rgb). Errors as qs_draw_tri. */

@@ -145,7 +145,7 @@ void qs_plane_basis_init(qs_plane_basis *b, const qs_raster_tri *t)
     const qs_pt_q4 *v = t->v;
     int64_t e1x = (int64_t)v[1].x_q4 - v[0].x_q4, e1y = (int64_t)v[1].y_q4 - v[0].y_q4;
     int64_t e2x = (int64_t)v[2].x_q4 - v[0].x_q4, e2y = (int64_t)v[2].y_q4 - v[0].y_q4;
-    int64_t det = e1x * e2y - e1y * e2x; /* = t->det_q8 for the 28.4 triangles planes fit */
+    int64_t det = t->det_q8; /* e1 x e2: the raster's own (planes fit 28.4 triangles only) */
     if (det < 0) det = -det, e1x = -e1x, e1y = -e1y, e2x = -e2x, e2y = -e2y;
     b->e1x = e1x, b->e1y = e1y, b->e2x = e2x, b->e2y = e2y, b->det = det;
     /* reference pixel: the top vertex's pixel clamped into [0, 2048)^2. Not into the clip: the

@@ -370,12 +370,13 @@ static int clip_poly(const qs_camera *cam, uint32_t mask, scene_vtx poly[QS_CLIP
 
 /* ---- triangles --------------------------------------------------------------------------- */
 
-static void to_vtx(const scene_vtx *s, qs_vtx *d)
+static inline void to_vtx(const scene_vtx *s, qs_vtx *d, bool normals)
 {
     d->p.x_q4 = s->x_q4;
     d->p.y_q4 = s->y_q4;
     d->depth_q8 = s->depth_q8;
-    for (int k = 0; k < 3; k++) d->rgb_q16[k] = (uint32_t)s->rgb_q8[k] << 8, d->n_q29[k] = s->n_q29[k];
+    for (int k = 0; k < 3; k++) d->rgb_q16[k] = (uint32_t)s->rgb_q8[k] << 8;
+    for (int k = 0; k < 3; k++) d->n_q29[k] = normals ? s->n_q29[k] : 0;
 }
 
 /* flat: lighting of the normalized mean of the normalized vertex normals, with the mean base
@@ -410,7 +411,7 @@ static inline __attribute__((always_inline)) bool misses_band(const band_rows *b
 
 /* One triangle of projected vertices that has a row in the band (misses_band false): winding
  * and cull, then the draw. */
-static void draw_one(const qs_target *tg, const qs_scene_params *sp, const scene_vtx *a,
+static void draw_one(const qs_draw_batch *bt, const qs_scene_params *sp, const scene_vtx *a,
                      const scene_vtx *b, const scene_vtx *c, qs_scene_stats *st)
 {
     int64_t det = det_of(a, b, c);
@@ -420,14 +421,17 @@ static void draw_one(const qs_target *tg, const qs_scene_params *sp, const scene
         return;
     }
     qs_vtx v[3];
-    to_vtx(a, &v[0]), to_vtx(b, &v[1]), to_vtx(c, &v[2]);
+    const bool base = qs_method_takes_base(sp->method); /* normals read only then */
+    to_vtx(a, &v[0], base), to_vtx(b, &v[1], base), to_vtx(c, &v[2], base);
     qs_method_tri_colour(sp->method, sp->light, sp->mat, v); /* a method's per-triangle colour */
-    if (qs_draw_vtx(tg, sp->method, sp->light, sp->mat, v) == QS_OK) st->tris_drawn++;
+    /* the vertex pass proved every value in range (coordinates inside the guard band, colours
+     * from the lighting, depth from the projection): nothing rechecked */
+    if (qs_draw_batch_vtx(bt, v)) st->tris_drawn++;
 }
 
 /* A triangle crossing a clip plane: clipped into a fan, each piece band-tested and drawn. Out
  * of line: its polygons (2 x 9 vertices) stay off the per-triangle loop's stack frame. */
-static __attribute__((noinline)) void draw_clipped(const qs_target *tg, const qs_scene_params *sp,
+static __attribute__((noinline)) void draw_clipped(const qs_draw_batch *bt, const qs_scene_params *sp,
                                                   const band_rows *bd, const scene_vtx *a,
                                                   const scene_vtx *b, const scene_vtx *c,
                                                   uint32_t any, qs_scene_stats *st)
@@ -438,7 +442,7 @@ static __attribute__((noinline)) void draw_clipped(const qs_target *tg, const qs
     int n = clip_poly(sp->cam, any, poly, 3);
     for (int i = 1; i + 1 < n; i++) {
         if (misses_band(bd, &poly[0], &poly[i], &poly[i + 1])) st->tris_outside++;
-        else draw_one(tg, sp, &poly[0], &poly[i], &poly[i + 1], st);
+        else draw_one(bt, sp, &poly[0], &poly[i], &poly[i + 1], st);
     }
 }
 
@@ -453,6 +457,10 @@ qs_err qs_scene_draw(const qs_target *tg, const qs_scene_params *sp, const qs_me
     if (!tg || !tg->fb || !tg->fb->pixels) return QS_EINVAL;
     if (tg->fb->width_px != sp->cam->width_px || tg->fb->height_px != sp->cam->height_px)
         return QS_EINVAL;
+    qs_draw_batch batch;
+    e = qs_draw_batch_begin(&batch, tg, sp->method, sp->light, sp->mat);
+    if (e != QS_OK) return e;
+    const qs_draw_batch *bt = &batch;
     qs_scene_stats local;
     local.tris_in = local.tris_culled = local.tris_clipped = local.tris_outside = local.tris_drawn = 0;
     qs_scene_stats *st = stats ? stats : &local;
@@ -480,14 +488,14 @@ qs_err qs_scene_draw(const qs_target *tg, const qs_scene_params *sp, const qs_me
         uint32_t any = a->out | b->out | c->out;
         if (!any) {
             if (misses_band(&bd, a, b, c)) n_out++;
-            else draw_one(tg, sp, a, b, c, st);
+            else draw_one(bt, sp, a, b, c, st);
             continue;
         }
         if (a->out & b->out & c->out) { /* all outside one plane */
             n_out++;
             continue;
         }
-        draw_clipped(tg, sp, &bd, a, b, c, any, st);
+        draw_clipped(bt, sp, &bd, a, b, c, any, st);
     }
     st->tris_in += n_in;
     st->tris_outside += n_out;

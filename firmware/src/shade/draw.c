@@ -19,31 +19,37 @@ static const qs_shade_opts default_opts; /* every field 0: the defaults */
 
 #define QS_DEPTH_Q8_LIMIT (1u << 24)
 
-/* Validate, set up the raster and hand v to the method; lit: the colours are final (a
- * qs_draw_tri colour triangle), so the lighting methods shade them as gouraud-incr. */
-static qs_err draw(const qs_target *tg, qs_method m, const qs_light *light, const qs_material *mat,
-                   const qs_vtx v[3], bool lit)
+/* The checks of a draw that do not depend on the vertices; *lights: m lights from normals. */
+static qs_err check_draw(const qs_target *tg, qs_method m, const qs_light *light, const qs_material *mat,
+                         bool lit, bool *lights)
 {
-    if (!tg || !v) return QS_EINVAL;
+    if (!tg) return QS_EINVAL;
     const qs_fb *fb = tg->fb;
     if (!fb || !fb->pixels || qs_fb_bytes_per_px(fb->format) == 0) return QS_EINVAL;
     if ((unsigned)m >= QS_METHOD_COUNT) return QS_EINVAL;
     if (!qs_method_in(QS_METHODS_ON, m)) return QS_ENOTSUP;
     /* a constant false where no method compiled in lights from normals */
-    const bool lights = qs_method_in(QS_METHODS_ON & QS_METHODS_NORMALS, m);
-    bool normals = lights && !lit;
-    if (normals && (!light || !mat)) return QS_EINVAL;
+    *lights = qs_method_in(QS_METHODS_ON & QS_METHODS_NORMALS, m);
+    if (*lights && !lit && (!light || !mat)) return QS_EINVAL;
 #if !QS_CFG_SHADE_ZBUF
     if (tg->zbuf) return QS_ENOTSUP;
 #endif
+    return QS_OK;
+}
+
+/* Set up the raster once and hand v (in range) to the method: lights with normals, or the
+ * colours lit (a qs_draw_tri colour triangle: the lighting methods shade them as
+ * gouraud-incr). Inline into both callers: the batch path keeps no copy of what it skips. */
+static inline __attribute__((always_inline)) qs_err draw_in_range(const qs_target *tg, qs_method m,
+                                                                  const qs_light *light,
+                                                                  const qs_material *mat,
+                                                                  const qs_vtx v[3], bool lights,
+                                                                  bool lit)
+{
+    const qs_fb *fb = tg->fb;
+    const bool normals = lights && !lit;
     qs_pt_q4 p[3];
-    for (int i = 0; i < 3; i++) {
-        p[i].x_q4 = v[i].p.x_q4;
-        p[i].y_q4 = v[i].p.y_q4;
-        if (tg->zbuf && v[i].depth_q8 >= QS_DEPTH_Q8_LIMIT) return QS_ERANGE;
-        for (int k = 0; k < 3; k++)
-            if (v[i].rgb_q16[k] > (255u << 16)) return QS_ERANGE;
-    }
+    for (int i = 0; i < 3; i++) p[i].x_q4 = v[i].p.x_q4, p[i].y_q4 = v[i].p.y_q4;
     qs_raster_tri t;
     qs_rect clip = {0, fb->band_y0, fb->width_px, (int32_t)fb->band_y0 + fb->band_rows};
     qs_err e = qs_raster_setup(&t, p, &clip);
@@ -78,6 +84,38 @@ static qs_err draw(const qs_target *tg, qs_method m, const qs_light *light, cons
                     (const uint32_t(*)[3])c};
     entry(&job, &in);
     return QS_OK;
+}
+
+/* Validate, then draw_in_range. */
+static qs_err draw(const qs_target *tg, qs_method m, const qs_light *light, const qs_material *mat,
+                   const qs_vtx v[3], bool lit)
+{
+    bool lights;
+    qs_err e = check_draw(tg, m, light, mat, lit, &lights);
+    if (e != QS_OK) return e;
+    if (!v) return QS_EINVAL;
+    for (int i = 0; i < 3; i++) {
+        if (tg->zbuf && v[i].depth_q8 >= QS_DEPTH_Q8_LIMIT) return QS_ERANGE;
+        for (int k = 0; k < 3; k++)
+            if (v[i].rgb_q16[k] > (255u << 16)) return QS_ERANGE;
+    }
+    return draw_in_range(tg, m, light, mat, v, lights, lit);
+}
+
+qs_err qs_draw_batch_begin(qs_draw_batch *b, const qs_target *tg, qs_method m, const qs_light *light,
+                           const qs_material *mat)
+{
+    if (!b) return QS_EINVAL;
+    bool lights;
+    qs_err e = check_draw(tg, m, light, mat, false, &lights);
+    if (e != QS_OK) return e;
+    b->tg = tg, b->m = m, b->light = light, b->mat = mat, b->lights = lights;
+    return QS_OK;
+}
+
+bool qs_draw_batch_vtx(const qs_draw_batch *b, const qs_vtx v[3])
+{
+    return draw_in_range(b->tg, b->m, b->light, b->mat, v, b->lights, false) == QS_OK;
 }
 
 qs_err qs_draw_vtx(const qs_target *tg, qs_method m, const qs_light *light, const qs_material *mat,
