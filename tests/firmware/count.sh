@@ -3,13 +3,15 @@
 #   count.sh OUT_DIR PLUGIN.so  NAME:ELF:QEMU_SYSTEM:MACHINE ...
 # For each target: runs the count image (image_count.c) with the plugin watching its marker
 # functions, the rasterizer's calls of its span callback (spans drawn) and the entries of
-# qs_draw_vtx (triangles rasterized, per band), pairs the image's notes with the plugin's counts line by line, and
+# qs_raster_setup (triangles rasterized, per band), pairs the image's notes with the plugin's counts line by line, and
 # prints per method (sphere-bench frame 0, RGB565, z-buffer):
 #   prepare /vtx   vertex pass (transform, project, light) per mesh vertex (1089)
 #   clear /px      colour + depth clear per frame pixel
 #   a, b           least-squares fit of the draw count over six sizes 160x120 .. 640x480 (15
 #                  bands each): draw = a * px + b * spans + c: a per shaded pixel, b per span
-#                  (a triangle's row), fit err its largest relative residual
+#                  (a triangle's row), fit err its largest relative residual; spans are the
+#                  rasterizer's callback calls, so for a method on the fused walker (no call
+#                  per span) the fit is draw = a * px + c and b is shown as -
 #   v /tri /band   fit over 1, 5, 15, 30, 60 bands at 320x240: draw = d0 + d1 * bands; d1 /
 #                  1984 = the cost of visiting a triangle in one more band (band rejection)
 #   t /tri         one band at 320x240: (draw - a px - b spans) / triangles drawn: per drawn
@@ -36,7 +38,8 @@ for spec in "$@"; do
     *) nm=arm-none-eabi-nm objdump=arm-none-eabi-objdump extra=() ;;
   esac
   addr() { "$nm" "$elf" | awk -v s="$1" '$3 == s && !f { print "0x" $1; f = 1 }'; } # no early exit: nm would get SIGPIPE (pipefail)
-  begin=$(addr fwt_mark_begin) end=$(addr fwt_mark_end) vtx=$(addr qs_draw_vtx)
+  # triangles: the raster setups (every draw call and batch draw sets one up per band)
+  begin=$(addr fwt_mark_begin) end=$(addr fwt_mark_end) vtx=$(addr qs_raster_setup)
   [ -n "$begin" ] && [ -n "$end" ] && [ -n "$vtx" ] || { echo "count: markers missing in $elf"; exit 1; }
   # spans: qs_raster_walk calls its callback once per span (raster.h): count the indirect
   # calls in the walker (qs_raster_walk and its static helpers), whatever the method
@@ -93,6 +96,11 @@ for spec in "$@"; do
           k = order[i]; v[1] = px[k]; v[2] = spans[k]; v[3] = 1
           for (r = 1; r <= 3; r++) { b[r] += v[r] * drw[k]; for (c = 1; c <= 3; c++) A[r,c] += v[r] * v[c] }
         }
+        # methods on the fused walker (span.h qs_tri_walk) make no call per span: there the
+        # per-span cost is folded into a (draw = a px + c), b shown as -
+        ns = 0
+        for (i = 1; i <= nk; i++) { split(order[i], q, " "); if (q[1] == m && !index(q[2], "b")) ns += spans[order[i]] }
+        if (ns == 0) { A[2,2] = 1; A[1,2] = A[2,1] = A[2,3] = A[3,2] = 0; b[2] = 0 }
         solve3(A, b, x)
         for (i = 1; i <= nk; i++) {
           split(order[i], q, " "); if (q[1] != m || index(q[2], "b")) continue
@@ -111,8 +119,9 @@ for spec in "$@"; do
         t = (drw[k1] - x[1] * px[k1] - x[2] * spans[k1]) / tri[k1]
         k = m " 320x240"
         tot = prep[k] + clr[k] + drw[k]; tot1 = prep[k1] + clr[k1] + drw[k1]
-        line = sprintf("| %s | %s | %.0f | %.2f | %.1f | %.1f | %.0f | %.0f | %.2f%% | %d | %.0f | %.1f | %d | %.0f | %.1f |", \
-          name, m, prep[k] / 1089, clr[k] / 76800, x[1], x[2], t, d1 / 1984, 100 * maxres, \
+        bs = ns == 0 ? "-" : sprintf("%.1f", x[2])
+        line = sprintf("| %s | %s | %.0f | %.2f | %.1f | %s | %.0f | %.0f | %.2f%% | %d | %.0f | %.1f | %d | %.0f | %.1f |", \
+          name, m, prep[k] / 1089, clr[k] / 76800, x[1], bs, t, d1 / 1984, 100 * maxres, \
           tot, tot / px[k], tot / 168000, tot1, tot1 / px[k1], tot1 / 168000)
         print line; print line >> table; fflush()
         for (i = 1; i <= nk; i++) {
