@@ -47,7 +47,7 @@ TEST_INC := -Ifirmware/src -Itests/unit
 TEST_HDR := $(shell find tests/unit -name '*.h')
 TEST_BIN := $(patsubst tests/unit/%.c,$(B)/san/tests/%,$(TEST_SRC))
 
-.PHONY: all deps test unit-tests demo check-freestanding clean bench-foundation fuzz check-layering
+.PHONY: all deps test unit-tests demo check-freestanding clean bench-foundation fuzz check-layering check-registry
 all: $(B)/libqshade.a $(B)/libqshade_sim.a $(TOOLS)
 
 # ---- dependencies --------------------------------------------------------------------
@@ -102,7 +102,7 @@ unit-tests: $(TEST_BIN) $(B)/san/qshade-sim
 	done; exit $$fail
 
 test: deps
-	@$(MAKE) --no-print-directory check-layering
+	@$(MAKE) --no-print-directory check-layering check-registry
 	@$(MAKE) --no-print-directory -j$(JOBS) $(TEST_BIN) $(B)/san/qshade-sim $(TOOLS)
 	@$(MAKE) --no-print-directory unit-tests
 	@QS_SIM=$(B)/san/qshade-sim bash tests/cli/run.sh
@@ -120,11 +120,16 @@ test: deps
 
 # ---- structure ---------------------------------------------------------------------------
 # the firmware's module order (tests/layering/modules.txt): no upward include, no include
-# circle; the check is shown to fail on planted faults
-.PHONY: check-layering
+# circle; the one method list (qshade/methods.def) against its config defaults, entries, the
+# README, the bench report, the protocol's METHOD codes and the docs. Each check is shown to
+# fail on planted faults.
+.PHONY: check-layering check-registry
 check-layering:
 	@bash tests/layering/check.sh
 	@bash tests/layering/plant_test.sh
+check-registry:
+	@bash tests/registry/check.sh
+	@bash tests/registry/plant_test.sh
 
 # ---- freestanding proof ------------------------------------------------------------------
 check-freestanding: deps

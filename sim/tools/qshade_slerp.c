@@ -8,7 +8,7 @@
  *         q14-2cos  16-bit state Q1.14, coefficient 2 cos(theta) Q2.14, 32-bit products
  *         q22-2cos  24-bit state Q1.22 (in int32), coefficient Q2.22, 64-bit products
  *         q30-2cos  32-bit state Q1.30, coefficient 2 cos(theta) Q2.30, 64-bit products
- *         fw        the firmware kernel (phong_slerp.h): Q3.61 difference form, d normalized
+ *         fw        the firmware kernel (qshade/introspect.h): Q3.61 difference form, d normalized
  *       The first three start from x(0), x(1) rounded from double (their best case); fw from
  *       qs_slerp_start on the Q30 ends. Also checks the model bound E of qs_slerp_piece_ok
  *       against dense double sampling. --dat writes "theta L err..." rows for gnuplot.

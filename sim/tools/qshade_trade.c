@@ -13,7 +13,7 @@
  *   qshade-trade autocost --method M --format F
  *       auto's cost probe: probe_small / probe_big (callgrind toggles), pixel counts printed
  *   qshade-trade autotable --costs FILE --out auto_table.h [--samples N]
- *       measure every method's error on random triangles, bin it (auto.h), write the table
+ *       measure every method's error on random triangles, bin it (qshade/introspect.h), write the table
  *   qshade-trade report --dir DIR --docs FILE --plots DIR [--arm FILE] [--mem FILE] [--quick]
  *       docs/tradeoffs.md and its plots (gnuplot) from the files above
  * Progress goes to stderr ("scene, method, percent"). */
@@ -1079,7 +1079,7 @@ static const char *const auto_doc =
     "(Q24.8, 256 = 1/255; 0 = the default 2/255) through `qs_target.opts`, or `qs_exec.opts` for scripts and CAN "
     "commands. Per triangle auto draws with the cheapest compiled-in method whose error bound for this triangle "
     "stays under E (`firmware/src/shade/auto/auto.c`):\n\n"
-    "1. **Features** (`auto.h`): the unit vertex normals; their spread s = 1 - min u_i.u_j; the vertex lighting "
+    "1. **Features** (`qshade/introspect.h`): the unit vertex normals; their spread s = 1 - min u_i.u_j; the vertex lighting "
     "(diffuse factor and specular term, also used by the Gouraud choices, which light the vertices themselves); the "
     "largest specular factor over the triangle p = peak^n with the peak search of adaptive / gouraud-highlight "
     "(`peak.c`: 1 when H lies in the cone of the normals, else the largest of the vertices and the edge maxima t*); "
@@ -1107,7 +1107,7 @@ static const char *const auto_doc =
     "1/2 (the output rounding, which the combined render adds once), in 1/16 step, made monotone over the bins "
     "(a measured bin takes the max of the measured bins below it, an unmeasured one the min of the measured ones "
     "above it, else it is never chosen). Bounds are measured maxima, not proofs: the unit test "
-    "(`tests/unit/test_auto.c`) asserts the budget E = 1, 2, 4, 8 on every pixel of sphere-bench frames 0 and 100 "
+    "(`tests/unit/shade/test_auto.c`) asserts the budget E = 1, 2, 4, 8 on every pixel of sphere-bench frames 0 and 100 "
     "(each triangle alone), the three 2-D scenes at n = 1, 32, 1000 and 300 other random triangles, with the 1/4 "
     "step margin of auto's rule as the only slack. Memory: 1 + 48 + 216 bytes of table per candidate method "
     "(about 4 KB with every method).\n\n"

@@ -1,6 +1,6 @@
 /* tests/unit/shade/test_phong_slerp.c - phong-slerp (P4, docs/phong/slerp.md).
  *
- * What is asserted, each bound of firmware/src/shade/phong_slerp.{h,c} at its limit:
+ * What is asserted, each bound of firmware/src/shade/phong/phong_slerp.c and qshade/introspect.h at its limit:
  *   kernel   N.L, N.H along a piece within 1e-8 + 1.5e-9 L of the double slerp of the same
  *            ends, for theta from 1e-4 rad to the cap pi/8 and L up to 2048 px (phi <= pi/2);
  *            the state bounds |x| <= 1 + 2^-20, |D| < 0.4 at the cap with an amplitude-1
@@ -122,7 +122,7 @@ static void test_kernel_error_vs_span(void **state)
                 qs_light lt;
                 light_lh(&lt, l, h);
                 double e = run_piece(a, u, th, len, &lt, NULL, NULL);
-                double bound = 1e-8 + 1.5e-9 * len; /* stated in phong_slerp.h (measured 1.1e-9 L) */
+                double bound = 1e-8 + 1.5e-9 * len; /* stated in qshade/introspect.h (measured 1.1e-9 L) */
                 if (e > bound) fail_msg("theta %g L %d: error %.3g > %.3g", th, len, e, bound);
                 worst_ratio = fmax(worst_ratio, e / bound);
                 pieces++;
