@@ -132,6 +132,12 @@ $(FWT)/qshade-fwt-host: $(FWT_DIR)/host_main.c $(FWT_DIR)/fwt.c $(FWT_DIR)/sb_me
 	@mkdir -p $(dir $@)
 	$(CC) $(HOST_CFLAGS) $(SIM_CFLAGS_EXTRA) $(FWT_IMG_INC) -o $@ $(FWT_DIR)/host_main.c $(FWT_DIR)/fwt.c \
 	  $(FWT_DIR)/sb_mesh.c $(B)/libqshade_sim.a $(B)/libqshade.a $(SIM_LIBS)
+# the same host program with the smallest span loops (QS_CFG_SHADE_FUSED_LOOPS 0: format and
+# depth test chosen per pixel): its checksums must equal the default build's
+$(FWT)/qshade-fwt-host-small: $(FWT_DIR)/host_main.c $(FWT_DIR)/fwt.c $(FWT_DIR)/sb_mesh.c $(FWT_HDRS) $(FW_SRC) $(B)/libqshade_sim.a
+	@mkdir -p $(dir $@)
+	$(CC) $(HOST_CFLAGS) -DQS_CFG_SHADE_FUSED_LOOPS=0 $(SIM_CFLAGS_EXTRA) $(FWT_IMG_INC) -o $@ $(FWT_DIR)/host_main.c \
+	  $(FWT_DIR)/fwt.c $(FWT_DIR)/sb_mesh.c $(FW_SRC) $(B)/libqshade_sim.a $(SIM_LIBS)
 $(FWT)/qshade-count.so: $(FWT_DIR)/count_plugin.c
 	@mkdir -p $(dir $@)
 	$(CC) -std=c11 -O2 -Wall -Wextra -fPIC -shared -o $@ $<
@@ -145,7 +151,8 @@ FWT_FAULT_IMAGES := $(foreach c,m0plus m3 rv32,$(FWT)/$(c)/fault.elf)
 FWT_SIZE_IMAGES := $(foreach c,$(FWT_CPUS),$(foreach p,$(FWT_PROFILES),$(foreach k,3d 2d,$(FWT)/$(c)/size-$(p)-$(k).elf)))
 
 .PHONY: firmware firmware-test size count-arm fwt-images fwt-size-images
-fwt-images: $(FWT_TEST_IMAGES) $(FWT_COUNT_IMAGES) $(FWT_FAULT_IMAGES) $(FWT)/qshade-fwt-host $(FWT)/qshade-count.so
+fwt-images: $(FWT_TEST_IMAGES) $(FWT_COUNT_IMAGES) $(FWT_FAULT_IMAGES) $(FWT)/qshade-fwt-host $(FWT)/qshade-fwt-host-small \
+            $(FWT)/qshade-count.so
 fwt-size-images: $(FWT_SIZE_IMAGES) $(FWT)/stm32f411/test.elf
 firmware: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) fwt-images
@@ -167,6 +174,9 @@ FWT_RUNS := m0plus:$(FWT)/m0plus/test.elf:qemu-system-arm:mps2-an385:full \
 firmware-test: firmware
 	@bash $(FWT_DIR)/check_images.sh $(FWT_TEST_IMAGES) $(FWT_COUNT_IMAGES) \
 	  $(foreach c,$(FWT_CPUS),$(FWT)/$(c)/lib-all-O2/libqshade.a) $(FWT_HAL_LIBS)
+	@cmp -s <($(FWT)/qshade-fwt-host) <($(FWT)/qshade-fwt-host-small) \
+	  && echo "firmware-test: ok   host with QS_CFG_SHADE_FUSED_LOOPS 0: every checksum equal" \
+	  || { echo "firmware-test: FAILED: QS_CFG_SHADE_FUSED_LOOPS 0 changes checksums"; exit 1; }
 	@bash $(FWT_DIR)/run.sh $(FWT) $(FWT)/qshade-fwt-host $(FWT_RUNS)
 
 size: deps

@@ -110,6 +110,13 @@
 #ifndef QS_CFG_SHADE_QUADRATIC_PHONG_BELOW_PX2
 #define QS_CFG_SHADE_QUADRATIC_PHONG_BELOW_PX2 4
 #endif
+/* The fused walker's loops (plane-based methods: flat, gouraud-incr, phong): 1 = a loop per
+ * format and depth test, each with no branch on either (fastest; about 0.5 KB of flash per
+ * format a method draws), 0 = one loop for every format and depth test, both chosen per
+ * pixel (smallest); 0 or 1 */
+#ifndef QS_CFG_SHADE_FUSED_LOOPS
+#define QS_CFG_SHADE_FUSED_LOOPS 1
+#endif
 /* 16-bit z-buffer support in the span loops (qs_target.zbuf); 0 or 1 */
 #ifndef QS_CFG_SHADE_ZBUF
 #define QS_CFG_SHADE_ZBUF 1
@@ -210,6 +217,7 @@
 #error "qshade config: a QS_CFG_METHOD_* switch must be 0 or 1"
 #endif
 #if QS_CFG_BOOL_BAD_(QS_CFG_SHADE_ADAPTIVE_HIGHLIGHT) || QS_CFG_BOOL_BAD_(QS_CFG_SHADE_ZBUF) ||     \
+    QS_CFG_BOOL_BAD_(QS_CFG_SHADE_FUSED_LOOPS) ||                                                  \
     QS_CFG_BOOL_BAD_(QS_CFG_SHADE_WRITE_COUNT) || QS_CFG_BOOL_BAD_(QS_CFG_FB_RGB888) ||              \
     QS_CFG_BOOL_BAD_(QS_CFG_FB_RGB565) || QS_CFG_BOOL_BAD_(QS_CFG_FB_GRAY8) ||                       \
     QS_CFG_BOOL_BAD_(QS_CFG_FB_DITHER) || QS_CFG_BOOL_BAD_(QS_CFG_RASTER_PLANE_DIVLU) ||             \

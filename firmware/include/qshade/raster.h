@@ -116,9 +116,9 @@ typedef struct {
  * edges (negated when the triangle winds negatively, so every gradient comes out with the
  * sign of a positive determinant), |det|, the reference pixel and its offset from v[0]. */
 typedef struct {
-    int64_t e1x, e1y, e2x, e2y; /* v1 - v0, v2 - v0 in sub-pixel units, |.| < 2^21 */
-    int64_t det;                /* |e1 x e2| > 0, < 2^42 */
-    int64_t ox, oy;             /* reference pixel centre - v0, |.| < 2^21 */
+    int32_t e1x, e1y, e2x, e2y; /* v1 - v0, v2 - v0 in sub-pixel units, |.| < 2^20 */
+    int64_t det;                /* |e1 x e2| > 0, < 2^41 */
+    int32_t ox, oy;             /* reference pixel centre - v0, |.| < 2^20 */
     int32_t ref_x, ref_y;
     uint8_t order[3];
 } qs_plane_basis;

@@ -64,7 +64,7 @@ typedef uint32_t __attribute__((may_alias)) qs_word_alias;
 static QS_NO_LIBC_IDIOMS void fill_pattern(uint8_t *p, size_t n, const uint8_t *pat, uint32_t plen)
 {
     size_t i = 0;
-    if (plen == 3 && pat[0] == pat[1] && pat[1] == pat[2]) plen = 1; /* grey, black: period 1 */
+    if (QS_CFG_FB_RGB888 && plen == 3 && pat[0] == pat[1] && pat[1] == pat[2]) plen = 1; /* grey: period 1 */
     if (((uintptr_t)p & 3u) == 0 && n >= 12) {
         uint8_t b[12];
         for (uint32_t k = 0; k < 12; k++) b[k] = pat[k % plen];

@@ -143,9 +143,10 @@ static int32_t clamp32(int32_t v, int32_t lo, int32_t hi) { return v < lo ? lo :
 void qs_plane_basis_init(qs_plane_basis *b, const qs_raster_tri *t)
 {
     const qs_pt_q4 *v = t->v;
-    int64_t e1x = (int64_t)v[1].x_q4 - v[0].x_q4, e1y = (int64_t)v[1].y_q4 - v[0].y_q4;
-    int64_t e2x = (int64_t)v[2].x_q4 - v[0].x_q4, e2y = (int64_t)v[2].y_q4 - v[0].y_q4;
-    int64_t det = t->det_q8; /* e1 x e2: the raster's own (planes fit 28.4 triangles only) */
+    /* |coordinates| <= 2^19 (28.4 triangles: planes fit no finer ones): differences < 2^20 */
+    int32_t e1x = v[1].x_q4 - v[0].x_q4, e1y = v[1].y_q4 - v[0].y_q4;
+    int32_t e2x = v[2].x_q4 - v[0].x_q4, e2y = v[2].y_q4 - v[0].y_q4;
+    int64_t det = t->det_q8; /* e1 x e2: the raster's own */
     if (det < 0) det = -det, e1x = -e1x, e1y = -e1y, e2x = -e2x, e2y = -e2y;
     b->e1x = e1x, b->e1y = e1y, b->e2x = e2x, b->e2y = e2y, b->det = det;
     /* reference pixel: the top vertex's pixel clamped into [0, 2048)^2. Not into the clip: the
@@ -153,17 +154,19 @@ void qs_plane_basis_init(qs_plane_basis *b, const qs_raster_tri *t)
      * pixel of any viewport is then within 2047 px of it on each axis (the bound in raster.h). */
     b->ref_x = clamp32(v[0].x_q4 >> QS_SUBPIXEL_BITS, 0, QS_FB_MAX_DIM - 1);
     b->ref_y = clamp32(v[0].y_q4 >> QS_SUBPIXEL_BITS, 0, QS_FB_MAX_DIM - 1);
-    b->ox = (int64_t)b->ref_x * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2 - v[0].x_q4;
-    b->oy = (int64_t)b->ref_y * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2 - v[0].y_q4;
+    b->ox = b->ref_x * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2 - v[0].x_q4; /* |.| < 2^20 */
+    b->oy = b->ref_y * QS_SUBPIXEL_ONE + QS_SUBPIXEL_ONE / 2 - v[0].y_q4;
     for (int k = 0; k < 3; k++) b->order[k] = t->order[k];
 }
 
+#if !defined(__OPTIMIZE_SIZE__)
 /* rn(n / d) modulo 2^32 for the common case (|n| < 2^62, d < 2^62). */
 static inline uint32_t div_rn_mod32(int64_t n, int64_t d)
 {
     uint32_t q = udiv_rn_low32(abs64(n), (uint64_t)d);
     return n < 0 ? 0u - q : q;
 }
+#endif
 
 void qs_plane_fit(qs_plane *p, const qs_plane_basis *b, const int32_t val[3])
 {
@@ -173,6 +176,7 @@ void qs_plane_fit(qs_plane *p, const qs_plane_basis *b, const int32_t val[3])
     int64_t gx = d1 * b->e2y - d2 * b->e1y, gy = d2 * b->e1x - d1 * b->e2x;
     p->ref_x = b->ref_x;
     p->ref_y = b->ref_y;
+#if !defined(__OPTIMIZE_SIZE__) /* -Os: the general path alone (it has the same fast case) */
     const int64_t A = (int64_t)1 << 40;
     if (gx > -A && gx < A && gy > -A && gy < A) {
         /* every triangle within a 2048 px viewport: |g o| < 2^61, the sum < 2^62, 16 g < 2^44 */
@@ -181,6 +185,7 @@ void qs_plane_fit(qs_plane *p, const qs_plane_basis *b, const int32_t val[3])
         p->dy = div_rn_mod32(gy * QS_SUBPIXEL_ONE, b->det);
         return;
     }
+#endif
     p->v_ref = (uint32_t)v0 + lin2_div_rn_mod32(gx, b->ox, gy, b->oy, b->det);
     /* per-pixel gradients: 16 * g < 2^57, one rounded division each */
     p->dx = lin2_div_rn_mod32(gx, QS_SUBPIXEL_ONE, 0, 0, b->det);

@@ -430,6 +430,13 @@ QS_INLINE void qs_tri_walk_raw(const qs_tri_job *job, const qs_plane *pl, int n,
     qs_raster_edges_start(job->t, &e);
     const qs_fb *fb = job->fb;
     const bool dither = QS_CFG_FB_DITHER && fb->dither;
+#if !QS_CFG_SHADE_FUSED_LOOPS
+    /* smallest code: one loop for every format and depth test (both chosen per pixel) */
+    if (qs_walk_class(fb) & mask)
+        qs_walk_parts(job, pl, n, k, colour, advance, &e, QS_CFG_SHADE_ZBUF && job->zbuf,
+                      QS_CFG_SHADE_WRITE_COUNT && fb->write_count, fb->format, dither, raw);
+    return;
+#endif
     switch (fb->format) {
 #if QS_CFG_FB_RGB888
     case QS_FMT_RGB888:
