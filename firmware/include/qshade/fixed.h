@@ -66,4 +66,10 @@ qs_bangle_t qs_acos_q30(q1_30_t x);
  * about 2^-31 flush to 0. */
 q1_30_t qs_powi_q30(q1_30_t t, uint32_t n);
 
+/* floor((hi * 2^32 + lo) / d) and, if rem is not NULL, the remainder, for hi < d (the quotient
+ * fits 32 bits; d > 0). Exact. On 32-bit targets two 32-bit divisions of 16-bit digits (Knuth's
+ * algorithm D, Hacker's Delight's divlu: one hardware divide each on Cortex-M3/M4/M7 and RV32IM)
+ * instead of libgcc's 64-bit division; a native division on 64-bit hosts. */
+uint32_t qs_udiv64_32(uint32_t hi, uint32_t lo, uint32_t d, uint32_t *rem);
+
 #endif

@@ -2,6 +2,8 @@
  * Freestanding, integer only. Every bound on an intermediate is stated next to the code. */
 #include "qshade/fixed.h"
 
+#include "divlu.h"
+
 #include <limits.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -209,4 +211,18 @@ q1_30_t qs_powi_q30(q1_30_t t, uint32_t n)
     }
     /* Q0.32 -> Q1.30, round half up: acc <= 2^32 - 1 so the result is <= 2^30. */
     return (q1_30_t)((acc >> 2) + ((acc >> 1) & 1u));
+}
+
+uint32_t qs_udiv64_32(uint32_t hi, uint32_t lo, uint32_t d, uint32_t *rem)
+{
+    uint32_t r;
+#if UINTPTR_MAX <= 0xFFFFFFFFu
+    uint32_t q = qs_divlu(hi, lo, d, &r);
+#else
+    uint64_t n = ((uint64_t)hi << 32) | lo;
+    uint32_t q = (uint32_t)(n / d);
+    r = (uint32_t)(n % d);
+#endif
+    if (rem) *rem = r;
+    return q;
 }

@@ -9,6 +9,7 @@
 #include "qshade/raster.h"
 
 #include "qshade/config.h"
+#include "../fixed/divlu.h" /* inline: a call per division would cost as much again */
 #include "qshade/fb.h"
 
 typedef struct { uint64_t hi, lo; } u128;
@@ -58,35 +59,10 @@ static uint32_t div128_rn_low32(u128 n, uint64_t d)
     return (uint32_t)q;
 }
 
-/* 32-bit targets: floor((u1 * 2^32 + u0) / v) and the remainder for u1 < v (quotient < 2^32),
- * with two 32-by-32 divisions of 16-bit digits (Knuth's algorithm D, as in Hacker's Delight's
- * divlu): a hardware divide each on Cortex-M3/M4/M7 and RV32IM, against a libgcc 64-bit
- * division. Exact; every intermediate stays below 2^32 (rhat < 2^16 in the tests). */
+/* 32-bit targets: the 64/32 divisions of the planes by divlu (two 32-bit divides)
+ * when the configuration asks for it, else libgcc's 64-bit division (smaller). */
 #if UINTPTR_MAX <= 0xFFFFFFFFu && QS_CFG_RASTER_PLANE_DIVLU
 #define QS_PLANE_DIVLU 1
-static uint32_t divlu(uint32_t u1, uint32_t u0, uint32_t v, uint32_t *rem)
-{
-    const uint32_t b = 65536u;
-    int s = __builtin_clz(v); /* v > u1 >= 0: v != 0 */
-    v <<= s;
-    uint32_t vn1 = v >> 16, vn0 = v & 0xFFFFu;
-    uint32_t un32 = s ? (u1 << s) | (u0 >> (32 - s)) : u1;
-    uint32_t un10 = u0 << s, un1 = un10 >> 16, un0 = un10 & 0xFFFFu;
-    uint32_t q1 = un32 / vn1, rhat = un32 - q1 * vn1;
-    while (q1 >= b || q1 * vn0 > b * rhat + un1) {
-        q1--, rhat += vn1;
-        if (rhat >= b) break;
-    }
-    uint32_t un21 = un32 * b + un1 - q1 * v; /* modulo 2^32: the true value is < v */
-    uint32_t q0 = un21 / vn1;
-    rhat = un21 - q0 * vn1;
-    while (q0 >= b || q0 * vn0 > b * rhat + un0) {
-        q0--, rhat += vn1;
-        if (rhat >= b) break;
-    }
-    *rem = (un21 * b + un0 - q0 * v) >> s;
-    return q1 * b + q0;
-}
 #else
 #define QS_PLANE_DIVLU 0
 #endif
@@ -96,7 +72,7 @@ static uint32_t udiv_rn_low32(uint64_t mag, uint64_t d)
 {
 #if QS_PLANE_DIVLU
     if (d <= 0xFFFFFFFFu && (mag >> 32) < d) { /* every triangle of a 2048 px viewport */
-        uint32_t r, q = divlu((uint32_t)(mag >> 32), (uint32_t)mag, (uint32_t)d, &r);
+        uint32_t r, q = qs_divlu((uint32_t)(mag >> 32), (uint32_t)mag, (uint32_t)d, &r);
         return q + (r >= (uint32_t)d - r); /* 2r >= d without overflow */
     }
 #endif

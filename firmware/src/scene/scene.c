@@ -99,7 +99,8 @@ static recip_w recip_of(uint32_t w) /* w >= 1 */
     recip_w r;
     r.s = __builtin_clz(w);
     uint32_t wn = w << r.s; /* in [2^31, 2^32) */
-    r.inv = (uint32_t)((((uint64_t)1 << 63) - 1) / wn); /* in (2^31 - 1, 2^32): the division */
+    /* (2^63 - 1) / wn in (2^31 - 1, 2^32): the high word 2^31 - 1 < wn, a 64/32 division */
+    r.inv = qs_udiv64_32(0x7FFFFFFFu, 0xFFFFFFFFu, wn, 0);
     return r;
 }
 

@@ -14,6 +14,7 @@
 
 #include "qshade/err.h"
 #include "qshade/fixed.h"
+#include "fixed/divlu.h" /* the 32-bit targets' algorithm, run here too */
 
 #define TWO_PI 6.283185307179586476925286766559
 #define ULP30 (1.0 / 1073741824.0) /* 2^-30 */
@@ -507,6 +508,51 @@ static void test_err_name(void **state)
     assert_non_null(qs_err_name((qs_err)99));
 }
 
+/* qs_udiv64_32 and the 32-bit targets' divlu against the native 64-bit division: the edges
+ * of the domain (hi = d - 1, d = 1, d = 2^32 - 1, powers of two, low words 0 and ~0) and 4M
+ * random operands with d of every bit length. */
+static void check_udiv(uint32_t hi, uint32_t lo, uint32_t d)
+{
+    uint64_t n = ((uint64_t)hi << 32) | lo;
+    uint32_t q_ref = (uint32_t)(n / d), r_ref = (uint32_t)(n % d), r1, r2;
+    uint32_t q1 = qs_divlu(hi, lo, d, &r1), q2 = qs_udiv64_32(hi, lo, d, &r2);
+    if (q1 != q_ref || r1 != r_ref || q2 != q_ref || r2 != r_ref)
+        fail_msg("udiv64_32(%08" PRIx32 "%08" PRIx32 ", %" PRIu32 "): %" PRIu32 " r %" PRIu32
+                 " / %" PRIu32 " r %" PRIu32 ", expected %" PRIu32 " r %" PRIu32,
+                 hi, lo, d, q1, r1, q2, r2, q_ref, r_ref);
+}
+
+static void test_udiv64_32(void **state)
+{
+    (void)state;
+    static const uint32_t lows[] = {0u, 1u, 0x7FFFFFFFu, 0x80000000u, 0xFFFFFFFEu, 0xFFFFFFFFu};
+    for (int b = 0; b < 32; b++) {
+        uint32_t ds[3] = {1u << b, (1u << b) + 1u, b ? (1u << b) - 1u : 3u};
+        for (int k = 0; k < 3; k++) {
+            uint32_t d = ds[k] ? ds[k] : 1u;
+            for (size_t j = 0; j < sizeof lows / sizeof lows[0]; j++) {
+                check_udiv(0, lows[j], d);
+                check_udiv(d - 1u, lows[j], d);
+                check_udiv((d - 1u) / 2u, lows[j], d);
+            }
+        }
+    }
+    check_udiv(0xFFFFFFFEu, 0xFFFFFFFFu, 0xFFFFFFFFu);
+    uint64_t x = 0x9E3779B97F4A7C15u;
+    for (long i = 0; i < 4000000; i++) {
+        x += 0x9E3779B97F4A7C15u; /* splitmix64 */
+        uint64_t z = x;
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9u;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBu;
+        z ^= z >> 31;
+        uint32_t d = (uint32_t)z >> (uint32_t)(z >> 59); /* every bit length */
+        if (d == 0) d = 1;
+        uint32_t hi = (uint32_t)(z >> 32) % d;
+        check_udiv(hi, (uint32_t)(z * 0x2545F4914F6CDD1Du >> 32), d);
+    }
+    qs_udiv64_32(1u, 2u, 3u, NULL); /* rem may be NULL */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -514,6 +560,7 @@ int main(void)
         cmocka_unit_test(test_isqrt),  cmocka_unit_test(test_rsqrt),
         cmocka_unit_test(test_sin_cos), cmocka_unit_test(test_acos),
         cmocka_unit_test(test_powi),   cmocka_unit_test(test_err_name),
+        cmocka_unit_test(test_udiv64_32),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
