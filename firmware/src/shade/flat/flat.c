@@ -7,34 +7,21 @@
 #include "flat.h"
 #if QS_CFG_METHOD_FLAT
 
-typedef struct { const qs_tri_job *job; uint32_t c[3]; } flat_st;
-
-typedef struct { uint32_t r, g, b; } flat_run;
-
+/* One colour: no plane, the biased Q8.8 channels are the walker's constants. */
 QS_INLINE void flat_colour(void *run, uint32_t c[3])
 {
-    const flat_run *f = run;
-    c[0] = f->r;
-    c[1] = f->g;
-    c[2] = f->b;
+    const uint32_t *f = ((const qs_prun *)run)->k;
+    c[0] = f[0], c[1] = f[1], c[2] = f[2];
 }
 QS_INLINE void flat_advance(void *run) { (void)run; }
 
-static void flat_span(void *user, const qs_span *s)
-{
-    const flat_st *f = user;
-    flat_run run = {f->c[0], f->c[1], f->c[2]};
-    qs_span_emit(f->job, s, &run, flat_colour, flat_advance);
-}
-
 void qs_shade_flat(const qs_tri_job *job, const qs_tri_in *in)
 {
-    flat_st f;
-    f.job = job;
-    /* centroid colour: sum < 2^26, one division per triangle */
     const uint32_t(*c)[3] = in->rgb_q16;
-    for (int k = 0; k < 3; k++) f.c[k] = (((c[0][k] + c[1][k] + c[2][k] + 1u) / 3u) + QS_PLANE_BIAS_Q16) >> 8;
-    qs_raster_walk(job->t, flat_span, &f);
+    uint32_t f[3];
+    /* centroid colour: sum < 2^26, one division per triangle */
+    for (int k = 0; k < 3; k++) f[k] = (((c[0][k] + c[1][k] + c[2][k] + 1u) / 3u) + QS_PLANE_BIAS_Q16) >> 8;
+    qs_tri_walk(job, 0, 0, f, flat_colour, flat_advance);
 }
 
 void qs_flat_light_tri(const qs_light *light, const qs_material *mat, qs_vtx v[3])
