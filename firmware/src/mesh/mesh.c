@@ -68,7 +68,7 @@ static uint32_t rd32(const uint8_t *p)
 
 /* |pos * scale| < 2^31 for every component: max |pos| (<= 32768) times scale (< 2^31) in
  * 64 bits (< 2^47, no overflow). O(n_vert). */
-static bool pos_in_range(const int16_t *pos, uint16_t n_vert, q16_16_t scale)
+static uint32_t pos_max_abs(const int16_t *pos, uint16_t n_vert)
 {
     uint32_t maxabs = 0;
     for (size_t i = 0; i < 3u * (size_t)n_vert; i++) {
@@ -77,10 +77,10 @@ static bool pos_in_range(const int16_t *pos, uint16_t n_vert, q16_16_t scale)
         if (a > maxabs)
             maxabs = a;
     }
-    return (uint64_t)maxabs * (uint64_t)(uint32_t)scale < ((uint64_t)1 << 31);
+    return maxabs;
 }
 
-qs_err qs_mesh_check(const qs_mesh *m)
+qs_err qs_mesh_check_max(const qs_mesh *m, uint32_t *pos_max)
 {
     if (!m || !m->pos || !m->nrm || (!m->idx && m->n_tri != 0u))
         return QS_EINVAL;
@@ -93,9 +93,17 @@ qs_err qs_mesh_check(const qs_mesh *m)
     for (size_t i = 0; i < 3u * (size_t)m->n_tri; i++)
         if (m->idx[i] >= m->n_vert)
             return QS_ERANGE;
-    if (!pos_in_range(m->pos, m->n_vert, m->scale))
+    uint32_t maxabs = pos_max_abs(m->pos, m->n_vert);
+    if ((uint64_t)maxabs * (uint64_t)(uint32_t)m->scale >= ((uint64_t)1 << 31))
         return QS_ERANGE;
+    if (pos_max)
+        *pos_max = maxabs;
     return QS_OK;
+}
+
+qs_err qs_mesh_check(const qs_mesh *m)
+{
+    return qs_mesh_check_max(m, 0);
 }
 
 qs_err qs_mesh_from_blob(qs_mesh *m, const uint8_t *blob, size_t len)
@@ -142,7 +150,7 @@ qs_err qs_mesh_from_blob(qs_mesh *m, const uint8_t *blob, size_t len)
     /* Every offset is even and blob is 2-byte aligned, so these pointers are aligned. The
      * void * step keeps -Wcast-align quiet on strict-alignment targets; alignment was checked. */
     const int16_t *pos = (const int16_t *)(const void *)(blob + l.pos);
-    if (!pos_in_range(pos, n_vert, scale))
+    if ((uint64_t)pos_max_abs(pos, n_vert) * (uint64_t)(uint32_t)scale >= ((uint64_t)1 << 31))
         return QS_ERANGE;
 
     /* Field by field: a struct assignment may become a memcpy call. */

@@ -106,7 +106,7 @@ static recip_w recip_of(uint32_t w) /* w >= 1 */
 
 /* rn(m / (w * 2^e)) for |m| < 2^63, e >= 0: m is cut to 31 significant bits first, so the
  * product with inv stays below 2^63. */
-static int64_t div_w(int64_t m, recip_w r, int e)
+static inline __attribute__((always_inline)) int64_t div_w(int64_t m, recip_w r, int e)
 {
     uint64_t a = m < 0 ? 0u - (uint64_t)m : (uint64_t)m;
     int sh = a >> 31 ? 33 - __builtin_clzll(a) : 0; /* a >> sh < 2^31 */
@@ -188,14 +188,8 @@ static inline bool eye_of(const qs_xform *x, const qs_mesh *m, uint32_t i, int32
  * (< 2^31), |eye_r| <= (sum_k |r_rk|) * M / 2^30 + 1 + |t_r| (the rounding adds at most 1).
  * sum_k |r_rk| <= 3 * 2^31, so the product stays below 3 * 2^62 < 2^64. O(n_vert), a few
  * instructions a vertex, instead of a second transform pass. */
-static bool eye_fits(const qs_xform *x, const qs_mesh *m)
+static bool eye_fits(const qs_xform *x, const qs_mesh *m, uint32_t maxabs)
 {
-    uint32_t maxabs = 0;
-    for (size_t i = 0; i < 3u * (size_t)m->n_vert; i++) {
-        int32_t v = m->pos[i];
-        uint32_t a = (uint32_t)(v < 0 ? -v : v);
-        if (a > maxabs) maxabs = a;
-    }
     uint64_t mm = (uint64_t)maxabs * (uint32_t)m->scale; /* < 2^31 */
     for (int r = 0; r < 3; r++) {
         uint64_t b = 0;
@@ -244,8 +238,9 @@ static void mark_used(const qs_scene_params *sp, const qs_mesh *m, scene_vtx *vc
 qs_err qs_scene_prepare(const qs_scene_params *sp, const qs_mesh *m, void *scratch,
                         size_t scratch_bytes)
 {
+    uint32_t pos_max = 0; /* the largest |pos| component: the transform's range bound */
     qs_err e = check_common(sp, m, scratch, scratch_bytes);
-    if (e == QS_OK) e = qs_mesh_check(m);
+    if (e == QS_OK) e = qs_mesh_check_max(m, &pos_max);
     if (e != QS_OK) return e;
     const qs_xform *x = sp->mv;
     /* a lit colour per vertex, or the base colour (with the normal, always kept) for the
@@ -255,7 +250,7 @@ qs_err qs_scene_prepare(const qs_scene_params *sp, const qs_mesh *m, void *scrat
     int32_t eye[3];
     /* an error leaves the scratch untouched: check every vertex first unless a bound proves
      * that none can leave int32 (the usual case: one transform pass) */
-    if (!eye_fits(x, m))
+    if (!eye_fits(x, m, pos_max))
         for (uint32_t i = 0; i < m->n_vert; i++)
             if (!eye_of(x, m, i, eye)) return QS_ERANGE;
     for (uint32_t i = 0; i < m->n_vert; i++) {
