@@ -313,15 +313,19 @@ QS_INLINE void qs_walk_rows(const qs_tri_job *job, const qs_plane *pl, int n, co
     const qs_fb *fb = job->fb;
     const int32_t cx0 = job->t->clip.x0, cx1 = job->t->clip.x1;
     const uint32_t bpp = fmt == QS_FMT_RGB888 ? 3u : fmt == QS_FMT_GRAY8 ? 1u : 2u;
-    const int nz = n + (depth ? 1 : 0);
-    uint32_t lv[QS_PRUN_MAX + 1], lo[QS_PRUN_MAX + 1], hi[QS_PRUN_MAX + 1], dx[QS_PRUN_MAX + 1];
+    uint32_t lv[QS_PRUN_MAX], lo[QS_PRUN_MAX], hi[QS_PRUN_MAX], dx[QS_PRUN_MAX];
     QS_UNROLL
-    for (int i = 0; i < nz; i++) {
-        const qs_plane *q = i < n ? &pl[i] : &job->depth;
-        lv[i] = qs_plane_at(q, l->px, ja); /* the value at the left edge's pixel */
-        dx[i] = q->dx;
-        lo[i] = q->dy + q->dx * (uint32_t)l->step_px; /* per row; hi when the edge wraps */
-        hi[i] = lo[i] + q->dx;
+    for (int i = 0; i < n; i++) {
+        lv[i] = qs_plane_at(&pl[i], l->px, ja); /* the value at the left edge's pixel */
+        dx[i] = pl[i].dx;
+        lo[i] = pl[i].dy + pl[i].dx * (uint32_t)l->step_px; /* per row; hi when the edge wraps */
+        hi[i] = lo[i] + pl[i].dx;
+    }
+    /* the depth plane likewise (unused without a depth test) */
+    uint32_t zv = 0, zdx = 0, zlo = 0, zhi = 0;
+    if (depth) {
+        zv = qs_plane_at(&job->depth, l->px, ja), zdx = job->depth.dx;
+        zlo = job->depth.dy + zdx * (uint32_t)l->step_px, zhi = zlo + zdx;
     }
     qs_edge_dda L, R;
     qs_edge_get(&L, l), qs_edge_get(&R, r);
@@ -341,11 +345,11 @@ QS_INLINE void qs_walk_rows(const qs_tri_job *job, const qs_plane *pl, int n, co
             const uint32_t off = (uint32_t)(x0 - L.px); /* > 0 only where clipped on the left */
             QS_UNROLL
             for (int i = 0; i < n; i++) run.v[i] = lv[i], run.d[i] = dx[i];
-            qs_depth_run dr = {depth ? lv[n] : 0u, depth ? dx[n] : 0u, zrow};
+            qs_depth_run dr = {zv, zdx, zrow};
             if (off) {
                 QS_UNROLL
                 for (int i = 0; i < n; i++) run.v[i] += dx[i] * off;
-                if (depth) dr.d += dr.dd * off;
+                dr.d += zdx * off;
             }
             qs_span_loop(row + (size_t)x0 * bpp, x0, x1, (uint32_t)j, &run, colour, advance,
                          depth ? &dr : 0, wrow, fmt, dither, raw, 1, raw && bpp == 2u ? 2 : 0);
@@ -355,10 +359,12 @@ QS_INLINE void qs_walk_rows(const qs_tri_job *job, const qs_plane *pl, int n, co
                     if (wrow[x] < 255u) wrow[x]++;
 #endif
         }
-        const uint32_t *st = qs_edge_step(&L) ? hi : lo;
+        const bool wrap = qs_edge_step(&L);
         (void)qs_edge_step(&R);
+        const uint32_t *st = wrap ? hi : lo;
         QS_UNROLL
-        for (int i = 0; i < nz; i++) lv[i] += st[i];
+        for (int i = 0; i < n; i++) lv[i] += st[i];
+        if (depth) zv += wrap ? zhi : zlo;
         row += fb->pitch_bytes;
         if (depth) zrow += fb->width_px;
 #if QS_CFG_SHADE_WRITE_COUNT
@@ -382,29 +388,26 @@ QS_INLINE void qs_walk_parts(const qs_tri_job *job, const qs_plane *pl, int n, c
     }
 }
 
-/* The loop of one format for the depth test and write counter of job. */
+/* The loop of one format (constant) for job's depth test. */
 QS_INLINE void qs_walk_fmt(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
                            qs_colour_fn colour, qs_advance_fn advance, qs_raster_edges *e, qs_format fmt,
-                           bool dither, bool raw)
+                           bool raw)
 {
-#if QS_CFG_SHADE_WRITE_COUNT
-    if (job->fb->write_count) { /* test builds: the counter is its own loop */
-        if (QS_CFG_SHADE_ZBUF && job->zbuf) qs_walk_parts(job, pl, n, k, colour, advance, e, true, true, fmt, dither, raw);
-        else qs_walk_parts(job, pl, n, k, colour, advance, e, false, true, fmt, dither, raw);
-        return;
-    }
-#endif
-    if (QS_CFG_SHADE_ZBUF && job->zbuf) qs_walk_parts(job, pl, n, k, colour, advance, e, true, false, fmt, dither, raw);
-    else qs_walk_parts(job, pl, n, k, colour, advance, e, false, false, fmt, dither, raw);
+    if (QS_CFG_SHADE_ZBUF && job->zbuf) qs_walk_parts(job, pl, n, k, colour, advance, e, true, false, fmt, false, raw);
+    else qs_walk_parts(job, pl, n, k, colour, advance, e, false, false, fmt, false, raw);
 }
 
-/* The formats a qs_tri_walk call site instantiates loops for (a kernel written for some
- * formats only, e.g. raw bytes, leaves the others' loops out of the link). */
-#define QS_WALK_888 1u       /* RGB888 */
-#define QS_WALK_565 2u       /* RGB565, both byte orders, no dither */
+/* Format classes of a qs_tri_walk call site: which formats it draws (mask) and which of them
+ * get loops of their own (fast); the others, the dither and the write counter share one
+ * loop that chooses format, depth test and counter per pixel. A kernel whose pixel is cheap
+ * takes QS_WALK_FAST; one dominated by its own per-pixel work (phong's lighting) takes 0. */
+#define QS_WALK_888 1u        /* RGB888 */
+#define QS_WALK_565 2u        /* RGB565, both byte orders, no dither */
 #define QS_WALK_565_DITHER 4u /* RGB565 with the ordered dither */
-#define QS_WALK_GRAY 8u      /* GRAY8 */
+#define QS_WALK_GRAY 8u       /* GRAY8 */
 #define QS_WALK_ALL 15u
+/* own loops per format and depth test for RGB888, RGB565 and GRAY8 (QS_CFG_SHADE_FUSED_LOOPS) */
+#define QS_WALK_FAST (QS_CFG_SHADE_FUSED_LOOPS ? QS_WALK_888 | QS_WALK_565 | QS_WALK_GRAY : 0u)
 
 /* The qs_walk_* class of fb (which of the masks above its format and dither fall in). */
 QS_INLINE unsigned qs_walk_class(const qs_fb *fb)
@@ -419,58 +422,45 @@ QS_INLINE unsigned qs_walk_class(const qs_fb *fb)
 }
 
 /* Draw job's triangle with a plane-based kernel: n (<= QS_PRUN_MAX) planes pl over the
- * triangle, constants k, colour() and advance() over a qs_prun, for the formats of mask
- * (constant; fb must be of one of them, else nothing is drawn). colour() gives biased Q8.8
- * channels (qs_span_emit's), or, raw, the finished values of qs_store_px (bytes for RGB888,
- * the pixel in c[0] for RGB565: raw needs a mask without dither and GRAY8). */
+ * triangle, constants k, colour() and advance() over a qs_prun, for the formats of mask, the
+ * classes of fast with loops of their own (both constants; an fb of another class draws
+ * nothing). colour() gives biased Q8.8 channels (qs_span_emit's), or, raw, the finished
+ * values of qs_store_px (bytes for RGB888, the pixel in c[0] for RGB565: raw needs a mask
+ * without the dither and GRAY8). */
 QS_INLINE void qs_tri_walk_raw(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
-                               qs_colour_fn colour, qs_advance_fn advance, unsigned mask, bool raw)
+                               qs_colour_fn colour, qs_advance_fn advance, unsigned mask, unsigned fast,
+                               bool raw)
 {
+    const qs_fb *fb = job->fb;
+    if (mask != QS_WALK_ALL && !(qs_walk_class(fb) & mask)) return;
     qs_raster_edges e;
     qs_raster_edges_start(job->t, &e);
-    const qs_fb *fb = job->fb;
-    const bool dither = QS_CFG_FB_DITHER && fb->dither;
-#if !QS_CFG_SHADE_FUSED_LOOPS
-    /* smallest code: one loop for every format and depth test (both chosen per pixel) */
-    if (qs_walk_class(fb) & mask)
-        qs_walk_parts(job, pl, n, k, colour, advance, &e, QS_CFG_SHADE_ZBUF && job->zbuf,
-                      QS_CFG_SHADE_WRITE_COUNT && fb->write_count, fb->format, dither, raw);
-    return;
-#endif
-    switch (fb->format) {
+    const bool wc = QS_CFG_SHADE_WRITE_COUNT && fb->write_count;
+    if (fast && !wc && (qs_walk_class(fb) & fast & mask)) {
+        switch (fb->format) {
 #if QS_CFG_FB_RGB888
-    case QS_FMT_RGB888:
-        if (mask & QS_WALK_888) qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_RGB888, false, raw);
-        break;
+        case QS_FMT_RGB888: qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_RGB888, raw); return;
 #endif
 #if QS_CFG_FB_RGB565
-    case QS_FMT_RGB565_LE:
-        if (dither && (mask & QS_WALK_565_DITHER) && !raw)
-            qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_RGB565_LE, true, false);
-        else if (!dither && (mask & QS_WALK_565))
-            qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_RGB565_LE, false, raw);
-        break;
-    case QS_FMT_RGB565_BE:
-        if (dither && (mask & QS_WALK_565_DITHER) && !raw)
-            qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_RGB565_BE, true, false);
-        else if (!dither && (mask & QS_WALK_565))
-            qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_RGB565_BE, false, raw);
-        break;
+        case QS_FMT_RGB565_LE: qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_RGB565_LE, raw); return;
+        case QS_FMT_RGB565_BE: qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_RGB565_BE, raw); return;
 #endif
 #if QS_CFG_FB_GRAY8
-    case QS_FMT_GRAY8:
-        if ((mask & QS_WALK_GRAY) && !raw) qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_GRAY8, false, false);
-        break;
+        case QS_FMT_GRAY8: qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_GRAY8, false); return;
 #endif
-    default: break;
+        default: return;
+        }
     }
+    /* the shared loop: format, dither, depth test and write counter per pixel */
+    qs_walk_parts(job, pl, n, k, colour, advance, &e, QS_CFG_SHADE_ZBUF && job->zbuf, wc, fb->format,
+                  QS_CFG_FB_DITHER && fb->dither, raw);
 }
 
-/* qs_tri_walk_raw for every format, biased Q8.8 channels. */
+/* qs_tri_walk_raw for every format, biased Q8.8 channels, own loops for QS_WALK_FAST. */
 QS_INLINE void qs_tri_walk(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
                            qs_colour_fn colour, qs_advance_fn advance)
 {
-    qs_tri_walk_raw(job, pl, n, k, colour, advance, QS_WALK_ALL, false);
+    qs_tri_walk_raw(job, pl, n, k, colour, advance, QS_WALK_ALL, QS_WALK_FAST, false);
 }
 
 /* Vertex value to the biased plane units: Q16.16 colour + bias so that V >> 8 is the biased,
