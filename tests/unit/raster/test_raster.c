@@ -283,6 +283,116 @@ static void test_degenerate_winding_bands(void **state)
     }
 }
 
+/* ---- the walker's edges (qs_raster_edges_start + qs_edge_step) ----------------------------- */
+
+typedef struct { int32_t y[4096], x0[4096], x1[4096]; int n; } span_log;
+
+static void log_span(void *user, const qs_span *sp)
+{
+    span_log *g = user;
+    assert_true(g->n < 4096);
+    g->y[g->n] = sp->y, g->x0[g->n] = sp->x0, g->x1[g->n] = sp->x1, g->n++;
+}
+
+/* The fused walker's way (raster.h): rows [j0, jm) between lng and top, [jm, j1) between lng
+ * and bot, each row's span clipped; must give qs_raster_walk's spans exactly. */
+static void edges_spans(const qs_raster_tri *t, span_log *g)
+{
+    qs_raster_edges e;
+    qs_raster_edges_start(t, &e);
+    for (int part = 0; part < 2; part++) {
+        int32_t ja = part ? e.jm : e.j0, jb = part ? e.j1 : e.jm;
+        qs_edge_dda *sh = part ? &e.bot : &e.top;
+        qs_edge_dda *l = e.long_left ? &e.lng : sh, *r = e.long_left ? sh : &e.lng;
+        for (int32_t j = ja; j < jb; j++) {
+            qs_span sp = {j, l->px < t->clip.x0 ? t->clip.x0 : l->px, r->px > t->clip.x1 ? t->clip.x1 : r->px};
+            if (sp.x0 < sp.x1) log_span(g, &sp);
+            (void)qs_edge_step(l);
+            (void)qs_edge_step(r);
+        }
+    }
+}
+
+static void test_edges_match_walk(void **state)
+{
+    (void)state;
+    static span_log a, b;
+    long spans = 0;
+    for (int it = 0; it < 20000; it++) {
+        /* small, screen-size, guard-band-size and limit triangles; clips and bands */
+        int32_t lim = it % 4 == 0 ? 64 * 16 : it % 4 == 1 ? 400 * 16 : it % 4 == 2 ? 16384 * 16 : QS_COORD_MAX_Q4;
+        qs_pt_q4 v[3];
+        for (int k = 0; k < 3; k++) v[k].x_q4 = rr(-lim, lim), v[k].y_q4 = rr(-lim / 4, lim / 4);
+        if (it % 5 == 0) v[1].y_q4 = v[0].y_q4; /* flat tops and bottoms */
+        int32_t y0 = rr(0, 200);
+        qs_rect clip = {rr(0, 100), y0, rr(150, 320), y0 + rr(1, 300)};
+        int fine = it % 7 == 0 ? 5 : 4;
+        qs_raster_tri t;
+        if (qs_raster_setup_fine(&t, v, fine, &clip) != QS_OK || t.empty) continue;
+        a.n = b.n = 0;
+        qs_raster_walk(&t, log_span, &a);
+        edges_spans(&t, &b);
+        assert_int_equal(a.n, b.n);
+        for (int k = 0; k < a.n; k++) {
+            assert_int_equal(a.y[k], b.y[k]);
+            assert_int_equal(a.x0[k], b.x0[k]);
+            assert_int_equal(a.x1[k], b.x1[k]);
+        }
+        spans += a.n;
+    }
+    printf("edges: the walker's edges equal qs_raster_walk on %ld spans\n", spans);
+}
+
+/* rn(n / d) (ties away from zero) modulo 2^32, exact in 128 bits: the reference of the planes. */
+static uint32_t ref_div_rn(__int128 n, __int128 d)
+{
+    if (d < 0) n = -n, d = -d;
+    __int128 a = n < 0 ? -n : n, q = a / d, r = a % d;
+    if (2 * r >= d) q++;
+    return (uint32_t)(uint64_t)(n < 0 ? -q : q);
+}
+
+/* Planes fitted on a shared basis (qs_plane_basis_init + qs_plane_fit, and qs_plane_setup)
+ * against the plane definition of raster.h computed independently in 128 bits: triangles up to
+ * the coordinate limits, values over the whole allowed range. */
+static void test_plane_basis(void **state)
+{
+    (void)state;
+    for (int it = 0; it < 20000; it++) {
+        int32_t lim = it % 3 == 0 ? 64 * 16 : it % 3 == 1 ? 2048 * 16 : QS_COORD_MAX_Q4;
+        qs_pt_q4 v[3];
+        for (int k = 0; k < 3; k++) v[k].x_q4 = rr(-lim, lim), v[k].y_q4 = rr(-lim, lim);
+        qs_rect clip = {0, 0, 2048, 2048};
+        qs_raster_tri t;
+        if (qs_raster_setup(&t, v, &clip) != QS_OK || t.empty) continue;
+        qs_plane_basis b;
+        qs_plane_basis_init(&b, &t);
+        const qs_pt_q4 *s0 = &t.v[0], *s1 = &t.v[1], *s2 = &t.v[2];
+        __int128 e1x = s1->x_q4 - s0->x_q4, e1y = s1->y_q4 - s0->y_q4;
+        __int128 e2x = s2->x_q4 - s0->x_q4, e2y = s2->y_q4 - s0->y_q4, det = e1x * e2y - e1y * e2x;
+        int32_t rx = s0->x_q4 >> 4, ry = s0->y_q4 >> 4;
+        rx = rx < 0 ? 0 : rx > 2047 ? 2047 : rx, ry = ry < 0 ? 0 : ry > 2047 ? 2047 : ry;
+        __int128 ox = (__int128)rx * 16 + 8 - s0->x_q4, oy = (__int128)ry * 16 + 8 - s0->y_q4;
+        for (int p = 0; p < 4; p++) {
+            int32_t val[3]; /* |val[a] - val[b]| < 2^31 */
+            for (int k = 0; k < 3; k++) val[k] = p == 3 ? rr(-(1 << 30) + 1, (1 << 30) - 1) : rr(0, 255 << 16);
+            __int128 v0 = val[t.order[0]], d1 = val[t.order[1]] - v0, d2 = val[t.order[2]] - v0;
+            __int128 gx = d1 * e2y - d2 * e1y, gy = d2 * e1x - d1 * e2x;
+            qs_plane f, s;
+            qs_plane_fit(&f, &b, val);
+            qs_plane_setup(&s, &t, val);
+            assert_int_equal(f.ref_x, rx);
+            assert_int_equal(f.ref_y, ry);
+            assert_int_equal(f.v_ref, (uint32_t)(int32_t)v0 + ref_div_rn(gx * ox + gy * oy, det));
+            assert_int_equal(f.dx, ref_div_rn(gx * 16, det));
+            assert_int_equal(f.dy, ref_div_rn(gy * 16, det));
+            assert_int_equal(s.v_ref, f.v_ref);
+            assert_int_equal(s.dx, f.dx);
+            assert_int_equal(s.dy, f.dy);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -292,6 +402,8 @@ int main(void)
         cmocka_unit_test(test_fans_and_strips_watertight),
         cmocka_unit_test(test_huge_and_limits),
         cmocka_unit_test(test_degenerate_winding_bands),
+        cmocka_unit_test(test_edges_match_walk),
+        cmocka_unit_test(test_plane_basis),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -365,6 +365,146 @@ static void test_exec_atomic(void **state)
     assert_int_equal(qs_exec_apply(NULL, &tri), QS_EINVAL);
 }
 
+/* ---- batch draws, the registry's flags and the per-triangle colour step -------------------- */
+
+/* A random prepared triangle: positions in and around a 96x64 frame, depths, base or lit
+ * colours, normals. */
+static void random_vtx(qs_vtx v[3])
+{
+    for (int i = 0; i < 3; i++) {
+        v[i].p.x_q4 = rr(-40 * 16, 136 * 16), v[i].p.y_q4 = rr(-30 * 16, 94 * 16);
+        v[i].depth_q8 = (uint32_t)rr(0, (1 << 24) - 1);
+        for (int k = 0; k < 3; k++) {
+            v[i].rgb_q16[k] = (uint32_t)rr(0, 255 << 16);
+            v[i].n_q29[k] = rr(-(1 << 29), 1 << 29);
+        }
+    }
+}
+
+/* qs_draw_batch_vtx draws exactly what qs_draw_vtx draws (every method, format, with and
+ * without a z-buffer, in bands), and qs_draw_batch_begin refuses what qs_draw_vtx refuses. */
+static void test_batch_equals_draw(void **state)
+{
+    (void)state;
+    enum { W = 96, H = 64 };
+    static uint8_t pa[W * H * 3], pb[W * H * 3];
+    static uint16_t za[W * H], zb[W * H];
+    qs_light light;
+    qs_material mat;
+    const int32_t l[3] = {-26214, 32768, 65536}, vw[3] = {0, 0, 65536};
+    const uint8_t white[3] = {255, 255, 255};
+    assert_int_equal(qs_light_set(&light, l, vw), QS_OK);
+    assert_int_equal(qs_material_set(&mat, 13107, 52429, 32768, 32, white), QS_OK);
+    static const qs_format fmts[] = {QS_FMT_RGB888, QS_FMT_RGB565_LE, QS_FMT_RGB565_BE, QS_FMT_GRAY8};
+    long drawn = 0;
+    for (int m = 0; m < QS_METHOD_COUNT; m++) {
+        if (!qs_method_available((qs_method)m)) continue;
+        for (int it = 0; it < 120; it++) {
+            qs_format f = fmts[it % 4];
+            uint16_t y0 = (uint16_t)(it % 3 == 0 ? 0 : rr(0, 40)), rows = (uint16_t)(it % 3 == 0 ? H : rr(1, H - y0));
+            qs_fb fa, fbb;
+            assert_int_equal(qs_fb_init(&fa, pa, sizeof pa, f, W, H, y0, rows, 0), QS_OK);
+            assert_int_equal(qs_fb_init(&fbb, pb, sizeof pb, f, W, H, y0, rows, 0), QS_OK);
+            fa.dither = fbb.dither = (it % 5 == 0);
+            memset(pa, 0x5a, sizeof pa), memset(pb, 0x5a, sizeof pb);
+            memset(za, 0, sizeof za), memset(zb, 0, sizeof zb);
+            const bool z = it % 2;
+            qs_target ta = {&fa, z ? za : 0, 0}, tb = {&fbb, z ? zb : 0, 0};
+            qs_draw_batch bt;
+            assert_int_equal(qs_draw_batch_begin(&bt, &tb, (qs_method)m, &light, &mat), QS_OK);
+            for (int k = 0; k < 6; k++) {
+                qs_vtx v[3];
+                random_vtx(v);
+                qs_err e = qs_draw_vtx(&ta, (qs_method)m, &light, &mat, v);
+                assert_int_equal(e, QS_OK);
+                assert_true(qs_draw_batch_vtx(&bt, v));
+                drawn++;
+            }
+            assert_memory_equal(pa, pb, sizeof pa);
+            assert_memory_equal(za, zb, sizeof za);
+        }
+    }
+    /* the checks it makes once are qs_draw_vtx's */
+    qs_draw_batch bt;
+    qs_fb fb;
+    assert_int_equal(qs_fb_init(&fb, pa, sizeof pa, QS_FMT_RGB888, W, H, 0, H, 0), QS_OK);
+    qs_target tg = {&fb, 0, 0};
+    assert_int_equal(qs_draw_batch_begin(0, &tg, QS_METHOD_GOURAUD_INCR, 0, 0), QS_EINVAL);
+    assert_int_equal(qs_draw_batch_begin(&bt, 0, QS_METHOD_GOURAUD_INCR, 0, 0), QS_EINVAL);
+    assert_int_equal(qs_draw_batch_begin(&bt, &tg, QS_METHOD_COUNT, 0, 0), QS_EINVAL);
+    assert_int_equal(qs_draw_batch_begin(&bt, &tg, QS_METHOD_GOURAUD_INCR, 0, 0), QS_OK);
+    if (qs_method_available(QS_METHOD_PHONG))
+        assert_int_equal(qs_draw_batch_begin(&bt, &tg, QS_METHOD_PHONG, 0, &mat), QS_EINVAL);
+    qs_vtx out[3];
+    random_vtx(out);
+    out[0].p.x_q4 = QS_COORD_MAX_Q4 + 1; /* beyond the raster's range: refused, nothing drawn */
+    assert_int_equal(qs_draw_batch_begin(&bt, &tg, QS_METHOD_GOURAUD_INCR, 0, 0), QS_OK);
+    memset(pa, 0x33, sizeof pa);
+    assert_false(qs_draw_batch_vtx(&bt, out));
+    for (size_t i = 0; i < sizeof pa; i++) assert_int_equal(pa[i], 0x33);
+    printf("batch: %ld triangles equal to qs_draw_vtx, every method and format\n", drawn);
+}
+
+/* The registry's flags against its named checks; flat's triangle colour step against
+ * qs_draw_ptri's flat (which lights the mean normal with the material colour). */
+static void test_registry_flags(void **state)
+{
+    (void)state;
+    for (int m = 0; m < QS_METHOD_COUNT; m++) {
+        uint32_t f = qs_method_flags((qs_method)m);
+        int fam = !!(f & QS_MF_FAMILY_FLAT) + !!(f & QS_MF_FAMILY_GOURAUD) + !!(f & QS_MF_FAMILY_PHONG) +
+                  !!(f & QS_MF_FAMILY_QUADRATIC) + !!(f & QS_MF_FAMILY_AUTO);
+        assert_int_equal(fam, 1); /* one family each */
+        assert_int_equal(qs_method_is_phong_family((qs_method)m), !!(f & QS_MF_FAMILY_PHONG));
+        assert_int_equal(qs_method_needs_normals((qs_method)m), !!(f & QS_MF_NORMALS));
+        assert_int_equal(qs_method_takes_base((qs_method)m), !!(f & (QS_MF_NORMALS | QS_MF_TRI_COLOUR)));
+        assert_true(!(f & QS_MF_FAMILY_PHONG) || (f & QS_MF_NORMALS)); /* per-pixel needs normals */
+        assert_string_not_equal(qs_method_name((qs_method)m), "?");
+    }
+    assert_int_equal(qs_method_flags(QS_METHOD_COUNT), 0);
+    assert_int_equal(qs_method_flags((qs_method)-1), 0);
+    assert_false(qs_method_takes_base(QS_METHOD_COUNT));
+    assert_true(qs_method_takes_base(QS_METHOD_FLAT));
+    assert_false(qs_method_takes_base(QS_METHOD_GOURAUD_INCR));
+    if (!qs_method_available(QS_METHOD_FLAT)) return;
+    enum { W = 64, H = 48 };
+    static uint8_t pa[W * H * 3], pb[W * H * 3];
+    qs_light light;
+    qs_material mat;
+    const int32_t l[3] = {-26214, 32768, 65536}, vw[3] = {0, 0, 65536};
+    const uint8_t col[3] = {230, 190, 140};
+    assert_int_equal(qs_light_set(&light, l, vw), QS_OK);
+    assert_int_equal(qs_material_set(&mat, 13107, 52429, 32768, 32, col), QS_OK);
+    for (int it = 0; it < 500; it++) {
+        qs_nvtx nv[3];
+        qs_vtx v[3];
+        for (int i = 0; i < 3; i++) {
+            nv[i].p.x_q4 = rr(-8 * 16, 72 * 16), nv[i].p.y_q4 = rr(-8 * 16, 56 * 16);
+            for (int k = 0; k < 3; k++) nv[i].n[k] = (q1_14_t)rr(-16384, 16384);
+            if (it % 9 == 0 && i == 1) nv[i].n[0] = nv[i].n[1] = nv[i].n[2] = 0; /* left out */
+            v[i].p = nv[i].p, v[i].depth_q8 = 0;
+            for (int k = 0; k < 3; k++) v[i].n_q29[k] = nv[i].n[k] * (1 << 15), v[i].rgb_q16[k] = (uint32_t)col[k] << 16;
+        }
+        qs_fb fa, fbb;
+        assert_int_equal(qs_fb_init(&fa, pa, sizeof pa, QS_FMT_RGB888, W, H, 0, H, 0), QS_OK);
+        assert_int_equal(qs_fb_init(&fbb, pb, sizeof pb, QS_FMT_RGB888, W, H, 0, H, 0), QS_OK);
+        memset(pa, 0, sizeof pa), memset(pb, 0, sizeof pb);
+        assert_int_equal(qs_draw_ptri(&fa, QS_METHOD_FLAT, &light, &mat, nv), QS_OK);
+        qs_method_tri_colour(QS_METHOD_FLAT, &light, &mat, v);
+        for (int i = 1; i < 3; i++)
+            for (int k = 0; k < 3; k++) assert_int_equal(v[i].rgb_q16[k], v[0].rgb_q16[k]);
+        qs_target tg = {&fbb, 0, 0};
+        assert_int_equal(qs_draw_vtx(&tg, QS_METHOD_FLAT, &light, &mat, v), QS_OK);
+        assert_memory_equal(pa, pb, sizeof pa);
+        /* a method without the step leaves v alone */
+        qs_vtx w[3];
+        memcpy(w, v, sizeof w);
+        qs_method_tri_colour(QS_METHOD_GOURAUD_INCR, &light, &mat, w);
+        qs_method_tri_colour(QS_METHOD_FLAT, 0, &mat, w);
+        assert_memory_equal(w, v, sizeof w);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -372,6 +512,7 @@ int main(void)
         cmocka_unit_test(test_extremes),             cmocka_unit_test(test_bands_equal_full_frame),
         cmocka_unit_test(test_formats_and_dither),   cmocka_unit_test(test_exec_atomic),
         cmocka_unit_test(test_pack_limits_exhaustive), cmocka_unit_test(test_clear_patterns),
+        cmocka_unit_test(test_batch_equals_draw),    cmocka_unit_test(test_registry_flags),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
