@@ -367,6 +367,14 @@ static void test_exec_atomic(void **state)
 
 /* ---- batch draws, the registry's flags and the per-triangle colour step -------------------- */
 
+/* The README's light and a material of colour rgb (ka .2 kd .8 ks .5 n 32). */
+static void readme_light(qs_light *light, qs_material *mat, const uint8_t rgb[3])
+{
+    const int32_t l[3] = {-26214, 32768, 65536}, vw[3] = {0, 0, 65536};
+    assert_int_equal(qs_light_set(light, l, vw), QS_OK);
+    assert_int_equal(qs_material_set(mat, 13107, 52429, 32768, 32, rgb), QS_OK);
+}
+
 /* A random prepared triangle: positions in and around a 96x64 frame, depths, base or lit
  * colours, normals. */
 static void random_vtx(qs_vtx v[3])
@@ -391,10 +399,8 @@ static void test_batch_equals_draw(void **state)
     static uint16_t za[W * H], zb[W * H];
     qs_light light;
     qs_material mat;
-    const int32_t l[3] = {-26214, 32768, 65536}, vw[3] = {0, 0, 65536};
     const uint8_t white[3] = {255, 255, 255};
-    assert_int_equal(qs_light_set(&light, l, vw), QS_OK);
-    assert_int_equal(qs_material_set(&mat, 13107, 52429, 32768, 32, white), QS_OK);
+    readme_light(&light, &mat, white);
     static const qs_format fmts[] = {QS_FMT_RGB888, QS_FMT_RGB565_LE, QS_FMT_RGB565_BE, QS_FMT_GRAY8};
     long drawn = 0;
     for (int m = 0; m < QS_METHOD_COUNT; m++) {
@@ -471,10 +477,8 @@ static void test_registry_flags(void **state)
     static uint8_t pa[W * H * 3], pb[W * H * 3];
     qs_light light;
     qs_material mat;
-    const int32_t l[3] = {-26214, 32768, 65536}, vw[3] = {0, 0, 65536};
     const uint8_t col[3] = {230, 190, 140};
-    assert_int_equal(qs_light_set(&light, l, vw), QS_OK);
-    assert_int_equal(qs_material_set(&mat, 13107, 52429, 32768, 32, col), QS_OK);
+    readme_light(&light, &mat, col);
     for (int it = 0; it < 500; it++) {
         qs_nvtx nv[3];
         qs_vtx v[3];
