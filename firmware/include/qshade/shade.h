@@ -126,6 +126,8 @@ typedef struct {
     const qs_light *light;
     const qs_material *mat;
     bool lights; /* m lights from normals: qs_vtx carries base colours and normals */
+    bool base;   /* qs_method_takes_base(m) */
+    bool tri_colour; /* m has a per-triangle colour step (qs_method_tri_colour) */
 } qs_draw_batch;
 
 /* Check tg, m, light and mat once, as qs_draw_vtx does; errors as qs_draw_vtx's. */

@@ -2,6 +2,7 @@
 #include "qshade/raster.h"
 
 #include "qshade/fb.h"
+#include "edge_q8.h"
 
 /* Bounds used throughout (coordinates within +-QS_COORD_MAX_Q4 = +-524272 < 2^19):
  *   dx, dy of an edge      |.| < 2^20
@@ -12,9 +13,7 @@
 
 int64_t qs_edge_q8(const qs_pt_q4 *a, const qs_pt_q4 *b, const qs_pt_q4 *c)
 {
-    /* each difference < 2^20, each product < 2^40: exact in int64 */
-    return (int64_t)(b->x_q4 - a->x_q4) * (c->y_q4 - a->y_q4) -
-           (int64_t)(b->y_q4 - a->y_q4) * (c->x_q4 - a->x_q4);
+    return qs_edge_q8_inline(a, b, c);
 }
 
 /* ceil(n / d) for d > 0, exact for any int64 n. */

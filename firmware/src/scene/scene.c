@@ -4,6 +4,7 @@
 
 #include "qshade/config.h"
 #include "qshade/vec.h"
+#include "../raster/edge_q8.h" /* the cull's determinant, inline */
 
 /* Guard band: projected vertices stay within +-16384 px of the centre (raster limit 32767). */
 #define QS_GUARD_PX 16384
@@ -218,7 +219,7 @@ static int64_t det_of(const scene_vtx *a, const scene_vtx *b, const scene_vtx *c
     p[0].x_q4 = a->x_q4, p[0].y_q4 = a->y_q4;
     p[1].x_q4 = b->x_q4, p[1].y_q4 = b->y_q4;
     p[2].x_q4 = c->x_q4, p[2].y_q4 = c->y_q4;
-    return qs_edge_q8(&p[0], &p[1], &p[2]);
+    return qs_edge_q8_inline(&p[0], &p[1], &p[2]);
 }
 
 /* Mark (colour != VTX_UNLIT) the vertices of every triangle qs_scene_draw may read the colour
@@ -417,9 +418,9 @@ static void draw_one(const qs_draw_batch *bt, const qs_scene_params *sp, const s
         return;
     }
     qs_vtx v[3];
-    const bool base = qs_method_takes_base(sp->method); /* normals read only then */
+    const bool base = bt->base; /* normals read only then */
     to_vtx(a, &v[0], base), to_vtx(b, &v[1], base), to_vtx(c, &v[2], base);
-    qs_method_tri_colour(sp->method, sp->light, sp->mat, v); /* a method's per-triangle colour */
+    if (bt->tri_colour) qs_method_tri_colour(sp->method, sp->light, sp->mat, v); /* one colour */
     /* the vertex pass proved every value in range (coordinates inside the guard band, colours
      * from the lighting, depth from the projection): nothing rechecked */
     if (qs_draw_batch_vtx(bt, v)) st->tris_drawn++;

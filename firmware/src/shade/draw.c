@@ -110,6 +110,8 @@ qs_err qs_draw_batch_begin(qs_draw_batch *b, const qs_target *tg, qs_method m, c
     qs_err e = check_draw(tg, m, light, mat, false, &lights);
     if (e != QS_OK) return e;
     b->tg = tg, b->m = m, b->light = light, b->mat = mat, b->lights = lights;
+    b->base = qs_method_in(QS_METHODS_NORMALS | QS_METHODS_TRI_COLOUR, m);
+    b->tri_colour = qs_method_in(QS_METHODS_TRI_COLOUR & QS_METHODS_ON, m);
     return QS_OK;
 }
 

@@ -37,7 +37,7 @@ enum {
 };
 
 /* m is in mask (false for an invalid m). */
-static inline bool qs_method_in(unsigned mask, qs_method m)
+static inline __attribute__((always_inline)) bool qs_method_in(unsigned mask, qs_method m)
 {
     return (unsigned)m < QS_METHOD_COUNT && ((mask >> (unsigned)m) & 1u);
 }
