@@ -287,9 +287,10 @@ QS_INLINE qs_fmt_only qs_span_raw_class(const qs_fb *fb)
  * QS_PRUN_MAX planes at the current pixel, their per-pixel steps and the kernel's constants k;
  * its colour() reads the run, its advance() adds d to v. qs_tri_walk carries every plane's
  * value down the left edge by adds - exact, planes being modulo 2^32: value(px + s, j + 1) =
- * value(px, j) + dy + s dx - so a span starts without a multiply (unless clipped on the left),
- * and the format, dither, depth test and write counter are chosen once per triangle, each
- * combination its own loop with no call inside. Pixels equal qs_raster_walk + qs_span_emit. */
+ * value(px, j) + dy + s dx - so a span starts without a multiply (unless clipped on the left).
+ * The loop is chosen once per triangle (no call or dispatch per span): the formats of
+ * QS_WALK_FAST get their own loop per depth test; the dither and the write counter share one
+ * that chooses per pixel. Pixels equal qs_raster_walk + qs_span_emit's. */
 #define QS_PRUN_MAX 6
 
 typedef struct {
@@ -352,7 +353,7 @@ QS_INLINE void qs_walk_rows(const qs_tri_job *job, const qs_plane *pl, int n, co
                 dr.d += zdx * off;
             }
             qs_span_loop(row + (size_t)x0 * bpp, x0, x1, (uint32_t)j, &run, colour, advance,
-                         depth ? &dr : 0, wrow, fmt, dither, raw, 1, raw && bpp == 2u ? 2 : 0);
+                         depth ? &dr : 0, wrow, fmt, dither, raw, 1, 0); /* any alignment */
 #if QS_CFG_SHADE_WRITE_COUNT
             if (wcount && !depth) /* without depth test every pixel of the span is written */
                 for (int32_t x = x0; x < x1; x++)
