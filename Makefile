@@ -102,7 +102,7 @@ unit-tests: $(TEST_BIN) $(B)/san/qshade-sim
 	done; exit $$fail
 
 test: deps
-	@$(MAKE) --no-print-directory check-layering check-registry
+	@$(MAKE) --no-print-directory check-layering check-registry check-config
 	@$(MAKE) --no-print-directory -j$(JOBS) $(TEST_BIN) $(B)/san/qshade-sim $(TOOLS)
 	@$(MAKE) --no-print-directory unit-tests
 	@QS_SIM=$(B)/san/qshade-sim bash tests/cli/run.sh
@@ -123,13 +123,16 @@ test: deps
 # circle; the one method list (qshade/methods.def) against its config defaults, entries, the
 # README, the bench report, the protocol's METHOD codes and the docs. Each check is shown to
 # fail on planted faults.
-.PHONY: check-layering check-registry
+.PHONY: check-layering check-registry check-config
 check-layering:
 	@bash tests/layering/check.sh
 	@bash tests/layering/plant_test.sh
 check-registry:
 	@bash tests/registry/check.sh
 	@bash tests/registry/plant_test.sh
+# the config's range checks at their limits (tests/config/check.sh)
+check-config:
+	@bash tests/config/check.sh
 
 # ---- freestanding proof ------------------------------------------------------------------
 check-freestanding: deps

@@ -111,9 +111,9 @@
 #define QS_CFG_SHADE_QUADRATIC_PHONG_BELOW_PX2 4
 #endif
 /* The fused walker's loops (flat, gouraud-incr): 1 = a loop per format (RGB888, RGB565,
- * GRAY8) and depth test, with no branch on either (fastest; about 1 KB of flash each on
- * Cortex-M0+), 0 = only the loop shared with the dither and the write counter, which chooses
- * format and depth test per pixel (smallest); 0 or 1 */
+ * GRAY8) and depth test, with no branch on either (fastest; gouraud-incr's object is 12.1 KB
+ * at -O2 on Cortex-M0+, 5.5 KB with 0), 0 = only the loop shared with the dither and the
+ * write counter, which chooses format and depth test per pixel (smallest); 0 or 1 */
 #ifndef QS_CFG_SHADE_FUSED_LOOPS
 #define QS_CFG_SHADE_FUSED_LOOPS 1
 #endif

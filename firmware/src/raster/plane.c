@@ -80,15 +80,20 @@ static uint32_t udiv_rn_low32(uint64_t mag, uint64_t d)
     return (uint32_t)(q + (2 * r >= d));
 }
 
+/* rn(n / d) modulo 2^32 for |n| < 2^62, 0 < d < 2^62: the common case of every plane. */
+static inline uint32_t div_rn_mod32(int64_t n, int64_t d)
+{
+    uint32_t q = udiv_rn_low32(abs64(n), (uint64_t)d);
+    return n < 0 ? 0u - q : q;
+}
+
 /* rn((a1*b1 + a2*b2) / d) modulo 2^32, d > 0, |a| < 2^63, |b| < 2^63. */
 static uint32_t lin2_div_rn_mod32(int64_t a1, int64_t b1, int64_t a2, int64_t b2, int64_t d)
 {
     const int64_t A = (int64_t)1 << 40, B = (int64_t)1 << 21;
     if (a1 > -A && a1 < A && a2 > -A && a2 < A && b1 > -B && b1 < B && b2 > -B && b2 < B) {
         /* common case (any triangle within a 2048 px viewport): products < 2^61, sum < 2^62 */
-        int64_t n = a1 * b1 + a2 * b2;
-        uint32_t qq = udiv_rn_low32(abs64(n), (uint64_t)d);
-        return n < 0 ? 0u - qq : qq;
+        return div_rn_mod32(a1 * b1 + a2 * b2, d);
     }
     u128 p1 = mul64(abs64(a1), abs64(b1)), p2 = mul64(abs64(a2), abs64(b2));
     bool neg1 = (a1 < 0) != (b1 < 0), neg2 = (a2 < 0) != (b2 < 0);
@@ -135,14 +140,6 @@ void qs_plane_basis_init(qs_plane_basis *b, const qs_raster_tri *t)
     for (int k = 0; k < 3; k++) b->order[k] = t->order[k];
 }
 
-#if !defined(__OPTIMIZE_SIZE__)
-/* rn(n / d) modulo 2^32 for the common case (|n| < 2^62, d < 2^62). */
-static inline uint32_t div_rn_mod32(int64_t n, int64_t d)
-{
-    uint32_t q = udiv_rn_low32(abs64(n), (uint64_t)d);
-    return n < 0 ? 0u - q : q;
-}
-#endif
 
 void qs_plane_fit(qs_plane *p, const qs_plane_basis *b, const int32_t val[3])
 {

@@ -1,5 +1,5 @@
 /* gouraud-incr (method G1): per channel one plane, constant increments dI/dx, dI/dy fixed once
- * per triangle; a span starts at an exact plane value (two multiplies) and adds dI/dx per
+ * per triangle; the fused walker carries the planes down the left edge and adds dI/dx per
  * pixel. No division after setup. Error <= 1/32 of an 8-bit step inside a 2048 px clip
  * (raster.h plane bound: 0.5 + 2048 units of 2^-16). The state and span are shared with the
  * methods built on G1 (gouraud_incr.h). */
@@ -9,28 +9,6 @@
 #include "../needs.h"
 #include "gouraud_incr.h"
 #if QS_NEED_INCR
-
-/* running plane values (biased Q8.16) and their per-pixel increments */
-typedef struct { uint32_t r, g, b, dr, dg, db; } incr_run;
-
-QS_INLINE void incr_colour(void *run, uint32_t c[3])
-{
-    const incr_run *u = run;
-    c[0] = u->r >> 8, c[1] = u->g >> 8, c[2] = u->b >> 8;
-}
-QS_INLINE void incr_advance(void *run)
-{
-    incr_run *u = run;
-    u->r += u->dr, u->g += u->dg, u->b += u->db;
-}
-
-void qs_incr_span(void *user, const qs_span *s)
-{
-    const qs_incr_st *g = user;
-    incr_run run = {qs_plane_at(&g->pl[0], s->x0, s->y), qs_plane_at(&g->pl[1], s->x0, s->y),
-                    qs_plane_at(&g->pl[2], s->x0, s->y), g->pl[0].dx, g->pl[1].dx, g->pl[2].dx};
-    qs_span_emit(g->job, s, &run, incr_colour, incr_advance);
-}
 
 void qs_incr_setup(qs_incr_st *g, const qs_tri_job *job, const uint32_t rgb_q16[3][3])
 {
@@ -42,11 +20,11 @@ void qs_incr_setup(qs_incr_st *g, const qs_tri_job *job, const uint32_t rgb_q16[
     }
 }
 
-/* The same kernel over the fused walker's run (span.h: qs_tri_walk). RGB888 takes the bytes
- * straight from the planes: the quantizer's rounding and bias, (floor(V / 2^8) + 128 -
- * QS_PACK_BIAS_Q8) >> 8 = (V + (128 - QS_PACK_BIAS_Q8) 2^8) >> 16 exactly (nested floors),
- * folded into the planes' constant (a constant added to every vertex value moves v_ref by
- * exactly that and leaves the steps: the same pixels, one shift per channel). */
+/* The kernel, over a qs_prun (span.h) of the three biased Q8.16 colour planes. RGB888 takes
+ * the bytes straight from the planes: the quantizer's rounding and bias, (floor(V / 2^8) +
+ * 128 - QS_PACK_BIAS_Q8) >> 8 = (V + (128 - QS_PACK_BIAS_Q8) 2^8) >> 16 exactly (nested
+ * floors), folded into the planes' constant (a constant added to every vertex value moves
+ * v_ref by exactly that and leaves the steps: the same pixels, one shift per channel). */
 #define INCR_888_FOLD_Q16 ((128u - QS_PACK_BIAS_Q8) << 8)
 
 QS_INLINE void incr_colour_w(void *run, uint32_t c[3])
@@ -63,6 +41,17 @@ QS_INLINE void incr_advance_w(void *run)
 {
     qs_prun *u = run;
     u->v[0] += u->d[0], u->v[1] += u->d[1], u->v[2] += u->d[2];
+}
+
+/* One span through the per-span loop (the methods that cut gouraud-incr's triangle into lanes
+ * or leaves): the same kernel, its run started at the span's first pixel. */
+void qs_incr_span(void *user, const qs_span *s)
+{
+    const qs_incr_st *g = user;
+    qs_prun run;
+    for (int k = 0; k < 3; k++) run.v[k] = qs_plane_at(&g->pl[k], s->x0, s->y), run.d[k] = g->pl[k].dx;
+    run.k = 0;
+    qs_span_emit(g->job, s, &run, incr_colour_w, incr_advance_w);
 }
 
 void qs_incr_draw(const qs_tri_job *job, const uint32_t rgb_q16[3][3])

@@ -98,6 +98,13 @@ QS_INLINE void qs_put_px565(qs_format fmt, uint8_t *p, uint32_t v)
 }
 #endif
 
+/* Counts one write of each pixel of [x0, x1) in the row of write counters wc (saturating). */
+QS_INLINE void qs_count_span(uint8_t *wc, int32_t x0, int32_t x1)
+{
+    for (int32_t x = x0; x < x1; x++)
+        if (wc[x] < 255u) wc[x]++;
+}
+
 /* Depth test of pixel x: advances the depth, stores and counts the pixel when it passes. */
 QS_INLINE bool qs_depth_pass(qs_depth_run *depth, int32_t x, uint8_t *wc)
 {
@@ -237,9 +244,7 @@ QS_INLINE void qs_span_run(const qs_tri_job *job, const qs_span *s, void *run, q
 #endif
     qs_span_fmt(job, s, run, colour, advance, 0, 0, raw, group, only);
 #if QS_CFG_SHADE_WRITE_COUNT
-    if (wc) /* without depth test every pixel of the span is written */
-        for (int32_t x = s->x0; x < s->x1; x++)
-            if (wc[x] < 255u) wc[x]++;
+    if (wc) qs_count_span(wc, s->x0, s->x1); /* without depth test every pixel is written */
 #endif
 }
 
@@ -355,9 +360,7 @@ QS_INLINE void qs_walk_rows(const qs_tri_job *job, const qs_plane *pl, int n, co
             qs_span_loop(row + (size_t)x0 * bpp, x0, x1, (uint32_t)j, &run, colour, advance,
                          depth ? &dr : 0, wrow, fmt, dither, raw, 1, 0); /* any alignment */
 #if QS_CFG_SHADE_WRITE_COUNT
-            if (wcount && !depth) /* without depth test every pixel of the span is written */
-                for (int32_t x = x0; x < x1; x++)
-                    if (wrow[x] < 255u) wrow[x]++;
+            if (wcount && !depth) qs_count_span(wrow, x0, x1); /* every pixel is written */
 #endif
         }
         const bool wrap = qs_edge_step(&L);
