@@ -21,7 +21,8 @@
  * A method switch left undefined takes QS_CFG_METHOD_DEFAULT: 1 (everything, the default
  * build), or 0 in a config that lists the methods it uses (a profile switches methods on,
  * so a method added later stays out of it). A method switched on brings the kernels it
- * draws with (adaptive: phong or gouraud-highlight; auto: gouraud-incr and phong). */
+ * draws with (adaptive: phong or gouraud-highlight; auto: gouraud-incr and phong;
+ * phong-fd: phong for the triangles it leaves to it). */
 #ifndef QS_CFG_METHOD_DEFAULT
 #define QS_CFG_METHOD_DEFAULT 1
 #endif
@@ -70,6 +71,9 @@
 #ifndef QS_CFG_METHOD_AUTO
 #define QS_CFG_METHOD_AUTO QS_CFG_METHOD_DEFAULT
 #endif
+#ifndef QS_CFG_METHOD_PHONG_FD
+#define QS_CFG_METHOD_PHONG_FD QS_CFG_METHOD_DEFAULT
+#endif
 
 /* ---- shade: method tunables --------------------------------------------------------------- */
 /* adaptive's specular path: 0 = phong, 1 = gouraud-highlight */
@@ -110,7 +114,15 @@
 #ifndef QS_CFG_SHADE_QUADRATIC_PHONG_BELOW_PX2
 #define QS_CFG_SHADE_QUADRATIC_PHONG_BELOW_PX2 4
 #endif
-/* The fused walker's loops (flat, gouraud-incr): 1 = a loop per format (RGB888, RGB565,
+/* phong-fd: entries of the specular table a draw batch (the scene pipeline) builds for a
+ * material with the exact power (mat->spec NULL): 255 ks t^n in Q8.8 over the N.H where it
+ * is >= 1/256 step, linear interpolation; 2 bytes each in qs_draw_batch, one qs_powi_q30 each
+ * per batch. Error <= 255 ks 15.4 / entries^2 + 1/512 steps (512: 0.015 ks + 0.002); 0 = the
+ * exact power per pixel; 0 or 16..4096 */
+#ifndef QS_CFG_SHADE_FD_LUT_ENTRIES
+#define QS_CFG_SHADE_FD_LUT_ENTRIES 512
+#endif
+/* The fused walker's loops (flat, gouraud-incr, phong-fd): 1 = a loop per format (RGB888, RGB565,
  * GRAY8) and depth test, with no branch on either (fastest; gouraud-incr's object is 12.1 KB
  * at -O2 on Cortex-M0+, 5.5 KB with 0), 0 = only the loop shared with the dither and the
  * write counter, which chooses format and depth test per pixel (smallest); 0 or 1 */
@@ -213,7 +225,8 @@
     QS_CFG_BOOL_BAD_(QS_CFG_METHOD_GOURAUD_HIGHLIGHT) || QS_CFG_BOOL_BAD_(QS_CFG_METHOD_ADAPTIVE) ||  \
     QS_CFG_BOOL_BAD_(QS_CFG_METHOD_PHONG_SEGMENTS) || QS_CFG_BOOL_BAD_(QS_CFG_METHOD_PHONG_BISECT) || \
     QS_CFG_BOOL_BAD_(QS_CFG_METHOD_PHONG_SLERP) || QS_CFG_BOOL_BAD_(QS_CFG_METHOD_PHONG_PAIR) ||      \
-    QS_CFG_BOOL_BAD_(QS_CFG_METHOD_QUADRATIC) || QS_CFG_BOOL_BAD_(QS_CFG_METHOD_AUTO)
+    QS_CFG_BOOL_BAD_(QS_CFG_METHOD_QUADRATIC) || QS_CFG_BOOL_BAD_(QS_CFG_METHOD_AUTO) ||          \
+    QS_CFG_BOOL_BAD_(QS_CFG_METHOD_PHONG_FD)
 #error "qshade config: a QS_CFG_METHOD_* switch must be 0 or 1"
 #endif
 #if QS_CFG_BOOL_BAD_(QS_CFG_SHADE_ADAPTIVE_HIGHLIGHT) || QS_CFG_BOOL_BAD_(QS_CFG_SHADE_ZBUF) ||     \
@@ -249,6 +262,9 @@
 #endif
 #if QS_CFG_RANGE_(QS_CFG_SHADE_QUADRATIC_PHONG_BELOW_PX2, 0, 65536)
 #error "qshade config: QS_CFG_SHADE_QUADRATIC_PHONG_BELOW_PX2 must be 0..65536"
+#endif
+#if QS_CFG_SHADE_FD_LUT_ENTRIES != 0 && (QS_CFG_SHADE_FD_LUT_ENTRIES < 16 || QS_CFG_SHADE_FD_LUT_ENTRIES > 4096)
+#error "qshade config: QS_CFG_SHADE_FD_LUT_ENTRIES must be 0 or 16..4096"
 #endif
 #if QS_CFG_RANGE_(QS_CFG_PROTO_MAX_SLOTS, 1, 64)
 #error "qshade config: QS_CFG_PROTO_MAX_SLOTS must be 1..64"

@@ -118,6 +118,17 @@ qs_err qs_draw_tri_q16(const qs_fb *fb, qs_method m, const qs_pt_q4 p[3],
 qs_err qs_draw_vtx(const qs_target *tg, qs_method m, const qs_light *light, const qs_material *mat,
                    const qs_vtx v[3]);
 
+#if QS_CFG_METHOD_PHONG_FD && QS_CFG_SHADE_FD_LUT_ENTRIES
+/* phong-fd's specular term 255 ks t^n (t = N.H) as a table, built by qs_draw_batch_begin for a
+ * material with the exact power (read by the method only). Position of t: (t - t_base) * scale
+ * >> 16 in Q16 entries (t <= 1); below t_base the term is <= 255 / 2^16 step and dropped. */
+typedef struct {
+    int32_t t_base_q30;
+    uint32_t scale;
+    uint16_t spec_q8[QS_CFG_SHADE_FD_LUT_ENTRIES + 2]; /* Q8.8; the last repeats (i + 1 at t = 1) */
+} qs_fd_spec_table;
+#endif
+
 /* Many qs_draw_vtx calls into one target with one method and lighting, their common checks
  * made once (the scene pipeline draws a band's triangles through one). */
 typedef struct {
@@ -128,9 +139,14 @@ typedef struct {
     bool lights; /* m lights from normals: qs_vtx carries base colours and normals */
     bool base;   /* qs_method_takes_base(m) */
     bool tri_colour; /* m has a per-triangle colour step (qs_method_tri_colour) */
+#if QS_CFG_METHOD_PHONG_FD && QS_CFG_SHADE_FD_LUT_ENTRIES
+    qs_fd_spec_table fd_spec; /* phong-fd's specular term (valid when fd_spec_on) */
+    bool fd_spec_on;
+#endif
 } qs_draw_batch;
 
-/* Check tg, m, light and mat once, as qs_draw_vtx does; errors as qs_draw_vtx's. */
+/* Check tg, m, light and mat once, as qs_draw_vtx does; errors as qs_draw_vtx's. phong-fd
+ * with mat->spec NULL: builds its specular table (QS_CFG_SHADE_FD_LUT_ENTRIES + 1 powers). */
 qs_err qs_draw_batch_begin(qs_draw_batch *b, const qs_target *tg, qs_method m, const qs_light *light,
                            const qs_material *mat);
 

@@ -13,6 +13,7 @@
 #endif
 #if QS_NEED_INCR
 #include "gouraud/gouraud_incr.h"
+#include "phong/phong_fd.h"
 #endif
 
 static const qs_shade_opts default_opts; /* every field 0: the defaults */
@@ -44,7 +45,7 @@ static inline __attribute__((always_inline)) qs_err draw_in_range(const qs_targe
                                                                   const qs_light *light,
                                                                   const qs_material *mat,
                                                                   const qs_vtx v[3], bool lights,
-                                                                  bool lit)
+                                                                  bool lit, const void *prep)
 {
     const qs_fb *fb = tg->fb;
     const bool normals = lights && !lit;
@@ -81,7 +82,7 @@ static inline __attribute__((always_inline)) qs_err draw_in_range(const qs_targe
 #endif
     }
     qs_tri_in in = {normals ? light : 0, normals ? mat : 0, normals ? (const int32_t(*)[3])n : 0,
-                    (const uint32_t(*)[3])c};
+                    (const uint32_t(*)[3])c, normals ? prep : 0};
     entry(&job, &in);
     return QS_OK;
 }
@@ -99,7 +100,7 @@ static qs_err draw(const qs_target *tg, qs_method m, const qs_light *light, cons
         for (int k = 0; k < 3; k++)
             if (v[i].rgb_q16[k] > (255u << 16)) return QS_ERANGE;
     }
-    return draw_in_range(tg, m, light, mat, v, lights, lit);
+    return draw_in_range(tg, m, light, mat, v, lights, lit, 0);
 }
 
 qs_err qs_draw_batch_begin(qs_draw_batch *b, const qs_target *tg, qs_method m, const qs_light *light,
@@ -112,12 +113,20 @@ qs_err qs_draw_batch_begin(qs_draw_batch *b, const qs_target *tg, qs_method m, c
     b->tg = tg, b->m = m, b->light = light, b->mat = mat, b->lights = lights;
     b->base = qs_method_in(QS_METHODS_NORMALS | QS_METHODS_TRI_COLOUR, m);
     b->tri_colour = qs_method_in(QS_METHODS_TRI_COLOUR & QS_METHODS_ON, m);
+#if QS_CFG_METHOD_PHONG_FD && QS_CFG_SHADE_FD_LUT_ENTRIES
+    b->fd_spec_on = m == QS_METHOD_PHONG_FD && !mat->spec && qs_phong_fd_spec_table(&b->fd_spec, mat);
+#endif
     return QS_OK;
 }
 
 bool qs_draw_batch_vtx(const qs_draw_batch *b, const qs_vtx v[3])
 {
-    return draw_in_range(b->tg, b->m, b->light, b->mat, v, b->lights, false) == QS_OK;
+#if QS_CFG_METHOD_PHONG_FD && QS_CFG_SHADE_FD_LUT_ENTRIES
+    const void *prep = b->fd_spec_on ? &b->fd_spec : 0;
+#else
+    const void *prep = 0;
+#endif
+    return draw_in_range(b->tg, b->m, b->light, b->mat, v, b->lights, false, prep) == QS_OK;
 }
 
 qs_err qs_draw_vtx(const qs_target *tg, qs_method m, const qs_light *light, const qs_material *mat,

@@ -1,6 +1,6 @@
 /* Internal: which shared kernels the configuration compiles in. A method may be switched off
  * while another draws with its code: gouraud-incr's span serves G2, G3, G4, adaptive and
- * auto; phong's serves adaptive, quadratic and auto; the peak search serves G4, adaptive,
+ * auto; phong's serves adaptive, quadratic, auto and phong-fd (its fallback); the peak search serves G4, adaptive,
  * phong-segments and auto. */
 #ifndef QSHADE_SRC_SHADE_NEEDS_H
 #define QSHADE_SRC_SHADE_NEEDS_H
@@ -13,7 +13,7 @@
      QS_CFG_METHOD_GOURAUD_HIGHLIGHT || QS_CFG_METHOD_ADAPTIVE || QS_CFG_METHOD_AUTO)
 #define QS_NEED_PHONG \
     (QS_CFG_METHOD_PHONG || (QS_CFG_METHOD_ADAPTIVE && !QS_CFG_SHADE_ADAPTIVE_HIGHLIGHT) || \
-     QS_CFG_METHOD_AUTO || QS_CFG_METHOD_QUADRATIC)
+     QS_CFG_METHOD_AUTO || QS_CFG_METHOD_QUADRATIC || QS_CFG_METHOD_PHONG_FD)
 /* the Phong family's base (phong/phong_base.c): every Phong-family method and phong's users */
 #define QS_NEED_PHONG_BASE                                                                   \
     (QS_NEED_PHONG || QS_CFG_METHOD_PHONG_SEGMENTS || QS_CFG_METHOD_PHONG_BISECT ||           \

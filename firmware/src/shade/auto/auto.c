@@ -282,7 +282,7 @@ void qs_shade_auto(const qs_tri_job *job, const qs_tri_in *in)
     qs_format fmt = job->fb->format;
     int m = qs_auto_choose(in->mat, in->rgb_q16, &f, job->opts->max_error_q8, fmt != QS_FMT_RGB888, 0);
     uint32_t lit[3][3];
-    const qs_tri_in lit_in = {0, 0, 0, (const uint32_t(*)[3])lit}; /* lit colours, no normals */
+    const qs_tri_in lit_in = {0, 0, 0, (const uint32_t(*)[3])lit, 0}; /* lit colours, no normals */
     if (m == QS_AUTO_DIFFUSE_ONLY) {
         for (int i = 0; i < 3; i++) qs_light_combine(in->rgb_q16[i], f.diff_q24[i], 0, lit[i]);
         qs_shade_gouraud_incr(job, &lit_in);

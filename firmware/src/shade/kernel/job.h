@@ -27,6 +27,7 @@ typedef struct {
     const qs_material *mat;
     const int32_t (*n_q29)[3];
     const uint32_t (*rgb_q16)[3];
+    const void *prep; /* what a batch prepared for the method (phong-fd: its specular table), or NULL */
 } qs_tri_in;
 
 /* A method's entry (the ENTRY column of qshade/methods.def). */

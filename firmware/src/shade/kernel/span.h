@@ -32,6 +32,7 @@
 
 typedef void (*qs_colour_fn)(void *run, uint32_t c[3]);
 typedef void (*qs_advance_fn)(void *run);
+typedef void (*qs_start_fn)(void *run);
 
 /* uint32 plane value to int32 without implementation-defined conversion (compiles to nothing) */
 QS_INLINE int32_t qs_u2s(uint32_t v)
@@ -295,14 +296,27 @@ QS_INLINE qs_fmt_only qs_span_raw_class(const qs_fb *fb)
  * value(px, j) + dy + s dx - so a span starts without a multiply (unless clipped on the left).
  * The loop is chosen once per triangle (no call or dispatch per span): the formats of
  * QS_WALK_FAST get their own loop per depth test; the dither and the write counter share one
- * that chooses per pixel. Pixels equal qs_raster_walk + qs_span_emit's. */
+ * that chooses per pixel. Pixels equal qs_raster_walk + qs_span_emit's.
+ * A kernel whose per-pixel values are not the planes themselves (phong-fd: dot products and
+ * |N|^2 by forward differences) derives them in start(), called at each span's first pixel
+ * with v at that pixel; w and s are its own and persist from span to span of one triangle
+ * (zero before the first), so a span may start from the previous one's state. */
 #define QS_PRUN_MAX 6
+#define QS_PRUN_WIDE 7
 
 typedef struct {
-    uint32_t v[QS_PRUN_MAX]; /* plane values at the current pixel (the kernel's units) */
-    uint32_t d[QS_PRUN_MAX]; /* their per-pixel steps */
-    const void *k;           /* the kernel's constants */
+    uint32_t v[QS_PRUN_MAX];  /* plane values at the current pixel (the kernel's units) */
+    uint32_t d[QS_PRUN_MAX];  /* their per-pixel steps */
+    const void *k;            /* the kernel's constants */
+    uint64_t w[QS_PRUN_WIDE]; /* start()'s kernels: their own values (modulo 2^64) */
+    uint32_t s[2];            /* and scalars */
 } qs_prun;
+
+/* start() of the kernels that use only v and d. */
+QS_INLINE void qs_prun_start_none(void *run)
+{
+    (void)run;
+}
 
 QS_INLINE void qs_edge_get(qs_edge_dda *d, const qs_edge_dda *s)
 {
@@ -312,7 +326,8 @@ QS_INLINE void qs_edge_get(qs_edge_dda *d, const qs_edge_dda *s)
 /* Rows [ja, jb) between edges l and r (local copies: the pixel stores may alias memory, not
  * registers). n planes pl (+ the depth plane when depth), constants of one instantiation. */
 QS_INLINE void qs_walk_rows(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
-                            qs_colour_fn colour, qs_advance_fn advance, qs_edge_dda *l, qs_edge_dda *r,
+                            qs_start_fn start, qs_colour_fn colour, qs_advance_fn advance, qs_edge_dda *l,
+                            qs_edge_dda *r,
                             int32_t ja, int32_t jb, bool depth, bool wcount, qs_format fmt, bool dither,
                             bool raw)
 {
@@ -343,11 +358,14 @@ QS_INLINE void qs_walk_rows(const qs_tri_job *job, const qs_plane *pl, int n, co
     if (wcount) wrow = fb->write_count + row0 * fb->width_px;
 #endif
     (void)wcount;
+    qs_prun run;
+    run.k = k;
+    QS_UNROLL
+    for (int i = 0; i < QS_PRUN_WIDE; i++) run.w[i] = 0;
+    run.s[0] = run.s[1] = 0;
     for (int32_t j = ja; j < jb; j++) {
         int32_t x0 = L.px < cx0 ? cx0 : L.px, x1 = R.px > cx1 ? cx1 : R.px;
         if (x0 < x1) {
-            qs_prun run;
-            run.k = k;
             const uint32_t off = (uint32_t)(x0 - L.px); /* > 0 only where clipped on the left */
             QS_UNROLL
             for (int i = 0; i < n; i++) run.v[i] = lv[i], run.d[i] = dx[i];
@@ -357,6 +375,7 @@ QS_INLINE void qs_walk_rows(const qs_tri_job *job, const qs_plane *pl, int n, co
                 for (int i = 0; i < n; i++) run.v[i] += dx[i] * off;
                 dr.d += zdx * off;
             }
+            start(&run);
             qs_span_loop(row + (size_t)x0 * bpp, x0, x1, (uint32_t)j, &run, colour, advance,
                          depth ? &dr : 0, wrow, fmt, dither, raw, 1, 0); /* any alignment */
 #if QS_CFG_SHADE_WRITE_COUNT
@@ -380,25 +399,27 @@ QS_INLINE void qs_walk_rows(const qs_tri_job *job, const qs_plane *pl, int n, co
 
 /* Both parts of the triangle through one instantiation. */
 QS_INLINE void qs_walk_parts(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
-                             qs_colour_fn colour, qs_advance_fn advance, qs_raster_edges *e, bool depth,
+                             qs_start_fn start, qs_colour_fn colour, qs_advance_fn advance, qs_raster_edges *e,
+                             bool depth,
                              bool wcount, qs_format fmt, bool dither, bool raw)
 {
     for (int part = 0; part < 2; part++) {
         const int32_t ja = part ? e->jm : e->j0, jb = part ? e->j1 : e->jm;
         if (ja >= jb) continue;
         qs_edge_dda *s = part ? &e->bot : &e->top;
-        qs_walk_rows(job, pl, n, k, colour, advance, e->long_left ? &e->lng : s, e->long_left ? s : &e->lng,
+        qs_walk_rows(job, pl, n, k, start, colour, advance, e->long_left ? &e->lng : s, e->long_left ? s : &e->lng,
                      ja, jb, depth, wcount, fmt, dither, raw);
     }
 }
 
 /* The loop of one format (constant) for job's depth test. */
 QS_INLINE void qs_walk_fmt(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
-                           qs_colour_fn colour, qs_advance_fn advance, qs_raster_edges *e, qs_format fmt,
-                           bool raw)
+                           qs_start_fn start, qs_colour_fn colour, qs_advance_fn advance, qs_raster_edges *e,
+                           qs_format fmt, bool raw)
 {
-    if (QS_CFG_SHADE_ZBUF && job->zbuf) qs_walk_parts(job, pl, n, k, colour, advance, e, true, false, fmt, false, raw);
-    else qs_walk_parts(job, pl, n, k, colour, advance, e, false, false, fmt, false, raw);
+    if (QS_CFG_SHADE_ZBUF && job->zbuf)
+        qs_walk_parts(job, pl, n, k, start, colour, advance, e, true, false, fmt, false, raw);
+    else qs_walk_parts(job, pl, n, k, start, colour, advance, e, false, false, fmt, false, raw);
 }
 
 /* Format classes of a qs_tri_walk call site: which formats it draws (mask) and which of them
@@ -426,14 +447,14 @@ QS_INLINE unsigned qs_walk_class(const qs_fb *fb)
 }
 
 /* Draw job's triangle with a plane-based kernel: n (<= QS_PRUN_MAX) planes pl over the
- * triangle, constants k, colour() and advance() over a qs_prun, for the formats of mask, the
+ * triangle, constants k, start(), colour() and advance() over a qs_prun, for the formats of mask, the
  * classes of fast with loops of their own (both constants; an fb of another class draws
  * nothing). colour() gives biased Q8.8 channels (qs_span_emit's), or, raw, the finished
  * values of qs_store_px (bytes for RGB888, the pixel in c[0] for RGB565: raw needs a mask
  * without the dither and GRAY8). */
-QS_INLINE void qs_tri_walk_raw(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
-                               qs_colour_fn colour, qs_advance_fn advance, unsigned mask, unsigned fast,
-                               bool raw)
+QS_INLINE void qs_tri_walk_k(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
+                             qs_start_fn start, qs_colour_fn colour, qs_advance_fn advance, unsigned mask,
+                             unsigned fast, bool raw)
 {
     const qs_fb *fb = job->fb;
     if (mask != QS_WALK_ALL && !(qs_walk_class(fb) & mask)) return;
@@ -443,21 +464,29 @@ QS_INLINE void qs_tri_walk_raw(const qs_tri_job *job, const qs_plane *pl, int n,
     if (fast && !wc && (qs_walk_class(fb) & fast & mask)) {
         switch (fb->format) {
 #if QS_CFG_FB_RGB888
-        case QS_FMT_RGB888: qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_RGB888, raw); return;
+        case QS_FMT_RGB888: qs_walk_fmt(job, pl, n, k, start, colour, advance, &e, QS_FMT_RGB888, raw); return;
 #endif
 #if QS_CFG_FB_RGB565
-        case QS_FMT_RGB565_LE: qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_RGB565_LE, raw); return;
-        case QS_FMT_RGB565_BE: qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_RGB565_BE, raw); return;
+        case QS_FMT_RGB565_LE: qs_walk_fmt(job, pl, n, k, start, colour, advance, &e, QS_FMT_RGB565_LE, raw); return;
+        case QS_FMT_RGB565_BE: qs_walk_fmt(job, pl, n, k, start, colour, advance, &e, QS_FMT_RGB565_BE, raw); return;
 #endif
 #if QS_CFG_FB_GRAY8
-        case QS_FMT_GRAY8: qs_walk_fmt(job, pl, n, k, colour, advance, &e, QS_FMT_GRAY8, false); return;
+        case QS_FMT_GRAY8: qs_walk_fmt(job, pl, n, k, start, colour, advance, &e, QS_FMT_GRAY8, false); return;
 #endif
         default: return;
         }
     }
     /* the shared loop: format, dither, depth test and write counter per pixel */
-    qs_walk_parts(job, pl, n, k, colour, advance, &e, QS_CFG_SHADE_ZBUF && job->zbuf, wc, fb->format,
+    qs_walk_parts(job, pl, n, k, start, colour, advance, &e, QS_CFG_SHADE_ZBUF && job->zbuf, wc, fb->format,
                   QS_CFG_FB_DITHER && fb->dither, raw);
+}
+
+/* qs_tri_walk_k for the kernels of v and d alone (no start()). */
+QS_INLINE void qs_tri_walk_raw(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
+                               qs_colour_fn colour, qs_advance_fn advance, unsigned mask, unsigned fast,
+                               bool raw)
+{
+    qs_tri_walk_k(job, pl, n, k, qs_prun_start_none, colour, advance, mask, fast, raw);
 }
 
 /* qs_tri_walk_raw for every format, biased Q8.8 channels, own loops for QS_WALK_FAST. */
