@@ -11,6 +11,8 @@
 #    build/fw/count); --arm runs `make count-arm` first (QEMU: not in --quick)
 # 4. memory: -fstack-usage of every shade/*.c (stack frames of each method's triangle setup
 #    and of its span functions) and the .o sections (tables)             -> OUT/mem.tsv
+# 4b. the cost curve (sim/bench/cost_curve.sh): sphere-bench's scene at 5 tessellations and 3
+#    viewports, whole frame / span loop / the rest against size           -> OUT/curve/curve.tsv
 # 5. qshade-trade report: docs/tradeoffs.md and docs/tradeoffs/*.png (--quick: OUT/report/,
 #    the committed report stays as it is)
 # Env: B (build dir, default build), JOBS (parallel callgrind runs, default 2), CC.
@@ -101,6 +103,15 @@ for c in $(find firmware/src/shade -name "*.c" | sort); do
 done
 t3=$((SECONDS - start - t1 - t2))
 
+# ---- cost curve (sim/bench/cost_curve.sh): whole-frame instructions against sphere
+# tessellation and viewport, gouraud-incr and phong-pair (+ phong-fd when the tool has it),
+# RGB888, 20 to 30 s for 30 points on 2 cores; --quick: a 4-point subset. Its time goes into
+# OUT/curve/info.txt (the report's section prints it), not into t1..t3.
+echo "bench: 4b cost curve" >&2
+JOBS="$jobs" bash "$(dirname "$0")/cost_curve.sh" "$B/qshade-bench" "$out/curve" "${qarg[@]}"
+curve_arg=(--curve "$out/curve/curve.tsv")
+# ---- end of cost curve
+
 echo "bench: 5/5 report" >&2
 if [ $quick = 1 ]; then docs="$out/report/tradeoffs.md" plots="$out/report/tradeoffs"; else docs=docs/tradeoffs.md plots=docs/tradeoffs; fi
 mkdir -p "$plots"
@@ -108,5 +119,5 @@ for c in "$out"/crops/*.png; do [ -f "$c" ] && cp "$c" "$plots/crops-$(basename 
 info="$out/info.txt"
 { echo "cc=$(${CC:-cc} --version | head -1)"; echo "valgrind=$(valgrind --version)"; echo "cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')";
   echo "time_measure=$t1"; echo "time_callgrind=$t2"; echo "time_mem=$t3"; echo "date=$(date -u '+%Y-%m-%d %H:%M UTC')"; } >"$info"
-"$bin" report --dir "$out" --docs "$docs" --plots "$plots" ${armtab:+--arm "$armtab"} "${qarg[@]}"
+"$bin" report --dir "$out" --docs "$docs" --plots "$plots" ${armtab:+--arm "$armtab"} "${curve_arg[@]}" "${qarg[@]}"
 echo "bench: done in $((SECONDS - start)) s (measure ${t1} s, callgrind ${t2} s); report $docs, plots $plots/" >&2

@@ -21,7 +21,9 @@
  * The other modes (docs/gouraud-family.md) go through the 3-D pipeline (qs_scene_prepare +
  * qs_scene_draw, sim/scene_defs.h scenes):
  *   sphere    N frames of sphere-bench in render_frame3d (noinline: callgrind
- *             --toggle-collect=render_frame3d); covered pixels counted outside it, per frame
+ *             --toggle-collect=render_frame3d); covered pixels and drawn triangles counted
+ *             outside it, per frame; --sphere SxS and --size WxH change the tessellation and
+ *             the viewport of the same scene (the cost curve, sim/bench/cost_curve.sh)
  *   walltime  every method on the same frames, interleaved frame by frame (so drift and
  *             caches hit all alike), median ms per frame and the ratio to gouraud-incr
  *   paths     per drawn triangle: adaptive's path, gouraud-highlight's splits, whether G2
@@ -215,7 +217,8 @@ static int usage(void)
             "usage: qshade-bench --method M --format rgb888|rgb565 --frames N [--grid GXxGY] [--png FILE]\n"
             "         (height field, callgrind: sim/bench/callgrind_foundation.sh)\n"
             "       qshade-bench sphere --method M --format F --frames N   (sphere-bench, callgrind:\n"
-            "         sim/bench/callgrind_gouraud.sh)\n"
+            "         sim/bench/callgrind_gouraud.sh) [--sphere STACKSxSLICES] [--size WxH]\n"
+            "         (another tessellation / viewport, same camera: sim/bench/cost_curve.sh)\n"
             "       qshade-bench walltime [--frames N] [--format F]   (interleaved, ratio to gouraud-incr)\n"
             "       qshade-bench paths [--frames N] [MESH...]          (adaptive / highlight / lanes per triangle)\n"
             "       qshade-bench quality [--png DIR]                   (G4, G5 error vs per-pixel Phong)\n");
@@ -376,11 +379,15 @@ BENCH_NOINLINE int render_frame3d(const pipe3d *p, qs_method m, uint32_t k)
     return frame3d(p, m, k, false, NULL);
 }
 
-/* Covered pixels of frame k (not measured: outside render_frame3d's own frames). */
-static long covered_px(const pipe3d *p, qs_method m, uint32_t k)
+/* Covered pixels of frame k and the triangles (clipped pieces) it drew into *drawn (not
+ * measured: outside render_frame3d's own frames); -1 if the frame failed. */
+static long covered_px(const pipe3d *p, qs_method m, uint32_t k, long *drawn)
 {
+    qs_scene_stats st;
+    memset(&st, 0, sizeof st);
     memset(p->wc, 0, (size_t)p->w * (size_t)p->h);
-    if (frame3d(p, m, k, true, NULL) != 0) return -1;
+    if (frame3d(p, m, k, true, &st) != 0) return -1;
+    *drawn = st.tris_drawn;
     long n = 0;
     for (size_t i = 0; i < (size_t)p->w * (size_t)p->h; i++) n += p->wc[i] != 0;
     return n;
@@ -395,27 +402,114 @@ static bool parse_fmt(const char *s, qs_format *f)
     return true;
 }
 
-/* sphere: frames 0..N-1 in render_frame3d, then their covered pixels (outside it) */
+/* "AxB" with A, B in lo..hi; false otherwise */
+static bool parse_dims(const char *s, int lo, int hi, int *a, int *b)
+{
+    char x, extra;
+    return sscanf(s, "%d%c%d%c", a, &x, b, &extra) == 3 && x == 'x' && *a >= lo && *a <= hi && *b >= lo && *b <= hi;
+}
+
+/* sphere-bench with another tessellation (stacks x slices) and viewport: the same light,
+ * material, tilt, spin and cull, and the camera qsim_scene_for_mesh gives a radius-1 mesh (eye
+ * distance 1.05 / sin(half the smaller field of view): 2.1 at 4:3, so at 320x240 this is the
+ * sphere-bench scene field for field, which sphere_main checks; other aspect ratios keep the
+ * sphere in view). The radius is 1, not the mesh's quantized radius, as sphere-bench's camera. */
+static int pipe_open_sphere(pipe3d *p, int stacks, int slices, int w, int h, qs_format fmt)
+{
+    static const uint8_t white[3] = {255, 255, 255};
+    char err[256] = "";
+    memset(p, 0, sizeof *p);
+    p->fmt = fmt;
+    if (qsim_scene_for_mesh(&p->sc, w, h, 1.0, 360.0 / 512.0, 20.0, 32, err, sizeof err) != 0) goto fail;
+    if (qs_material_set(&p->sc.mat, 13107, 52429, 32768, 32, white) != QS_OK) {
+        snprintf(err, sizeof err, "material refused");
+        goto fail;
+    }
+    snprintf(p->sc.name, sizeof p->sc.name, "sphere-bench");
+    p->sc.frames = QSIM_SPHERE_BENCH_FRAMES;
+    /* 3..255 each and at most 65535 vertices / triangles (qs_mesh's uint16 counts): 128x128
+     * has 16,641 / 32,512 */
+    if (qsim_mesh_sphere(stacks, slices, true, &p->mesh) != 0) {
+        snprintf(err, sizeof err, "sphere %dx%d refused (3..255 each, at most 65535 vertices and triangles)", stacks,
+                 slices);
+        goto fail;
+    }
+    p->w = p->sc.cam.width_px, p->h = p->sc.cam.height_px;
+    size_t n = (size_t)p->w * (size_t)p->h;
+    p->px = calloc(n, 3), p->wc = calloc(n, 1), p->z = calloc(n, 2);
+    p->scratch_bytes = (size_t)p->mesh.m.n_vert * QS_SCENE_VTX_BYTES;
+    p->scratch = malloc(p->scratch_bytes);
+    if (p->px && p->wc && p->z && p->scratch) return 0;
+    snprintf(err, sizeof err, "out of memory");
+fail:
+    fprintf(stderr, "qshade-bench: sphere %dx%d at %dx%d: %s\n", stacks, slices, w, h, err);
+    pipe_close(p);
+    return -1;
+}
+
+/* The scene sphere-bench defines (qsim_scene_sphere_bench), field by field except the name */
+static bool same_scene(const qsim_scene *a, const qsim_scene *b)
+{
+    return !memcmp(&a->cam, &b->cam, sizeof a->cam) && !memcmp(&a->light, &b->light, sizeof a->light) &&
+           !memcmp(&a->mat, &b->mat, sizeof a->mat) && a->cull == b->cull && a->zbuf == b->zbuf &&
+           a->frames == b->frames && a->tilt == b->tilt && a->spin == b->spin && a->eye_dist_q16 == b->eye_dist_q16;
+}
+
+/* sphere: frames 0..N-1 in render_frame3d, then their covered pixels and drawn triangles
+ * (outside it). --sphere / --size: another tessellation or viewport of the same scene
+ * (sim/bench/cost_curve.sh); without them sphere-bench itself (32x32, 320x240). */
 static int sphere_main(int argc, char **argv)
 {
     const char *mname = "gouraud-incr", *fname = "rgb888";
     long frames = 3;
+    int stacks = 32, slices = 32, w = QSIM_SPHERE_BENCH_W, h = QSIM_SPHERE_BENCH_H;
+    bool custom = false;
     for (int i = 0; i < argc; i++) {
         if (i + 1 < argc && !strcmp(argv[i], "--method")) mname = argv[++i];
         else if (i + 1 < argc && !strcmp(argv[i], "--format")) fname = argv[++i];
         else if (i + 1 < argc && !strcmp(argv[i], "--frames")) frames = strtol(argv[++i], NULL, 10);
-        else return usage();
+        else if (i + 1 < argc && !strcmp(argv[i], "--sphere")) {
+            if (!parse_dims(argv[++i], 3, 255, &stacks, &slices)) return usage();
+            custom = true;
+        } else if (i + 1 < argc && !strcmp(argv[i], "--size")) {
+            if (!parse_dims(argv[++i], 1, QS_FB_MAX_DIM, &w, &h)) return usage();
+            custom = true;
+        } else return usage();
     }
     qs_method m;
     qs_format fmt;
     pipe3d p;
-    if (qs_method_parse(mname, &m) != QS_OK || !parse_fmt(fname, &fmt) || frames < 1 || frames > 1000) return usage();
-    if (pipe_open(&p, "sphere-bench", 0, 0, fmt) != 0) return 1;
+    if (qs_method_parse(mname, &m) != QS_OK) {
+        fprintf(stderr, "qshade-bench: unknown or compiled-out method '%s'\n", mname);
+        return 2;
+    }
+    if (!parse_fmt(fname, &fmt) || frames < 1 || frames > 1000) return usage();
+    if (custom) {
+        if (pipe_open_sphere(&p, stacks, slices, w, h, fmt) != 0) return 1;
+        qsim_scene ref;
+        char err[256];
+        if (w == QSIM_SPHERE_BENCH_W && h == QSIM_SPHERE_BENCH_H &&
+            (qsim_scene_sphere_bench(&ref, err, sizeof err) != 0 || !same_scene(&p.sc, &ref))) {
+            fprintf(stderr, "qshade-bench: the scene at 320x240 is not sphere-bench's (scene_defs.c changed?)\n");
+            return 1;
+        }
+    } else if (pipe_open(&p, "sphere-bench", 0, 0, fmt) != 0) return 1;
     for (long k = 0; k < frames; k++)
         if (render_frame3d(&p, m, (uint32_t)k) != 0) return 1;
-    long cov = 0;
-    for (long k = 0; k < frames; k++) cov += covered_px(&p, m, (uint32_t)k);
+    /* FNV-1a of the last measured frame (before the counting passes redraw the buffer), so runs
+     * with and without --sphere / --size compare */
+    uint32_t sum = 2166136261u;
+    for (size_t i = 0; i < (size_t)p.w * (size_t)p.h * qs_fb_bytes_per_px(fmt); i++) sum = (sum ^ p.px[i]) * 16777619u;
+    long cov = 0, drawn = 0;
+    for (long k = 0; k < frames; k++) {
+        long c, d;
+        if ((c = covered_px(&p, m, (uint32_t)k, &d)) < 0) return 1;
+        cov += c, drawn += d;
+    }
     printf("method=%s format=%s frames=%ld\ncovered_px_total=%ld\n", qs_method_name(m), fname, frames, cov);
+    printf("sphere=%dx%d\nsize=%dx%d\nmesh_vertices=%u\nmesh_triangles=%u\n", stacks, slices, p.w, p.h,
+           (unsigned)p.mesh.m.n_vert, (unsigned)p.mesh.m.n_tri);
+    printf("triangles_drawn_total=%ld\nframe_fnv1a=%08x\n", drawn, sum);
     pipe_close(&p);
     return 0;
 }

@@ -16,6 +16,7 @@
  *       measure every method's error on random triangles, bin it (qshade/introspect.h), write the table
  *   qshade-trade report --dir DIR --docs FILE --plots DIR [--arm FILE] [--mem FILE] [--quick]
  *       docs/tradeoffs.md and its plots (gnuplot) from the files above
+ *       (--curve FILE: the "Cost curve" section from sim/bench/cost_curve.sh's curve.tsv)
  * Progress goes to stderr ("scene, method, percent"). */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -1073,6 +1074,258 @@ static const char *verdict(double measured, double claim_hold, double claim_part
 }
 
 
+/* ---- report: the cost curve -------------------------------------------------------------- */
+
+/* One point of sim/bench/cost_curve.sh's curve.tsv: a method on one sphere tessellation and
+ * viewport, frame 0; whole, span and clear are x86 instructions (callgrind). */
+typedef struct {
+    char method[32], fmt[8], sphere[16];
+    int w, h;
+    double whole, span, clear;
+    long cov, drawn, mesh_tri, mesh_vtx;
+} curve_pt;
+#define CURVE_MAX 128 /* 4 methods x 5 tessellations x 3 viewports = 60 today */
+
+/* the per-triangle / per-vertex part: everything but the span loop and the clears */
+static double curve_tri(const curve_pt *p) { return p->whole - p->span - p->clear; }
+/* drawn triangles per 1000 covered px: the x axis of the curve */
+static double curve_dens(const curve_pt *p) { return p->cov > 0 ? 1000.0 * (double)p->drawn / (double)p->cov : NAN; }
+
+static int curve_by_dens(const void *a, const void *b)
+{
+    double x = curve_dens(*(const curve_pt *const *)a), y = curve_dens(*(const curve_pt *const *)b);
+    return x < y ? -1 : x > y;
+}
+
+/* "## Cost curve" from tsv (cost_curve.sh's OUT/curve.tsv; its OUT/info.txt for the time):
+ * the table, the plot (plots/cost-curve.png; pl = plots relative to the docs) and where the
+ * per-triangle part overtakes the span loop, interpolated from the data. A missing or empty
+ * tsv gives a line saying so (the curve is its own bench step, it may have been skipped). */
+static void report_curve(FILE *o, const char *tsv, const char *plots, const char *pl)
+{
+    static curve_pt pts[CURVE_MAX];
+    int n = 0;
+    FILE *f = tsv ? fopen(tsv, "r") : NULL;
+    char line[1024];
+    if (f && fgets(line, sizeof line, f)) /* header */
+        while (n < CURVE_MAX && fgets(line, sizeof line, f)) {
+            curve_pt *p = &pts[n];
+            if (sscanf(line, "%31s %7s %15s %d %d %lf %lf %ld %ld %lf %ld %ld", p->method, p->fmt, p->sphere, &p->w, &p->h,
+                       &p->whole, &p->span, &p->cov, &p->drawn, &p->clear, &p->mesh_tri, &p->mesh_vtx) == 12 &&
+                p->cov > 0 && p->drawn > 0 && p->span > 0)
+                n++;
+        }
+    if (f) fclose(f);
+    fprintf(o, "\n## Cost curve\n\n");
+    if (!n) {
+        fprintf(o, "No cost curve in this run (`sim/bench/cost_curve.sh`, `qshade-trade report --curve FILE`).\n");
+        return;
+    }
+    /* the methods in file order */
+    const char *ms[8];
+    int nm = 0;
+    for (int i = 0; i < n; i++) {
+        int k = 0;
+        while (k < nm && strcmp(ms[k], pts[i].method)) k++;
+        if (k == nm && nm < 8) ms[nm++] = pts[i].method;
+    }
+    long secs = -1, quick = 0;
+    {
+        char ip[1024];
+        const char *sl = strrchr(tsv, '/');
+        snprintf(ip, sizeof ip, "%.*sinfo.txt", sl ? (int)(sl - tsv + 1) : 0, tsv);
+        FILE *fi = fopen(ip, "r");
+        while (fi && fgets(line, sizeof line, fi))
+            if (sscanf(line, "time_curve=%ld", &secs) != 1) sscanf(line, "quick=%ld", &quick);
+        if (fi) fclose(fi);
+    }
+    fprintf(o, "Whole-frame x86 instructions (callgrind, deterministic) of sphere-bench's scene with other UV sphere "
+               "tessellations (stacks x slices) and viewports: the same camera, light and material, frame 0, %s, one "
+               "callgrind run per point (`sim/bench/cost_curve.sh`, `qshade-bench sphere --sphere SxS --size WxH`; at "
+               "32x32 and 320x240 it is sphere-bench itself); %d points",
+            !strcmp(pts[0].fmt, "rgb888") ? "RGB888" : pts[0].fmt, n);
+    fprintf(o, "; methods ");
+    for (int k = 0; k < nm; k++) fprintf(o, "%s`%s`", k ? ", " : "", ms[k]);
+    fprintf(o, " (`cost_curve.sh --methods`; its default is gouraud-incr and phong-pair, the cheapest Gouraud and the "
+               "best Phong-quality method, and it adds phong-fd when `qshade-bench` accepts it)");
+    if (quick) fprintf(o, " (**--quick**: a subset of the grid, a smoke test)");
+    if (secs >= 0) fprintf(o, ", measured in %ld s", secs);
+    fprintf(o, ". *Span loop* as in the tables above (`cg_spans`: the span callbacks of the walker and the fused "
+               "kernels' own loop: pixels, and also rows and span starts, so it grows per pixel as triangles shrink to "
+               "a few pixels); *clears* = `qs_fb_clear` + `qs_zbuf_clear` (per viewport pixel); *triangle + vertex* = "
+               "the rest: the vertex pass over every vertex, the triangle loop (the culled back half too), clipping "
+               "and triangle setup. Drawn triangles = pieces handed to the rasterizer (`qs_scene_stats.tris_drawn`); "
+               "from 2.1 radii a camera sees about a quarter of a sphere, so the mesh has 4 to 5 triangles per drawn "
+               "one.\n\n");
+    fprintf(o, "| method | viewport | sphere | drawn tris | covered px | tris / 1000 px | whole (M instr) | span loop (M) | "
+               "clears (M) | triangle + vertex (M) | whole / covered px | span / covered px | tri+vtx / drawn tri | "
+               "ratio tri+vtx / span |\n|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    for (int i = 0; i < n; i++) {
+        const curve_pt *p = &pts[i];
+        double t = curve_tri(p);
+        fprintf(o, "| %s | %dx%d | %s | %ld | %ld | %.1f | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.0f | %.2f |\n",
+                p->method, p->w, p->h, p->sphere, p->drawn, p->cov, curve_dens(p), p->whole / 1e6, p->span / 1e6,
+                p->clear / 1e6, t / 1e6, p->whole / (double)p->cov, p->span / (double)p->cov, t / (double)p->drawn,
+                t / p->span);
+    }
+
+    /* the plot: per method the span loop, the triangle + vertex part and the whole frame per
+     * covered px against drawn triangles per 1000 covered px; the parts cross where the
+     * per-triangle cost overtakes */
+    char dat[1024], gp[1024];
+    snprintf(dat, sizeof dat, "%s/cost-curve.dat", plots);
+    snprintf(gp, sizeof gp, "%s/cost-curve.gp", plots);
+    FILE *d = fopen(dat, "w"), *g = fopen(gp, "w");
+    if (d && g) {
+        fprintf(d, "# per method (one index each): drawn tris / 1000 covered px, instr / covered px: span loop, "
+                   "triangle + vertex part, whole frame; sphere@viewport\n");
+        for (int k = 0; k < nm; k++) {
+            const curve_pt *s[CURVE_MAX];
+            int ns = 0;
+            for (int i = 0; i < n; i++)
+                if (!strcmp(pts[i].method, ms[k])) s[ns++] = &pts[i];
+            qsort(s, (size_t)ns, sizeof s[0], curve_by_dens);
+            fprintf(d, "%s# %s\n", k ? "\n\n" : "", ms[k]);
+            for (int i = 0; i < ns; i++)
+                fprintf(d, "%.4g %.2f %.2f %.2f %s@%dx%d\n", curve_dens(s[i]), s[i]->span / (double)s[i]->cov,
+                        curve_tri(s[i]) / (double)s[i]->cov, s[i]->whole / (double)s[i]->cov, s[i]->sphere, s[i]->w,
+                        s[i]->h);
+        }
+        static const char *const col[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2",
+                                          "#7f7f7f"};
+        fprintf(g, "set terminal pngcairo size 1000,640 font ',9'\nset output '%s/cost-curve.png'\n"
+                   "set title 'Cost curve, %s, frame 0: span loop (solid) against triangle + vertex part (dashed) per "
+                   "covered pixel; thin: whole frame'\n"
+                   "set xlabel 'drawn triangles per 1000 covered px (log)'\n"
+                   "set ylabel 'x86 instructions per covered pixel (log)'\n"
+                   "set logscale xy\nset grid\nset key top left\n",
+                plots, !strcmp(pts[0].fmt, "rgb888") ? "RGB888" : pts[0].fmt);
+        /* whole decades of density, and on top the same axis as covered px per triangle (gnuplot
+         * 5.4 cannot link a log axis through 1000/x, so the ticks are written out) */
+        double dmin = INFINITY, dmax = 0;
+        for (int i = 0; i < n; i++) dmin = fmin(dmin, curve_dens(&pts[i])), dmax = fmax(dmax, curve_dens(&pts[i]));
+        double x0 = pow(10.0, floor(log10(dmin))), x1 = pow(10.0, ceil(log10(dmax)));
+        if (!(x1 > x0)) x1 = 10.0 * x0;
+        fprintf(g, "set xrange [%g:%g]\nset x2range [%g:%g]\nset logscale x2\nset xtics nomirror\n"
+                   "set x2label 'covered px per drawn triangle'\nset x2tics (",
+                x0, x1, x0, x1);
+        for (double x = x0; x <= x1 * 1.001; x *= 10.0) fprintf(g, "%s\"%g\" %g", x > x0 ? ", " : "", 1000.0 / x, x);
+        fprintf(g, ")\nplot ");
+        for (int k = 0; k < nm; k++)
+            fprintf(g, "%s'%s' index %d u 1:2 w lp lc rgb '%s' lw 2 pt 7 t '%s: span loop', "
+                       "'' index %d u 1:3 w lp lc rgb '%s' lw 2 dt 2 pt 5 t '%s: triangle + vertex', "
+                       "'' index %d u 1:4 w l lc rgb '%s' lw 1 dt 3 t '%s: whole frame'",
+                    k ? ", " : "", dat, k, col[k % 8], ms[k], k, col[k % 8], ms[k], k, col[k % 8], ms[k]);
+        fprintf(g, "\n");
+    }
+    if (d) fclose(d);
+    if (g) fclose(g);
+    if (d && g) {
+        run_gnuplot(gp);
+        fprintf(o, "\n![cost curve](%s/cost-curve.png)\n", pl);
+    }
+
+    /* where the triangle + vertex part overtakes the span loop: per method and viewport, the
+     * first tessellation where it is larger, interpolated linearly in log(density) against
+     * log(ratio) between it and the one before */
+    fprintf(o, "\n**Where per-triangle cost overtakes per-pixel cost** (triangle + vertex part > span loop; ratio = "
+               "triangle + vertex / span loop; computed from the table, the density interpolated log-linearly between "
+               "the two tessellations around ratio 1):\n\n");
+    double xg[8]; /* per method: geometric mean of its crossover densities, NAN if none in the grid */
+    for (int k = 0; k < nm; k++) {
+        fprintf(o, "- **%s**:", ms[k]);
+        double lo = INFINITY, hi = -INFINITY, lsum = 0;
+        int nv = 0, nx = 0;
+        for (int i = 0; i < n; i++) {
+            if (strcmp(pts[i].method, ms[k])) continue;
+            bool seen = false; /* the first point of each viewport starts its row */
+            for (int j = 0; j < i; j++) seen |= !strcmp(pts[j].method, ms[k]) && pts[j].w == pts[i].w && pts[j].h == pts[i].h;
+            if (seen) continue;
+            const curve_pt *s[CURVE_MAX];
+            int ns = 0;
+            for (int j = 0; j < n; j++)
+                if (!strcmp(pts[j].method, ms[k]) && pts[j].w == pts[i].w && pts[j].h == pts[i].h) s[ns++] = &pts[j];
+            qsort(s, (size_t)ns, sizeof s[0], curve_by_dens);
+            int c = 0;
+            while (c < ns && curve_tri(s[c]) <= s[c]->span) c++;
+            fprintf(o, "%s at %dx%d ", nv++ ? ";" : "", pts[i].w, pts[i].h);
+            if (c == ns) {
+                fprintf(o, "not within the grid (ratio %.2f at %s, %.0f drawn tris / 1000 px)", curve_tri(s[ns - 1]) / s[ns - 1]->span,
+                        s[ns - 1]->sphere, curve_dens(s[ns - 1]));
+            } else if (c == 0) {
+                fprintf(o, "already at %s (ratio %.2f, %.1f drawn tris / 1000 px)", s[0]->sphere, curve_tri(s[0]) / s[0]->span,
+                        curve_dens(s[0]));
+            } else {
+                double r0 = log(curve_tri(s[c - 1]) / s[c - 1]->span), r1 = log(curve_tri(s[c]) / s[c]->span);
+                double d0 = log(curve_dens(s[c - 1])), d1 = log(curve_dens(s[c]));
+                double x = exp(d0 + (0 - r0) / (r1 - r0) * (d1 - d0));
+                lo = fmin(lo, x), hi = fmax(hi, x), lsum += log(x), nx++;
+                fprintf(o, "between %s (ratio %.2f) and %s (%.2f): ~%.1f drawn tris / 1000 covered px, one triangle per "
+                           "~%.0f covered px",
+                        s[c - 1]->sphere, exp(r0), s[c]->sphere, exp(r1), x, 1000.0 / x);
+            }
+        }
+        xg[k] = nx ? exp(lsum / nx) : NAN;
+        if (isfinite(lo) && 1000.0 / hi < 1000.0 / lo - 0.5)
+            fprintf(o, ". Crossover at %.0f..%.0f covered px per drawn triangle", 1000.0 / hi, 1000.0 / lo);
+        /* the two parts' own unit costs at the ends of the grid */
+        const curve_pt *sp = NULL, *dn = NULL;
+        for (int i = 0; i < n; i++) {
+            if (strcmp(pts[i].method, ms[k])) continue;
+            if (!sp || curve_dens(&pts[i]) < curve_dens(sp)) sp = &pts[i];
+            if (!dn || curve_dens(&pts[i]) > curve_dens(dn)) dn = &pts[i];
+        }
+        fprintf(o, ". Span loop %.1f instr / covered px at the sparsest point (%s at %dx%d, %.0f px per triangle), %.1f "
+                   "at the densest (%s at %dx%d, %.1f px per triangle); triangle + vertex part %.0f and %.0f instr per "
+                   "drawn triangle there (%.0f and %.0f per mesh triangle).\n",
+                sp->span / (double)sp->cov, sp->sphere, sp->w, sp->h, (double)sp->cov / (double)sp->drawn,
+                dn->span / (double)dn->cov, dn->sphere, dn->w, dn->h, (double)dn->cov / (double)dn->drawn,
+                curve_tri(sp) / (double)sp->drawn, curve_tri(dn) / (double)dn->drawn,
+                sp->mesh_tri > 0 ? curve_tri(sp) / (double)sp->mesh_tri : NAN,
+                dn->mesh_tri > 0 ? curve_tri(dn) / (double)dn->mesh_tri : NAN);
+    }
+    /* the summary: crossover per method against its per-pixel and per-triangle costs */
+    fprintf(o, "\nIn short (geometric mean over the viewports where the crossover falls within the grid; costs over all "
+               "points):");
+    for (int k = 0; k < nm; k++) {
+        double t0 = INFINITY, t1 = 0, p0 = INFINITY, p1 = 0;
+        for (int i = 0; i < n; i++) {
+            if (strcmp(pts[i].method, ms[k])) continue;
+            double t = curve_tri(&pts[i]) / (double)pts[i].drawn, q = pts[i].span / (double)pts[i].cov;
+            t0 = fmin(t0, t), t1 = fmax(t1, t), p0 = fmin(p0, q), p1 = fmax(p1, q);
+        }
+        fprintf(o, "%s %s", k ? ";" : "", ms[k]);
+        if (isnan(xg[k])) fprintf(o, " has no crossover within the grid");
+        else fprintf(o, " crosses over at one drawn triangle per ~%.0f covered px", 1000.0 / xg[k]);
+        fprintf(o, " (span loop %.0f..%.0f instr / covered px, triangle + vertex part %.0f..%.0f instr / drawn "
+                   "triangle)", p0, p1, t0, t1);
+    }
+    fprintf(o, ". The crossover is where span loop per covered px x covered px per triangle = triangle + vertex part "
+               "per triangle");
+    /* against the first method: the densest point's per-triangle cost, the sparsest point's
+     * per-pixel cost, the crossover */
+    const curve_pt *d0 = NULL, *s0 = NULL;
+    for (int i = 0; i < n; i++) {
+        if (strcmp(pts[i].method, ms[0])) continue;
+        if (!d0 || curve_dens(&pts[i]) > curve_dens(d0)) d0 = &pts[i];
+        if (!s0 || curve_dens(&pts[i]) < curve_dens(s0)) s0 = &pts[i];
+    }
+    for (int k = 1; k < nm; k++) {
+        const curve_pt *dk = NULL, *sk = NULL;
+        for (int i = 0; i < n; i++) {
+            if (strcmp(pts[i].method, ms[k])) continue;
+            if (!dk || curve_dens(&pts[i]) > curve_dens(dk)) dk = &pts[i];
+            if (!sk || curve_dens(&pts[i]) < curve_dens(sk)) sk = &pts[i];
+        }
+        fprintf(o, "%s %s against %s: %.2fx the triangle + vertex part per drawn triangle at the densest point, %.2fx "
+                   "the span loop per covered px at the sparsest",
+                k == 1 ? ";" : ",", ms[k], ms[0], (curve_tri(dk) / (double)dk->drawn) / (curve_tri(d0) / (double)d0->drawn),
+                (sk->span / (double)sk->cov) / (s0->span / (double)s0->cov));
+        if (!isnan(xg[k]) && !isnan(xg[0])) fprintf(o, ", so its crossover comes at %.2fx the covered px per triangle", xg[0] / xg[k]);
+    }
+    fprintf(o, ".\n");
+}
+
 static const char *const auto_doc =
     "## The `auto` method\n\n"
     "`--method auto --max-error E` (qshade-sim `run` and `render`), or in C `qs_shade_opts.max_error_q8 = 256 E` "
@@ -1118,12 +1371,14 @@ static const char *const auto_doc =
 static int report_main(int argc, char **argv)
 {
     const char *dir = NULL, *docs = NULL, *plots = NULL, *arm = NULL;
+    const char *curve = NULL; /* --curve: cost_curve.sh's curve.tsv */
     bool quick = false;
     for (int i = 0; i < argc; i++) {
         if (i + 1 < argc && !strcmp(argv[i], "--dir")) dir = argv[++i];
         else if (i + 1 < argc && !strcmp(argv[i], "--docs")) docs = argv[++i];
         else if (i + 1 < argc && !strcmp(argv[i], "--plots")) plots = argv[++i];
         else if (i + 1 < argc && !strcmp(argv[i], "--arm")) arm = argv[++i];
+        else if (i + 1 < argc && !strcmp(argv[i], "--curve")) curve = argv[++i];
         else if (!strcmp(argv[i], "--quick")) quick = true;
         else return 2;
     }
@@ -1274,6 +1529,9 @@ static int report_main(int argc, char **argv)
         fprintf(o, "\nMethods missing here were not in the count image when `make count-arm` ran (its table is read, "
                    "not rerun: rerun `make count-arm` after adding methods).\n");
     }
+
+    /* ---- cost curve ---- */
+    report_curve(o, curve, plots, pl);
 
     /* ---- auto ---- */
     fprintf(o, "\n## auto against its budget\n\n"
@@ -1459,7 +1717,8 @@ static int usage(void)
     fprintf(stderr, "usage: qshade-trade measure --out DIR [--quick] | frame --scene S --format F [--frames N] |\n"
                     "       scenes [--quick] | autocost --method M --format F |\n"
                     "       autotable --costs FILE --out FILE [--samples N] |\n"
-                    "       report --dir DIR --docs FILE --plots DIR [--arm FILE] [--mem FILE] [--quick]\n");
+                    "       report --dir DIR --docs FILE --plots DIR [--arm FILE] [--mem FILE] [--quick]\n"
+                    "              [--curve FILE]   (the cost curve: sim/bench/cost_curve.sh's curve.tsv)\n");
     return 2;
 }
 
