@@ -214,7 +214,8 @@ bool qs_phong_fd_spec_table(qs_fd_spec_table *t, const qs_material *m)
     t->scale = qs_udiv64_32(ne, 0, width, 0); /* floor(ne 2^32 / width) */
     for (uint32_t i = 0; i <= ne; i++) {
         /* entry i at t_base + i width / ne (the position rounds down: within 1 ulp of t) */
-        const q1_30_t ti = cut + (q1_30_t)(((uint64_t)i * width) / ne);
+        const uint64_t iw = (uint64_t)i * width; /* < ne 2^30: the quotient's high word < ne */
+        const q1_30_t ti = cut + (q1_30_t)qs_udiv64_32((uint32_t)(iw >> 32), (uint32_t)iw, ne, 0);
         const uint64_t p = (uint64_t)qs_powi_q30(ti, m->n); /* <= 2^30 */
         /* 255 ks t^n in Q8.8: 255 * 2^16 * 2^30 < 2^54 */
         t->spec_q8[i] = (uint16_t)((255u * (uint64_t)m->ks * p + ((uint64_t)1 << 37)) >> 38);
