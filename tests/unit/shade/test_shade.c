@@ -390,7 +390,9 @@ static void random_vtx(qs_vtx v[3])
 }
 
 /* qs_draw_batch_vtx draws exactly what qs_draw_vtx draws (every method, format, with and
- * without a z-buffer, in bands), and qs_draw_batch_begin refuses what qs_draw_vtx refuses. */
+ * without a z-buffer, in bands; phong-fd's batch takes the specular term from its table: the
+ * same pixels and depths, values within one level), and qs_draw_batch_begin refuses what
+ * qs_draw_vtx refuses. */
 static void test_batch_equals_draw(void **state)
 {
     (void)state;
@@ -426,8 +428,26 @@ static void test_batch_equals_draw(void **state)
                 assert_true(qs_draw_batch_vtx(&bt, v));
                 drawn++;
             }
-            assert_memory_equal(pa, pb, sizeof pa);
             assert_memory_equal(za, zb, sizeof za);
+#if QS_CFG_METHOD_PHONG_FD && QS_CFG_SHADE_FD_LUT_ENTRIES
+            if (m == QS_METHOD_PHONG_FD && bt.fd_spec_on) {
+                /* the batch's specular table (<= 0.015 ks + 0.002 step from the exact power):
+                 * the same pixels, each within one level of the format */
+                for (uint16_t y = y0; y < y0 + rows; y++)
+                    for (uint16_t x = 0; x < W; x++) {
+                        uint8_t a[3], b[3];
+                        assert_int_equal(qs_fb_get_rgb888(&fa, x, y, a), QS_OK);
+                        assert_int_equal(qs_fb_get_rgb888(&fbb, x, y, b), QS_OK);
+                        for (int c = 0; c < 3; c++) {
+                            int lv = f == QS_FMT_RGB888 || f == QS_FMT_GRAY8 ? 1 : c == 1 ? 4 : 8;
+                            if (abs(a[c] - b[c]) > lv + (f == QS_FMT_GRAY8))
+                                fail_msg("phong-fd batch: %d,%d channel %d: %d vs %d", x, y, c, a[c], b[c]);
+                        }
+                    }
+                continue;
+            }
+#endif
+            assert_memory_equal(pa, pb, sizeof pa);
         }
     }
     /* the checks it makes once are qs_draw_vtx's */
