@@ -249,4 +249,42 @@ static void rand_tri(qs_vtx v[3], int w, int h, double spread, bool colours, dou
 
 static const int32_t LIGHT[3] = {-26214, 32768, 65536};
 
+/* The extreme triangles of the Phong tests for scene s (its H): spans of 1, 2 and 3 px, the
+ * highlight at a vertex, along an edge and at a span end, inside 200 x 150. Returns 6. */
+static __attribute__((unused)) int extreme_tris(const tscene *s, qs_vtx tri[8][3])
+{
+    const uint8_t w[3] = {255, 255, 255}, tint[3] = {200, 120, 60};
+    double hx = s->light.h.x / 1073741824.0, hy = s->light.h.y / 1073741824.0, hz = s->light.h.z / 1073741824.0;
+    int nt = 0;
+    for (int wpx = 1; wpx <= 3; wpx++, nt++) { /* spans of 1, 2, 3 px */
+        tvtx(&tri[nt][0], 10 + 20 * wpx, 5, hx, hy, hz, 536870912.0, w, 1000);
+        tvtx(&tri[nt][1], 10 + 20 * wpx + wpx, 5, -0.5, 0.2, 0.8, 536870912.0, tint, 1000);
+        tvtx(&tri[nt][2], 10 + 20 * wpx, 100, 0.6, -0.6, 0.3, 536870912.0, w, 1000);
+        tri[nt][1].p.x_q4 = tri[nt][0].p.x_q4 + wpx * 16;
+        tri[nt][2].p.x_q4 = tri[nt][0].p.x_q4 + wpx * 16;
+    }
+    tvtx(&tri[nt][0], 100, 10, hx, hy, hz, 536870912.0, w, 1000); /* highlight at a vertex */
+    tvtx(&tri[nt][1], 190, 30, hx + 0.3, hy, hz, 536870912.0, w, 1000);
+    tvtx(&tri[nt][2], 120, 90, hx, hy - 0.3, hz, 536870912.0, w, 1000);
+    nt++;
+    tvtx(&tri[nt][0], 10, 110, hx - 0.2, hy + 0.1, hz, 536870912.0, w, 1000); /* on an edge */
+    tvtx(&tri[nt][1], 90, 110, hx + 0.2, hy - 0.1, hz, 536870912.0, w, 1000);
+    tvtx(&tri[nt][2], 50, 145, hx, hy, hz - 0.5, 536870912.0, w, 1000);
+    nt++;
+    tvtx(&tri[nt][0], 110, 100, hx - 0.4, hy, hz, 536870912.0, w, 1000); /* at a span end */
+    tvtx(&tri[nt][1], 190, 100, hx, hy, hz, 536870912.0, w, 1000);
+    tvtx(&tri[nt][2], 190, 149, hx - 0.2, hy - 0.3, hz, 536870912.0, w, 1000);
+    return nt + 1;
+}
+
+/* The scene of the format and depth tests: four random triangles in 160 x 120, two depths. */
+static __attribute__((unused)) void formats_scene(tscene *s, qs_vtx tris[4][3])
+{
+    tscene_set(s, LIGHT, 0.2, 0.7, 0.5, 60, -1);
+    for (int t = 0; t < 4; t++) {
+        rand_tri(tris[t], 160, 120, 0.5, true, 20);
+        for (int i = 0; i < 3; i++) tris[t][i].depth_q8 = (uint32_t)(t % 2 ? 200 : 100) << 8;
+    }
+}
+
 #endif

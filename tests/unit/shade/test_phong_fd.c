@@ -155,24 +155,8 @@ static void test_extremes(void **state)
     for (int ni = 0; ni < 2; ni++) {
         uint32_t n = ni ? 1000 : 1;
         tscene_set(&s, LIGHT, 0.2, 0.8, 0.6, n, -1);
-        double hx = s.light.h.x / 1073741824.0, hy = s.light.h.y / 1073741824.0, hz = s.light.h.z / 1073741824.0;
         qs_vtx tri[8][3];
-        int nt = 0;
-        for (int wpx = 1; wpx <= 3; wpx++, nt++) { /* spans of 1, 2, 3 px */
-            tvtx(&tri[nt][0], 10 + 20 * wpx, 5, hx, hy, hz, 536870912.0, w, 1000);
-            tvtx(&tri[nt][1], 10 + 20 * wpx + wpx, 5, -0.5, 0.2, 0.8, 536870912.0, tint, 1000);
-            tvtx(&tri[nt][2], 10 + 20 * wpx, 100, 0.6, -0.6, 0.3, 536870912.0, w, 1000);
-            tri[nt][1].p.x_q4 = tri[nt][0].p.x_q4 + wpx * 16;
-            tri[nt][2].p.x_q4 = tri[nt][0].p.x_q4 + wpx * 16;
-        }
-        tvtx(&tri[nt][0], 100, 10, hx, hy, hz, 536870912.0, w, 1000); /* highlight at a vertex */
-        tvtx(&tri[nt][1], 190, 30, hx + 0.3, hy, hz, 536870912.0, w, 1000);
-        tvtx(&tri[nt][2], 120, 90, hx, hy - 0.3, hz, 536870912.0, w, 1000);
-        nt++;
-        tvtx(&tri[nt][0], 10, 110, hx - 0.2, hy + 0.1, hz, 536870912.0, w, 1000); /* on an edge */
-        tvtx(&tri[nt][1], 90, 110, hx + 0.2, hy - 0.1, hz, 536870912.0, w, 1000);
-        tvtx(&tri[nt][2], 50, 145, hx, hy, hz - 0.5, 536870912.0, w, 1000);
-        nt++;
+        int nt = extreme_tris(&s, tri);
         int e = ERR(&s, tri, nt, 200, 150, QS_FMT_RGB888, false, false);
         printf("extremes n=%u: max error %d\n", n, e);
         assert_true(e <= 1);
@@ -257,12 +241,8 @@ static void test_formats_and_depth(void **state)
     (void)state;
     const qs_format fmts[] = {QS_FMT_RGB888, QS_FMT_RGB565_LE, QS_FMT_RGB565_BE, QS_FMT_GRAY8};
     tscene s;
-    tscene_set(&s, LIGHT, 0.2, 0.7, 0.5, 60, -1);
     qs_vtx tris[4][3];
-    for (int t = 0; t < 4; t++) {
-        rand_tri(tris[t], 160, 120, 0.5, true, 20);
-        for (int i = 0; i < 3; i++) tris[t][i].depth_q8 = (uint32_t)(t % 2 ? 200 : 100) << 8;
-    }
+    formats_scene(&s, tris);
     for (size_t f = 0; f < 4; f++)
         for (int dz = 0; dz < 4; dz++) {
             bool dither = dz & 1, z = dz & 2;

@@ -316,12 +316,8 @@ static void test_formats_and_depth(void **state)
     (void)state;
     const qs_format fmts[] = {QS_FMT_RGB888, QS_FMT_RGB565_LE, QS_FMT_RGB565_BE, QS_FMT_GRAY8};
     tscene s;
-    tscene_set(&s, LIGHT, 0.2, 0.7, 0.5, 60, -1);
     qs_vtx tris[4][3];
-    for (int t = 0; t < 4; t++) {
-        rand_tri(tris[t], 160, 120, 0.5, true, 20);
-        for (int i = 0; i < 3; i++) tris[t][i].depth_q8 = (uint32_t)(t % 2 ? 200 : 100) << 8;
-    }
+    formats_scene(&s, tris);
     for (size_t f = 0; f < 4; f++)
         for (int dz = 0; dz < 4; dz++) {
             bool dither = dz & 1, z = dz & 2;
