@@ -316,6 +316,18 @@ typedef struct {
     size_t scratch_bytes;
 } pipe3d;
 
+/* The frame, write counts, z-buffer and vertex scratch of p's scene and mesh: 0, or -1 when
+ * out of memory (pipe_close frees what was allocated). */
+static int pipe_buffers(pipe3d *p)
+{
+    p->w = p->sc.cam.width_px, p->h = p->sc.cam.height_px;
+    size_t n = (size_t)p->w * (size_t)p->h;
+    p->px = calloc(n, 3), p->wc = calloc(n, 1), p->z = calloc(n, 2);
+    p->scratch_bytes = (size_t)p->mesh.m.n_vert * QS_SCENE_VTX_BYTES;
+    p->scratch = malloc(p->scratch_bytes);
+    return p->px && p->wc && p->z && p->scratch ? 0 : -1;
+}
+
 static int pipe_open(pipe3d *p, const char *spec, unsigned shininess, double tilt, qs_format fmt)
 {
     char err[256] = "";
@@ -329,12 +341,7 @@ static int pipe_open(pipe3d *p, const char *spec, unsigned shininess, double til
                    0)
         goto fail;
     if (shininess && strcmp(spec, "sphere-bench") != 0) p->sc.mat.n = (uint16_t)shininess;
-    p->w = p->sc.cam.width_px, p->h = p->sc.cam.height_px;
-    size_t n = (size_t)p->w * (size_t)p->h;
-    p->px = calloc(n, 3), p->wc = calloc(n, 1), p->z = calloc(n, 2);
-    p->scratch_bytes = (size_t)p->mesh.m.n_vert * QS_SCENE_VTX_BYTES;
-    p->scratch = malloc(p->scratch_bytes);
-    if (p->px && p->wc && p->z && p->scratch) return 0;
+    if (pipe_buffers(p) == 0) return 0;
     snprintf(err, sizeof err, "out of memory");
 fail:
     fprintf(stderr, "qshade-bench: %s: %s\n", spec, err);
@@ -434,12 +441,7 @@ static int pipe_open_sphere(pipe3d *p, int stacks, int slices, int w, int h, qs_
                  slices);
         goto fail;
     }
-    p->w = p->sc.cam.width_px, p->h = p->sc.cam.height_px;
-    size_t n = (size_t)p->w * (size_t)p->h;
-    p->px = calloc(n, 3), p->wc = calloc(n, 1), p->z = calloc(n, 2);
-    p->scratch_bytes = (size_t)p->mesh.m.n_vert * QS_SCENE_VTX_BYTES;
-    p->scratch = malloc(p->scratch_bytes);
-    if (p->px && p->wc && p->z && p->scratch) return 0;
+    if (pipe_buffers(p) == 0) return 0;
     snprintf(err, sizeof err, "out of memory");
 fail:
     fprintf(stderr, "qshade-bench: sphere %dx%d at %dx%d: %s\n", stacks, slices, w, h, err);

@@ -117,7 +117,7 @@
 /* phong-fd: entries of the specular table a draw batch (the scene pipeline) builds for a
  * material with the exact power (mat->spec NULL): 255 ks t^n in Q8.8 over the N.H where it
  * is >= 1/256 step, linear interpolation; 2 bytes each in qs_draw_batch, one qs_powi_q30 each
- * per batch. Error <= 255 ks 15.4 / entries^2 + 1/512 steps (512: 0.015 ks + 0.002); 0 = the
+ * per batch. Error <= 255 ks 15.4 / entries^2 + 3/512 steps (512: 0.015 ks + 0.006); 0 = the
  * exact power per pixel; 0 or 16..4096 */
 #ifndef QS_CFG_SHADE_FD_LUT_ENTRIES
 #define QS_CFG_SHADE_FD_LUT_ENTRIES 512

@@ -20,14 +20,8 @@
 
 /* Newton steps per pixel before the exact rsqrt takes over (each step squares the residual:
  * from a seed off by 25 % three steps reach 2^-20; more means the seed was not a neighbour) */
-#define FD_STEPS_MAX 4
+#define FD_STEPS_MAX 3
 #define FD_ONE_Q30 ((int64_t)1 << 30)
-
-#if QS_CFG_SHADE_FD_LUT_ENTRIES
-typedef qs_fd_spec_table qs_fd_tab;
-#else
-typedef struct { int32_t t_base_q30; uint32_t scale; uint16_t spec_q8[2]; } qs_fd_tab; /* never built */
-#endif
 
 typedef struct {
     uint64_t dA, dB, DD;   /* per-pixel steps of N.L, N.H (Q59) and of D = dQ (modulo 2^64) */
@@ -38,7 +32,9 @@ typedef struct {
     int32_t cut_q30;       /* spec = 0 where N.H <= cut (Q1.30) */
     const qs_material *mat;
     const qs_specular *lut; /* mat->spec when it is a table (evaluated inline), else NULL */
-    const qs_fd_tab *tab;   /* the batch's specular table, else NULL */
+#if QS_CFG_SHADE_FD_LUT_ENTRIES
+    const qs_fd_spec_table *tab; /* the batch's specular table, else NULL */
+#endif
 } fd_k;
 
 /* The power of any other specular (out of line: the loop stays short). */
@@ -60,28 +56,44 @@ static uint32_t fd_rsqrt_exact(uint32_t q)
     return q < ((uint32_t)1 << 28) ? qs_rsqrt_q30(q << 4) : qs_rsqrt_q30(q) >> 2;
 }
 
-/* The rare case of fd_rsqrt: more steps, or the exact value (bounds as there). */
-static __attribute__((noinline)) uint32_t fd_rsqrt_more(uint32_t q, uint32_t r, uint32_t e_max)
+/* One Newton step of r (Q4.28) for q (Q2.30); *e = the seed's residual 1 - q r^2 (Q30).
+ * Bounds: q < 2^30 (1 + 2^-20), r < 6 * 2^28 (a neighbour's 1/|N|, |N|^2 >= 1/32): q r < 2^61,
+ * p < 2^33, p r < 2^64; |r e| < 2^62. */
+QS_INLINE uint32_t fd_step(uint32_t q, uint32_t r, int64_t *e)
 {
-    for (int it = 1;; it++) {
-        const uint64_t p = ((uint64_t)q * r) >> 28;
-        const int64_t e = FD_ONE_Q30 - (int64_t)((p * r) >> 28);
-        if (e < -(FD_ONE_Q30 >> 1) || it == FD_STEPS_MAX) return fd_rsqrt_exact(q);
-        r = (uint32_t)((int64_t)r + (((int64_t)r * e) >> 31));
-        if ((uint64_t)(e + e_max) <= 2u * (uint64_t)e_max) return r;
-    }
+    const uint64_t p = ((uint64_t)q * r) >> 28; /* q r, Q2.30 */
+    *e = FD_ONE_Q30 - (int64_t)((p * r) >> 28);
+    return (uint32_t)((int64_t)r + (((int64_t)r * *e) >> 31)); /* r (1 + e/2) */
 }
 
-/* r (Q4.28) refined for q (Q2.30): Newton steps until the seed's residual is within e_max.
- * Bounds: q < 2^30 (1 + 2^-20), r < 6 * 2^28 (a neighbour's 1/|N|, |N|^2 >= 1/32): q r < 2^61,
- * p < 2^33, p r < 2^64; e >= -2^29 (q r^2 <= 1.5: inside Newton's basin) or exact. One step
- * inline, the rest (a seed from afar) out of line. */
+QS_INLINE bool fd_within(int64_t e, uint32_t e_max)
+{
+    return (uint64_t)(e + e_max) <= 2u * (uint64_t)e_max;
+}
+
+/* The rare case of fd_rsqrt: more steps from r1 (the first step's result), or the exact value
+ * when a seed is outside Newton's basin (q r^2 > 1.5) or FD_STEPS_MAX steps did not reach e_max. */
+static __attribute__((noinline)) uint32_t fd_rsqrt_more(uint32_t q, uint32_t r1, uint32_t e_max)
+{
+    uint32_t r = r1;
+    for (int it = 1; it < FD_STEPS_MAX; it++) {
+        int64_t e;
+        const uint32_t next = fd_step(q, r, &e);
+        if (e < -(FD_ONE_Q30 >> 1)) break;
+        if (fd_within(e, e_max)) return next;
+        r = next;
+    }
+    return fd_rsqrt_exact(q);
+}
+
+/* r (Q4.28) refined for q (Q2.30): Newton steps until the seed's residual is within e_max;
+ * one step inline, the rest (a seed from afar) out of line. */
 QS_INLINE uint32_t fd_rsqrt(uint32_t q, uint32_t r, uint32_t e_max)
 {
-    const uint64_t p = ((uint64_t)q * r) >> 28;              /* q r, Q2.30 */
-    const int64_t e = FD_ONE_Q30 - (int64_t)((p * r) >> 28); /* 1 - q r^2, Q30 */
-    if (__builtin_expect((uint64_t)(e + e_max) > 2u * (uint64_t)e_max, 0)) return fd_rsqrt_more(q, r, e_max);
-    return (uint32_t)((int64_t)r + (((int64_t)r * e) >> 31)); /* r (1 + e/2); |r e| < 2^62 */
+    int64_t e;
+    const uint32_t next = fd_step(q, r, &e);
+    if (__builtin_expect(fd_within(e, e_max), 1)) return next;
+    return e < -(FD_ONE_Q30 >> 1) ? fd_rsqrt_exact(q) : fd_rsqrt_more(q, next, e_max);
 }
 
 /* start(): N.L, N.H, |N|^2 and its difference at the span's first pixel from the normal
@@ -120,16 +132,12 @@ QS_INLINE void fd_light(qs_prun *u, uint32_t out[3])
     const int64_t nlp = nl > 0 ? nl : 0;
     const int32_t diff = (int32_t)(((int64_t)m->ka << 8) + ((m->kd * nlp + (1 << 21)) >> 22)); /* <= 2^25 */
     int32_t spec255 = 0;
+#if QS_CFG_SHADE_FD_LUT_ENTRIES
     if (k->tab) {
-        const qs_fd_tab *tb = k->tab;
-        if (nh > tb->t_base_q30) {
-            /* position (Q16 entries) <= entries << 16: i + 1 <= entries + 1 */
-            const uint32_t du = (uint32_t)(nh < QS_Q30_ONE ? nh : QS_Q30_ONE) - (uint32_t)tb->t_base_q30;
-            const uint32_t pos = (uint32_t)(((uint64_t)du * tb->scale) >> 16), i = pos >> 16;
-            const uint32_t a = tb->spec_q8[i], b = tb->spec_q8[i + 1u]; /* non-decreasing */
-            spec255 = (int32_t)((a + (((b - a) * (pos & 0xFFFFu)) >> 16)) << 8); /* (b - a) < 2^16 */
-        }
-    } else if (__builtin_expect(nh > k->cut_q30, 0)) {
+        spec255 = qs_phong_fd_spec_q16(k->tab, nh);
+    } else
+#endif
+    if (__builtin_expect(nh > k->cut_q30, 0)) {
         const q1_30_t t = nh < QS_Q30_ONE ? nh : QS_Q30_ONE;
         const q1_30_t p = k->lut ? qs_spec_eval_lut(k->lut, t) : fd_power(m, t); /* <= 2^30 */
         const int32_t spec = (int32_t)(((int64_t)m->ks * p + (1 << 21)) >> 22);
@@ -230,11 +238,11 @@ void qs_shade_phong_fd(const qs_tri_job *job, const qs_tri_in *in)
     const int32_t(*n)[3] = in->n_q29;
     /* the largest |n_i|^2 to [2^58, 2^60) by an even shift of the normals (phong's planes take
      * any length); |n| < 2^31.8: |n|^2 < 2^63.6 in uint64 */
-    uint64_t len2[3], big = 0;
+    uint64_t big = 0;
     for (int i = 0; i < 3; i++) {
-        len2[i] = 0;
-        for (int c = 0; c < 3; c++) len2[i] += (uint64_t)((int64_t)n[i][c] * n[i][c]);
-        if (len2[i] > big) big = len2[i];
+        uint64_t len2 = 0;
+        for (int c = 0; c < 3; c++) len2 += (uint64_t)((int64_t)n[i][c] * n[i][c]);
+        if (len2 > big) big = len2;
     }
     if (big == 0) {
         qs_shade_phong(job, in);
@@ -276,7 +284,9 @@ void qs_shade_phong_fd(const qs_tri_job *job, const qs_tri_in *in)
     k.e_max_q30 = fd_e_max(in->mat);
     k.cut_q30 = qs_phong_fd_spec_cut(in->mat);
     k.lut = 0;
-    k.tab = (const qs_fd_tab *)in->prep;
+#if QS_CFG_SHADE_FD_LUT_ENTRIES
+    k.tab = (const qs_fd_spec_table *)in->prep;
+#endif
 #if QS_CFG_SPECULAR_LUT
     if (in->mat->spec && in->mat->spec->kernel == QS_SPEC_K_LUT && in->mat->ks > 0) {
         k.lut = in->mat->spec; /* t <= t_lo gives 0: the table's own cut */
