@@ -121,7 +121,7 @@ qs_err qs_draw_vtx(const qs_target *tg, qs_method m, const qs_light *light, cons
 #if QS_CFG_METHOD_PHONG_FD && QS_CFG_SHADE_FD_LUT_ENTRIES
 /* phong-fd's specular term 255 ks t^n (t = N.H) as a table, built by qs_draw_batch_begin for a
  * material with the exact power (read by the method only). Position of t: (t - t_base) * scale
- * >> 16 in Q16 entries (t <= 1); below t_base the term is <= 255 / 2^16 step and dropped. */
+ * >> 24 in Q16 entries (t <= 1); below t_base the term is <= 255 / 2^16 step and dropped. */
 typedef struct {
     int32_t t_base_q30;
     uint32_t scale;

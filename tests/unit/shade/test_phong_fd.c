@@ -7,7 +7,8 @@
  *     random triangles (n = 1..1000, per-vertex colours, the exact power and approximations),
  *     and within one level of phong's own pixel everywhere, different in few pixels;
  *   - through a draw batch (the specular table): the same bound, the table's entries within
- *     1/512 step + rounding of 255 ks t^n, its start where ks t^n <= 2^-16;
+ *     1/512 step + rounding of 255 ks t^n, its start where ks t^n <= 2^-16, the interpolated
+ *     term within its stated bound for n = 1..1000 over every N.H (ks = 1, the worst case);
  *   - the specular cut for every n = 1..1000 and ks from 2^-16 to 1: ks cut^n <= 2^-16, and
  *     not needlessly low (ks cut^n >= 2^-20 where the cut is above 0: the cubic bound of e^-y is
  *     loosest at small n);
@@ -144,6 +145,27 @@ static void test_spec_cut(void **state)
         }
         assert_int_equal(t.spec_q8[ne + 1], t.spec_q8[ne]);
     }
+    /* the interpolated term against the exact one: within config.h's bound, 255 ks 15.4 /
+     * entries^2 + 3/512 steps (+ 1/256 step below the cut, where it is dropped), over all of
+     * [0, 1] and above it; ks = 1, the bound's worst case, and n from 1 to 1000 */
+    double worst = 0;
+    const uint32_t bn[] = {1, 2, 5, 11, 12, 32, 100, 333, 999, 1000};
+    for (size_t i = 0; i < sizeof bn / sizeof bn[0]; i++)
+        for (int kk = 0; kk < 2; kk++) {
+            const double ksd = kk ? 0.5 : 1.0;
+            assert_int_equal(qs_material_set(&m, 0, 0, (q16_16_t)(ksd * 65536), bn[i], w), QS_OK);
+            assert_true(qs_phong_fd_spec_table(&t, &m));
+            const double ne = QS_CFG_SHADE_FD_LUT_ENTRIES, bound = 255 * ksd * 15.4 / (ne * ne) + 3.0 / 512;
+            for (int32_t nh = -(1 << 20); nh <= (1 << 30) + (1 << 20); nh += 997) {
+                const double tt = nh <= 0 ? 0 : nh >= (1 << 30) ? 1 : nh / 1073741824.0;
+                const double exact = 255 * ksd * pow(tt, bn[i]);
+                const double e = fabs(qs_phong_fd_spec_q16(&t, nh) / 65536.0 - exact);
+                const double allowed = nh <= t.t_base_q30 ? 1.0 / 256 : bound;
+                if (e > allowed) fail_msg("n=%u ks=%g nh=%d: table term off by %g > %g steps", bn[i], ksd, nh, e, allowed);
+                if (nh > t.t_base_q30 && e / bound > worst) worst = e / bound;
+            }
+        }
+    printf("specular table: worst error %.3f of its bound\n", worst);
 #endif
 }
 

@@ -216,10 +216,11 @@ bool qs_phong_fd_spec_table(qs_fd_spec_table *t, const qs_material *m)
     const uint32_t ne = QS_CFG_SHADE_FD_LUT_ENTRIES;
     const int32_t cut = qs_phong_fd_spec_cut(m); /* m->spec is NULL here */
     if (cut == INT32_MAX) return false;
-    /* [cut, 1]: width >= 2^30 (1 - e^-y) > 2^20 (y >= 11 ln 2 / 1000), > ne: scale < 2^32 */
+    /* [cut, 1]: width >= 2^30 (1 - e^-y) > 2^20 (y >= 11 ln 2 / 1000) > ne 2^8: scale < 2^32;
+     * its relative rounding <= width / (ne 2^40) <= 2^-19 moves a position by < 2^-10 entries */
     const uint32_t width = (uint32_t)QS_Q30_ONE - (uint32_t)cut;
     t->t_base_q30 = cut;
-    t->scale = qs_udiv64_32(ne, 0, width, 0); /* floor(ne 2^32 / width) */
+    t->scale = qs_udiv64_32(ne << 8, 0, width, 0); /* floor(ne 2^40 / width) */
     for (uint32_t i = 0; i <= ne; i++) {
         /* entry i at t_base + i width / ne (the position rounds down: within 1 ulp of t) */
         const uint64_t iw = (uint64_t)i * width; /* < ne 2^30: the quotient's high word < ne */

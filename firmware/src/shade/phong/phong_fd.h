@@ -27,7 +27,7 @@ static inline int32_t qs_phong_fd_spec_q16(const qs_fd_spec_table *t, int32_t nh
     if (nh <= t->t_base_q30) return 0;
     /* position (Q16 entries) <= entries << 16: i + 1 <= entries + 1 */
     const uint32_t du = (uint32_t)(nh < QS_Q30_ONE ? nh : QS_Q30_ONE) - (uint32_t)t->t_base_q30;
-    const uint32_t pos = (uint32_t)(((uint64_t)du * t->scale) >> 16), i = pos >> 16;
+    const uint32_t pos = (uint32_t)(((uint64_t)du * t->scale) >> 24), i = pos >> 16; /* du scale <= ne 2^40 */
     const uint32_t a = t->spec_q8[i], b = t->spec_q8[i + 1u]; /* non-decreasing: b - a < 2^16 */
     return (int32_t)((a + (((b - a) * (pos & 0xFFFFu)) >> 16)) << 8);
 }
