@@ -17,6 +17,8 @@ DEB_PKGS += gcc-riscv64-unknown-elf binutils-riscv64-unknown-elf qemu-system-arm
 DEB_PKGS += qemu-system-x86 busybox-static can-utils gpiod libgpiod-dev cpio
 # hal/linux GPIO backend (libgpiod 1.6, v1 API)
 DEB_PKGS += libgpiod-dev
+# the bench's peer renderer (make bench: sim/bench/peer_osmesa.c): Mesa's llvmpipe via OSMesa
+DEB_PKGS += libosmesa6-dev
 
 WARN := -Wall -Wextra -Wshadow -Wconversion -Wno-sign-conversion -Wstrict-prototypes \
         -Wmissing-prototypes -Wundef -Wcast-align -Wvla

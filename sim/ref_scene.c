@@ -29,6 +29,8 @@ typedef struct {
     qsim_ref_model model;
     qs_method method;
     qs_cull cull;
+    qsim_ref_piece_fn piece_fn; /* qsim_ref_scene_pieces: pieces go here, nothing is drawn */
+    void *piece_user;
 } ctx;
 
 static void set_err(char *err, size_t errlen, const char *msg)
@@ -211,28 +213,42 @@ static void draw_triangle(qsim_ref_image *img, const ctx *c, const cvert *a, con
             continue;
         }
         st->tris_drawn++;
+        if (c->piece_fn) {
+            qsim_ref_piece_vtx out[3];
+            for (int k = 0; k < 3; k++) {
+                out[k].x_px = tv[k].p.x_q4 / 16.0;
+                out[k].y_px = tv[k].p.y_q4 / 16.0;
+                out[k].depth = tv[k].depth;
+                memcpy(out[k].n, cv[k]->n, sizeof out[k].n);
+                memcpy(out[k].base, cv[k]->base, sizeof out[k].base);
+                memcpy(out[k].lit, cv[k]->lit, sizeof out[k].lit);
+            }
+            c->piece_fn(c->piece_user, out);
+            continue;
+        }
         long px = draw_piece(img, c, cv, tv);
         if (px > 0)
             st->px_written += px;
     }
 }
 
-int qsim_ref_scene_draw(qsim_ref_image *img, const qs_scene_params *sp, const qs_mesh *m,
-                        qsim_ref_model model, qsim_ref_scene_stats *stats, char *err,
-                        size_t errlen)
+/* qsim_ref_scene_draw into img, or (fn != NULL, img NULL) qsim_ref_scene_pieces into fn */
+static int scene_run(qsim_ref_image *img, const qs_scene_params *sp, const qs_mesh *m,
+                     qsim_ref_model model, qsim_ref_piece_fn fn, void *user,
+                     qsim_ref_scene_stats *stats, char *err, size_t errlen)
 {
     qsim_ref_scene_stats local;
     if (!stats) {
         memset(&local, 0, sizeof local);
         stats = &local;
     }
-    if (!img || !img->rgb || !img->cover || !sp || !sp->cam || !sp->mv || !sp->light ||
-        !sp->mat || !m) {
+    if ((!fn && (!img || !img->rgb || !img->cover)) || !sp || !sp->cam || !sp->mv ||
+        !sp->light || !sp->mat || !m) {
         set_err(err, errlen, "ref_scene: NULL argument");
         return -1;
     }
     const qs_camera *cam = sp->cam;
-    if (img->w != cam->width_px || img->h != cam->height_px) {
+    if (!fn && (img->w != cam->width_px || img->h != cam->height_px)) {
         set_err(err, errlen, "ref_scene: image size differs from the camera's");
         return -1;
     }
@@ -265,6 +281,8 @@ int qsim_ref_scene_draw(qsim_ref_image *img, const qs_scene_params *sp, const qs
     c.model = model;
     c.method = sp->method;
     c.cull = sp->cull;
+    c.piece_fn = fn;
+    c.piece_user = user;
     c.mat.ka = (double)sp->mat->ka / 65536.0;
     c.mat.kd = (double)sp->mat->kd / 65536.0;
     c.mat.ks = (double)sp->mat->ks / 65536.0;
@@ -313,7 +331,7 @@ int qsim_ref_scene_draw(qsim_ref_image *img, const qs_scene_params *sp, const qs
             cv->base[k] = m->rgb ? (double)m->rgb[i * 3 + (size_t)k] : (double)c.mat.rgb[k];
         }
         (void)norm3(cv->n); /* a zero normal stays zero: ambient only */
-        if (gouraud)
+        if (gouraud || fn)
             qsim_ref_shade_rgb(&c.mat, cv->base, c.l, c.h, cv->n, cv->lit);
         else
             cv->lit[0] = cv->lit[1] = cv->lit[2] = 0.0;
@@ -324,6 +342,23 @@ int qsim_ref_scene_draw(qsim_ref_image *img, const qs_scene_params *sp, const qs
     }
     free(vs);
     return 0;
+}
+
+int qsim_ref_scene_draw(qsim_ref_image *img, const qs_scene_params *sp, const qs_mesh *m,
+                        qsim_ref_model model, qsim_ref_scene_stats *stats, char *err,
+                        size_t errlen)
+{
+    return scene_run(img, sp, m, model, NULL, NULL, stats, err, errlen);
+}
+
+int qsim_ref_scene_pieces(const qs_scene_params *sp, const qs_mesh *m, qsim_ref_piece_fn fn,
+                          void *user, qsim_ref_scene_stats *stats, char *err, size_t errlen)
+{
+    if (!fn) {
+        set_err(err, errlen, "ref_scene: NULL argument");
+        return -1;
+    }
+    return scene_run(NULL, sp, m, QSIM_REF_TRUTH, fn, user, stats, err, errlen);
 }
 
 int qsim_ref_scene_render(qsim_ref_image *img, const qs_scene_params *sp, const qs_mesh *m,

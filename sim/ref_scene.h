@@ -51,6 +51,24 @@ int qsim_ref_scene_render(qsim_ref_image *img, const qs_scene_params *sp, const 
                           bool zbuf, qs_format fmt, qsim_ref_model model,
                           qsim_ref_scene_stats *stats, char *err, size_t errlen);
 
+/* One vertex of a drawn piece as qsim_ref_scene_pieces hands it over. */
+typedef struct {
+    double x_px, y_px; /* window position on the 1/16 px grid the cull and coverage use */
+    double depth;      /* 65535 near / -z, larger = nearer (not rounded) */
+    double n[3];       /* eye-space normal: unit at mesh vertices, linear along clipped edges */
+    double base[3];    /* base colour 0..255 */
+    double lit[3];     /* exact vertex lighting 0..255 (what the Gouraud family interpolates) */
+} qsim_ref_piece_vtx;
+
+typedef void (*qsim_ref_piece_fn)(void *user, const qsim_ref_piece_vtx v[3]);
+
+/* Every piece qsim_ref_scene_draw would draw (after clip, projection and cull, in its order,
+ * winding kept), handed to fn instead of drawn: the triangles a peer renderer is given to
+ * draw the same frame. stats (optional) accumulates as there, px_written stays 0. Returns 0,
+ * or -1 with err for the inputs qsim_ref_scene_draw refuses (no image is involved). */
+int qsim_ref_scene_pieces(const qs_scene_params *sp, const qs_mesh *m, qsim_ref_piece_fn fn,
+                          void *user, qsim_ref_scene_stats *stats, char *err, size_t errlen);
+
 /* Window position (pixels, not rounded) and depth of an eye-space point with z < 0, as the
  * reference projects it. */
 void qsim_ref_project(const qs_camera *cam, const double eye[3], double *x_px, double *y_px,

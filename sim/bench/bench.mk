@@ -11,6 +11,13 @@
 BENCH_ARGS ?=
 AUTO_SAMPLES ?= 8000
 
+# the llvmpipe peer (sim/bench/peer_osmesa.c): libOSMesa, and the sim's PNG code for its image
+# check. Built by bench.sh, which skips the peer (saying so in the report) without libOSMesa.
+$(B)/qshade-peer-osmesa: sim/bench/peer_osmesa.c $(B)/libqshade_sim.a $(B)/libqshade.a
+	$(CC) $(HOST_CFLAGS) $(SIM_CFLAGS_EXTRA) -o $@ $< $(B)/libqshade_sim.a $(B)/libqshade.a \
+	  $(shell pkg-config --libs osmesa 2>/dev/null || echo -lOSMesa) \
+	  $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng) -lm
+
 .PHONY: bench auto-table
 bench: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) $(B)/qshade-trade $(B)/qshade-bench

@@ -80,6 +80,64 @@ for s in "${scenes[@]}"; do
 done
 t2=$((SECONDS - start - t1))
 
+# ---- peer: Mesa llvmpipe through OSMesa on sphere-bench (sim/bench/peer_osmesa.c) ------------
+# qshade-trade tris writes the frames' drawn triangles after qshade's vertex pass (and qshade's
+# gouraud-incr / phong images of them); qshade-peer-osmesa draws them with llvmpipe, one
+# thread, under callgrind: one dump per frame, each model's cold pass (JIT compiles) then its
+# warm pass (the figure), covered pixels by an occlusion query, its images against qshade's.
+# The same frames as step 2 (0 and 1; --quick: 0). Without libOSMesa, or if the peer fails,
+# the step is skipped and says why in OUT/peer.tsv (the report prints it): no number then.
+# About 20 s, nearly all of it valgrind translating Mesa and LLVM (7 s under --tool=none); the
+# warm counts repeat from run to run within 0.01 %.
+#                                                                   -> OUT/peer.tsv, OUT/peer/
+echo "bench: peer: Mesa llvmpipe through OSMesa (callgrind, one thread)" >&2
+tp=$SECONDS pdir=$out/peer peer=$B/qshade-peer-osmesa
+mkdir -p "$pdir"
+printf 'renderer\tmodel\twhole\tcovered\tinstr_px\tframes\tcold_first\n' >"$out/peer.tsv"
+peer_skip() { echo "bench: peer skipped: $1" >&2; echo "# skip=$1" >>"$out/peer.tsv"; }
+pframes=2; [ $quick = 1 ] && pframes=1
+if ! pkg-config --exists osmesa 2>/dev/null; then
+    peer_skip "libOSMesa not installed: apt-get install libosmesa6-dev"
+elif ! make --no-print-directory B="$B" CC="${CC:-cc}" "$peer" >"$pdir/build.log" 2>&1; then
+    peer_skip "the peer did not build (see $pdir/build.log)"
+elif ! "$bin" tris --frames "$pframes" --img "$pdir" -o "$pdir/tris.txt"; then
+    peer_skip "qshade-trade tris failed"
+elif ! LP_NUM_THREADS=0 GALLIUM_DRIVER=llvmpipe MESA_SHADER_CACHE_DISABLE=true valgrind --tool=callgrind \
+        --toggle-collect=peer_frame --dump-after=peer_frame --callgrind-out-file="$pdir/cg" \
+        "$peer" "$pdir/tris.txt" --img "$pdir" >"$pdir/run.txt" 2>"$pdir/valgrind.log"; then
+    peer_skip "the peer run failed (see $pdir/valgrind.log)"
+else
+    # dump N is the peer's call=N line; whole = the warm frames' totals, cold_first = the
+    # first frame of the cold pass, covered = the occlusion queries of the same frames
+    declare -A pw=() pc=() pf=() pcov=()
+    pbad=""
+    while read -r n m k p; do
+        t=$(sed -n 's/^totals: *//p' "$pdir/cg.$n" 2>/dev/null || true)
+        [ -n "$t" ] || { pbad="no callgrind dump $pdir/cg.$n"; break; }
+        if [ "$p" = warm ]; then pw[$m]=$(( ${pw[$m]:-0} + t )) pf[$m]=${pf[$m]:+${pf[$m]},}$k
+        elif [ -z "${pc[$m]:-}" ]; then pc[$m]=$t; fi
+    done < <(sed -n 's/^call=\([0-9]*\) model=\([a-z]*\) frame=\([0-9]*\) pass=\([a-z]*\)$/\1 \2 \3 \4/p' "$pdir/run.txt")
+    while read -r m q; do pcov[$m]=$(( ${pcov[$m]:-0} + q )); done \
+        < <(sed -n 's/^covered model=\([a-z]*\) frame=[0-9]* query=\([0-9]*\) .*/\1 \2/p' "$pdir/run.txt")
+    for m in gouraud phong; do
+        if [ -z "$pbad" ] && { [ -z "${pw[$m]:-}" ] || [ "${pcov[$m]:-0}" -le 0 ]; }; then
+            pbad="no warm frame or no covered pixel for $m in $pdir/run.txt"
+        fi
+    done
+    if [ -n "$pbad" ]; then
+        peer_skip "$pbad"
+    else
+        for m in gouraud phong; do
+            awk -v m="$m" -v w="${pw[$m]}" -v c="${pcov[$m]}" -v f="${pf[$m]}" -v k="${pc[$m]}" \
+                'BEGIN { printf "llvmpipe\t%s\t%d\t%d\t%.2f\t%s\t%d\n", m, w, c, w / c, f, k }' >>"$out/peer.tsv"
+        done
+        sed -n 's/^\(renderer=\|version=\|threads=\|covered \|image \)/# &/p' "$pdir/run.txt" >>"$out/peer.tsv"
+        echo "bench: peer: llvmpipe $(awk -F'\t' '$1 == "llvmpipe" { printf "%s %.1f  ", $2, $5 }' "$out/peer.tsv")instr/px" >&2
+    fi
+fi
+echo "# time_s=$((SECONDS - tp))" >>"$out/peer.tsv"
+# ---- end of the peer step ------------------------------------------------------------------
+
 echo "bench: 3/5 Cortex-M4 / M0+ counts" >&2
 armtab=""
 if [ $arm = 1 ] && [ $quick = 0 ]; then make --no-print-directory B="$B" count-arm >"$out/count-arm.log" 2>&1 || echo "bench: count-arm failed (see $out/count-arm.log)" >&2; fi

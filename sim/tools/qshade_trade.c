@@ -9,6 +9,10 @@
  *   qshade-trade frame --scene S --format F [--frames N]
  *       every row once per frame in trade_row (callgrind --toggle-collect=trade_row
  *       --dump-after=trade_row: one dump per row), then covered pixels (not collected)
+ *   qshade-trade tris [--frames N] [--img DIR] [-o FILE]
+ *       sphere-bench frames 0..N-1 (default 2) after the vertex pass as text, for the peer
+ *       renderer (sim/bench/peer_osmesa.c); --img: qshade's images of them. The report's
+ *       peers come from DIR/peer.tsv (bench.sh's peer step)
  *   qshade-trade scenes [--quick]       the scene names, one per line
  *   qshade-trade autocost --method M --format F
  *       auto's cost probe: probe_small / probe_big (callgrind toggles), pixel counts printed
@@ -517,6 +521,111 @@ static int frame_main(int argc, char **argv)
     }
     scene_close(&sc);
     return 0;
+}
+
+/* ---- tris: one frame's triangles for a peer renderer (sim/bench/peer_osmesa.c) ----------- */
+
+/* Text, one triangle per line, so that a peer draws the triangles qshade draws: from the
+ * double reference's twin of the vertex pass (sim/ref_scene.h: the same fixed-point inputs,
+ * positions on the same 1/16 px grid, the same cull test) rather than the firmware's scratch,
+ * whose layout is private; the two differ by a 1/16 px rounding at a few vertices, so an
+ * edge-on sliver may be drawn by one and culled by the other (frame 1: one of 437):
+ *   size W H | light Lx Ly Lz Hx Hy Hz (unit, eye space) | material ka kd ks n
+ *   frame K tris N qshade_drawn D qshade_covered C      (D, C: the firmware's own counts)
+ *   t then per vertex: x y (px) depth (65535 near / -z) lit rgb (0..255, gouraud's vertex
+ *     colours) eye normal xyz (unit) base rgb (0..255)   (12 numbers; front faces:
+ *     counter-clockwise on the y-down screen, qs_edge_q8 < 0)
+ * --img DIR also writes qshade's gouraud-incr and phong images of each frame (RGB888) as
+ * DIR/qshade-gouraud-K.png and DIR/qshade-phong-K.png for the peer's image check. */
+typedef struct { FILE *o; long n; } tris_out;
+
+static void tris_piece(void *user, const qsim_ref_piece_vtx v[3])
+{
+    tris_out *t = user;
+    fputc('t', t->o);
+    for (int k = 0; k < 3; k++)
+        fprintf(t->o, " %.4f %.4f %.3f %.4f %.4f %.4f %.6f %.6f %.6f %.0f %.0f %.0f", v[k].x_px, v[k].y_px, v[k].depth,
+                v[k].lit[0], v[k].lit[1], v[k].lit[2], v[k].n[0], v[k].n[1], v[k].n[2], v[k].base[0], v[k].base[1],
+                v[k].base[2]);
+    fputc('\n', t->o);
+    t->n++;
+}
+
+static int tris_main(int argc, char **argv)
+{
+    const char *out = NULL, *img = NULL;
+    long frames = 2;
+    for (int i = 0; i < argc; i++) {
+        if (i + 1 < argc && !strcmp(argv[i], "-o")) out = argv[++i];
+        else if (i + 1 < argc && !strcmp(argv[i], "--img")) img = argv[++i];
+        else if (i + 1 < argc && !strcmp(argv[i], "--frames")) frames = strtol(argv[++i], NULL, 10);
+        else return 2;
+    }
+    int gi = row_of("gouraud-incr"), pi = row_of("phong");
+    if (frames < 1 || frames > 8 || gi < 0 || pi < 0) return 2;
+    scene_t sc;
+    if (scene_open(&sc, &scene_defs[scene_index("sphere-bench")], QS_FMT_RGB888) != 0) return 1;
+    FILE *o = out ? fopen(out, "w") : stdout;
+    if (!o || (img && ensure_dir(img) != 0)) return 1;
+    const qs_light *l = &sc.sc.light;
+    const qs_material *mat = &sc.sc.mat;
+    fprintf(o, "# qshade-trade tris: sphere-bench after the vertex pass (see tris_main)\nsize %d %d\n", sc.w, sc.h);
+    fprintf(o, "light %.9f %.9f %.9f %.9f %.9f %.9f\n", l->l.x / 1073741824.0, l->l.y / 1073741824.0,
+            l->l.z / 1073741824.0, l->h.x / 1073741824.0, l->h.y / 1073741824.0, l->h.z / 1073741824.0);
+    fprintf(o, "material %.6f %.6f %.6f %u\n", mat->ka / 65536.0, mat->kd / 65536.0, mat->ks / 65536.0, (unsigned)mat->n);
+    size_t n = (size_t)sc.w * (size_t)sc.h;
+    uint8_t *rgb = malloc(n * 3);
+    int rc = rgb ? 0 : 1;
+    for (long k = 0; k < frames && rc == 0; k++) {
+        qs_xform mv;
+        qs_scene_params sp;
+        qs_scene_stats st = {0};
+        qsim_ref_scene_stats rst;
+        char err[256] = "";
+        memset(&rst, 0, sizeof rst);
+        /* the firmware's counts of the same frame: pieces drawn, pixels written */
+        if (qsim_scene_xform(&sc.sc, (uint32_t)k, &mv) != 0) { rc = 1; break; }
+        qsim_scene_params(&sc.sc, &mv, QS_METHOD_GOURAUD_INCR, &sp);
+        qs_fb fb;
+        scene_fb(&sc, &fb, true);
+        memset(sc.wc, 0, n);
+        qs_target tg = {&fb, sc.z, NULL};
+        qs_zbuf_clear(sc.z, n);
+        if (qs_scene_prepare(&sp, &sc.mesh.m, sc.scratch, sc.scratch_bytes) != QS_OK ||
+            qs_scene_draw(&tg, &sp, &sc.mesh.m, sc.scratch, sc.scratch_bytes, &st) != QS_OK) { rc = 1; break; }
+        long cov = 0;
+        for (size_t i = 0; i < n; i++) cov += sc.wc[i] != 0;
+        /* the pieces, buffered to know their count first */
+        char *buf = NULL;
+        size_t len = 0;
+        tris_out t = {open_memstream(&buf, &len), 0};
+        if (!t.o || qsim_ref_scene_pieces(&sp, &sc.mesh.m, tris_piece, &t, &rst, err, sizeof err) != 0) {
+            fprintf(stderr, "qshade-trade: tris: %s\n", t.o ? err : "out of memory");
+            if (t.o) fclose(t.o);
+            free(buf);
+            rc = 1;
+            break;
+        }
+        fclose(t.o);
+        fprintf(o, "frame %ld tris %ld qshade_drawn %u qshade_covered %ld\n", k, t.n, st.tris_drawn, cov);
+        fwrite(buf, 1, len, o);
+        free(buf);
+        for (int m = 0; img && m < 2; m++) {
+            char path[1024];
+            if (scene_frame(&sc, m ? pi : gi, (uint32_t)k, false) != 0) { rc = 1; break; }
+            scene_fb(&sc, &fb, false);
+            qsim_fb_to_rgb8(&fb, rgb);
+            snprintf(path, sizeof path, "%s/qshade-%s-%ld.png", img, m ? "phong" : "gouraud", k);
+            if (qsim_image_write_rgb8(path, rgb, sc.w, sc.h, err, sizeof err) != 0) {
+                fprintf(stderr, "qshade-trade: %s\n", err);
+                rc = 1;
+            }
+        }
+    }
+    free(rgb);
+    if (out && fclose(o) != 0) rc = 1;
+    scene_close(&sc);
+    return rc;
 }
 
 /* ---- the auto table: cost probe ---------------------------------------------------------- */
@@ -1115,6 +1224,114 @@ static const char *const auto_doc =
     "8-bit output (RGB565 allows a 565 level), and the cost model is x86 (on Cortex-M the order of the methods is "
     "mostly the same, see the count table).\n\n";
 
+/* The peers table: llvmpipe from DIR/peer.tsv (bench.sh's peer step, sim/bench/peer_osmesa.c:
+ * rows "llvmpipe MODEL whole covered instr_px frames cold_first", "# key=value" notes,
+ * "# skip=WHY" when it did not run), TinyGL and small3dlib as quoted, every qshade row of
+ * sphere-bench (RGB888) with its ratio to llvmpipe's model of the same kind. */
+static void peers_section(FILE *o, const char *dir)
+{
+    typedef struct { double whole, cold, ipp; long cov; char frames[32]; bool have; } peer_row;
+    peer_row pr[2]; /* gouraud, phong */
+    memset(pr, 0, sizeof pr);
+    char path[1024], line[1024], skip[512] = "", renderer[128] = "", version[128] = "", lpn[16] = "?";
+    int threads = 0, depth_bits = 0;
+    long q_sum = 0, rb_sum = 0, qs_sum = 0, only_one = 0, both = 0, time_s = -1, tris = 0, qs_drawn = 0;
+    double img_mean[2] = {-1, -1};
+    int img_max[2] = {-1, -1};
+    snprintf(path, sizeof path, "%s/peer.tsv", dir);
+    FILE *f = fopen(path, "r");
+    if (!f) snprintf(skip, sizeof skip, "no %.400s (bench.sh's peer step did not run)", path);
+    while (f && fgets(line, sizeof line, f)) {
+        line[strcspn(line, "\n")] = 0;
+        char m[16], fr[32];
+        double w, ipp, cold;
+        long cov, q, rb, qs, b, u;
+        int k, mx;
+        if (sscanf(line, "llvmpipe %15s %lf %ld %lf %31s %lf", m, &w, &cov, &ipp, fr, &cold) == 6) {
+            peer_row *r = &pr[strcmp(m, "phong") == 0];
+            r->whole = w, r->cov = cov, r->ipp = ipp, r->cold = cold, r->have = true;
+            snprintf(r->frames, sizeof r->frames, "%s", fr);
+        } else if (!strncmp(line, "# skip=", 7)) snprintf(skip, sizeof skip, "%.511s", line + 7);
+        else if (!strncmp(line, "# renderer=", 11)) snprintf(renderer, sizeof renderer, "%.127s", line + 11);
+        else if (!strncmp(line, "# version=", 10)) snprintf(version, sizeof version, "%.127s", line + 10);
+        else if (sscanf(line, "# threads=%d depth_bits=%d lp_num_threads=%15s", &threads, &depth_bits, lpn) == 3) continue;
+        else if (sscanf(line, "# covered model=%15s frame=%d query=%ld readback=%ld qshade=%ld tris=%ld qshade_drawn=%ld", m,
+                        &k, &q, &rb, &qs, &b, &u) == 7) {
+            if (!strcmp(m, "gouraud")) /* phong draws the same triangles */
+                q_sum += q, rb_sum += rb, qs_sum += qs, tris += b, qs_drawn += u;
+        } else if (sscanf(line, "# image model=%15s frame=%d both=%ld only_one=%ld mean_abs=%lf max_abs=%d", m, &k, &b, &u,
+                          &w, &mx) == 6) {
+            int i = strcmp(m, "phong") == 0;
+            img_mean[i] = w > img_mean[i] ? w : img_mean[i], img_max[i] = mx > img_max[i] ? mx : img_max[i];
+            only_one += u, both += i ? 0 : b;
+        } else sscanf(line, "# time_s=%ld", &time_s);
+    }
+    if (f) fclose(f);
+    bool have = pr[0].have && pr[1].have && !skip[0];
+    if (!have && !skip[0]) snprintf(skip, sizeof skip, "%.400s has no llvmpipe rows", path);
+    fprintf(o, "\n## Peers on sphere-bench\n\n");
+    if (have) {
+        double n_fr = 1; /* frames in the warm figure; their list "0,1" printed "0, 1" */
+        char fl[64];
+        size_t nl = 0;
+        for (const char *c = pr[0].frames; *c && nl + 3 < sizeof fl; c++) {
+            n_fr += *c == ',';
+            fl[nl++] = *c;
+            if (*c == ',') fl[nl++] = ' ';
+        }
+        fl[nl] = 0;
+        fprintf(o, "**llvmpipe** is measured in this run (`sim/bench/peer_osmesa.c`, the peer step of bench.sh): "
+                   "renderer `%s`, GL `%s`, through OSMesa, 320x240 RGBA8, %d-bit depth, depth test on; one thread: "
+                   "`LP_NUM_THREADS=%s` (llvmpipe then rasterizes in the calling thread and starts none; the process "
+                   "had %d; with 1 it starts a rasterizer thread, whose work, most of the frame, a callgrind count "
+                   "of the calling thread misses). It draws qshade's triangles of frame%s %s (`qshade-trade tris`: "
+                   "the front faces after the vertex pass, from its double twin in `sim/ref_scene.h`: the same inputs, positions on "
+                   "the same 1/16 px grid, the same cull; %ld pieces, qshade's rasterizer got %ld, the difference "
+                   "being pieces without a pixel row, which qshade rejects first, or edge-on slivers) in pixel space "
+                   "(glOrtho, screen-linear interpolation as qshade's): *Gouraud* = fixed function, `GL_SMOOTH`, the "
+                   "exact lit vertex colours; *per-pixel Blinn-Phong* = a GLSL fragment shader of qshade's formula "
+                   "(the interpolated normal normalized per pixel, the interpolated base colour, the scene's L and "
+                   "H, ka .2 kd .8 ks .5 n 32). Whole frame = glClear of colour and depth + glDrawArrays from client "
+                   "arrays + glFinish, counted by callgrind on the second pass over the frames: the first pass "
+                   "JIT-compiles llvmpipe's variants (its first frame: %.0f M instructions for Gouraud, %.0f M for "
+                   "Phong, about %.0f and %.0f warm frames) and is not counted. llvmpipe's frame has no vertex "
+                   "transform, lighting or culling (it gets their results); qshade's has.\n\n",
+                renderer, version, depth_bits, lpn, threads, n_fr > 1 ? "s" : "", fl, tris, qs_drawn,
+                pr[0].cold / 1e6, pr[1].cold / 1e6, pr[0].cold * n_fr / pr[0].whole, pr[1].cold * n_fr / pr[1].whole);
+        fprintf(o, "Checks: covered pixels by occlusion query (`GL_SAMPLES_PASSED`) %ld, read back %ld, qshade's %ld. "
+                   "Image against qshade's gouraud-incr / phong render of the same frame%s, over the %ld pixels both "
+                   "cover: mean abs difference %.4f / %.4f per channel in 1/255 (max %d / %d), %ld pixels covered by "
+                   "only one of the two. The peer step took %ld s, nearly all of it valgrind translating Mesa and "
+                   "LLVM.\n\n",
+                q_sum, rb_sum, qs_sum, n_fr > 1 ? "s" : "", both, img_mean[0], img_mean[1], img_max[0], img_max[1],
+                only_one, time_s);
+    } else
+        fprintf(o, "**llvmpipe: not measured in this run**: %s.\n\n", skip);
+    fprintf(o, "TinyGL and small3dlib: figures **quoted** in the issue (measured on this kind of machine with gcc -O2), "
+               "not measured here. qshade's from this run (x86, callgrind, RGB888, whole frame including clear and vertex "
+               "pass). *Ratio to llvmpipe* = qshade's instructions per covered pixel over llvmpipe's: flat and the "
+               "Gouraud family against llvmpipe Gouraud, the Phong family, quadratic and auto (budgets against "
+               "per-pixel Blinn-Phong) against llvmpipe per-pixel Blinn-Phong; below 1: fewer instructions than "
+               "llvmpipe.\n\n| renderer | model | instr / covered px | ratio to llvmpipe |\n|---|---|---:|---:|\n"
+               "| TinyGL (quoted) | Gouraud | ~90 | - |\n| small3dlib (quoted) | Gouraud | ~130 | - |\n");
+    static const char *const pm[2] = {"Gouraud", "per-pixel Blinn-Phong"};
+    for (int i = 0; i < 2; i++) {
+        if (have) fprintf(o, "| llvmpipe (measured) | %s | %.1f | - |\n", pm[i], pr[i].ipp);
+        else fprintf(o, "| llvmpipe | %s | not measured | - |\n", pm[i]);
+    }
+    const char *show[] = {"flat", "gouraud-incr", "gouraud-evenodd", "phong", "phong-segments", "phong-bisect", "phong-slerp",
+                          "phong-pair", "quadratic", "auto-e1", "auto-e2", "auto-e4", "auto-e8"};
+    for (size_t i = 0; i < sizeof show / sizeof show[0]; i++) {
+        const rec_t *x = rec_get("sphere-bench", "rgb888", show[i], false);
+        int r = row_of(show[i]);
+        if (!x || isnan(ipp(x)) || r < 0) continue;
+        bool px = (qs_method_flags(rows[r].m) & (QS_MF_FAMILY_FLAT | QS_MF_FAMILY_GOURAUD)) == 0;
+        fprintf(o, "| qshade | %s (max error %d/255) | %.1f |", show[i], x->max, ipp(x));
+        cell(o, have ? ipp(x) / pr[px].ipp : NAN, "%.2f");
+        fputc('\n', o);
+    }
+}
+
 static int report_main(int argc, char **argv)
 {
     const char *dir = NULL, *docs = NULL, *plots = NULL, *arm = NULL;
@@ -1382,20 +1599,7 @@ static int report_main(int argc, char **argv)
     }
 
     /* ---- peers ---- */
-    fprintf(o, "\n## Peers on sphere-bench\n\nPeers' figures are those quoted in the issue (measured on this kind of "
-               "machine with gcc -O2); qshade's from this run (x86, callgrind, RGB888, whole frame including clear and "
-               "vertex pass).\n\n| renderer | model | instr / covered px |\n|---|---|---:|\n"
-               "| TinyGL | Gouraud | ~90 |\n| small3dlib | Gouraud | ~130 |\n| llvmpipe | Gouraud | ~128 |\n"
-               "| llvmpipe | per-pixel Blinn-Phong | ~181 |\n");
-    {
-        const char *show[] = {"flat", "gouraud-incr", "gouraud-evenodd", "phong", "phong-segments", "phong-bisect", "phong-slerp",
-                              "phong-pair", "quadratic", "auto-e1", "auto-e2", "auto-e4", "auto-e8"};
-        for (size_t i = 0; i < sizeof show / sizeof show[0]; i++) {
-            const rec_t *x = rec_get("sphere-bench", "rgb888", show[i], false);
-            if (!x || isnan(ipp(x))) continue;
-            fprintf(o, "| qshade | %s (max error %d/255) | %.1f |\n", show[i], x->max, ipp(x));
-        }
-    }
+    peers_section(o, dir);
 
     /* ---- memory ---- */
     fprintf(o, "\n## Memory\n\nStack frame (bytes, x86-64 gcc -O2 `-fstack-usage`) of each method's entry "
@@ -1457,6 +1661,7 @@ static int report_main(int argc, char **argv)
 static int usage(void)
 {
     fprintf(stderr, "usage: qshade-trade measure --out DIR [--quick] | frame --scene S --format F [--frames N] |\n"
+                    "       tris [--frames N] [--img DIR] [-o FILE] |\n"
                     "       scenes [--quick] | autocost --method M --format F |\n"
                     "       autotable --costs FILE --out FILE [--samples N] |\n"
                     "       report --dir DIR --docs FILE --plots DIR [--arm FILE] [--mem FILE] [--quick]\n");
@@ -1471,6 +1676,7 @@ int main(int argc, char **argv)
     int rc = 2;
     if (!strcmp(mode, "measure")) rc = measure_main(argc - 2, argv + 2);
     else if (!strcmp(mode, "frame")) rc = frame_main(argc - 2, argv + 2);
+    else if (!strcmp(mode, "tris")) rc = tris_main(argc - 2, argv + 2);
     else if (!strcmp(mode, "autocost")) rc = autocost_main(argc - 2, argv + 2);
     else if (!strcmp(mode, "autotable")) rc = autotable_main(argc - 2, argv + 2);
     else if (!strcmp(mode, "report")) rc = report_main(argc - 2, argv + 2);

@@ -612,6 +612,79 @@ static void test_ref_matches_2d(void **state)
     qsim_ref_free(&img3);
 }
 
+/* ---- the pieces a peer renderer draws (qsim_ref_scene_pieces, qshade-trade tris) ----------- */
+
+typedef struct {
+    qsim_ref_image *img;
+    long n, px;
+} pieces_ctx;
+
+static void redraw_piece(void *user, const qsim_ref_piece_vtx pv[3])
+{
+    pieces_ctx *c = user;
+    qsim_ref_vtx v[3];
+    qsim_ref_shader sh;
+    memset(v, 0, sizeof v);
+    memset(&sh, 0, sizeof sh);
+    sh.kind = QSIM_REF_SHADE_COLOR;
+    for (int k = 0; k < 3; k++) {
+        /* on the 1/16 px grid: x * 16 is an integer exactly */
+        assert_true(pv[k].x_px * 16.0 == floor(pv[k].x_px * 16.0) && pv[k].y_px * 16.0 == floor(pv[k].y_px * 16.0));
+        v[k].p.x_q4 = (int32_t)lround(pv[k].x_px * 16.0);
+        v[k].p.y_q4 = (int32_t)lround(pv[k].y_px * 16.0);
+        v[k].depth = pv[k].depth;
+        double len = sqrt(pv[k].n[0] * pv[k].n[0] + pv[k].n[1] * pv[k].n[1] + pv[k].n[2] * pv[k].n[2]);
+        assert_true(fabs(len - 1.0) < 1e-9); /* unit at mesh vertices (sphere-bench clips nothing) */
+        for (int ch = 0; ch < 3; ch++) {
+            assert_true(pv[k].lit[ch] >= 0.0 && pv[k].lit[ch] <= 255.0);
+            assert_true(pv[k].base[ch] >= 0.0 && pv[k].base[ch] <= 255.0);
+            v[k].rgb[ch] = pv[k].lit[ch];
+        }
+    }
+    assert_true(qs_edge_q8(&v[0].p, &v[1].p, &v[2].p) < 0); /* front faces only, winding kept */
+    long px = qsim_ref_draw_vtx(c->img, v, &sh);
+    assert_true(px >= 0);
+    c->px += px, c->n++;
+}
+
+/* The pieces are what qsim_ref_scene_draw draws: redrawn with their lit colours they give the
+ * reference's gouraud-incr image bit for bit, with the same counts. */
+static void test_ref_pieces(void **state)
+{
+    (void)state;
+    qsim_scene sc;
+    qsim_mesh m;
+    char err[200];
+    assert_int_equal(qsim_scene_sphere_bench(&sc, err, sizeof err), 0);
+    assert_int_equal(qsim_scene_sphere_bench_mesh(&m), 0);
+    static const uint32_t frames[] = {0, 1, 100};
+    for (size_t f = 0; f < sizeof frames / sizeof frames[0]; f++) {
+        qs_xform mv;
+        qs_scene_params sp;
+        assert_int_equal(qsim_scene_xform(&sc, frames[f], &mv), 0);
+        qsim_scene_params(&sc, &mv, QS_METHOD_GOURAUD_INCR, &sp);
+        qsim_ref_image a, b;
+        qsim_ref_scene_stats sa, sb;
+        memset(&sa, 0, sizeof sa), memset(&sb, 0, sizeof sb);
+        assert_int_equal(qsim_ref_scene_render(&a, &sp, &m.m, true, QS_FMT_RGB888, QSIM_REF_METHOD, &sa, err, sizeof err), 0);
+        assert_int_equal(qsim_ref_image_alloc(&b, 320, 240, QS_FMT_RGB888, true), 0);
+        pieces_ctx c = {&b, 0, 0};
+        assert_int_equal(qsim_ref_scene_pieces(&sp, &m.m, redraw_piece, &c, &sb, err, sizeof err), 0);
+        print_message("sphere-bench frame %u: %ld pieces, %ld px\n", frames[f], c.n, c.px);
+        assert_int_equal(c.n, sa.tris_drawn);
+        assert_int_equal(sb.tris_drawn, sa.tris_drawn);
+        assert_int_equal(sb.tris_culled, sa.tris_culled);
+        assert_int_equal(sb.px_written, 0);
+        assert_int_equal(c.px, sa.px_written);
+        assert_memory_equal(a.rgb, b.rgb, 320u * 240u * 3u * sizeof *a.rgb);
+        assert_memory_equal(a.cover, b.cover, 320u * 240u * sizeof *a.cover);
+        qsim_ref_free(&a), qsim_ref_free(&b);
+    }
+    assert_int_equal(qsim_ref_scene_pieces(NULL, &m.m, redraw_piece, NULL, NULL, err, sizeof err), -1);
+    assert_int_equal(qsim_ref_scene_pieces(&(qs_scene_params){0}, &m.m, NULL, NULL, NULL, err, sizeof err), -1);
+    qsim_mesh_free(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -621,6 +694,7 @@ int main(void)
         cmocka_unit_test(test_torus_cube_vs_ref),
         cmocka_unit_test(test_bands_bit_exact),
         cmocka_unit_test(test_limits_and_inside),
+        cmocka_unit_test(test_ref_pieces),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
