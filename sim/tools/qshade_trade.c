@@ -1573,7 +1573,7 @@ static void peers_section(FILE *o, const char *dir)
         else fprintf(o, "| llvmpipe | %s | not measured | - |\n", pm[i]);
     }
     const char *show[] = {"flat", "gouraud-incr", "gouraud-evenodd", "phong", "phong-segments", "phong-bisect", "phong-slerp",
-                          "phong-pair", "quadratic", "auto-e1", "auto-e2", "auto-e4", "auto-e8"};
+                          "phong-pair", "phong-fd", "quadratic", "auto-e1", "auto-e2", "auto-e4", "auto-e8"};
     for (size_t i = 0; i < sizeof show / sizeof show[0]; i++) {
         const rec_t *x = rec_get("sphere-bench", "rgb888", show[i], false);
         int r = row_of(show[i]);
