@@ -299,8 +299,9 @@ QS_INLINE qs_fmt_only qs_span_raw_class(const qs_fb *fb)
  * that chooses per pixel. Pixels equal qs_raster_walk + qs_span_emit's.
  * A kernel whose per-pixel values are not the planes themselves (phong-fd: dot products and
  * |N|^2 by forward differences) derives them in start(), called at each span's first pixel
- * with v at that pixel; w and s are its own and persist from span to span of one triangle
- * (zero before the first), so a span may start from the previous one's state. */
+ * with v at that pixel; w and s are its own: w is set by start() for each span, s persists
+ * from span to span of one part of the triangle (zero before the first), so a span may start
+ * from the previous one's state. */
 #define QS_PRUN_MAX 6
 #define QS_PRUN_WIDE 7
 
@@ -308,8 +309,8 @@ typedef struct {
     uint32_t v[QS_PRUN_MAX];  /* plane values at the current pixel (the kernel's units) */
     uint32_t d[QS_PRUN_MAX];  /* their per-pixel steps */
     const void *k;            /* the kernel's constants */
-    uint64_t w[QS_PRUN_WIDE]; /* start()'s kernels: their own values (modulo 2^64) */
-    uint32_t s[2];            /* and scalars */
+    uint64_t w[QS_PRUN_WIDE]; /* start()'s kernels: their own values (modulo 2^64), per span */
+    uint32_t s[2];            /* and scalars, kept from span to span */
 } qs_prun;
 
 /* start() of the kernels that use only v and d. */
@@ -358,14 +359,14 @@ QS_INLINE void qs_walk_rows(const qs_tri_job *job, const qs_plane *pl, int n, co
     if (wcount) wrow = fb->write_count + row0 * fb->width_px;
 #endif
     (void)wcount;
-    qs_prun run;
-    run.k = k;
-    QS_UNROLL
-    for (int i = 0; i < QS_PRUN_WIDE; i++) run.w[i] = 0;
-    run.s[0] = run.s[1] = 0;
+    uint32_t keep_s[2] = {0, 0}; /* run.s from span to span (dead for kernels without start()) */
     for (int32_t j = ja; j < jb; j++) {
         int32_t x0 = L.px < cx0 ? cx0 : L.px, x1 = R.px > cx1 ? cx1 : R.px;
         if (x0 < x1) {
+            /* a run per span: one that outlives the row loop costs the plane kernels registers */
+            qs_prun run;
+            run.k = k;
+            run.s[0] = keep_s[0], run.s[1] = keep_s[1];
             const uint32_t off = (uint32_t)(x0 - L.px); /* > 0 only where clipped on the left */
             QS_UNROLL
             for (int i = 0; i < n; i++) run.v[i] = lv[i], run.d[i] = dx[i];
@@ -378,6 +379,7 @@ QS_INLINE void qs_walk_rows(const qs_tri_job *job, const qs_plane *pl, int n, co
             start(&run);
             qs_span_loop(row + (size_t)x0 * bpp, x0, x1, (uint32_t)j, &run, colour, advance,
                          depth ? &dr : 0, wrow, fmt, dither, raw, 1, 0); /* any alignment */
+            keep_s[0] = run.s[0], keep_s[1] = run.s[1];
 #if QS_CFG_SHADE_WRITE_COUNT
             if (wcount && !depth) qs_count_span(wrow, x0, x1); /* every pixel is written */
 #endif
