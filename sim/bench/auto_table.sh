@@ -4,8 +4,9 @@
 #   bash sim/bench/auto_table.sh TRADE_BINARY OUT_DIR [SAMPLES]
 # 1. cost: for every method (but auto) and format, callgrind over auto's probe (qshade-trade
 #    autocost: 400 small triangles of ~9 px in probe_small, 12 large ones of ~1900 px in
-#    probe_big); per triangle t and per pixel a from the two inclusive costs:
-#    Ir_small = t N_s + a P_s, Ir_big = t N_b + a P_b. -> OUT_DIR/costs.txt
+#    probe_big, each drawn through one qs_draw_batch as the scene pipeline draws); per triangle t
+#    and per pixel a from the two inclusive costs: Ir_small = t N_s + a P_s, Ir_big = t N_b + a P_b;
+#    and auto's decision alone (autocost --decide: probe_decide / triangles). -> OUT_DIR/costs.txt
 # 2. error: qshade-trade autotable (random triangles against the double reference, binned as
 #    auto.h says) writes the table.
 set -euo pipefail
@@ -32,9 +33,19 @@ for m in "${methods[@]}"; do
         cost_run "$m" "$f" & pids+=($!)
     done
 done
+for f in rgb888 rgb565; do # the decision alone: instructions per triangle
+    valgrind --tool=callgrind --toggle-collect=probe_decide --callgrind-out-file="$out/callgrind.out.decide.$f" \
+        "$bin" autocost --decide --format "$f" >"$out/run.decide.$f.txt" 2>"$out/valgrind.decide.$f.log" &
+    pids+=($!)
+done
 for p in "${pids[@]}"; do wait "$p"; done
 echo >&2
 : >"$out/costs.txt"
+for f in rgb888 rgb565; do
+    d=$(cg_incl "$out/callgrind.out.decide.$f" probe_decide)
+    awk -v d="$d" -v n="$(key "$out/run.decide.$f.txt" tris)" -v f="$f" \
+        'BEGIN { printf "auto %s %.0f 0\n", f, d / n }' >>"$out/costs.txt"
+done
 for m in "${methods[@]}"; do
     for f in rgb888 rgb565; do
         tag="cost.$m.$f"

@@ -16,6 +16,8 @@
  *   qshade-trade scenes [--quick]       the scene names, one per line
  *   qshade-trade autocost --method M --format F
  *       auto's cost probe: probe_small / probe_big (callgrind toggles), pixel counts printed
+ *   qshade-trade autocost --decide --format F
+ *       auto's decision alone on the same triangles: probe_decide (callgrind toggle)
  *   qshade-trade autotable --costs FILE --out auto_table.h [--samples N]
  *       measure every method's error on random triangles, bin it (qshade/introspect.h), write the table
  *   qshade-trade report --dir DIR --docs FILE --plots DIR [--arm FILE] [--mem FILE] [--quick]
@@ -712,26 +714,52 @@ static void draw_lit(const qs_target *tg, qs_method m, const qs_light *l, const 
     (void)qs_draw_vtx(tg, m, l, mat, u.v);
 }
 
-/* Draw a probe triangle t as it is (already lit by light_probe where m takes colours): the
- * cost model leaves out the vertex lighting, which auto does for every method anyway. */
-static void draw_probe(const qs_target *tg, qs_method m, const qs_light *l, const qs_material *mat, const ptri *t)
+/* Draw a probe triangle t as it is (already lit by light_probe where m takes colours) in the
+ * batch b, as the scene pipeline draws: the cost model leaves out the vertex lighting, which
+ * auto does for every method anyway. */
+static void draw_probe(const qs_draw_batch *b, const ptri *t)
 {
-    (void)qs_draw_vtx(tg, m, l, mat, t->v);
+    (void)qs_draw_batch_vtx(b, t->v);
 }
 
 #define PROBE_SMALL 400
 #define PROBE_BIG 12
 static ptri probe_s[PROBE_SMALL], probe_b[PROBE_BIG];
 
-void probe_small(const qs_target *tg, qs_method m, const qs_light *l, const qs_material *mat);
-NOINL void probe_small(const qs_target *tg, qs_method m, const qs_light *l, const qs_material *mat)
+void probe_small(const qs_draw_batch *b);
+NOINL void probe_small(const qs_draw_batch *b)
 {
-    for (int i = 0; i < PROBE_SMALL; i++) draw_probe(tg, m, l, mat, &probe_s[i]);
+    for (int i = 0; i < PROBE_SMALL; i++) draw_probe(b, &probe_s[i]);
 }
-void probe_big(const qs_target *tg, qs_method m, const qs_light *l, const qs_material *mat);
-NOINL void probe_big(const qs_target *tg, qs_method m, const qs_light *l, const qs_material *mat)
+void probe_big(const qs_draw_batch *b);
+NOINL void probe_big(const qs_draw_batch *b)
 {
-    for (int i = 0; i < PROBE_BIG; i++) draw_probe(tg, m, l, mat, &probe_b[i]);
+    for (int i = 0; i < PROBE_BIG; i++) draw_probe(b, &probe_b[i]);
+}
+
+/* auto's decision alone, as qs_shade_auto makes it, on every probe triangle (its cost per
+ * triangle is what auto's gate weighs against a saving) */
+static int decide_one(const qs_target *tg, const qs_light *l, const qs_material *mat, const ptri *t)
+{
+    qs_pt_q4 p[3];
+    int32_t n[3][3];
+    uint32_t c[3][3];
+    for (int i = 0; i < 3; i++) {
+        p[i] = t->v[i].p;
+        for (int k = 0; k < 3; k++) n[i][k] = t->v[i].n_q29[k], c[i][k] = t->v[i].rgb_q16[k];
+    }
+    qs_rect clip = {0, 0, tg->fb->width_px, tg->fb->band_rows};
+    qs_auto_feat f;
+    qs_auto_features(l, mat, p, (const int32_t(*)[3])n, &clip, &f);
+    return qs_auto_choose(mat, (const uint32_t(*)[3])c, &f, 0, tg->fb->format != QS_FMT_RGB888, NULL);
+}
+int probe_decide(const qs_target *tg, const qs_light *l, const qs_material *mat);
+NOINL int probe_decide(const qs_target *tg, const qs_light *l, const qs_material *mat)
+{
+    int sum = 0;
+    for (int i = 0; i < PROBE_SMALL; i++) sum += decide_one(tg, l, mat, &probe_s[i]);
+    for (int i = 0; i < PROBE_BIG; i++) sum += decide_one(tg, l, mat, &probe_b[i]);
+    return sum;
 }
 
 static long probe_px(const qs_target *tg, qs_method m, const qs_light *l, const qs_material *mat, const ptri *t, int nt)
@@ -741,9 +769,11 @@ static long probe_px(const qs_target *tg, qs_method m, const qs_light *l, const 
     long px = 0;
     fb.write_count = wc;
     qs_target t2 = {&fb, NULL, tg->opts};
+    qs_draw_batch b;
+    if (qs_draw_batch_begin(&b, &t2, m, l, mat) != QS_OK) return 0;
     for (int i = 0; i < nt; i++) {
         memset(wc, 0, sizeof wc);
-        draw_probe(&t2, m, l, mat, &t[i]);
+        draw_probe(&b, &t[i]);
         for (size_t k = 0; k < sizeof wc; k++) px += wc[k] != 0;
     }
     return px;
@@ -752,9 +782,11 @@ static long probe_px(const qs_target *tg, qs_method m, const qs_light *l, const 
 static int autocost_main(int argc, char **argv)
 {
     const char *mname = NULL, *fname = "rgb888";
+    bool decide = false;
     for (int i = 0; i < argc; i++) {
         if (i + 1 < argc && !strcmp(argv[i], "--method")) mname = argv[++i];
         else if (i + 1 < argc && !strcmp(argv[i], "--format")) fname = argv[++i];
+        else if (!strcmp(argv[i], "--decide")) decide = true, mname = "auto";
         else return 2;
     }
     qs_method m;
@@ -777,8 +809,15 @@ static int autocost_main(int argc, char **argv)
     qs_shade_opts opts;
     memset(&opts, 0, sizeof opts);
     qs_target tg = {&fb, NULL, &opts};
-    probe_small(&tg, m, &l, &mat);
-    probe_big(&tg, m, &l, &mat);
+    if (decide) {
+        printf("method=auto-decide format=%s\ntris=%d\nchoices=%d\n", fname, PROBE_SMALL + PROBE_BIG,
+               probe_decide(&tg, &l, &mat));
+        return 0;
+    }
+    qs_draw_batch b;
+    if (qs_draw_batch_begin(&b, &tg, m, &l, &mat) != QS_OK) return 1;
+    probe_small(&b);
+    probe_big(&b);
     printf("method=%s format=%s\nsmall_tris=%d\nsmall_px=%ld\nbig_tris=%d\nbig_px=%ld\n", qs_method_name(m), fname,
            PROBE_SMALL, probe_px(&tg, m, &l, &mat, probe_s, PROBE_SMALL), PROBE_BIG,
            probe_px(&tg, m, &l, &mat, probe_b, PROBE_BIG));
@@ -913,10 +952,20 @@ static int autotable_main(int argc, char **argv)
         cost[m].m = m, cost[m].t[fc] = t, cost[m].a[fc] = a, cost[m].have = true;
     }
     fclose(f);
+    if (!cost[QS_METHOD_AUTO].have) {
+        fprintf(stderr, "qshade-trade: %s has no auto line (the decision's cost)\n", costs);
+        return 1;
+    }
     /* the candidates: every compiled-in method with a measured cost, but auto */
     int cand[QS_METHOD_COUNT], nc = 0;
     for (int m = 0; m < QS_METHOD_COUNT; m++)
         if (m != QS_METHOD_AUTO && qs_method_available((qs_method)m) && cost[m].have) cand[nc++] = m;
+    /* in order of per-triangle cost: auto then rules out most of the dearer ones by cost alone */
+    for (int i = 1; i < nc; i++)
+        for (int j = i; j > 0 && cost[cand[j]].t[0] < cost[cand[j - 1]].t[0]; j--) {
+            int x = cand[j];
+            cand[j] = cand[j - 1], cand[j - 1] = x;
+        }
     err_tab *tab = calloc((size_t)nc, sizeof *tab);
     qs_light l;
     double h[3];
@@ -977,7 +1026,7 @@ static int autotable_main(int argc, char **argv)
     FILE *o = fopen(outp, "w");
     if (!o) return 1;
     fprintf(o, "/* Generated by `make auto-table` (qshade-trade autotable, %ld random triangles): do not edit.\n"
-               " * Per candidate method: x86 cost (callgrind of the probe in sim/bench/auto_table.sh), and the\n"
+               " * Per candidate method, in order of per-triangle cost: x86 cost (callgrind of the probe in sim/bench/auto_table.sh), and the\n"
                " * measured max error per bin (qshade/introspect.h) minus the 1/2 step of output rounding, in 1/16 of an\n"
                " * 8-bit step, monotone over the bins; 255 = not measured or >= 16/255 (never chosen).\n"
                " * diffuse: ka 0 kd 1 ks 0, white; specular: ka 0 kd 0 ks 1, white; RGB888. */\n",
@@ -990,7 +1039,10 @@ static int autotable_main(int argc, char **argv)
         fprintf(o, "    {%d, {%.0fu, %.0fu}, {%.0fu, %.0fu}}, /* %s */\n", cand[c], fmax(ct->t[0], 1), fmax(ct->t[1], 1),
                 fmax(ct->a[0] * 16, 0), fmax(ct->a[1] * 16, 0), qs_method_name((qs_method)cand[c]));
     }
-    fprintf(o, "};\nstatic const uint8_t qs_auto_diff[QS_AUTO_N_CAND][QS_AUTO_SIZE_BINS][QS_AUTO_SIG_BINS] = {\n");
+    fprintf(o, "};\n/* auto's decision (qs_auto_features + qs_auto_choose), instructions per triangle: RGB888, RGB565 */\n");
+    fprintf(o, "static const uint32_t qs_auto_decide[2] = {%.0fu, %.0fu};\n", cost[QS_METHOD_AUTO].t[0],
+            cost[QS_METHOD_AUTO].t[1]);
+    fprintf(o, "static const uint8_t qs_auto_diff[QS_AUTO_N_CAND][QS_AUTO_SIZE_BINS][QS_AUTO_SIG_BINS] = {\n");
     for (int c = 0; c < nc; c++) {
         err_tab *et = &tab[c];
         int dims[2] = {QS_AUTO_SIZE_BINS, QS_AUTO_SIG_BINS};
@@ -1920,7 +1972,7 @@ static int usage(void)
 {
     fprintf(stderr, "usage: qshade-trade measure --out DIR [--quick] | frame --scene S --format F [--frames N] |\n"
                     "       tris [--frames N] [--img DIR] [-o FILE] |\n"
-                    "       scenes [--quick] | autocost --method M --format F |\n"
+                    "       scenes [--quick] | autocost --method M | --decide --format F |\n"
                     "       autotable --costs FILE --out FILE [--samples N] |\n"
                     "       report --dir DIR --docs FILE --plots DIR [--arm FILE] [--mem FILE] [--quick]\n"
                     "              [--curve FILE]   (the cost curve: sim/bench/cost_curve.sh's curve.tsv)\n");

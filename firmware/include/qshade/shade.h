@@ -140,13 +140,17 @@ typedef struct {
     bool base;   /* qs_method_takes_base(m) */
     bool tri_colour; /* m has a per-triangle colour step (qs_method_tri_colour) */
 #if QS_CFG_METHOD_PHONG_FD && QS_CFG_SHADE_FD_LUT_ENTRIES
-    qs_fd_spec_table fd_spec; /* phong-fd's specular term (valid when fd_spec_on) */
+    qs_fd_spec_table fd_spec; /* phong-fd's (and auto's) specular term (valid when fd_spec_on) */
     bool fd_spec_on;
+#endif
+#if QS_CFG_METHOD_AUTO
+    uint32_t auto_gate_px; /* auto: triangles of at most this area (px) skip the decision */
 #endif
 } qs_draw_batch;
 
-/* Check tg, m, light and mat once, as qs_draw_vtx does; errors as qs_draw_vtx's. phong-fd
- * with mat->spec NULL: builds its specular table (QS_CFG_SHADE_FD_LUT_ENTRIES + 1 powers). */
+/* Check tg, m, light and mat once, as qs_draw_vtx does; errors as qs_draw_vtx's. phong-fd and
+ * auto with mat->spec NULL: builds phong-fd's specular table (QS_CFG_SHADE_FD_LUT_ENTRIES + 1
+ * powers); auto: its gate (one pass over its cost table). */
 qs_err qs_draw_batch_begin(qs_draw_batch *b, const qs_target *tg, qs_method m, const qs_light *light,
                            const qs_material *mat);
 

@@ -15,6 +15,9 @@
 #include "gouraud/gouraud_incr.h"
 #include "phong/phong_fd.h"
 #endif
+#if QS_CFG_METHOD_AUTO
+#include "auto/auto.h"
+#endif
 
 static const qs_shade_opts default_opts; /* every field 0: the defaults */
 
@@ -45,7 +48,7 @@ static inline __attribute__((always_inline)) qs_err draw_in_range(const qs_targe
                                                                   const qs_light *light,
                                                                   const qs_material *mat,
                                                                   const qs_vtx v[3], bool lights,
-                                                                  bool lit, const void *prep)
+                                                                  bool lit, const qs_draw_batch *batch)
 {
     const qs_fb *fb = tg->fb;
     const bool normals = lights && !lit;
@@ -82,7 +85,7 @@ static inline __attribute__((always_inline)) qs_err draw_in_range(const qs_targe
 #endif
     }
     qs_tri_in in = {normals ? light : 0, normals ? mat : 0, normals ? (const int32_t(*)[3])n : 0,
-                    (const uint32_t(*)[3])c, normals ? prep : 0};
+                    (const uint32_t(*)[3])c, normals ? batch : 0};
     entry(&job, &in);
     return QS_OK;
 }
@@ -114,19 +117,19 @@ qs_err qs_draw_batch_begin(qs_draw_batch *b, const qs_target *tg, qs_method m, c
     b->base = qs_method_in(QS_METHODS_NORMALS | QS_METHODS_TRI_COLOUR, m);
     b->tri_colour = qs_method_in(QS_METHODS_TRI_COLOUR & QS_METHODS_ON, m);
 #if QS_CFG_METHOD_PHONG_FD && QS_CFG_SHADE_FD_LUT_ENTRIES
-    b->fd_spec_on = m == QS_METHOD_PHONG_FD && !mat->spec && qs_phong_fd_spec_table(&b->fd_spec, mat);
+    /* auto draws with phong-fd too */
+    b->fd_spec_on = (m == QS_METHOD_PHONG_FD || m == QS_METHOD_AUTO) && !mat->spec &&
+                    qs_phong_fd_spec_table(&b->fd_spec, mat);
+#endif
+#if QS_CFG_METHOD_AUTO
+    b->auto_gate_px = m == QS_METHOD_AUTO ? qs_auto_gate_px(tg->fb->format != QS_FMT_RGB888) : 0;
 #endif
     return QS_OK;
 }
 
 bool qs_draw_batch_vtx(const qs_draw_batch *b, const qs_vtx v[3])
 {
-#if QS_CFG_METHOD_PHONG_FD && QS_CFG_SHADE_FD_LUT_ENTRIES
-    const void *prep = b->fd_spec_on ? &b->fd_spec : 0;
-#else
-    const void *prep = 0;
-#endif
-    return draw_in_range(b->tg, b->m, b->light, b->mat, v, b->lights, false, prep) == QS_OK;
+    return draw_in_range(b->tg, b->m, b->light, b->mat, v, b->lights, false, b) == QS_OK;
 }
 
 qs_err qs_draw_vtx(const qs_target *tg, qs_method m, const qs_light *light, const qs_material *mat,

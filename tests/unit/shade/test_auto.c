@@ -330,10 +330,11 @@ static void test_rules(void **state)
     /* a zero normal; normals not in a hemisphere: phong */
     rand_vtx(v, &l, 100.0, 0.1, 1.0, false);
     v[1].n_q29[0] = v[1].n_q29[1] = v[1].n_q29[2] = 0;
-    assert_int_equal(choose(&l, &mat, v, 2048), QS_METHOD_PHONG);
+    const int safe = qs_method_available(QS_METHOD_PHONG_FD) ? QS_METHOD_PHONG_FD : QS_METHOD_PHONG;
+    assert_int_equal(choose(&l, &mat, v, 2048), safe);
     const int32_t opp[3][3] = {{1 << 29, 0, 0}, {-(1 << 29), 1 << 20, 0}, {0, 0, 1 << 29}};
     memcpy(v[0].n_q29, opp[0], sizeof opp[0]), memcpy(v[1].n_q29, opp[1], sizeof opp[1]), memcpy(v[2].n_q29, opp[2], sizeof opp[2]);
-    assert_int_equal(choose(&l, &mat, v, 2048), QS_METHOD_PHONG);
+    assert_int_equal(choose(&l, &mat, v, 2048), safe);
     /* default budget; monotone in the budget (cost never rises with a looser budget) */
     for (int s = 0; s < 100; s++) {
         rand_vtx(v, &l, 10.0 + 200.0 * urand(), 0.01 + urand(), urand() < 0.5 ? 0.1 : -1, true);
@@ -351,6 +352,54 @@ static void test_rules(void **state)
         if (m1 != m8) assert_true(b2 != UINT32_MAX && b2 + QS_AUTO_MARGIN_Q8 <= 2048);
         if (b1 != UINT32_MAX) assert_true(b1 + QS_AUTO_MARGIN_Q8 <= 256);
     }
+}
+
+/* peak_q30 bounds the specular factor (N.H / |N|)^n over the whole triangle from above (the
+ * bins, the dropped term and every specular bound rest on it): the normals of a dense grid of
+ * barycentric points in double against it, near and far from the highlight, tight and wide
+ * spreads (the cap bound decides the far ones, the peak search the others). */
+static void test_peak_bound(void **state)
+{
+    (void)state;
+    int tight = 0;
+    for (int s = 0; s < 1500; s++) {
+        qs_light l;
+        qs_material mat;
+        unsigned n = (unsigned)lround(exp(log(1000.0) * urand()));
+        light_mat(&l, &mat, n < 1 ? 1 : n, 32768);
+        double spread = exp(log(0.002) + (log(1.4) - log(0.002)) * urand());
+        double off = urand() < 0.3 ? spread * urand() : spread + exp(log(0.002) + (log(1.2) - log(0.002)) * urand());
+        if (urand() < 0.15) off = -1;
+        qs_vtx v[3];
+        rand_vtx(v, &l, 60.0, spread, off, false);
+        qs_pt_q4 p[3] = {v[0].p, v[1].p, v[2].p};
+        int32_t nq[3][3];
+        for (int i = 0; i < 3; i++)
+            for (int k = 0; k < 3; k++) nq[i][k] = v[i].n_q29[k];
+        qs_rect clip = {0, 0, W, H};
+        qs_auto_feat f;
+        qs_auto_features(&l, &mat, p, nq, &clip, &f);
+        if (!f.ok) continue;
+        const double h[3] = {l.h.x / 1073741824.0, l.h.y / 1073741824.0, l.h.z / 1073741824.0};
+        double best = 0;
+        const int G = 48;
+        for (int a = 0; a <= G; a++)
+            for (int b = 0; a + b <= G; b++) {
+                double w[3] = {(double)a / G, (double)b / G, (double)(G - a - b) / G}, m[3] = {0, 0, 0};
+                for (int i = 0; i < 3; i++)
+                    for (int k = 0; k < 3; k++) m[k] += w[i] * nq[i][k];
+                double len = sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+                double c = len > 0 ? (m[0] * h[0] + m[1] * h[1] + m[2] * h[2]) / len : 1;
+                double pw = c > 0 ? pow(c, mat.n) : 0;
+                if (pw > best) best = pw;
+            }
+        double got = f.peak_q30 / 1073741824.0;
+        if (got < best - 1e-7) fprintf(stderr, "peak %.9f below the sampled %.9f (n %u spread %g off %g)\n", got, best, mat.n, spread, off);
+        assert_true(got >= best - 1e-7);
+        if (got < 2.0 * best + 1e-4) tight++;
+    }
+    /* and not vacuous: most bounds within 2x of the sampled maximum */
+    assert_true(tight > 1000);
 }
 
 static void test_bins(void **state)
@@ -396,6 +445,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bins),
         cmocka_unit_test(test_rules),
+        cmocka_unit_test(test_peak_bound),
         cmocka_unit_test(test_budget_2d_scenes),
         cmocka_unit_test(test_budget_random),
         cmocka_unit_test(test_budget_sphere_bench),

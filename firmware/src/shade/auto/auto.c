@@ -36,6 +36,7 @@
 #include "../needs.h"
 #if QS_CFG_METHOD_AUTO
 #include "qshade/introspect.h"
+#include "auto.h"
 #include "auto_table.h"
 #if QS_NEED_PEAK
 #include "../kernel/peak.h"
@@ -43,10 +44,11 @@
 
 #define AUTO_COS_MARGIN_Q30 (1 << 10) /* as adaptive.c: covers the peak search's rounding */
 
-static uint8_t ilog2_u64(uint64_t v) /* floor(log2 v), v > 0 */
+static uint8_t ilog2_u64(uint64_t v) /* floor(log2 v), v > 0: six halving steps */
 {
     uint8_t r = 0;
-    while (v >>= 1) r++;
+    for (unsigned sh = 32; sh; sh >>= 1)
+        if (v >> sh) v >>= sh, r = (uint8_t)(r + sh);
     return r;
 }
 
@@ -79,6 +81,29 @@ uint8_t qs_auto_size_bin(uint32_t extent_px)
     return extent_px <= QS_AUTO_SIZE_EDGE0_PX ? 0 : extent_px <= QS_AUTO_SIZE_EDGE1_PX ? 1 : 2;
 }
 
+/* An upper bound of N.H / |N| over the triangle without the peak search (Q1.30). The
+ * normalized interpolated normals lie in the spherical triangle of the unit normals u, so in
+ * the cap of radius rho_i around any vertex u_i (convex for rho_i < 90 deg, which the caller
+ * ensures: every u_i . u_j > 0); there N.H <= cos(max(0, theta_i - rho_i)) =
+ * c_h c_r + sqrt((1 - c_h^2)(1 - c_r^2)) for theta_i > rho_i, with c_h = u_i . h = cos theta_i
+ * and c_r = cos rho_i = min(u_i . u_j). Taken at the vertex nearest h; the inputs moved by
+ * 2^-24 toward a larger bound (more than the dot products' rounding), each rounding upward.
+ * 2^30 when h may lie in the cap. nh[i] = u_i . h, uu[i] = u_i . u_(i+1). */
+static int32_t cap_bound_q30(const int32_t nh[3], const int32_t uu[3])
+{
+    int i = 0;
+    if (nh[1] > nh[i]) i = 1;
+    if (nh[2] > nh[i]) i = 2;
+    const int64_t one = QS_Q30_ONE, d = 1 << 6;
+    const int64_t ch = (int64_t)nh[i] + d, cr = (uu[i] < uu[(i + 2) % 3] ? uu[i] : uu[(i + 2) % 3]) - d;
+    if (ch >= cr) return QS_Q30_ONE; /* theta <= rho */
+    /* here -1 - d <= ch < cr <= 1: 1 - c^2 in Q30 rounded up, each in [0, 2^30] (clamped) */
+    const int64_t a = (one * one - ch * ch + one - 1) >> 30, b = (one * one - cr * cr + one - 1) >> 30;
+    const uint64_t sq = qs_isqrt64((uint64_t)(a > 0 ? a : 0) * (uint64_t)(b > 0 ? b : 0)) + 1u; /* <= 2^30 + 1 */
+    const int64_t v = ((ch * cr) >> 30) + 1 + (int64_t)sq;
+    return v > one ? QS_Q30_ONE : (int32_t)v;
+}
+
 void qs_auto_features(const qs_light *light, const qs_material *mat, const qs_pt_q4 p[3],
                       const int32_t n_q29[3][3], const qs_rect *clip, qs_auto_feat *f)
 {
@@ -104,25 +129,31 @@ void qs_auto_features(const qs_light *light, const qs_material *mat, const qs_pt
     qs_vec3_q30 u[3];
     for (int i = 0; i < 3; i++)
         if (qs_vec3_normalize_q30(n_q29[i][0], n_q29[i][1], n_q29[i][2], &u[i]) != QS_OK) return;
-    int32_t cmin = QS_Q30_ONE;
+    int32_t cmin = QS_Q30_ONE, uu[3], nh[3]; /* uu[i] = u_i . u_(i+1), nh[i] = u_i . h */
     for (int i = 0; i < 3; i++) {
-        int32_t c = qs_vec3_dot_q30(&u[i], &u[(i + 1) % 3]);
-        if (c < cmin) cmin = c;
-        qs_light_terms(mat, qs_vec3_dot_q30(&u[i], &light->l), qs_vec3_dot_q30(&u[i], &light->h),
-                       &f->diff_q24[i], &f->spec_q24[i]);
+        uu[i] = qs_vec3_dot_q30(&u[i], &u[(i + 1) % 3]);
+        if (uu[i] < cmin) cmin = uu[i];
+        nh[i] = qs_vec3_dot_q30(&u[i], &light->h);
+        qs_light_terms(mat, qs_vec3_dot_q30(&u[i], &light->l), nh[i], &f->diff_q24[i], &f->spec_q24[i]);
     }
     int64_t s = (int64_t)QS_Q30_ONE - cmin; /* in [0, 2^31] */
     if (s < 0) s = 0;
     f->spread_q30 = (uint32_t)s;
     if (mat->ks != 0) {
+        /* the cap bound first: when even it puts the power in the lowest bin, that is the bin */
+        int64_t cb = (cmin > 0 ? (int64_t)cap_bound_q30(nh, uu) : (int64_t)QS_Q30_ONE) + AUTO_COS_MARGIN_Q30;
+        if (cb > QS_Q30_ONE) cb = QS_Q30_ONE;
+        f->peak_q30 = cb > 0 ? (uint32_t)qs_powi_q30((q1_30_t)cb, mat->n) : 0u;
 #if QS_NEED_PEAK
-        bool pointed;
-        int64_t c = (int64_t)qs_peak_triangle(u, &light->h, &pointed) + AUTO_COS_MARGIN_Q30;
-        if (!pointed) return; /* the interpolated normal may pass through zero: phong */
-        if (c > QS_Q30_ONE) c = QS_Q30_ONE;
-        f->peak_q30 = c > 0 ? (uint32_t)qs_powi_q30((q1_30_t)c, mat->n) : 0u;
+        if (qs_auto_p_bin(f->peak_q30) != 0) {
+            bool pointed;
+            int64_t c = (int64_t)qs_peak_triangle(u, &light->h, &pointed) + AUTO_COS_MARGIN_Q30;
+            if (!pointed) return; /* the interpolated normal may pass through zero: phong */
+            if (c > QS_Q30_ONE) c = QS_Q30_ONE;
+            f->peak_q30 = c > 0 ? (uint32_t)qs_powi_q30((q1_30_t)c, mat->n) : 0u;
+        }
 #else
-        f->peak_q30 = (uint32_t)QS_Q30_ONE; /* no peak search compiled in: assume the worst */
+        if (cmin <= 0) f->peak_q30 = (uint32_t)QS_Q30_ONE; /* no peak search compiled in: the worst */
 #endif
     }
     f->sig = qs_auto_sig_bin(f->spread_q30);
@@ -149,20 +180,52 @@ static uint64_t table_bound(unsigned k, const qs_auto_feat *f, uint32_t kdc_q16,
     return b;
 }
 
-static bool skip_for_format(qs_method m, bool rgb565)
+/* The candidates auto may draw with on a format class: compiled in, not auto itself, and on
+ * RGB565 targets not the two whose RGB565 kernels round differently from the measured ones. */
+static unsigned cand_mask(bool rgb565)
 {
-    return rgb565 && (m == QS_METHOD_GOURAUD_EVENODD || m == QS_METHOD_GOURAUD_PACKED565);
+    unsigned m = QS_METHODS_ON & ~(1u << QS_METHOD_AUTO);
+    if (rgb565) m &= ~((1u << QS_METHOD_GOURAUD_EVENODD) | (1u << QS_METHOD_GOURAUD_PACKED565));
+    return m;
 }
 
-/* phong when compiled in as a method, else the first Phong-family method compiled in, else phong
- * (its kernel is always compiled in with auto) */
+static uint64_t cand_cost(const qs_auto_cand *c, int fc, uint32_t area_px)
+{
+    return c->t[fc] + (((uint64_t)c->a_x16[fc] * area_px) >> 4); /* < 2^32 + 2^16 2^22 */
+}
+
+/* The safe method: phong-fd when compiled in (phong's pixels within 1/32 step, and phong itself
+ * for the triangles it cannot bound), else phong, else the first Phong-family method compiled
+ * in, else phong (its kernel is always compiled in with auto). */
 static int fallback(void)
 {
+    if (qs_method_available(QS_METHOD_PHONG_FD)) return QS_METHOD_PHONG_FD;
     if (qs_method_available(QS_METHOD_PHONG)) return QS_METHOD_PHONG;
     for (int m = 0; m < QS_METHOD_COUNT; m++)
         if (m != QS_METHOD_AUTO && qs_method_available((qs_method)m) && qs_method_is_phong_family((qs_method)m))
             return m;
     return QS_METHOD_PHONG;
+}
+
+uint32_t qs_auto_gate_px(bool rgb565)
+{
+    const int fc = rgb565 ? 1 : 0, safe = fallback();
+    const unsigned mask = cand_mask(rgb565);
+    int64_t t_safe = -1, a_safe = 0, t_min = INT64_MAX, a_min = INT64_MAX;
+    for (unsigned k = 0; k < QS_AUTO_N_CAND; k++) {
+        const qs_auto_cand *c = &qs_auto_cands[k];
+        if (!qs_method_in(mask, (qs_method)c->method)) continue;
+        if (c->method == safe) t_safe = c->t[fc], a_safe = c->a_x16[fc];
+        if (c->t[fc] < t_min) t_min = c->t[fc];
+        if (c->a_x16[fc] < a_min) a_min = c->a_x16[fc];
+    }
+    if (t_safe < 0) return 0; /* no cost for the safe method: always decide */
+    /* saving <= (t_safe - t_min) + (a_safe - a_min) area / 16 <= decide: all < 2^33 */
+    const int64_t slack = (int64_t)qs_auto_decide[fc] - (t_safe - t_min);
+    if (slack <= 0) return 0;
+    if (a_safe <= a_min) return UINT32_MAX; /* the safe method is the cheapest per pixel too */
+    const int64_t gate = slack * 16 / (a_safe - a_min);
+    return gate < (int64_t)UINT32_MAX ? (uint32_t)gate : UINT32_MAX;
 }
 
 int qs_auto_choose(const qs_material *mat, const uint32_t rgb_q16[3][3], const qs_auto_feat *f,
@@ -221,37 +284,31 @@ int qs_auto_choose(const qs_material *mat, const uint32_t rgb_q16[3][3], const q
     uint64_t dropped = (((uint64_t)f->peak_q30 * 255u * 256u) >> 30) * ks_q16 / 65536u + 1u;
     int best = -1;
     uint64_t best_cost = UINT64_MAX, best_bound = UINT64_MAX;
+    const unsigned mask = cand_mask(rgb565);
+    /* gouraud-incr first: its bound also makes the diffuse-only variant's and flat's */
     uint64_t incr_bound = UINT64_MAX;
     int flat_row = -1;
     for (unsigned k = 0; k < QS_AUTO_N_CAND; k++) {
         const qs_auto_cand *c = &qs_auto_cands[k];
-        qs_method m = (qs_method)c->method;
-        if (m >= QS_METHOD_COUNT || m == QS_METHOD_AUTO || !qs_method_available(m) || skip_for_format(m, rgb565))
-            continue;
-        if (m == QS_METHOD_FLAT) {
-            flat_row = (int)k;
-            continue;
-        }
-        uint64_t cost = c->t[fc] + (((uint64_t)c->a_x16[fc] * f->area_px) >> 4);
-        bool phong_family = qs_method_is_phong_family(m);
+        if (c->method == QS_METHOD_FLAT) flat_row = (int)k;
+        if (c->method != QS_METHOD_GOURAUD_INCR || !qs_method_in(mask, QS_METHOD_GOURAUD_INCR)) continue;
+        const uint64_t cost = cand_cost(c, fc, f->area_px);
         uint64_t tb = table_bound(k, f, kdc_q16, ks_q16, ks_q16 != 0);
-        if (m == QS_METHOD_GOURAUD_INCR) {
-            if (tb != UINT64_MAX) incr_bound = tb + prod + spec_extra;
-            /* the diffuse-only variant: no specular table part, the dropped term instead */
-            uint64_t db = table_bound(k, f, kdc_q16, 0, false);
-            if (db != UINT64_MAX && cost > 0 && cost - 1 < best_cost) {
-                db += prod + (ks_q16 ? dropped : 0);
-                if (db + QS_AUTO_MARGIN_Q8 <= budget)
-                    best = QS_AUTO_DIFFUSE_ONLY, best_cost = cost - 1, best_bound = db;
-            }
+        if (tb != UINT64_MAX) {
+            incr_bound = tb + prod + spec_extra;
+            if (incr_bound + QS_AUTO_MARGIN_Q8 <= budget) best = QS_METHOD_GOURAUD_INCR, best_cost = cost, best_bound = incr_bound;
         }
-        if (tb == UINT64_MAX || cost >= best_cost) continue;
-        uint64_t b = tb + spec_extra + (phong_family ? 0 : prod);
-        if (b + QS_AUTO_MARGIN_Q8 <= budget) best = (int)m, best_cost = cost, best_bound = b;
+        /* the diffuse-only variant (one instruction cheaper: preferred at equal cost): no
+         * specular table part, the dropped term instead */
+        uint64_t db = table_bound(k, f, kdc_q16, 0, false);
+        if (db != UINT64_MAX) {
+            db += prod + (ks_q16 ? dropped : 0);
+            if (db + QS_AUTO_MARGIN_Q8 <= budget && cost - 1 < best_cost)
+                best = QS_AUTO_DIFFUSE_ONLY, best_cost = cost - 1, best_bound = db;
+        }
     }
-    if (flat_row >= 0 && incr_bound != UINT64_MAX) {
-        const qs_auto_cand *c = &qs_auto_cands[flat_row];
-        uint64_t cost = c->t[fc] + (((uint64_t)c->a_x16[fc] * f->area_px) >> 4);
+    if (flat_row >= 0 && incr_bound != UINT64_MAX && qs_method_in(mask, QS_METHOD_FLAT)) {
+        const uint64_t cost = cand_cost(&qs_auto_cands[flat_row], fc, f->area_px);
         if (cost < best_cost) {
             /* largest distance of a lit vertex colour from their mean, Q16 -> Q8 */
             uint32_t lit[3][3], dev = 0;
@@ -267,6 +324,18 @@ int qs_auto_choose(const qs_material *mat, const uint32_t rgb_q16[3][3], const q
             if (b + QS_AUTO_MARGIN_Q8 <= budget) best = QS_METHOD_FLAT, best_cost = cost, best_bound = b;
         }
     }
+    /* the others: the cost first (cheap), the bound only for a cheaper one */
+    for (unsigned k = 0; k < QS_AUTO_N_CAND; k++) {
+        const qs_auto_cand *c = &qs_auto_cands[k];
+        const qs_method m = (qs_method)c->method;
+        if (m == QS_METHOD_FLAT || m == QS_METHOD_GOURAUD_INCR || !qs_method_in(mask, m)) continue;
+        const uint64_t cost = cand_cost(c, fc, f->area_px);
+        if (cost >= best_cost) continue;
+        const uint64_t tb = table_bound(k, f, kdc_q16, ks_q16, ks_q16 != 0);
+        if (tb == UINT64_MAX) continue;
+        const uint64_t b = tb + spec_extra + (qs_method_in(QS_METHODS_PHONG, m) ? 0 : prod);
+        if (b + QS_AUTO_MARGIN_Q8 <= budget) best = (int)m, best_cost = cost, best_bound = b;
+    }
     if (best < 0) return fallback();
     *bound_q8 = best_bound < UINT32_MAX ? (uint32_t)best_bound : UINT32_MAX;
     return best;
@@ -275,6 +344,15 @@ int qs_auto_choose(const qs_material *mat, const uint32_t rgb_q16[3][3], const q
 void qs_shade_auto(const qs_tri_job *job, const qs_tri_in *in)
 {
     const qs_raster_tri *t = job->t;
+    /* a small triangle in a batch: the decision would cost more than it can save */
+    if (in->batch) {
+        const uint64_t area_px = (uint64_t)(t->det_q8 < 0 ? -t->det_q8 : t->det_q8) >> 9; /* |det| < 2^50 */
+        if (area_px <= in->batch->auto_gate_px) {
+            qs_method_fn safe = qs_method_entry((qs_method)fallback());
+            (safe ? safe : qs_shade_phong)(job, in);
+            return;
+        }
+    }
     qs_pt_q4 p[3]; /* the input order of in->n_q29 and in->rgb_q16 */
     for (int k = 0; k < 3; k++) p[t->order[k]].x_q4 = t->v[k].x_q4, p[t->order[k]].y_q4 = t->v[k].y_q4;
     qs_auto_feat f;

@@ -27,7 +27,8 @@ typedef struct {
     const qs_material *mat;
     const int32_t (*n_q29)[3];
     const uint32_t (*rgb_q16)[3];
-    const void *prep; /* what a batch prepared for the method (phong-fd: its specular table), or NULL */
+    const qs_draw_batch *batch; /* the batch drawing it, with what it prepared for the method
+                                   (phong-fd's specular table, auto's gate), or NULL */
 } qs_tri_in;
 
 /* A method's entry (the ENTRY column of qshade/methods.def). */

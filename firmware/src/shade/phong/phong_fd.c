@@ -286,7 +286,7 @@ void qs_shade_phong_fd(const qs_tri_job *job, const qs_tri_in *in)
     k.cut_q30 = qs_phong_fd_spec_cut(in->mat);
     k.lut = 0;
 #if QS_CFG_SHADE_FD_LUT_ENTRIES
-    k.tab = (const qs_fd_spec_table *)in->prep;
+    k.tab = in->batch && in->batch->fd_spec_on ? &in->batch->fd_spec : 0;
 #endif
 #if QS_CFG_SPECULAR_LUT
     if (in->mat->spec && in->mat->spec->kernel == QS_SPEC_K_LUT && in->mat->ks > 0) {
