@@ -303,9 +303,8 @@ static void count_choices_2d(const scene_t *s, uint32_t e_q8, long *cnt)
             p[j] = t[j].p;
             for (int k = 0; k < 3; k++) n[j][k] = (int32_t)t[j].n[k] * (1 << 15), c[j][k] = (uint32_t)s->s2.mat.rgb[k] << 16;
         }
-        qs_rect clip = {0, 0, s->w, s->h};
         qs_auto_feat f;
-        qs_auto_features(&s->s2.light, &s->s2.mat, p, n, &clip, &f);
+        qs_auto_features(&s->s2.light, &s->s2.mat, p, n, &f);
         int m = qs_auto_choose(&s->s2.mat, c, &f, e_q8, s->fmt != QS_FMT_RGB888, NULL);
         cnt[m]++;
     }
@@ -748,9 +747,8 @@ static int decide_one(const qs_target *tg, const qs_light *l, const qs_material 
         p[i] = t->v[i].p;
         for (int k = 0; k < 3; k++) n[i][k] = t->v[i].n_q29[k], c[i][k] = t->v[i].rgb_q16[k];
     }
-    qs_rect clip = {0, 0, tg->fb->width_px, tg->fb->band_rows};
     qs_auto_feat f;
-    qs_auto_features(l, mat, p, (const int32_t(*)[3])n, &clip, &f);
+    qs_auto_features(l, mat, p, (const int32_t(*)[3])n, &f);
     return qs_auto_choose(mat, (const uint32_t(*)[3])c, &f, 0, tg->fb->format != QS_FMT_RGB888, NULL);
 }
 int probe_decide(const qs_target *tg, const qs_light *l, const qs_material *mat);
@@ -997,10 +995,9 @@ static int autotable_main(int argc, char **argv)
         int32_t nn[3][3];
         for (int i = 0; i < 3; i++)
             for (int k = 0; k < 3; k++) nn[i][k] = tr.v[i].n_q29[k];
-        qs_rect clip = {0, 0, TB_W, TB_H};
         qs_auto_feat fd, fs;
-        qs_auto_features(&l, &md, p, nn, &clip, &fd);
-        qs_auto_features(&l, &ms, p, nn, &clip, &fs);
+        qs_auto_features(&l, &md, p, nn, &fd);
+        qs_auto_features(&l, &ms, p, nn, &fs);
         if (!fd.ok || !fs.ok) continue;
         for (int pass = 0; pass < 2; pass++) {
             const qs_material *mat = pass ? &ms : &md;
@@ -1495,9 +1492,11 @@ static const char *const auto_doc =
     "stays under E (`firmware/src/shade/auto/auto.c`):\n\n"
     "1. **Features** (`qshade/introspect.h`): the unit vertex normals; their spread s = 1 - min u_i.u_j; the vertex lighting "
     "(diffuse factor and specular term, also used by the Gouraud choices, which light the vertices themselves); the "
-    "largest specular factor over the triangle p = peak^n with the peak search of adaptive / gouraud-highlight "
-    "(`peak.c`: 1 when H lies in the cone of the normals, else the largest of the vertices and the edge maxima t*); "
-    "n s; the extent and area of the triangle.\n"
+    "largest specular factor over the triangle p = peak^n: first a cap bound (the interpolated normals lie within "
+    "the largest angle rho from the vertex nearest H, so N.H <= cos(theta - rho): one square root), and only when "
+    "that leaves p above the lowest bin the peak search of adaptive / gouraud-highlight (`peak.c`: 1 when H lies in "
+    "the cone of the normals, else the largest of the vertices and the edge maxima t*); n s; the extent and area "
+    "of the triangle.\n"
     "2. **Bound of each candidate** = diffuse part D[method][size][s bin] kd max(C) / 255 + specular part "
     "S[method][size][n s bin][p bin] ks (+ the bound of `mat->spec` when it is an approximation, from "
     "`qs_specular_bound`) + for the methods that interpolate lit colours a product term max|dC| max|dF| / 3 "
@@ -1509,12 +1508,21 @@ static const char *const auto_doc =
     "colours agree).\n"
     "4. **Choice**: the cheapest candidate (x86 instructions t + a area, per format class) with bound + 1/4 step "
     "<= E; then every pixel is within E (a value within E - 1/4 of the exact one rounds to within E of the rounded "
-    "exact one). A zero normal or normals outside a hemisphere (the interpolated normal may pass through 0): phong. "
-    "RGB565 targets skip gouraud-evenodd and gouraud-packed565, whose RGB565 kernels round differently from the "
-    "measured RGB888 ones.\n\n"
+    "exact one). The candidates are tried in order of per-triangle cost, each one's cost before its bound, so the "
+    "dearer ones are ruled out by cost alone. A zero normal or normals outside a hemisphere (the interpolated "
+    "normal may pass through 0): the safe method, phong-fd (phong's pixels; phong itself for the triangles it "
+    "cannot bound), or phong without it. RGB565 targets skip gouraud-evenodd and gouraud-packed565, whose RGB565 "
+    "kernels round differently from the measured RGB888 ones.\n"
+    "5. **The gate**: the decision itself costs about 4,600 x86 instructions per triangle (measured by the table "
+    "generator, `qs_auto_decide`). In a batch (the scene pipeline) `qs_draw_batch_begin` computes once the area up "
+    "to which no candidate can save that much against the safe method ((t_safe - t_min) + (a_safe - a_min) area, "
+    "the smallest t and a over the compiled-in candidates): about 23 px RGB888 with every method. Triangles up to "
+    "it are drawn by the safe method without features or choice, so on dense meshes auto costs what phong-fd "
+    "costs. Direct `qs_draw_*` calls always decide.\n\n"
     "**The table** `firmware/src/shade/auto/auto_table.h` is generated by `make auto-table` (`sim/bench/auto_table.sh`, "
     "a few minutes; rerun it when methods change: it measures whatever is compiled in): callgrind of a cost probe "
-    "per method and format (400 triangles of ~9 px, 12 of ~1900 px; t and a solved from the two), then random "
+    "per method and format (400 triangles of ~9 px, 12 of ~1900 px, drawn through one batch as the scene pipeline "
+    "draws; t and a solved from the two) and of auto's decision alone on the same triangles, then random "
     "triangles (3..250 px, normal spread 0.002..1.4 rad, n = 1..1000, the centre normal inside, near and far from "
     "the highlight; `AUTO_SAMPLES`, default 8000) drawn by every method with a diffuse-only (kd 1) and a "
     "specular-only (ks 1) white material against the double reference: per bin the max of |output - reference| - "

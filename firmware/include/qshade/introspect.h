@@ -154,6 +154,9 @@ static inline void qs_slerp_step(qs_slerp_acc *a, const qs_slerp_coef *k)
 
 /* Default budget when qs_shade_opts.max_error_q8 is 0: 2/255 (Q24.8). */
 #define QS_AUTO_DEFAULT_Q8 512u
+/* The largest area the cost model sees (px): the largest clip, 2048 x 2048. */
+#define QS_AUTO_AREA_CAP_PX (1u << 22)
+
 /* Margin between a bound and the budget, 1/4 of a step (Q8): the tables are measured maxima. */
 #define QS_AUTO_MARGIN_Q8 64u
 
@@ -163,16 +166,17 @@ typedef struct {
     uint8_t sig, z, p, size; /* bins */
     uint32_t spread_q30;   /* s */
     uint32_t peak_q30;     /* peak^n, Q1.30 (2^30 = 1) */
-    uint32_t area_px;      /* |area| in px (for the cost model), clipped to the clip rect's */
+    uint32_t area_px;      /* |area| in px (for the cost model), at most QS_AUTO_AREA_CAP_PX */
     int32_t diff_q24[3];   /* vertex diffuse factor ka + kd max(0, N.L), Q8.24 */
     int32_t spec_q24[3];   /* vertex specular ks N.H^n, Q8.24 (mat's specular implementation) */
 } qs_auto_feat;
 
 /* Features of triangle p (28.4, unclipped) with normals n_q29 (any length) under light and
- * mat; clip: the target's rect (for area_px). Cannot fail (ok = false for what it cannot
- * analyse). Cost: 3 normalizations, 6 dot products, the peak search of peak.h, 3 powers. */
+ * mat: they depend on the triangle, light and material only (never on a band or clip). Cannot
+ * fail (ok = false for what it cannot analyse). Cost: 3 normalizations, 9 dot products, one
+ * square root, and the peak search of peak.h where the cap bound leaves p above bin 0. */
 void qs_auto_features(const qs_light *light, const qs_material *mat, const qs_pt_q4 p[3],
-                      const int32_t n_q29[3][3], const qs_rect *clip, qs_auto_feat *f);
+                      const int32_t n_q29[3][3], qs_auto_feat *f);
 
 /* The method auto draws the triangle with (a qs_method, or QS_AUTO_DIFFUSE_ONLY), for the
  * budget max_error_q8 (Q24.8, 0 = QS_AUTO_DEFAULT_Q8), the fb format class rgb565 (true for

@@ -67,9 +67,8 @@ static int choose(const qs_light *l, const qs_material *mat, const qs_vtx v[3], 
     uint32_t c[3][3];
     for (int i = 0; i < 3; i++)
         for (int k = 0; k < 3; k++) n[i][k] = v[i].n_q29[k], c[i][k] = v[i].rgb_q16[k];
-    qs_rect clip = {0, 0, W, H};
     qs_auto_feat f;
-    qs_auto_features(l, mat, p, n, &clip, &f);
+    qs_auto_features(l, mat, p, n, &f);
     return qs_auto_choose(mat, c, &f, e_q8, false, NULL);
 }
 
@@ -123,10 +122,9 @@ static void check_tri(tally *t, const qs_light *l, const qs_material *mat, const
             uint32_t c[3][3];
             for (int i = 0; i < 3; i++)
                 for (int k = 0; k < 3; k++) n[i][k] = v[i].n_q29[k], c[i][k] = v[i].rgb_q16[k];
-            qs_rect clip = {0, 0, W, H};
             qs_auto_feat f;
             uint32_t b;
-            qs_auto_features(l, mat, p, n, &clip, &f);
+            qs_auto_features(l, mat, p, n, &f);
             (void)qs_auto_choose(mat, c, &f, 256u << e, false, &b);
             fprintf(stderr, "%s: E = %d: error %d with %s (bound %.2f; bins sig %d z %d p %d size %d, n %u ks %d)\n", what,
                     1 << e, err, chosen == QS_AUTO_DIFFUSE_ONLY ? "diffuse-only" : qs_method_name((qs_method)chosen),
@@ -315,9 +313,8 @@ static void test_rules(void **state)
             int32_t n[3][3];
             for (int i = 0; i < 3; i++)
                 for (int k = 0; k < 3; k++) n[i][k] = v[i].n_q29[k];
-            qs_rect clip = {0, 0, W, H};
             qs_auto_feat f;
-            qs_auto_features(&l, &mat, p, n, &clip, &f);
+            qs_auto_features(&l, &mat, p, n, &f);
             fprintf(stderr, "ks=0: %s, bins sig %d size %d ok %d area %u\n", qs_method_name((qs_method)m), f.sig, f.size, f.ok, f.area_px);
         }
         assert_true(m == QS_AUTO_DIFFUSE_ONLY || !qs_method_is_phong_family((qs_method)m));
@@ -345,9 +342,8 @@ static void test_rules(void **state)
         uint32_t c[3][3];
         for (int i = 0; i < 3; i++)
             for (int k = 0; k < 3; k++) n[i][k] = v[i].n_q29[k], c[i][k] = v[i].rgb_q16[k];
-        qs_rect clip = {0, 0, W, H};
         qs_auto_feat f;
-        qs_auto_features(&l, &mat, p, n, &clip, &f);
+        qs_auto_features(&l, &mat, p, n, &f);
         int m1 = qs_auto_choose(&mat, c, &f, 256, false, &b1), m8 = qs_auto_choose(&mat, c, &f, 2048, false, &b2);
         if (m1 != m8) assert_true(b2 != UINT32_MAX && b2 + QS_AUTO_MARGIN_Q8 <= 2048);
         if (b1 != UINT32_MAX) assert_true(b1 + QS_AUTO_MARGIN_Q8 <= 256);
@@ -376,9 +372,8 @@ static void test_peak_bound(void **state)
         int32_t nq[3][3];
         for (int i = 0; i < 3; i++)
             for (int k = 0; k < 3; k++) nq[i][k] = v[i].n_q29[k];
-        qs_rect clip = {0, 0, W, H};
         qs_auto_feat f;
-        qs_auto_features(&l, &mat, p, nq, &clip, &f);
+        qs_auto_features(&l, &mat, p, nq, &f);
         if (!f.ok) continue;
         const double h[3] = {l.h.x / 1073741824.0, l.h.y / 1073741824.0, l.h.z / 1073741824.0};
         double best = 0;
@@ -400,6 +395,56 @@ static void test_peak_bound(void **state)
     }
     /* and not vacuous: most bounds within 2x of the sampled maximum */
     assert_true(tight > 1000);
+}
+
+/* A frame drawn band by band equals the frame drawn whole, bit for bit: auto's choice depends on
+ * the triangle, light and material only (not on the band's clip), in a batch and out of one. */
+static void test_band_exact(void **state)
+{
+    (void)state;
+    enum { BW = 96, BH = 80 };
+    static uint8_t whole[BW * BH * 3], band[BW * BH * 3];
+    static const qs_format fmts[] = {QS_FMT_RGB888, QS_FMT_GRAY8, QS_FMT_RGB565_BE};
+    long compared = 0;
+    for (int it = 0; it < 240; it++) {
+        qs_light l;
+        qs_material mat;
+        light_mat(&l, &mat, (unsigned)(1 + (it * 37) % 200), it % 4 ? 32768 : 0);
+        const qs_format f = fmts[it % 3];
+        const bool batch = it % 2;
+        qs_vtx v[8][3];
+        for (int k = 0; k < 8; k++) {
+            rand_vtx(v[k], &l, 20.0 + 70.0 * urand(), exp(log(0.002) + (log(1.2) - log(0.002)) * urand()),
+                     urand() < 0.5 ? 0.2 * urand() : -1, urand() < 0.5);
+            for (int i = 0; i < 3; i++) v[k][i].p.y_q4 = v[k][i].p.y_q4 * 3 / 4; /* inside BH */
+        }
+        const uint16_t band_rows = (uint16_t)(1 + (it % 7));
+        const uint16_t bw = (uint16_t)(it % 3 ? 2 + it % 9 : BW); /* narrow: clips of a few px */
+        qs_shade_opts opts;
+        memset(&opts, 0, sizeof opts);
+        opts.max_error_q8 = (uint32_t)(256u << (it % 4));
+        for (int pass = 0; pass < 2; pass++) {
+            uint8_t *buf = pass ? band : whole;
+            memset(buf, 0, sizeof whole);
+            for (uint16_t y0 = 0; y0 < BH; y0 = (uint16_t)(y0 + (pass ? band_rows : BH))) {
+                const uint16_t rows = (uint16_t)(pass ? (BH - y0 < band_rows ? BH - y0 : band_rows) : BH);
+                qs_fb fb;
+                const size_t row_bytes = (size_t)bw * qs_fb_bytes_per_px(f);
+                assert_int_equal(qs_fb_init(&fb, buf + (size_t)y0 * row_bytes, (size_t)rows * row_bytes, f, bw, BH, y0, rows, 0),
+                                 QS_OK);
+                qs_target tg = {&fb, NULL, &opts};
+                qs_draw_batch b;
+                assert_int_equal(qs_draw_batch_begin(&b, &tg, QS_METHOD_AUTO, &l, &mat), QS_OK);
+                for (int k = 0; k < 8; k++) {
+                    if (batch) assert_true(qs_draw_batch_vtx(&b, v[k]));
+                    else assert_int_equal(qs_draw_vtx(&tg, QS_METHOD_AUTO, &l, &mat, v[k]), QS_OK);
+                }
+            }
+        }
+        if (memcmp(whole, band, sizeof whole) != 0) fail_msg("auto: frame %d in %u-row bands differs from the whole frame", it, band_rows);
+        compared++;
+    }
+    printf("auto: %ld frames (2..10 and 96 px wide) band by band (1..7 rows) equal to the whole frame\n", compared);
 }
 
 static void test_bins(void **state)
@@ -426,15 +471,14 @@ static void test_bins(void **state)
     assert_int_equal(qs_auto_size_bin(96), 1);
     assert_int_equal(qs_auto_size_bin(97), 2);
     assert_int_equal(qs_auto_size_bin(UINT32_MAX), 2);
-    /* features at the coordinate limit: +-32767 px, area capped at the clip's */
+    /* features at the coordinate limit: +-32767 px, area capped at QS_AUTO_AREA_CAP_PX */
     qs_light l;
     qs_material mat;
     light_mat(&l, &mat, 1000, 65536);
     const qs_pt_q4 p[3] = {{-QS_COORD_MAX_Q4, -QS_COORD_MAX_Q4}, {QS_COORD_MAX_Q4, -QS_COORD_MAX_Q4}, {0, QS_COORD_MAX_Q4}};
     const int32_t n[3][3] = {{0, 0, 1 << 29}, {1 << 28, 0, 1 << 29}, {0, 1 << 28, 1 << 29}};
-    qs_rect clip = {0, 0, 2048, 2048};
     qs_auto_feat f;
-    qs_auto_features(&l, &mat, p, n, &clip, &f);
+    qs_auto_features(&l, &mat, p, n, &f);
     assert_true(f.ok);
     assert_int_equal(f.area_px, 2048u * 2048u);
     assert_int_equal(f.size, 2);
@@ -446,6 +490,7 @@ int main(void)
         cmocka_unit_test(test_bins),
         cmocka_unit_test(test_rules),
         cmocka_unit_test(test_peak_bound),
+        cmocka_unit_test(test_band_exact),
         cmocka_unit_test(test_budget_2d_scenes),
         cmocka_unit_test(test_budget_random),
         cmocka_unit_test(test_budget_sphere_bench),

@@ -430,9 +430,12 @@ static void test_batch_equals_draw(void **state)
             }
             assert_memory_equal(za, zb, sizeof za);
 #if QS_CFG_METHOD_PHONG_FD && QS_CFG_SHADE_FD_LUT_ENTRIES
-            if (m == QS_METHOD_PHONG_FD && bt.fd_spec_on) {
-                /* the batch's specular table (<= 0.015 ks + 0.002 step from the exact power):
-                 * the same pixels, each within one level of the format */
+            if ((m == QS_METHOD_PHONG_FD || m == QS_METHOD_AUTO) && bt.fd_spec_on) {
+                /* phong-fd: the batch's specular table (<= 0.015 ks + 0.002 step from the exact
+                 * power): the same pixels, each within one level of the format. auto: in a
+                 * batch small triangles skip the decision (drawn by phong-fd): both within
+                 * auto's default budget 2/255 of the exact value, so within 4 of each other */
+                const int slack = m == QS_METHOD_AUTO ? 4 : 0;
                 for (uint16_t y = y0; y < y0 + rows; y++)
                     for (uint16_t x = 0; x < W; x++) {
                         uint8_t a[3], b[3];
@@ -440,8 +443,8 @@ static void test_batch_equals_draw(void **state)
                         assert_int_equal(qs_fb_get_rgb888(&fbb, x, y, b), QS_OK);
                         for (int c = 0; c < 3; c++) {
                             int lv = f == QS_FMT_RGB888 || f == QS_FMT_GRAY8 ? 1 : c == 1 ? 4 : 8;
-                            if (abs(a[c] - b[c]) > lv + (f == QS_FMT_GRAY8))
-                                fail_msg("phong-fd batch: %d,%d channel %d: %d vs %d", x, y, c, a[c], b[c]);
+                            if (abs(a[c] - b[c]) > lv + slack + (f == QS_FMT_GRAY8))
+                                fail_msg("%s batch: %d,%d channel %d: %d vs %d", qs_method_name((qs_method)m), x, y, c, a[c], b[c]);
                         }
                     }
                 continue;
@@ -468,7 +471,7 @@ static void test_batch_equals_draw(void **state)
     memset(pa, 0x33, sizeof pa);
     assert_false(qs_draw_batch_vtx(&bt, out));
     for (size_t i = 0; i < sizeof pa; i++) assert_int_equal(pa[i], 0x33);
-    printf("batch: %ld triangles equal to qs_draw_vtx, every method and format\n", drawn);
+    printf("batch: %ld triangles equal to qs_draw_vtx, every method and format (phong-fd and auto: within their stated slack)\n", drawn);
 }
 
 /* The registry's flags against its named checks; flat's triangle colour step against

@@ -26,8 +26,12 @@
  * + the whole dropped specular term p ks 255: what `ks = 0` and dark regions need) and flat
  * (the mean of the lit vertex colours; bound: the largest distance of a vertex colour from
  * the mean + gouraud-incr's bound). Not analysable (a zero normal, normals not in a
- * hemisphere): phong. RGB565 targets skip gouraud-evenodd and gouraud-packed565, whose RGB565
+ * hemisphere): the safe method. RGB565 targets skip gouraud-evenodd and gouraud-packed565, whose RGB565
  * kernels round differently from the measured RGB888 ones (docs/gouraud-family.md).
+ * The safe method (unanalysable triangles, and small ones in a batch): phong-fd when compiled
+ * in, else phong. The gate: in a batch, a triangle whose area is at most qs_auto_gate_px (no
+ * candidate can save the decision's measured cost against the safe method) is drawn by the
+ * safe method without features or choice.
  * Formats: the bound sums are uint64 (each part < 2^40). Cost per triangle: the features
  * (about 3 normalizations, 3 vertex lightings, the peak search) and a pass over the table. */
 #include "qshade/config.h"
@@ -105,19 +109,19 @@ static int32_t cap_bound_q30(const int32_t nh[3], const int32_t uu[3])
 }
 
 void qs_auto_features(const qs_light *light, const qs_material *mat, const qs_pt_q4 p[3],
-                      const int32_t n_q29[3][3], const qs_rect *clip, qs_auto_feat *f)
+                      const int32_t n_q29[3][3], qs_auto_feat *f)
 {
     f->ok = false;
     f->sig = f->z = f->p = f->size = 0;
     f->spread_q30 = 0, f->peak_q30 = 0, f->area_px = 0;
     for (int i = 0; i < 3; i++) f->diff_q24[i] = f->spec_q24[i] = 0;
-    if (!light || !mat || !p || !n_q29 || !clip) return;
+    if (!light || !mat || !p || !n_q29) return;
     /* |2 area| in 1/256 px^2 < 2^50 for |coordinates| <= 2^19 (28.4): area in px below 2^41,
-     * capped at the clip's area (<= 2^22) */
+     * capped at QS_AUTO_AREA_CAP_PX - a constant, not the clip, so that the choice is the same
+     * in every band */
     int64_t det = qs_edge_q8(&p[0], &p[1], &p[2]);
     uint64_t area = (uint64_t)(det < 0 ? -det : det) >> 9;
-    uint64_t clip_area = (uint64_t)(clip->x1 - clip->x0) * (uint64_t)(clip->y1 - clip->y0);
-    f->area_px = (uint32_t)(area < clip_area ? area : clip_area);
+    f->area_px = (uint32_t)(area < QS_AUTO_AREA_CAP_PX ? area : QS_AUTO_AREA_CAP_PX);
     int32_t ext = 0;
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) {
@@ -356,7 +360,7 @@ void qs_shade_auto(const qs_tri_job *job, const qs_tri_in *in)
     qs_pt_q4 p[3]; /* the input order of in->n_q29 and in->rgb_q16 */
     for (int k = 0; k < 3; k++) p[t->order[k]].x_q4 = t->v[k].x_q4, p[t->order[k]].y_q4 = t->v[k].y_q4;
     qs_auto_feat f;
-    qs_auto_features(in->light, in->mat, p, in->n_q29, &t->clip, &f);
+    qs_auto_features(in->light, in->mat, p, in->n_q29, &f);
     qs_format fmt = job->fb->format;
     int m = qs_auto_choose(in->mat, in->rgb_q16, &f, job->opts->max_error_q8, fmt != QS_FMT_RGB888, 0);
     uint32_t lit[3][3];
