@@ -180,11 +180,12 @@ void qs_auto_features(const qs_light *light, const qs_material *mat, const qs_pt
 
 /* The method auto draws the triangle with (a qs_method, or QS_AUTO_DIFFUSE_ONLY), for the
  * budget max_error_q8 (Q24.8, 0 = QS_AUTO_DEFAULT_Q8), the fb format class rgb565 (true for
- * every 16-bit format and GRAY8), the base colours rgb_q16 (Q16.16) and the features f. If
- * bound_q8 is not NULL it gets the predicted max error (Q8, 1/255 = 256; UINT32_MAX for the
- * unanalysed fallback). Cannot fail. */
+ * every 16-bit format and GRAY8), the base colours rgb_q16 (Q16.16) and the features f;
+ * fd_table: phong-fd draws with its specular table (in a qs_draw_batch; else it is no candidate,
+ * its cost being measured with the table). If bound_q8 is not NULL it gets the predicted max
+ * error (Q8, 1/255 = 256; UINT32_MAX for the unanalysed fallback). Cannot fail. */
 int qs_auto_choose(const qs_material *mat, const uint32_t rgb_q16[3][3], const qs_auto_feat *f,
-                   uint32_t max_error_q8, bool rgb565, uint32_t *bound_q8);
+                   uint32_t max_error_q8, bool rgb565, bool fd_table, uint32_t *bound_q8);
 
 /* Bin of a value as documented above (for the generator and the tests). */
 uint8_t qs_auto_sig_bin(uint32_t spread_q30);

@@ -69,7 +69,7 @@ static int choose(const qs_light *l, const qs_material *mat, const qs_vtx v[3], 
         for (int k = 0; k < 3; k++) n[i][k] = v[i].n_q29[k], c[i][k] = v[i].rgb_q16[k];
     qs_auto_feat f;
     qs_auto_features(l, mat, p, n, &f);
-    return qs_auto_choose(mat, c, &f, e_q8, false, NULL);
+    return qs_auto_choose(mat, c, &f, e_q8, false, false, NULL);
 }
 
 /* Largest integer error over the covered pixels of v drawn alone by auto with budget e_q8,
@@ -125,7 +125,7 @@ static void check_tri(tally *t, const qs_light *l, const qs_material *mat, const
             qs_auto_feat f;
             uint32_t b;
             qs_auto_features(l, mat, p, n, &f);
-            (void)qs_auto_choose(mat, c, &f, 256u << e, false, &b);
+            (void)qs_auto_choose(mat, c, &f, 256u << e, false, false, &b);
             fprintf(stderr, "%s: E = %d: error %d with %s (bound %.2f; bins sig %d z %d p %d size %d, n %u ks %d)\n", what,
                     1 << e, err, chosen == QS_AUTO_DIFFUSE_ONLY ? "diffuse-only" : qs_method_name((qs_method)chosen),
                     b / 256.0, f.sig, f.z, f.p, f.size, mat->n, mat->ks);
@@ -344,7 +344,7 @@ static void test_rules(void **state)
             for (int k = 0; k < 3; k++) n[i][k] = v[i].n_q29[k], c[i][k] = v[i].rgb_q16[k];
         qs_auto_feat f;
         qs_auto_features(&l, &mat, p, n, &f);
-        int m1 = qs_auto_choose(&mat, c, &f, 256, false, &b1), m8 = qs_auto_choose(&mat, c, &f, 2048, false, &b2);
+        int m1 = qs_auto_choose(&mat, c, &f, 256, false, false, &b1), m8 = qs_auto_choose(&mat, c, &f, 2048, false, false, &b2);
         if (m1 != m8) assert_true(b2 != UINT32_MAX && b2 + QS_AUTO_MARGIN_Q8 <= 2048);
         if (b1 != UINT32_MAX) assert_true(b1 + QS_AUTO_MARGIN_Q8 <= 256);
     }

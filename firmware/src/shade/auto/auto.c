@@ -233,7 +233,7 @@ uint32_t qs_auto_gate_px(bool rgb565)
 }
 
 int qs_auto_choose(const qs_material *mat, const uint32_t rgb_q16[3][3], const qs_auto_feat *f,
-                   uint32_t max_error_q8, bool rgb565, uint32_t *bound_q8)
+                   uint32_t max_error_q8, bool rgb565, bool fd_table, uint32_t *bound_q8)
 {
     uint64_t budget = max_error_q8 ? max_error_q8 : QS_AUTO_DEFAULT_Q8;
     uint32_t dummy;
@@ -288,7 +288,9 @@ int qs_auto_choose(const qs_material *mat, const uint32_t rgb_q16[3][3], const q
     uint64_t dropped = (((uint64_t)f->peak_q30 * 255u * 256u) >> 30) * ks_q16 / 65536u + 1u;
     int best = -1;
     uint64_t best_cost = UINT64_MAX, best_bound = UINT64_MAX;
-    const unsigned mask = cand_mask(rgb565);
+    /* phong-fd's measured cost is with its table (a batch); without it the exact power per pixel
+     * costs more than the model says */
+    const unsigned mask = cand_mask(rgb565) & (fd_table ? ~0u : ~(1u << QS_METHOD_PHONG_FD));
     /* gouraud-incr first: its bound also makes the diffuse-only variant's and flat's */
     uint64_t incr_bound = UINT64_MAX;
     int flat_row = -1;
@@ -362,7 +364,12 @@ void qs_shade_auto(const qs_tri_job *job, const qs_tri_in *in)
     qs_auto_feat f;
     qs_auto_features(in->light, in->mat, p, in->n_q29, &f);
     qs_format fmt = job->fb->format;
-    int m = qs_auto_choose(in->mat, in->rgb_q16, &f, job->opts->max_error_q8, fmt != QS_FMT_RGB888, 0);
+#if QS_CFG_METHOD_PHONG_FD && QS_CFG_SHADE_FD_LUT_ENTRIES
+    const bool fd_table = in->batch && in->batch->fd_spec_on;
+#else
+    const bool fd_table = false;
+#endif
+    int m = qs_auto_choose(in->mat, in->rgb_q16, &f, job->opts->max_error_q8, fmt != QS_FMT_RGB888, fd_table, 0);
     uint32_t lit[3][3];
     const qs_tri_in lit_in = {0, 0, 0, (const uint32_t(*)[3])lit, 0}; /* lit colours, no normals */
     if (m == QS_AUTO_DIFFUSE_ONLY) {
