@@ -107,45 +107,36 @@ QS_INLINE void eo_start(const eo_st *e, const qs_span *s, bool rgb565, eo_run *r
     run->dr = e->d2[0], run->dg = e->d2[1], run->db = e->d2[2];
 }
 
-static void eo_piece888(void *user, const qs_span *s)
+/* One piece of the class `only` (888 or 565) from its start values. */
+QS_INLINE void eo_piece(void *user, const qs_span *s, qs_fmt_only only)
 {
     const eo_st *e = user;
     eo_run run;
-    eo_start(e, s, false, &run);
-    qs_span_emit_raw(e->g.job, s, &run, eo_colour888, eo_advance, 2, QS_ONLY_888);
+    eo_start(e, s, only == QS_ONLY_565, &run);
+    if (only == QS_ONLY_888) qs_span_emit_raw(e->g.job, s, &run, eo_colour888, eo_advance, 2, QS_ONLY_888);
+    else qs_span_emit_raw(e->g.job, s, &run, eo_colour565, eo_advance, 2, QS_ONLY_565);
 }
-static void eo_piece565(void *user, const qs_span *s)
-{
-    const eo_st *e = user;
-    eo_run run;
-    eo_start(e, s, true, &run);
-    qs_span_emit_raw(e->g.job, s, &run, eo_colour565, eo_advance, 2, QS_ONLY_565);
-}
-/* Spans shorter than EO_MIN_PX take gouraud-incr's span (bit-identical): there the fields'
- * start (two values per channel) costs more than their one add per two pixels saves. */
-static void eo_span888(void *user, const qs_span *s)
+/* Spans shorter than EO_MIN_PX, and every span of a format without a raw class, take
+ * gouraud-incr's span (bit-identical): there the fields' start (two values per channel) costs
+ * more than their one add per two pixels saves. Longer ones in pieces of at most
+ * EO_MAX_888_PX / EO_MAX_565_PX. */
+QS_INLINE void eo_span_body(void *user, const qs_span *s, qs_fmt_only only)
 {
     eo_st *e = user;
-    if (s->x1 - s->x0 < EO_MIN_PX) qs_incr_span(&e->g, s);
-    else qs_span_pieces(s, EO_MAX_888_PX, eo_piece888, user);
+    if (only == QS_ONLY_ANY || s->x1 - s->x0 < EO_MIN_PX) {
+        qs_incr_span(&e->g, s);
+        return;
+    }
+    qs_span_pieces_cls(s, only == QS_ONLY_888 ? EO_MAX_888_PX : EO_MAX_565_PX, eo_piece, user, only);
 }
-static void eo_span565(void *user, const qs_span *s)
-{
-    eo_st *e = user;
-    if (s->x1 - s->x0 < EO_MIN_PX) qs_incr_span(&e->g, s);
-    else qs_span_pieces(s, EO_MAX_565_PX, eo_piece565, user);
-}
+QS_SPAN_CLASSES(eo_span, eo_span_body)
 
 void qs_shade_gouraud_evenodd(const qs_tri_job *job, const qs_tri_in *in)
 {
     eo_st e;
     qs_incr_setup(&e.g, job, in->rgb_q16);
-    qs_fmt_only cls = qs_span_raw_class(job->fb);
-    if (cls == QS_ONLY_ANY) {
-        qs_raster_walk(job->t, qs_incr_span, &e.g);
-        return;
-    }
-    for (int k = 0; k < 3; k++) {
+    const qs_fmt_only cls = qs_span_raw_class(job->fb);
+    for (int k = 0; cls != QS_ONLY_ANY && k < 3; k++) {
         /* two pixels of the plane, modulo 2^32: |2 dI| <= 2^25 wherever a chain steps (on a
          * span of >= 3 px the true values, within 2^24, differ by dI), else unused */
         uint32_t d = 2u * e.g.pl[k].dx;
@@ -153,6 +144,6 @@ void qs_shade_gouraud_evenodd(const qs_tri_job *job, const qs_tri_in *in)
                                        : qs_field565_step(qs_u2s(d), QS_F565_K(k), frac565[k]);
         e.d2[k] = eo_lane_step(f); /* both fields */
     }
-    qs_raster_walk(job->t, cls == QS_ONLY_888 ? eo_span888 : eo_span565, &e);
+    qs_raster_walk(job->t, eo_span_for(cls), &e);
 }
 #endif

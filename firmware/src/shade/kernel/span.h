@@ -278,6 +278,23 @@ QS_INLINE void qs_span_pieces(const qs_span *s, int32_t n, qs_span_fn piece, voi
     }
 }
 
+/* qs_span_pieces for a per-class body (QS_SPAN_CLASSES): piece(user, sub, only), inline. */
+typedef void (*qs_piece_fn)(void *user, const qs_span *s, qs_fmt_only only);
+QS_INLINE void qs_span_pieces_cls(const qs_span *s, int32_t n, qs_piece_fn piece, void *user, qs_fmt_only only)
+{
+    if (s->x1 - s->x0 <= n) { /* most spans: one piece, no copy */
+        piece(user, s, only);
+        return;
+    }
+    qs_span sub;
+    sub.y = s->y;
+    for (int32_t x = s->x0; x < s->x1; x += n) {
+        sub.x0 = x;
+        sub.x1 = s->x1 - x > n ? x + n : s->x1;
+        piece(user, &sub, only);
+    }
+}
+
 /* The raw class of fb: RGB888, RGB565 without dither, or QS_ONLY_ANY (none: GRAY8, dither). */
 QS_INLINE qs_fmt_only qs_span_raw_class(const qs_fb *fb)
 {
@@ -287,6 +304,103 @@ QS_INLINE qs_fmt_only qs_span_raw_class(const qs_fb *fb)
         return QS_ONLY_565;
     return QS_ONLY_ANY;
 }
+
+/* ---- per-class span callbacks for qs_raster_walk, from one inline body ---------------------
+ * A kernel that walks with qs_raster_walk writes one inline body BODY(user, s, only) and
+ * gets from QS_SPAN_CLASSES(NAME, BODY) a callback per raw class, `only` a constant in each:
+ * NAME_888 (RGB888 bytes), NAME_565 (RGB565 without dither) and NAME_any (every format
+ * through the packer), each compiled only with its formats, and NAME_for(cls) returning the
+ * one for a class of qs_span_raw_class. */
+#if QS_CFG_FB_RGB888
+#define QS_SPAN_CLASS_888(NAME, BODY) \
+    static void NAME##_888(void *user, const qs_span *s) { BODY(user, s, QS_ONLY_888); }
+#define QS_SPAN_PICK_888(NAME) cls == QS_ONLY_888 ? NAME##_888 :
+#else
+#define QS_SPAN_CLASS_888(NAME, BODY)
+#define QS_SPAN_PICK_888(NAME)
+#endif
+#if QS_CFG_FB_RGB565
+#define QS_SPAN_CLASS_565(NAME, BODY) \
+    static void NAME##_565(void *user, const qs_span *s) { BODY(user, s, QS_ONLY_565); }
+#define QS_SPAN_PICK_565(NAME) cls == QS_ONLY_565 ? NAME##_565 :
+#else
+#define QS_SPAN_CLASS_565(NAME, BODY)
+#define QS_SPAN_PICK_565(NAME)
+#endif
+#define QS_SPAN_CLASSES(NAME, BODY)                                                             \
+    QS_SPAN_CLASS_888(NAME, BODY)                                                               \
+    QS_SPAN_CLASS_565(NAME, BODY)                                                               \
+    static void NAME##_any(void *user, const qs_span *s) { BODY(user, s, QS_ONLY_ANY); }        \
+    static inline qs_span_fn NAME##_for(qs_fmt_only cls)                                        \
+    {                                                                                           \
+        return QS_SPAN_PICK_888(NAME) QS_SPAN_PICK_565(NAME) NAME##_any;                        \
+    }
+
+/* ---- per-format span functions, each in a frame of its own ---------------------------------
+ * For a kernel whose loops, inlined together, spill (each loop holds a call):
+ * QS_SPAN_FORMATS(NAME, BODY, ARG) makes one noinline function per format (RGB565: byte order
+ * and dither) calling BODY(job, s, arg), arg a const ARG *, under the promise of that format (gcc keeps only its
+ * loops in qs_span_run), and NAME(job, s, arg) calling the one of job's fb (nothing for a
+ * format compiled out). */
+#define QS_SPAN_ASSUME(c) ((c) ? (void)0 : __builtin_unreachable())
+#define QS_SPAN_FORMAT_FN(NAME, COND, BODY, ARG)                                                \
+    static __attribute__((noinline)) void NAME(const qs_tri_job *job, const qs_span *s, const ARG *arg) \
+    {                                                                                           \
+        const qs_fb *fb = job->fb;                                                              \
+        (void)fb;                                                                               \
+        QS_SPAN_ASSUME(COND);                                                                   \
+        BODY(job, s, arg);                                                                      \
+    }
+#if QS_CFG_FB_RGB888
+#define QS_SPAN_FORMATS_888(NAME, BODY, ARG) QS_SPAN_FORMAT_FN(NAME##_888, fb->format == QS_FMT_RGB888, BODY, ARG)
+#define QS_SPAN_CASE_888(NAME) case QS_FMT_RGB888: NAME##_888(job, s, arg); break;
+#else
+#define QS_SPAN_FORMATS_888(NAME, BODY, ARG)
+#define QS_SPAN_CASE_888(NAME)
+#endif
+#if QS_CFG_FB_RGB565
+#define QS_SPAN_FORMATS_565(NAME, BODY, ARG)                                                                  \
+    QS_SPAN_FORMAT_FN(NAME##_565le, fb->format == QS_FMT_RGB565_LE && !(QS_CFG_FB_DITHER && fb->dither), BODY, ARG) \
+    QS_SPAN_FORMAT_FN(NAME##_565be, fb->format == QS_FMT_RGB565_BE && !(QS_CFG_FB_DITHER && fb->dither), BODY, ARG)
+#if QS_CFG_FB_DITHER
+#define QS_SPAN_FORMATS_565D(NAME, BODY, ARG)                                                   \
+    QS_SPAN_FORMAT_FN(NAME##_565le_d, fb->format == QS_FMT_RGB565_LE && fb->dither, BODY, ARG) \
+    QS_SPAN_FORMAT_FN(NAME##_565be_d, fb->format == QS_FMT_RGB565_BE && fb->dither, BODY, ARG)
+#define QS_SPAN_CASE_565(NAME)                                                                        \
+    case QS_FMT_RGB565_LE: job->fb->dither ? NAME##_565le_d(job, s, arg) : NAME##_565le(job, s, arg); break; \
+    case QS_FMT_RGB565_BE: job->fb->dither ? NAME##_565be_d(job, s, arg) : NAME##_565be(job, s, arg); break;
+#else
+#define QS_SPAN_FORMATS_565D(NAME, BODY, ARG)
+#define QS_SPAN_CASE_565(NAME)                                  \
+    case QS_FMT_RGB565_LE: NAME##_565le(job, s, arg); break; \
+    case QS_FMT_RGB565_BE: NAME##_565be(job, s, arg); break;
+#endif
+#else
+#define QS_SPAN_FORMATS_565(NAME, BODY, ARG)
+#define QS_SPAN_FORMATS_565D(NAME, BODY, ARG)
+#define QS_SPAN_CASE_565(NAME)
+#endif
+#if QS_CFG_FB_GRAY8
+#define QS_SPAN_FORMATS_GRAY(NAME, BODY, ARG) QS_SPAN_FORMAT_FN(NAME##_gray, fb->format == QS_FMT_GRAY8, BODY, ARG)
+#define QS_SPAN_CASE_GRAY(NAME) case QS_FMT_GRAY8: NAME##_gray(job, s, arg); break;
+#else
+#define QS_SPAN_FORMATS_GRAY(NAME, BODY, ARG)
+#define QS_SPAN_CASE_GRAY(NAME)
+#endif
+#define QS_SPAN_FORMATS(NAME, BODY, ARG)                                      \
+    QS_SPAN_FORMATS_888(NAME, BODY, ARG)                                      \
+    QS_SPAN_FORMATS_565(NAME, BODY, ARG)                                      \
+    QS_SPAN_FORMATS_565D(NAME, BODY, ARG)                                     \
+    QS_SPAN_FORMATS_GRAY(NAME, BODY, ARG)                                     \
+    static void NAME(const qs_tri_job *job, const qs_span *s, const ARG *arg) \
+    {                                                                         \
+        switch (job->fb->format) {                                            \
+            QS_SPAN_CASE_888(NAME)                                            \
+            QS_SPAN_CASE_565(NAME)                                            \
+            QS_SPAN_CASE_GRAY(NAME)                                           \
+        default: (void)arg; break;                                            \
+        }                                                                     \
+    }
 
 /* ---- the fused walker: edges, carried plane values and the span loop, inline -------------
  * A plane-based kernel keeps its per-pixel state in a qs_prun: the values of up to

@@ -186,7 +186,7 @@ QS_INLINE void pair_advance(void *run)
  * with all 14 loops (formats x dither x depth test) inlined into pair_span gcc gave every
  * loop its own spill slots, 2248 B of Cortex-M0+ stack at -O2. Now the SHARED/NEWTON kernel
  * has one noinline function per format (and, for RGB565, byte order and dither) with its two
- * loops (depth test or not); each tells gcc which format it serves (QS_ASSUME), so qs_span_run
+ * loops (depth test or not), from span.h's QS_SPAN_FORMATS: each tells gcc which format it serves, so qs_span_run
  * keeps only that format's loops and every loop is still compiled once. The EXACT tier's 14
  * loops (a call per pair each) share one function: that call inside the hot loops cost 14
  * instructions per pixel (x86-64) and 120 B of M0+ frame. The run is copied field by field
@@ -201,72 +201,29 @@ QS_INLINE void pair_run_copy(pair_run *d, const pair_run *s)
     d->tier = s->tier, d->rm = s->rm, d->em = s->em, d->spec = s->spec;
 }
 
-/* a condition the caller (pair_emit) guarantees, for gcc to prune the other formats' loops */
-#define QS_ASSUME(c) ((c) ? (void)0 : __builtin_unreachable())
+/* One span of the SHARED/NEWTON kernel (per format: QS_SPAN_FORMATS) and of the EXACT tier
+ * (every format's loops in one function: noinline). */
+QS_INLINE void pair_loop_body(const qs_tri_job *job, const qs_span *s, const pair_run *init)
+{
+    pair_run run;
+    pair_run_copy(&run, init);
+    qs_span_run(job, s, &run, pair_colour, pair_advance, false, 2, QS_ONLY_ANY);
+}
+QS_SPAN_FORMATS(pair_loop, pair_loop_body, pair_run)
 
-#define PAIR_LOOP_FN1(name, cond, colour)                                                    \
-    static __attribute__((noinline)) void name(const qs_tri_job *job, const qs_span *s,      \
-                                               const pair_run *init)                         \
-    {                                                                                        \
-        const qs_fb *fb = job->fb;                                                           \
-        (void)fb;                                                                            \
-        QS_ASSUME(cond);                                                                     \
-        pair_run run;                                                                        \
-        pair_run_copy(&run, init);                                                           \
-        qs_span_run(job, s, &run, colour, pair_advance, false, 2, QS_ONLY_ANY);              \
-    }
-/* the EXACT tier: all formats' loops in one function (each loop holds a call) */
-PAIR_LOOP_FN1(pair_loop_exact, true, pair_colour_exact)
-#define PAIR_LOOP_FN(name, cond) PAIR_LOOP_FN1(name, cond, pair_colour)
-#define PAIR_CALL(name) name(job, s, run)
-#if QS_CFG_FB_RGB888
-PAIR_LOOP_FN(pair_loop_888, fb->format == QS_FMT_RGB888)
-#endif
-#if QS_CFG_FB_RGB565
-PAIR_LOOP_FN(pair_loop_565le, fb->format == QS_FMT_RGB565_LE && !(QS_CFG_FB_DITHER && fb->dither))
-PAIR_LOOP_FN(pair_loop_565be, fb->format == QS_FMT_RGB565_BE && !(QS_CFG_FB_DITHER && fb->dither))
-#if QS_CFG_FB_DITHER
-PAIR_LOOP_FN(pair_loop_565le_d, fb->format == QS_FMT_RGB565_LE && fb->dither)
-PAIR_LOOP_FN(pair_loop_565be_d, fb->format == QS_FMT_RGB565_BE && fb->dither)
-#endif
-#endif
-#if QS_CFG_FB_GRAY8
-PAIR_LOOP_FN(pair_loop_gray, fb->format == QS_FMT_GRAY8)
-#endif
-#undef PAIR_LOOP_FN
-#undef PAIR_LOOP_FN1
+static __attribute__((noinline)) void pair_loop_exact(const qs_tri_job *job, const qs_span *s, const pair_run *init)
+{
+    pair_run run;
+    pair_run_copy(&run, init);
+    qs_span_run(job, s, &run, pair_colour_exact, pair_advance, false, 2, QS_ONLY_ANY);
+}
 
-/* The span's loop function: EXACT, else by qs_span_fmt's dispatch (nothing for a format
- * compiled out or unknown). */
+/* The span's loop function: EXACT, else the one of the span's format. */
 static void pair_emit(const qs_tri_job *job, const qs_span *s, const pair_run *run)
 {
-    const qs_fb *fb = job->fb;
-    const bool dith = QS_CFG_FB_DITHER && fb->dither;
-    (void)dith;
-    if (run->tier == QS_PAIR_EXACT) {
-        pair_loop_exact(job, s, run);
-        return;
-    }
-    switch (fb->format) {
-#if QS_CFG_FB_RGB888
-    case QS_FMT_RGB888: PAIR_CALL(pair_loop_888); break;
-#endif
-#if QS_CFG_FB_RGB565
-#if QS_CFG_FB_DITHER
-    case QS_FMT_RGB565_LE: dith ? PAIR_CALL(pair_loop_565le_d) : PAIR_CALL(pair_loop_565le); break;
-    case QS_FMT_RGB565_BE: dith ? PAIR_CALL(pair_loop_565be_d) : PAIR_CALL(pair_loop_565be); break;
-#else
-    case QS_FMT_RGB565_LE: PAIR_CALL(pair_loop_565le); break;
-    case QS_FMT_RGB565_BE: PAIR_CALL(pair_loop_565be); break;
-#endif
-#endif
-#if QS_CFG_FB_GRAY8
-    case QS_FMT_GRAY8: PAIR_CALL(pair_loop_gray); break;
-#endif
-    default: break;
-    }
+    if (run->tier == QS_PAIR_EXACT) pair_loop_exact(job, s, run);
+    else pair_loop(job, s, run);
 }
-#undef PAIR_CALL
 
 /* ---- the tier (phong_pair.h) ------------------------------------------------------------- */
 

@@ -203,27 +203,19 @@ QS_INLINE void quad_piece_any(void *user, const qs_span *s, bool clamp, qs_fmt_o
         qs_span_emit_raw(q->job, s, &r, clamp ? quad_565_clamp : quad_565, quad_advance, 1, QS_ONLY_565);
     else qs_span_emit(q->job, s, &r, clamp ? quad_colour_clamp : quad_colour, quad_advance);
 }
-static void quad_piece(void *user, const qs_span *s) { quad_piece_any(user, s, false, QS_ONLY_ANY); }
-static void quad_piece_clamp(void *user, const qs_span *s) { quad_piece_any(user, s, true, QS_ONLY_ANY); }
-static void quad_piece_888(void *user, const qs_span *s) { quad_piece_any(user, s, false, QS_ONLY_888); }
-static void quad_piece_888_clamp(void *user, const qs_span *s) { quad_piece_any(user, s, true, QS_ONLY_888); }
-static void quad_piece_565(void *user, const qs_span *s) { quad_piece_any(user, s, false, QS_ONLY_565); }
-static void quad_piece_565_clamp(void *user, const qs_span *s) { quad_piece_any(user, s, true, QS_ONLY_565); }
-
-/* Spans longer than QS_QUAD_PIECE_PX restart (pieces); the rest go straight to the piece. */
-#define QUAD_SPAN(NAME, PIECE)                                                                 \
-    static void NAME(void *user, const qs_span *s)                                             \
-    {                                                                                          \
-        if (s->x1 - s->x0 > QS_QUAD_PIECE_PX) qs_span_pieces(s, QS_QUAD_PIECE_PX, PIECE, user); \
-        else PIECE(user, s);                                                                   \
-    }
-QUAD_SPAN(quad_span, quad_piece)
-QUAD_SPAN(quad_span_clamp, quad_piece_clamp)
-QUAD_SPAN(quad_span_888, quad_piece_888)
-QUAD_SPAN(quad_span_888_clamp, quad_piece_888_clamp)
-QUAD_SPAN(quad_span_565, quad_piece_565)
-QUAD_SPAN(quad_span_565_clamp, quad_piece_565_clamp)
-#undef QUAD_SPAN
+/* Spans longer than QS_QUAD_PIECE_PX restart (pieces). */
+QS_INLINE void quad_piece_plain(void *user, const qs_span *s, qs_fmt_only raw) { quad_piece_any(user, s, false, raw); }
+QS_INLINE void quad_piece_clamp(void *user, const qs_span *s, qs_fmt_only raw) { quad_piece_any(user, s, true, raw); }
+QS_INLINE void quad_pieces(void *user, const qs_span *s, qs_fmt_only raw)
+{
+    qs_span_pieces_cls(s, QS_QUAD_PIECE_PX, quad_piece_plain, user, raw);
+}
+QS_INLINE void quad_pieces_clamp(void *user, const qs_span *s, qs_fmt_only raw)
+{
+    qs_span_pieces_cls(s, QS_QUAD_PIECE_PX, quad_piece_clamp, user, raw);
+}
+QS_SPAN_CLASSES(quad_span, quad_pieces)
+QS_SPAN_CLASSES(quad_span_clamp, quad_pieces_clamp)
 
 void qs_quad_draw(const qs_tri_job *job, const int32_t s_q16[6][3])
 {
@@ -257,10 +249,7 @@ void qs_quad_draw(const qs_tri_job *job, const int32_t s_q16[6][3])
         q.be[k] = quad_rn(2 * (int64_t)c[3] * du + (int64_t)c[4] * dv, 24);
         q.ga[k] = quad_rn((int64_t)c[4] * du + 2 * (int64_t)c[5] * dv, 24);
     }
-    qs_span_fn span = raw == QS_ONLY_888 ? (in_range ? quad_span_888 : quad_span_888_clamp)
-                    : raw == QS_ONLY_565 ? (in_range ? quad_span_565 : quad_span_565_clamp)
-                                         : (in_range ? quad_span : quad_span_clamp);
-    qs_raster_walk(job->t, span, &q);
+    qs_raster_walk(job->t, in_range ? quad_span_for(raw) : quad_span_clamp_for(raw), &q);
 }
 
 /* Exact lighting of one sample: normal (any scale) and base colour (Q16.16) -> Q16.16. */
