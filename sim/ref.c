@@ -177,6 +177,26 @@ static bool norm3(const double a[3], double out[3], double eps)
     return true;
 }
 
+/* light.h's "l opposite v" in 128-bit host integers, written apart from the firmware's:
+ * l.v < 0 and 2^16 |l x v|^2 < |l|^2 |v|^2. */
+static bool ref_dirs_opposite(const int32_t l[3], const int32_t v[3])
+{
+    __int128 dot = 0, l2 = 0, v2 = 0;
+    unsigned __int128 cr = 0; /* up to 3 2^126 */
+    for (int k = 0; k < 3; k++) {
+        dot += (__int128)l[k] * v[k];
+        l2 += (__int128)l[k] * l[k];
+        v2 += (__int128)v[k] * v[k];
+        __int128 c = (__int128)l[(k + 1) % 3] * v[(k + 2) % 3] - (__int128)l[(k + 2) % 3] * v[(k + 1) % 3];
+        unsigned __int128 m = (unsigned __int128)(c < 0 ? -c : c);
+        cr += m * m;
+    }
+    if (dot >= 0) return false;
+    unsigned __int128 lhs = cr, rhs = (unsigned __int128)l2 * (unsigned __int128)v2;
+    if (lhs >> 112) return false;
+    return (lhs << 16) < rhs;
+}
+
 int qsim_ref_dirs(const int32_t l_dir[3], const int32_t v_dir[3], double l[3], double v[3],
                   double h[3])
 {
@@ -188,6 +208,8 @@ int qsim_ref_dirs(const int32_t l_dir[3], const int32_t v_dir[3], double l[3], d
         dv[c] = (double)v_dir[c];
     }
     if (!norm3(dl, ul, 0.5) || !norm3(dv, uv, 0.5)) /* integer vectors: |d| >= 1 or 0 */
+        return -1;
+    if (ref_dirs_opposite(l_dir, v_dir))
         return -1;
     for (int c = 0; c < 3; c++)
         s[c] = ul[c] + uv[c];

@@ -145,7 +145,8 @@ long qsim_ref_cover_tri(const qs_pt_q4 v[3], int w, int h, uint16_t *cover);
 bool qsim_ref_covers(const qs_pt_q4 v[3], int32_t i, int32_t j);
 
 /* Unit light, view and half vectors from the integer directions (any scale). Returns 0, or -1
- * for a zero vector or L = -V (|L + V| < 1e-12), outputs untouched then. */
+ * for a zero vector or L opposite V as light.h defines it (exact, 128-bit), outputs untouched
+ * then. */
 int qsim_ref_dirs(const int32_t l_dir[3], const int32_t v_dir[3], double l[3], double v[3],
                   double h[3]);
 

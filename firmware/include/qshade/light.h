@@ -32,7 +32,10 @@ typedef struct {
 } qs_material;
 
 /* Set l and v from any nonzero integer vectors (one common scale each, e.g. Q16.16) and
- * derive h. QS_EDEGEN for a zero vector or for l = -v (h undefined); light unchanged then. */
+ * derive h. QS_EDEGEN for a zero vector or for l opposite v: l.v < 0 and sin^2 of their angle
+ * below 2^-16 (l within asin(2^-8) = 0.224 deg of -v; h is then ill-conditioned), decided
+ * exactly in integers for every int32 input; light unchanged then. Outside it h is within
+ * 2^-18 rad of the exact bisector. */
 qs_err qs_light_set(qs_light *light, const int32_t l_dir[3], const int32_t v_dir[3]);
 
 /* Fill m after checking ranges: QS_ERANGE for k* outside [0, 65536] or n outside 1..1000. */

@@ -1,9 +1,63 @@
 /* Directional light and Blinn-Phong material (see qshade/light.h). */
 #include "qshade/light.h"
 
+/* ---- the exact test of light.h's "l opposite v" (no __int128 on 32-bit targets) ---------- */
+typedef struct {
+    uint64_t hi, lo;
+} u128;
+
+static u128 mul_u64(uint64_t a, uint64_t b) /* exact a b by 32-bit limbs */
+{
+    const uint64_t a0 = (uint32_t)a, a1 = a >> 32, b0 = (uint32_t)b, b1 = b >> 32;
+    const uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
+    const uint64_t mid = (p00 >> 32) + (uint32_t)p01 + (uint32_t)p10; /* < 3 * 2^32 */
+    u128 r = {p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32), (mid << 32) | (uint32_t)p00};
+    return r;
+}
+
+static u128 add_u128(u128 a, u128 b) /* the callers' sums stay below 2^128 */
+{
+    u128 r = {a.hi + b.hi, a.lo + b.lo};
+    r.hi += r.lo < a.lo;
+    return r;
+}
+
+/* |a - b| for a, b in [-2^62, 2^62] (products of two int32): <= 2^63, exact as uint64 */
+static uint64_t mag_diff(int64_t a, int64_t b)
+{
+    return a >= b ? (uint64_t)a - (uint64_t)b : (uint64_t)b - (uint64_t)a;
+}
+
+/* l and v point within QS_LIGHT_OPPOSITE of each other's opposite: l.v < 0 and
+ * |l x v|^2 2^16 < |l|^2 |v|^2 (sin^2 of their angle below 2^-16), exact for every int32
+ * input: |l|^2, |v|^2 <= 3 2^62 < 2^64, each cross component <= 2^63, so the squares' sum
+ * and |l|^2 |v|^2 are below 2^128. */
+static bool dirs_opposite(const int32_t l[3], const int32_t v[3])
+{
+    uint64_t pos = 0, neg = 0; /* the dot product's positive and negative terms, <= 3 2^62 each */
+    for (int k = 0; k < 3; k++) {
+        const int64_t p = (int64_t)l[k] * v[k];
+        if (p >= 0) pos += (uint64_t)p;
+        else neg += (uint64_t)0 - (uint64_t)p;
+    }
+    if (pos >= neg) return false; /* l.v >= 0 */
+    u128 cross = {0, 0};
+    uint64_t l2 = 0, v2 = 0;
+    for (int k = 0; k < 3; k++) {
+        const int a = (k + 1) % 3, b = (k + 2) % 3;
+        const uint64_t m = mag_diff((int64_t)l[a] * v[b], (int64_t)l[b] * v[a]);
+        cross = add_u128(cross, mul_u64(m, m));
+        l2 += (uint64_t)((int64_t)l[k] * l[k]), v2 += (uint64_t)((int64_t)v[k] * v[k]);
+    }
+    if (cross.hi >> 48) return false; /* 2^16 |l x v|^2 >= 2^128 > |l|^2 |v|^2 */
+    const u128 lhs = {(cross.hi << 16) | (cross.lo >> 48), cross.lo << 16}, rhs = mul_u64(l2, v2);
+    return lhs.hi < rhs.hi || (lhs.hi == rhs.hi && lhs.lo < rhs.lo);
+}
+
 qs_err qs_light_set(qs_light *light, const int32_t l_dir[3], const int32_t v_dir[3])
 {
     if (!light || !l_dir || !v_dir) return QS_EINVAL;
+    if (dirs_opposite(l_dir, v_dir)) return QS_EDEGEN;
     qs_vec3_q30 l, v, h;
     if (qs_vec3_normalize_q30(l_dir[0], l_dir[1], l_dir[2], &l) != QS_OK) return QS_EDEGEN;
     if (qs_vec3_normalize_q30(v_dir[0], v_dir[1], v_dir[2], &v) != QS_OK) return QS_EDEGEN;

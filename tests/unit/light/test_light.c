@@ -7,10 +7,12 @@
 #include <setjmp.h>
 #include <cmocka.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "qshade/light.h"
 #include "qshade/vec.h"
+#include "ref.h"
 #include "test_rng.h"
 
 #define ONE ((double)QS_Q30_ONE)
@@ -139,8 +141,7 @@ static void test_light_set(void **state)
     assert_int_equal(L.h.y, 0);
     assert_in_range(L.h.x, 759250125 - 4, 759250125 + 4); /* 2^30 / sqrt 2 = 759250124.99 */
     assert_in_range(L.h.z, 759250125 - 4, 759250125 + 4);
-    /* refusals leave the light as it was. l = -v in general (odd components after
-     * normalization) is covered elsewhere; here only the axis case. */
+    /* refusals leave the light as it was (l opposite v in general: test_opposite_exact) */
     qs_light keep = L;
     assert_int_equal(qs_light_set(&L, zero, z), QS_EDEGEN);
     assert_int_equal(qs_light_set(&L, z, zero), QS_EDEGEN);
@@ -160,7 +161,7 @@ static void test_light_set(void **state)
         double ld[3] = {l[0], l[1], l[2]}, vd[3] = {v[0], v[1], v[2]}, lu[3], vu[3], hs[3], hu[3];
         unit_d(ld, lu), unit_d(vd, vu);
         for (int k = 0; k < 3; k++) hs[k] = lu[k] + vu[k];
-        if (dot_d(hs, hs) < 1e-6) continue; /* near l = -v: see above */
+        if (dot_d(hs, hs) < 1e-4) continue; /* near l = -v: test_opposite_exact */
         assert_int_equal(qs_light_set(&L, l, v), QS_OK);
         unit_d(hs, hu);
         /* h = (l + v) / |l + v| from the rounded l and v: its error grows as 1 / |l + v| */
@@ -171,6 +172,81 @@ static void test_light_set(void **state)
             assert_true(e <= tol[j]);
         }
     }
+}
+
+/* "l opposite v" (light.h) decided the same way by the firmware and the double reference
+ * (sim/ref.c, an independent 128-bit test) on every case: the reported ones, every pair of
+ * small vectors, the int32 limits and random pairs near the boundary at every scale; where
+ * both accept, h within 2^-18 rad of the reference's. */
+static int light_case(const int32_t l[3], const int32_t v[3], double *h_err)
+{
+    qs_light L;
+    double lu[3], vu[3], hu[3];
+    const qs_err e = qs_light_set(&L, l, v);
+    const int r = qsim_ref_dirs(l, v, lu, vu, hu);
+    if ((e == QS_OK) != (r == 0))
+        fail_msg("l (%d %d %d) v (%d %d %d): firmware %d, reference %d", l[0], l[1], l[2], v[0], v[1], v[2], (int)e, r);
+    if (e != QS_OK) {
+        assert_int_equal(e, QS_EDEGEN);
+        return 0;
+    }
+    const double g[3] = {L.h.x / ONE, L.h.y / ONE, L.h.z / ONE};
+    const double c[3] = {g[1] * hu[2] - g[2] * hu[1], g[2] * hu[0] - g[0] * hu[2], g[0] * hu[1] - g[1] * hu[0]};
+    const double err = sqrt(dot_d(c, c)) + fabs(sqrt(dot_d(g, g)) - 1.0);
+    if (err > *h_err) *h_err = err;
+    return 1;
+}
+
+static void test_opposite_exact(void **state)
+{
+    (void)state;
+    double h_err = 0;
+    long accepted = 0, refused = 0, n = 0;
+    /* the reported cases: odd components after normalization used to pass */
+    const int32_t rep[5][2][3] = {{{1, 1, 1}, {-1, -1, -1}},
+                                 {{3, 5, 7}, {-3, -5, -7}},
+                                 {{2, 3, 6}, {-2, -3, -6}},
+                                 {{1, 1, 0}, {-1, -1, 0}},
+                                 {{INT32_MIN, INT32_MIN, INT32_MIN}, {INT32_MAX, INT32_MAX, INT32_MAX}}};
+    qs_light L;
+    for (int i = 0; i < 5; i++) {
+        assert_int_equal(qs_light_set(&L, rep[i][0], rep[i][1]), QS_EDEGEN);
+        assert_int_equal(qs_light_set(&L, rep[i][1], rep[i][0]), QS_EDEGEN);
+    }
+    /* every pair of vectors with components in [-3, 3] */
+    for (int a = 0; a < 343; a++)
+        for (int b = 0; b < 343; b++) {
+            const int32_t l[3] = {a % 7 - 3, a / 7 % 7 - 3, a / 49 - 3}, v[3] = {b % 7 - 3, b / 7 % 7 - 3, b / 49 - 3};
+            int ok = light_case(l, v, &h_err);
+            accepted += ok, refused += !ok, n++;
+        }
+    /* the int32 limits: components from {INT32_MIN, -INT32_MAX, -1, 0, 1, INT32_MAX} */
+    const int32_t lim[6] = {INT32_MIN, -INT32_MAX, -1, 0, 1, INT32_MAX};
+    for (int a = 0; a < 216; a++)
+        for (int b = 0; b < 216; b++) {
+            const int32_t l[3] = {lim[a % 6], lim[a / 6 % 6], lim[a / 36]}, v[3] = {lim[b % 6], lim[b / 6 % 6], lim[b / 36]};
+            int ok = light_case(l, v, &h_err);
+            accepted += ok, refused += !ok, n++;
+        }
+    /* random pairs near v = -l: v = -s l + a perturbation of relative size 2^-12 .. 2^-4 */
+    for (int i = 0; i < 200000; i++) {
+        int32_t l[3], v[3];
+        const int sh = (int)(rnd() % 28);
+        for (int k = 0; k < 3; k++) l[k] = (int32_t)rnd() >> sh;
+        if (!(l[0] | l[1] | l[2])) continue;
+        const int pe = 4 + (int)(rnd() % 9);
+        for (int k = 0; k < 3; k++) {
+            int64_t p = ((int64_t)(int32_t)rnd() >> (sh + pe));
+            int64_t w = -(int64_t)l[k] + p;
+            v[k] = (int32_t)(w > INT32_MAX ? INT32_MAX : w < INT32_MIN ? INT32_MIN : w);
+        }
+        int ok = light_case(l, v, &h_err);
+        accepted += ok, refused += !ok, n++;
+    }
+    printf("light: %ld pairs, %ld refused as opposite, %ld accepted, h within %.3g rad of the reference\n", n, refused,
+           accepted, h_err);
+    assert_true(refused > 1000 && accepted > 100000); /* both sides of the boundary exercised */
+    assert_true(h_err <= 1.0 / (1 << 18));
 }
 
 static void test_material_set(void **state)
@@ -348,6 +424,7 @@ int main(void)
         cmocka_unit_test(test_normalize_random),
         cmocka_unit_test(test_dot),
         cmocka_unit_test(test_light_set),
+        cmocka_unit_test(test_opposite_exact),
         cmocka_unit_test(test_material_set),
         cmocka_unit_test(test_terms_exact),
         cmocka_unit_test(test_against_double),
