@@ -139,7 +139,7 @@ int qsim_candump_parse_line(const char *line, size_t len, qsim_candump_rec *rec,
         if (q < e) {
             q++;
             for (; q < e; q++, fd++) {
-                if (*q < '0' || *q > '9' || fd >= 9) return fail(err, errlen, "bad timestamp fraction");
+                if (*q < '0' || *q > '9') return fail(err, errlen, "bad timestamp fraction");
                 if (fd < 6) us = us * 10 + (uint64_t)(*q - '0');
             }
             for (int k = fd; k < 6; k++) us *= 10;

@@ -40,11 +40,20 @@ uint32_t qs_fb_bytes_per_px(qs_format fmt);
 
 /* Describe buf as a band of rows [band_y0, band_y0+band_rows) of a w x h frame, packed rows
  * when pitch_bytes == 0. QS_EINVAL for NULL/bad format, QS_ERANGE for sizes out of range,
- * QS_ENOSPC when buf_bytes < pitch * band_rows, QS_ENOTSUP for a compiled-out format. */
+ * QS_ENOSPC when buf_bytes < pitch * (band_rows - 1) + width * bytes per pixel (the last
+ * row needs no padding: nothing writes past its pixels), QS_ENOTSUP for a compiled-out
+ * format. */
 qs_err qs_fb_init(qs_fb *fb, void *buf, size_t buf_bytes, qs_format fmt, uint16_t width_px,
                   uint16_t height_px, uint16_t band_y0, uint16_t band_rows, uint32_t pitch_bytes);
 
-/* Fill the band with one colour (0..255 channels). QS_EINVAL for a bad fb. */
+/* A descriptor as qs_fb_init makes them (for hand-built ones): QS_EINVAL for NULL, no pixels
+ * or a bad format, QS_ENOTSUP for a compiled-out format, QS_ERANGE for a width or height
+ * outside 1..QS_FB_MAX_DIM, a band outside the frame or a pitch below a row; else QS_OK.
+ * A band of 0 rows passes (nothing is drawn into it: a validation pass). The buffer's size
+ * cannot be checked here. */
+qs_err qs_fb_check(const qs_fb *fb);
+
+/* Fill the band with one colour (0..255 channels). Errors as qs_fb_check; nothing written then. */
 qs_err qs_fb_clear(const qs_fb *fb, uint8_t r, uint8_t g, uint8_t b);
 
 /* Read frame pixel (x, y) back as 8-bit RGB (RGB565 expanded by rn(c5*255/31), GRAY8 as

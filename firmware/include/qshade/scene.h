@@ -65,7 +65,9 @@ qs_err qs_xform_rotate(qs_xform *x, int axis, qs_bangle_t angle);
 qs_err qs_xform_translate(qs_xform *x, const q16_16_t d[3]);
 
 /* Perspective camera for a w x h viewport. QS_ERANGE unless 0 < near < far < 32768 units and
- * fovy in (0, pi) (binary angle in (0, 2^31)), w, h in 1..2048. */
+ * fovy in (0, pi) (binary angle in (0, 2^31)), w, h in 1..2048, and the focal length
+ * (h/2) cot(fovy/2) below 32768 px (fovy above about h / 32768 rad); near pi the focal length
+ * is at least 2^-16 px. */
 qs_err qs_camera_perspective(qs_camera *c, qs_bangle_t fovy, q16_16_t near_q16, q16_16_t far_q16,
                              uint16_t w, uint16_t h);
 

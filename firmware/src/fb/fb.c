@@ -52,7 +52,20 @@ qs_err qs_fb_init(qs_fb *fb, void *buf, size_t buf_bytes, qs_format fmt, uint16_
     return QS_OK;
 }
 
-static bool fb_ok(const qs_fb *fb) { return fb && fb->pixels && qs_fb_bytes_per_px(fb->format) != 0; }
+qs_err qs_fb_check(const qs_fb *fb)
+{
+    if (!fb || !fb->pixels) return QS_EINVAL;
+    const uint32_t bpp = qs_fb_bytes_per_px(fb->format);
+    if (bpp == 0) return QS_EINVAL;
+    if (!format_available(fb->format)) return QS_ENOTSUP;
+    if (fb->width_px == 0 || fb->height_px == 0 || fb->width_px > QS_FB_MAX_DIM || fb->height_px > QS_FB_MAX_DIM ||
+        (uint32_t)fb->band_y0 + fb->band_rows > fb->height_px ||
+        fb->pitch_bytes < (uint32_t)fb->width_px * bpp)
+        return QS_ERANGE;
+    return QS_OK;
+}
+
+static bool fb_ok(const qs_fb *fb) { return qs_fb_check(fb) == QS_OK; }
 
 /* 32-bit stores into the caller's byte buffer: may_alias makes that defined for gcc/clang */
 typedef uint32_t __attribute__((may_alias)) qs_word_alias;
@@ -85,7 +98,8 @@ static QS_NO_LIBC_IDIOMS void fill_pattern(uint8_t *p, size_t n, const uint8_t *
 
 qs_err qs_fb_clear(const qs_fb *fb, uint8_t r, uint8_t g, uint8_t b)
 {
-    if (!fb_ok(fb)) return QS_EINVAL;
+    const qs_err e = qs_fb_check(fb);
+    if (e != QS_OK) return e;
     uint8_t px[3];
     uint32_t bpp = qs_fb_pack_rgb888(fb->format, r, g, b, px);
     size_t row_bytes = (size_t)fb->width_px * bpp;

@@ -82,7 +82,8 @@ qs_err qs_camera_perspective(qs_camera *c, qs_bangle_t fovy, q16_16_t near_q16, 
     int64_t cs = qs_cos_q30(fovy / 2), sn = qs_sin_q30(fovy / 2); /* sn > 0 on (0, pi/2) */
     if (sn <= 0) return QS_ERANGE;
     int64_t focal = ((int64_t)h * 32768 * cs) / sn; /* (h/2) * cot in Q16: < 2^31 needed */
-    if (focal <= 0 || focal > INT32_MAX) return QS_ERANGE;
+    if (focal > INT32_MAX) return QS_ERANGE;
+    if (focal < 1) focal = 1; /* fovy within ~2^-16 of pi: the smallest focal length, 2^-16 px */
     c->near_q16 = near_q16;
     c->far_q16 = far_q16;
     c->focal_px_q16 = (q16_16_t)focal;

@@ -28,8 +28,8 @@ static qs_err check_draw(const qs_target *tg, qs_method m, const qs_light *light
                          bool lit, bool *lights)
 {
     if (!tg) return QS_EINVAL;
-    const qs_fb *fb = tg->fb;
-    if (!fb || !fb->pixels || qs_fb_bytes_per_px(fb->format) == 0) return QS_EINVAL;
+    const qs_err fe = qs_fb_check(tg->fb);
+    if (fe != QS_OK) return fe == QS_ENOTSUP ? QS_ENOTSUP : QS_EINVAL;
     if ((unsigned)m >= QS_METHOD_COUNT) return QS_EINVAL;
     if (!qs_method_in(QS_METHODS_ON, m)) return QS_ENOTSUP;
     /* a constant false where no method compiled in lights from normals */

@@ -51,6 +51,11 @@ static void test_camera_and_xform(void **state)
     assert_int_equal(qs_camera_perspective(&c, DEG(60), 32768, 65536, 0, H), QS_ERANGE);
     assert_int_equal(qs_camera_perspective(&c, DEG(60), 32768, 65536, 4096, H), QS_ERANGE);
     assert_int_equal(qs_camera_perspective(&c, DEG(1e-4), 32768, 65536, W, H), QS_ERANGE); /* focal too big */
+    /* the whole documented range up to pi: just under it the focal length is its smallest */
+    assert_int_equal(qs_camera_perspective(&c, 0x7FFFFFFFu, 32768, 65536, W, H), QS_OK);
+    assert_int_equal(c.focal_px_q16, 1);
+    assert_int_equal(qs_camera_perspective(&c, 0x7FFF0000u, 32768, 65536, W, H), QS_OK);
+    assert_true(c.focal_px_q16 >= 1);
     assert_int_equal(qs_camera_perspective(&c, DEG(60), 32768, 65536, 320, 240), QS_OK);
     assert_true(fabs(c.focal_px_q16 / 65536.0 - 120.0 / tan(3.14159265358979323846 / 6)) < 1e-3);
     /* four quarter turns about each axis, and 512 steps of 2pi/512: back to the identity */

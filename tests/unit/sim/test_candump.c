@@ -56,6 +56,11 @@ static void test_parse_good(void **state)
     assert_true(r.rtr);
     assert_int_equal(r.f.len, 0);
     assert_true(r.t_us == 5500000u);
+    /* fraction digits beyond 6 dropped, however many (candump.h) */
+    assert_int_equal(parse("(7.123456789) vcan0 123#00", &r, err), 1);
+    assert_true(r.t_us == 7123456u);
+    assert_int_equal(parse("(7.1234567890123) vcan0 123#00", &r, err), 1);
+    assert_true(r.t_us == 7123456u);
     assert_int_equal(parse("123#R8", &r, err), 1);
     assert_int_equal(r.f.len, 8);
     assert_int_equal(parse("123#", &r, err), 1);
@@ -106,7 +111,6 @@ static void test_parse_malformed(void **state)
         {"() vcan0 605#00", "timestamp"},
         {"(a.1) vcan0 605#00", "seconds"},
         {"(1.x) vcan0 605#00", "fraction"},
-        {"(1.1234567890) vcan0 605#00", "fraction"},
         {"(1.0)", "no frame"},
         {"(1.0) vcan0 605#00 extra more", "too many fields"},
         {"(1.0) a b c d e f", "too many fields"},
