@@ -14,11 +14,19 @@ enum { SLOT_EMPTY = 0, SLOT_LOADING = 1, SLOT_READY = 2 };
 
 /* ---- replies -------------------------------------------------------------------------------- */
 
-/* Room for a reply record of len payload bytes, or NULL (counted as dropped). */
-static uint8_t *reply_rec(qs_proto_node *n, uint8_t type, size_t len)
+/* Room kept free for the record that ends a message's reply (its ACK, or the ERROR refusing
+ * it): the largest of them. STATS replies, PRESENT and transport errors never take it, so an
+ * applied message always gets its ACK and a refused one its ERROR, whatever came before them
+ * in the same reply buffer (unless earlier messages' ends, not yet sent, fill it). */
+#define FINAL_RESERVE (QS_PROTO_REC_HDR + ERROR_BYTES)
+
+/* Room for a reply record of len payload bytes, or NULL (counted as dropped); final: the
+ * record ending a message's reply, which may use FINAL_RESERVE. */
+static uint8_t *reply_rec(qs_proto_node *n, uint8_t type, size_t len, bool final)
 {
     if (n->reply_len == 0u) n->reply[0] = QS_PROTO_VERSION, n->reply_len = 1u;
-    if (QS_CFG_PROTO_REPLY_MAX - n->reply_len < QS_PROTO_REC_HDR + len + QS_PROTO_CRC_BYTES) {
+    const size_t keep = final ? 0u : FINAL_RESERVE;
+    if (QS_CFG_PROTO_REPLY_MAX - n->reply_len < QS_PROTO_REC_HDR + len + QS_PROTO_CRC_BYTES + keep) {
         n->stats.replies_dropped++;
         return 0;
     }
@@ -31,9 +39,9 @@ static uint8_t *reply_rec(qs_proto_node *n, uint8_t type, size_t len)
 }
 
 static void reply_error(qs_proto_node *n, uint8_t seq, uint32_t index, uint8_t type, qs_err e,
-                        uint8_t reason)
+                        uint8_t reason, bool final)
 {
-    uint8_t *p = reply_rec(n, QS_PROTO_ERROR, ERROR_BYTES);
+    uint8_t *p = reply_rec(n, QS_PROTO_ERROR, ERROR_BYTES, final);
     if (!p) return;
     p[0] = seq;
     qs_wire_put_u16(p + 1, (uint16_t)(index < QS_PROTO_INDEX_NONE ? index : QS_PROTO_INDEX_NONE - 1u));
@@ -46,7 +54,7 @@ static void reply_error(qs_proto_node *n, uint8_t seq, uint32_t index, uint8_t t
 
 static void reply_stats(qs_proto_node *n)
 {
-    uint8_t *p = reply_rec(n, QS_PROTO_STATS_REPLY, STATS_BYTES);
+    uint8_t *p = reply_rec(n, QS_PROTO_STATS_REPLY, STATS_BYTES, false);
     if (!p) return;
     const qs_proto_stats *s = &n->stats;
     const uint32_t v[9] = {s->frames, n->cfg.ex->tris_drawn, s->msgs_ok, s->msgs_bad,
@@ -77,7 +85,7 @@ void qs_proto_node_transport_error(qs_proto_node *n, qs_isotp_reason r)
 {
     if (!n) return;
     n->stats.transport_errors++;
-    reply_error(n, 0u, QS_PROTO_INDEX_NONE, 0u, QS_EPROTO, (uint8_t)(QS_PROTO_R_TRANSPORT + (unsigned)r));
+    reply_error(n, 0u, QS_PROTO_INDEX_NONE, 0u, QS_EPROTO, (uint8_t)(QS_PROTO_R_TRANSPORT + (unsigned)r), false);
 }
 
 /* ---- init ----------------------------------------------------------------------------------- */
@@ -228,7 +236,7 @@ static qs_err step(qs_proto_node *n, const pass *ps, const qs_proto_rec *rec, ui
             /* an I/O failure cannot be checked beforehand: reported, the message goes on */
             qs_err pe = n->cfg.present(n->cfg.present_user, &ps->ex->fb);
             if (pe == QS_OK) n->stats.frames++;
-            else reply_error(n, rec->seq, index, rec->type, pe, QS_PROTO_R_PRESENT_IO);
+            else reply_error(n, rec->seq, index, rec->type, pe, QS_PROTO_R_PRESENT_IO, false);
         }
         return QS_OK;
     case QS_PROTO_STATS:
@@ -294,7 +302,10 @@ static qs_err run(qs_proto_node *n, const pass *ps, const qs_proto_reader *start
         if (e != QS_OK) return e;
     }
     *count = i;
-    if (i == 0u) return set_reason(reason, QS_PROTO_R_EMPTY, QS_EPROTO);
+    if (i == 0u) { /* no record to blame */
+        *bad = QS_PROTO_INDEX_NONE;
+        return set_reason(reason, QS_PROTO_R_EMPTY, QS_EPROTO);
+    }
     return QS_OK;
 }
 
@@ -306,7 +317,7 @@ qs_err qs_proto_node_handle(qs_proto_node *n, const uint8_t *msg, size_t len)
     uint8_t why;
     if (qs_proto_reader_init(&rd, msg, len, &why) != QS_OK) {
         n->stats.msgs_bad++;
-        reply_error(n, 0u, QS_PROTO_INDEX_NONE, 0u, QS_EPROTO, why);
+        reply_error(n, 0u, QS_PROTO_INDEX_NONE, 0u, QS_EPROTO, why, true);
         return QS_EPROTO;
     }
     /* the sequence base: next_seq, or the first record's seq before sync and for a RESET */
@@ -329,16 +340,16 @@ qs_err qs_proto_node_handle(qs_proto_node *n, const uint8_t *msg, size_t len)
     qs_err e = run(n, &check, &rd, base, &count, &bad, &bad_seq, &bad_type, &reason);
     if (e != QS_OK) {
         n->stats.msgs_bad++;
-        reply_error(n, bad_seq, bad, bad_type, e, reason);
+        reply_error(n, bad_seq, bad, bad_type, e, reason, true);
         return e;
     }
     e = run(n, &apply, &rd, base, &count, &bad, &bad_seq, &bad_type, &reason);
     if (e != QS_OK) /* cannot happen: every record passed the same checks on the same state */
-        reply_error(n, bad_seq, bad, bad_type, e, QS_PROTO_R_INTERNAL);
+        reply_error(n, bad_seq, bad, bad_type, e, QS_PROTO_R_INTERNAL, false);
     n->next_seq = (uint8_t)(base + count);
     n->synced = true;
     n->stats.msgs_ok++;
-    uint8_t *p = reply_rec(n, QS_PROTO_ACK, ACK_BYTES);
+    uint8_t *p = reply_rec(n, QS_PROTO_ACK, ACK_BYTES, true);
     if (p) {
         p[0] = base;
         qs_wire_put_u16(p + 1, (uint16_t)(count < 0xFFFFu ? count : 0xFFFFu));

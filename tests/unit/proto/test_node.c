@@ -453,13 +453,11 @@ static void test_refused_messages(void **state)
     assert_true(fb0[0] == 1 && fb0[1] == 2 && fb0[2] == 3);
 }
 
-/* BUG (skipped): a message without a record is refused with ERROR.index 0, which names a
- * record that does not exist; proto.h: QS_PROTO_INDEX_NONE is "ERROR.index when no record is
- * to blame" (docs/protocol.md: "0xFFFF: none"), as for VERSION and CRC. */
+/* A message without a record is refused with ERROR.index QS_PROTO_INDEX_NONE (no record is
+ * to blame; docs/protocol.md: "0xFFFF: none"), as for VERSION and CRC. */
 static void test_empty_message_index(void **state)
 {
     (void)state;
-    skip();
     rig();
     uint8_t m[5] = {1};
     assert_int_equal(qs_proto_node_handle(&pn, m, seal(m, 1)), QS_EPROTO);
@@ -543,6 +541,24 @@ static void test_reply_buffer(void **state)
     qs_proto_node_transport_error(&pn, QS_ISOTP_R_TIMEOUT_CR);
     expect_error(0, QS_PROTO_INDEX_NONE, 0, QS_EPROTO, 0x40 + QS_ISOTP_R_TIMEOUT_CR);
     assert_int_equal(pn.stats.transport_errors, 1);
+    /* transport errors (and STATS replies) never take the room of a message's last record:
+     * with the buffer full of them, an applied message still gets its ACK, a refused one its
+     * ERROR */
+    for (int pass = 0; pass < 2; pass++) {
+        const uint32_t dropped0 = pn.stats.replies_dropped;
+        begin(pn.next_seq); /* a STATS reply and an ACK first: 45 bytes, so ERRORs leave < 10 */
+        assert_int_equal(qs_proto_put_stats(&w, 0), QS_OK);
+        assert_int_equal(handle(), QS_OK);
+        for (int i = 0; i < 40; i++) qs_proto_node_transport_error(&pn, QS_ISOTP_R_TIMEOUT_CR);
+        assert_true(pn.stats.replies_dropped > dropped0); /* the buffer did fill up */
+        begin(pn.next_seq), put(clr);
+        if (pass) w.seq = (uint8_t)(pn.next_seq + 5), put(clr); /* a gap: refused */
+        assert_int_equal(handle(), pass ? QS_EPROTO : QS_OK);
+        const size_t got = take(r, 64);
+        assert_true(got >= 2);
+        assert_int_equal(r[got - 1].type, pass ? QS_PROTO_ERROR : QS_PROTO_ACK);
+        if (pass) assert_int_equal(r[got - 1].u.error.reason, QS_PROTO_R_SEQ_GAP);
+    }
 }
 
 int main(void)
