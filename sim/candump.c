@@ -229,6 +229,8 @@ static void print_req(FILE *out, const qs_proto_req *q)
                 q16(q->u.draw.near_q16), q16(q->u.draw.far_q16));
         break;
     case QS_PROTO_STATS: case QS_PROTO_RESET: fprintf(out, " flags %u", q->u.flags); break;
+    case QS_PROTO_FRAME: fprintf(out, " id %u", q->u.frame.id); break;
+    case QS_PROTO_PRESENT: fprintf(out, " frame %u messages %u", q->u.frame.id, q->u.frame.n_msgs); break;
     default: break;
     }
 }

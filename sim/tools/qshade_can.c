@@ -337,7 +337,7 @@ typedef struct {
     size_t len;
     uint8_t first_seq;
     unsigned n_records;
-    long *rec_src;        /* per record: script command index, -1 RESET, -2 PRESENT, -3 STATS, -4 mesh */
+    long *rec_src;        /* per record: script command index, -1 RESET, -2 PRESENT, -3 STATS, -4 mesh, -5 FRAME */
 } message;
 
 typedef struct {
@@ -392,7 +392,7 @@ static int pk_begin(packer *p)
     return 0;
 }
 
-typedef enum { REC_CMD, REC_RESET, REC_PRESENT, REC_STATS, REC_BEGIN, REC_DATA, REC_COMMIT } rec_kind;
+typedef enum { REC_CMD, REC_RESET, REC_PRESENT, REC_STATS, REC_BEGIN, REC_DATA, REC_COMMIT, REC_FRAME } rec_kind;
 typedef struct {
     rec_kind k;
     const qs_cmd *cmd;
@@ -407,7 +407,8 @@ static qs_err put_one(qs_proto_writer *w, const rec_arg *r)
     switch (r->k) {
     case REC_CMD: return qs_proto_put_cmd(w, r->cmd);
     case REC_RESET: return qs_proto_put_reset(w, r->u8);
-    case REC_PRESENT: return qs_proto_put_present(w);
+    case REC_PRESENT: return qs_proto_put_present(w, (uint16_t)r->b, (uint16_t)r->a);
+    case REC_FRAME: return qs_proto_put_frame(w, (uint16_t)r->b);
     case REC_STATS: return qs_proto_put_stats(w, r->u8);
     case REC_BEGIN: return qs_proto_put_mesh_begin(w, r->u8, r->a, r->b);
     case REC_DATA: return qs_proto_put_mesh_data(w, r->u8, r->a, r->data, r->n);
@@ -419,11 +420,14 @@ static qs_err put_one(qs_proto_writer *w, const rec_arg *r)
 static int pk_put(packer *p, const rec_arg *r, long src, char *err, size_t errlen)
 {
     if (!p->cur && pk_begin(p) != 0) { snprintf(err, errlen, "out of memory"); return -1; }
-    qs_err e = put_one(&p->w, r);
+    rec_arg q = *r;
+    if (q.k == REC_PRESENT) q.a = (uint32_t)p->l->n; /* the frame's messages: it opens in the first */
+    qs_err e = put_one(&p->w, &q);
     if (e == QS_ENOSPC && p->w.n_records) {
         pk_finish(p);
         if (pk_begin(p) != 0) { snprintf(err, errlen, "out of memory"); return -1; }
-        e = put_one(&p->w, r);
+        if (q.k == REC_PRESENT) q.a = (uint32_t)p->l->n;
+        e = put_one(&p->w, &q);
     }
     if (e != QS_OK) {
         snprintf(err, errlen, "%s", e == QS_ENOSPC ? "record larger than --msg-bytes" : qs_err_name(e));
@@ -452,13 +456,15 @@ typedef const char *(*src_name_fn)(void *user, long src, char *buf, size_t cap);
 
 /* Send every message in order; each must be acknowledged. A lost ack shows as SEQ_DUP with
  * next_seq = the end of this message on the resend: taken as acknowledged. */
-static int run_messages(client *c, const msg_list *l, src_name_fn name, void *user, run_result *res)
+static int run_messages(client *c, const msg_list *l, src_name_fn name, void *user, run_result *res, bool frame)
 {
     const opts *o = c->o;
+    int frame_tries = 0;
     res->lat = calloc(l->n + 1, sizeof *res->lat);
     if (!res->lat) { fprintf(stderr, "qshade-can: out of memory\n"); return 1; }
     for (size_t i = 0; i < l->n && !stop; i++) {
         const message *m = &l->m[i];
+        bool again = false; /* the frame was refused: all of it again, from its first message */
         uint8_t end_seq = (uint8_t)(m->first_seq + m->n_records);
         int tries = 0;
         for (;;) {
@@ -507,6 +513,16 @@ static int run_messages(client *c, const msg_list *l, src_name_fn name, void *us
                     } else if (r.u.error.reason >= QS_PROTO_R_TRANSPORT || r.u.error.index == QS_PROTO_INDEX_NONE) {
                         transport = true;
                         if (o->verbose) fprintf(stderr, "qshade-can: node reports %s\n", qs_proto_reason_name(r.u.error.reason));
+                    } else if (frame && (r.u.error.reason == QS_PROTO_R_NO_FRAME || r.u.error.reason == QS_PROTO_R_FRAME_ID ||
+                                         r.u.error.reason == QS_PROTO_R_FRAME_COUNT || r.u.error.reason == QS_PROTO_R_SEQ_GAP)) {
+                        if (frame_tries >= o->retries) {
+                            fprintf(stderr, "qshade-can: message %zu: the node refused the frame (%s), %d times\n", i + 1,
+                                    qs_proto_reason_name(r.u.error.reason), frame_tries + 1);
+                            return 1;
+                        }
+                        fprintf(stderr, "qshade-can: message %zu: the node refused the frame (%s): sending it again\n", i + 1,
+                                qs_proto_reason_name(r.u.error.reason));
+                        again = true;
                     } else if (r.u.error.reason == QS_PROTO_R_PRESENT_IO) {
                         fprintf(stderr, "qshade-can: the node's panel failed at PRESENT (%s); the message was applied\n",
                                 qs_err_name((qs_err)r.u.error.err));
@@ -521,6 +537,7 @@ static int run_messages(client *c, const msg_list *l, src_name_fn name, void *us
                     }
                 }
             }
+            if (again) break;
             if (acked) {
                 res->lat[res->n_lat++] = lat;
                 if (fatal) return 1;
@@ -530,6 +547,11 @@ static int run_messages(client *c, const msg_list *l, src_name_fn name, void *us
                 fprintf(stderr, "qshade-can: message %zu: no ACK in the reply%s\n", i + 1, transport ? " (transport error at the node)" : "");
                 return 1;
             }
+        }
+        if (again) {
+            frame_tries++;
+            res->n_lat = 0;
+            i = (size_t)-1; /* ++: the first message, whose RESET resynchronises the sequence */
         }
     }
     return stop ? 1 : 0;
@@ -579,7 +601,7 @@ static const char *script_src(void *user, long src, char *buf, size_t cap)
 {
     const qsim_script *s = user;
     if (src >= 0 && (size_t)src < s->n) snprintf(buf, cap, "%s:%zu", s->filename, s->lines[src]);
-    else snprintf(buf, cap, "%s: (%s record)", s->filename, src == -1 ? "RESET" : src == -2 ? "PRESENT" : src == -3 ? "STATS" : "added");
+    else snprintf(buf, cap, "%s: (%s record)", s->filename, src == -1 ? "RESET" : src == -2 ? "PRESENT" : src == -3 ? "STATS" : src == -5 ? "FRAME" : "added");
     return buf;
 }
 
@@ -603,6 +625,11 @@ static int cmd_send(const opts *o)
     memset(&r, 0, sizeof r);
     r.k = REC_RESET, r.u8 = (uint8_t)(o->keep ? 0u : QS_PROTO_RESET_EXEC);
     if (pk_put(&p, &r, -1, err, sizeof err) != 0) goto bad;
+    /* the frame: opened in the first message, after the RESET that also resynchronises the
+     * sequence, so a refused frame can be sent again from its first message */
+    const uint16_t frame_id = (uint16_t)(qs_crc32((const uint8_t *)o->file, strlen(o->file)) ^ (uint32_t)s.n); /* deterministic */
+    r.k = REC_FRAME, r.b = frame_id;
+    if (pk_put(&p, &r, -5, err, sizeof err) != 0) goto bad;
     for (size_t i = 0; i < s.n; i++) {
         r.k = REC_CMD, r.cmd = &s.cmds[i];
         if (s.cmds[i].type == QS_CMD_TRI || s.cmds[i].type == QS_CMD_PTRI) tris++;
@@ -612,7 +639,7 @@ static int cmd_send(const opts *o)
         }
     }
     if (!o->no_present) {
-        r.k = REC_PRESENT;
+        r.k = REC_PRESENT, r.b = frame_id;
         if (pk_put(&p, &r, -2, err, sizeof err) != 0) goto bad;
     }
     if (o->stats) {
@@ -629,7 +656,7 @@ static int cmd_send(const opts *o)
     uint64_t t0 = cl_now(&c);
     run_result res;
     memset(&res, 0, sizeof res);
-    rc = run_messages(&c, &l, script_src, &s, &res);
+    rc = run_messages(&c, &l, script_src, &s, &res, true);
     if (rc == 0) {
         print_summary(&c, &l, &res, t0, tris);
         rc = sim_out(&c);
@@ -706,7 +733,7 @@ static int cmd_upload(const opts *o)
     uint64_t t0 = cl_now(&c);
     run_result res;
     memset(&res, 0, sizeof res);
-    rc = run_messages(&c, &l, blob_src, (void *)o->file, &res);
+    rc = run_messages(&c, &l, blob_src, (void *)o->file, &res, false);
     if (rc == 0) {
         print_summary(&c, &l, &res, t0, 0);
         printf("qshade-can: %s: %zu bytes (%u vertices, %u triangles) in slot %ld, committed\n", o->file, n,

@@ -61,7 +61,8 @@ expect_err "syntax.qss:2: " "parse error names line 2"
 expect_rc 0 "dump --log" -- "$can" dump --log "$tmp/basic.classic.log"
 expect_out "^\([0-9]+\.[0-9]{6}\) vcan0 605#10" "dump prints the frames (candump -L)"
 expect_out "^request [0-9]+ bytes" "dump reassembles requests"
-expect_out "^  VIEWPORT seq 0x01 len 4 320x240" "dump decodes VIEWPORT"
+expect_out "^  FRAME seq 0x01 len 2 id [0-9]+" "dump decodes FRAME"
+expect_out "^  VIEWPORT seq 0x02 len 4 320x240" "dump decodes VIEWPORT"
 expect_out "^  TRI seq 0x.. len 27 \(20,20 255,0,0\)" "dump decodes TRI"
 expect_out "^reply [0-9]+ bytes" "dump reassembles replies"
 expect_out "^  ACK seq 0x.. len 3 first_seq 0x00" "dump decodes ACK"
@@ -82,12 +83,12 @@ expect_rc 1 "replay missing" -- "$sim" --candump "$tmp/none.log"
 
 # 4b. raw frames as cansend would send them to an FD node (docs/protocol.md's example as one
 #     FD single frame, then the same again, then malformed frames): each reply as specified
-doc=0030010110044001f0000311030000000912
-doc=${doc}1ba00000a00000ffff09c01200800200ff3b09600900600e00ff77096b1a6221CCCCCCCCCCCCCCCCCCCCCCCCCCCC
+doc=003C0223100201000111044001f0000312030000000913
+doc=${doc}1ba00000a00000ffff09c01200800200ff3b09600900600e00ff77092014040100010055729f15CCCC
 printf '(1.0) vcan0 606##1%s\n(1.1) vcan0 606##1%s\n(1.2) vcan0 606#2100\n(1.3) vcan0 606#4000\n(1.4) vcan0 606#0101\n(1.5) vcan0 606#00\n(1.6) vcan0 606#\n' \
   "$doc" "$doc" >"$tmp/raw.log"
 expect_rc 0 "replay raw frames" -- "$sim" --candump "$tmp/raw.log" --verbose -o "$tmp/raw.png"
-for w in "ACK seq 0x00 len 3 first_seq 0x10 records 3" "reason SEQ_DUP next_seq 0x13" "reason isotp:CF_UNEXP" \
+for w in "ACK seq 0x00 len 3 first_seq 0x10 records 5" "reason SEQ_DUP next_seq 0x15" "reason isotp:CF_UNEXP" \
          "reason isotp:PCI" "reason VERSION" "reason isotp:SF_DL" "reason isotp:DLC" \
          "1 messages applied, 2 refused, 4 transport errors"; do
   expect_out "$w" "raw frames: $w"

@@ -80,6 +80,9 @@ static void setup(uint8_t band_y0)
     for (int i = 0; i < 2; i++) mem[i].buf = (uint8_t *)slot_buf[i], mem[i].cap = SLOT_BYTES;
     qs_proto_node_cfg cfg = {&ex, mem, 2, present, 0, 0};
     check(qs_proto_node_init(&node, &cfg) == QS_OK);
+    /* a frame open, as after FRAME 0, so that the seeds' drawing records reach the executor; the
+     * inputs themselves open, close and abandon frames (FRAME, PRESENT records) */
+    node.frame.open = true;
 }
 
 static void check_replies(void)

@@ -1,5 +1,5 @@
-/* qshade/proto.h - the CAN draw-command protocol, version 1 (docs/protocol.md): messages,
- * records, the node that applies them (all or nothing) and the glue to ISO-TP.
+/* qshade/proto.h - the CAN draw-command protocol, version 2 (docs/protocol.md): messages,
+ * records, frames, the node that applies them (all or nothing) and the glue to ISO-TP.
  *
  * A message (one ISO-TP payload) is a version byte, records, and a CRC-32 (LE, as qs_crc32)
  * of every byte before it; a record is
@@ -9,7 +9,9 @@
  * executor's commands (exec.h) plus mesh upload/draw, present, stats and reset; the node
  * answers each message with reply records (ACK, or ERROR naming the record and the reason;
  * STATS). The node checks EVERY record of a message against a copy of its state before it
- * applies any, so a message with a bad record changes nothing and draws nothing.
+ * applies any, so a message with a bad record changes nothing and draws nothing. Drawing
+ * happens inside frames: FRAME opens one, PRESENT shows it only if it is the open frame and
+ * every one of its messages was applied; the panel keeps the last whole frame otherwise.
  *
  * Layers, each usable alone:
  *   writer / reader / decode   pure byte codecs (clients, the Linux tools, a bus dump)
@@ -29,7 +31,7 @@
 #include "qshade/hal.h"
 #include "qshade/isotp.h"
 
-#define QS_PROTO_VERSION 1u
+#define QS_PROTO_VERSION 2u
 #define QS_PROTO_REC_HDR 3u            /* type, seq, len */
 #define QS_PROTO_CRC_BYTES 4u          /* message trailer */
 #define QS_PROTO_MSG_MIN 5u            /* version + CRC: a message has at least one record more */
@@ -60,9 +62,12 @@ typedef enum {
     QS_PROTO_MESH_COMMIT = 0x12, /* u8 slot */
     QS_PROTO_MESH_DRAW = 0x13,   /* u8 slot, u8 cull, u8 flags, i32 r[9] (Q1.30, row-major),
                                     i32 t[3] (Q16.16), u32 fovy (binary angle), i32 near, far */
-    QS_PROTO_PRESENT = 0x20,     /* empty: the node's present callback (panel flush) */
+    QS_PROTO_PRESENT = 0x20,     /* u16 frame_id, u16 n_msgs: the open frame, if it is frame_id
+                                    and n_msgs messages (FRAME's to this one) were applied, to
+                                    the node's present callback (panel flush); closes it */
     QS_PROTO_STATS = 0x21,       /* u8 flags: bit 0 = zero the counters after the reply */
     QS_PROTO_RESET = 0x22,       /* u8 what: QS_PROTO_RESET_* bits */
+    QS_PROTO_FRAME = 0x23,       /* u16 frame_id: a frame begins (an open one is abandoned) */
     /* replies (node -> client) */
     QS_PROTO_ACK = 0x80,         /* u8 first_seq, u16 n_records: the message was applied */
     QS_PROTO_ERROR = 0x81,       /* u8 seq, u16 index, u8 type, u8 err, u8 reason, u8 next_seq */
@@ -99,6 +104,10 @@ typedef enum {
     QS_PROTO_R_NO_PRESENT = 20, /* PRESENT but the node has no present callback */
     QS_PROTO_R_PRESENT_IO = 21, /* the present callback failed (the message was applied) */
     QS_PROTO_R_INTERNAL = 22,   /* a validated record failed to apply (a bug: never expected) */
+    QS_PROTO_R_NO_FRAME = 23,   /* a drawing record or PRESENT while no frame is open (its
+                                   FRAME was lost, or the node restarted: the frame is refused) */
+    QS_PROTO_R_FRAME_ID = 24,   /* PRESENT names another frame than the open one */
+    QS_PROTO_R_FRAME_COUNT = 25, /* PRESENT: n_msgs differs from the messages applied in the frame */
     QS_PROTO_R_COUNT,
     QS_PROTO_R_TRANSPORT = 0x40 /* + qs_isotp_reason */
 } qs_proto_reason;
@@ -133,6 +142,7 @@ typedef struct {
         uint8_t slot;      /* MESH_COMMIT */
         qs_proto_draw draw;
         uint8_t flags;     /* STATS, RESET */
+        struct { uint16_t id, n_msgs; } frame; /* FRAME (id), PRESENT (id, n_msgs) */
     } u;
 } qs_proto_req;
 
@@ -205,7 +215,9 @@ qs_err qs_proto_put_mesh_data(qs_proto_writer *w, uint8_t slot, uint32_t offset,
                               const uint8_t *data, size_t n);
 qs_err qs_proto_put_mesh_commit(qs_proto_writer *w, uint8_t slot);
 qs_err qs_proto_put_mesh_draw(qs_proto_writer *w, const qs_proto_draw *d);
-qs_err qs_proto_put_present(qs_proto_writer *w);
+/* PRESENT of frame frame_id that holds n_msgs messages, from FRAME's to this one (1..65535). */
+qs_err qs_proto_put_present(qs_proto_writer *w, uint16_t frame_id, uint16_t n_msgs);
+qs_err qs_proto_put_frame(qs_proto_writer *w, uint16_t frame_id);
 qs_err qs_proto_put_stats(qs_proto_writer *w, uint8_t flags);
 qs_err qs_proto_put_reset(qs_proto_writer *w, uint8_t what);
 /* Wire size of qs_proto_put_cmd's record (header included); 0 for a type it cannot encode. */
@@ -242,9 +254,17 @@ typedef struct {
     qs_mesh mesh;   /* ready: points into buf */
 } qs_proto_slot;
 
+/* The frame being received: opened by FRAME (which abandons an open one), closed by PRESENT. */
+typedef struct {
+    bool open;
+    uint16_t id;
+    uint16_t msgs; /* messages applied in it before the current one (saturates) */
+} qs_proto_frame;
+
 typedef struct {
     qs_proto_node_cfg cfg;
     qs_exec staged;                                /* the dry-run copy of *cfg.ex */
+    qs_proto_frame frame, staged_frame;
     qs_proto_slot slot[QS_CFG_PROTO_MAX_SLOTS];
     qs_proto_slot staged_slot[QS_CFG_PROTO_MAX_SLOTS];
     uint8_t next_seq, reply_seq;
@@ -256,11 +276,13 @@ typedef struct {
 
 /* Start a node: every slot empty, counters 0, sequence unsynchronised (the first message sets
  * it). QS_EINVAL for NULL ex, n_slots > QS_CFG_PROTO_MAX_SLOTS, a slot NULL or not 2-byte
- * aligned. O(slots). Memory: sizeof(qs_proto_node), 1172 bytes on Cortex-M0+. */
+ * aligned. O(slots). Memory: sizeof(qs_proto_node), 1184 bytes on Cortex-M0+. */
 qs_err qs_proto_node_init(qs_proto_node *n, const qs_proto_node_cfg *cfg);
 
 /* Check every record of one request message against a copy of the state, then apply them
- * all, or refuse it whole (nothing drawn, nothing changed). Replies go to the reply buffer:
+ * all, or refuse it whole (nothing drawn, nothing changed). Drawing records (VIEWPORT ..
+ * PTRI, MESH_DRAW) and PRESENT need an open frame (NO_FRAME); PRESENT needs the frame's id
+ * (FRAME_ID) and its message count (FRAME_COUNT). Replies go to the reply buffer:
  * ACK (first seq, count), preceded by a STATS reply per STATS record and an ERROR per failed
  * present, or one ERROR naming the first bad record. Sequence: the records must carry
  * next_seq, next_seq + 1, ..; the first message after init, or one starting with RESET,

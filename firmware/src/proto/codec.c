@@ -78,9 +78,10 @@ static int req_len(uint8_t type)
     case QS_PROTO_MESH_DATA: return -1;
     case QS_PROTO_MESH_COMMIT: return 1;
     case QS_PROTO_MESH_DRAW: return QS_WIRE_DRAW_BYTES;
-    case QS_PROTO_PRESENT: return 0;
+    case QS_PROTO_PRESENT: return 4;
     case QS_PROTO_STATS: return 1;
     case QS_PROTO_RESET: return 1;
+    case QS_PROTO_FRAME: return 2;
     default: return -2;
     }
 }
@@ -213,7 +214,14 @@ qs_err qs_proto_decode_req(const qs_proto_rec *rec, qs_proto_req *out, uint8_t *
         return QS_OK;
     case QS_PROTO_MESH_COMMIT: out->u.slot = p[0]; return QS_OK;
     case QS_PROTO_MESH_DRAW: return decode_draw(p, &out->u.draw, reason);
-    case QS_PROTO_PRESENT: return QS_OK;
+    case QS_PROTO_PRESENT:
+        out->u.frame.id = qs_wire_u16(p);
+        out->u.frame.n_msgs = qs_wire_u16(p + 2);
+        return out->u.frame.n_msgs ? QS_OK : fail(reason, QS_PROTO_R_RANGE, QS_ERANGE); /* it counts itself */
+    case QS_PROTO_FRAME:
+        out->u.frame.id = qs_wire_u16(p);
+        out->u.frame.n_msgs = 0u;
+        return QS_OK;
     case QS_PROTO_STATS:
         out->u.flags = p[0];
         return (p[0] & ~QS_PROTO_STATS_CLEAR) ? fail(reason, QS_PROTO_R_RANGE, QS_ERANGE) : QS_OK;
@@ -440,9 +448,22 @@ qs_err qs_proto_put_mesh_draw(qs_proto_writer *w, const qs_proto_draw *d)
     return QS_OK;
 }
 
-qs_err qs_proto_put_present(qs_proto_writer *w)
+qs_err qs_proto_put_present(qs_proto_writer *w, uint16_t frame_id, uint16_t n_msgs)
 {
-    return rec_begin(w, QS_PROTO_PRESENT, 0u) ? QS_OK : room_err(w, 0u);
+    if (n_msgs == 0u) return QS_ERANGE;
+    uint8_t *p = rec_begin(w, QS_PROTO_PRESENT, 4u);
+    if (!p) return room_err(w, 4u);
+    qs_wire_put_u16(p, frame_id);
+    qs_wire_put_u16(p + 2, n_msgs);
+    return QS_OK;
+}
+
+qs_err qs_proto_put_frame(qs_proto_writer *w, uint16_t frame_id)
+{
+    uint8_t *p = rec_begin(w, QS_PROTO_FRAME, 2u);
+    if (!p) return room_err(w, 2u);
+    qs_wire_put_u16(p, frame_id);
+    return QS_OK;
 }
 
 static qs_err put_u8_rec(qs_proto_writer *w, uint8_t type, uint8_t v)
@@ -478,6 +499,7 @@ const char *qs_proto_type_name(uint8_t type)
     case QS_PROTO_PRESENT: return "PRESENT";
     case QS_PROTO_STATS: return "STATS";
     case QS_PROTO_RESET: return "RESET";
+    case QS_PROTO_FRAME: return "FRAME";
     case QS_PROTO_ACK: return "ACK";
     case QS_PROTO_ERROR: return "ERROR";
     case QS_PROTO_STATS_REPLY: return "STATS_REPLY";
@@ -490,7 +512,8 @@ const char *qs_proto_reason_name(uint8_t reason)
     static const char *const names[QS_PROTO_R_COUNT] = {
         "NONE", "VERSION", "CRC", "EMPTY", "TRUNCATED", "SEQ_GAP", "SEQ_DUP", "TYPE", "LENGTH", "NAN",
         "RANGE", "EXEC", "SLOT", "SLOT_STATE", "MESH_SIZE", "MESH_GAP", "MESH_INCOMPLETE",
-        "MESH_CRC", "MESH_BLOB", "COMMIT_ORDER", "NO_PRESENT", "PRESENT_IO", "INTERNAL"};
+        "MESH_CRC", "MESH_BLOB", "COMMIT_ORDER", "NO_PRESENT", "PRESENT_IO", "INTERNAL",
+        "NO_FRAME", "FRAME_ID", "FRAME_COUNT"};
     static const char *const transport[QS_ISOTP_R_COUNT] = {
         "isotp:NONE", "isotp:DLC", "isotp:PCI", "isotp:SF_DL", "isotp:FF_DL", "isotp:OVERFLOW",
         "isotp:CF_UNEXP", "isotp:CF_DL", "isotp:FC_UNEXP", "isotp:FC_DL", "isotp:WRONG_SN",

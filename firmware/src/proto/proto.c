@@ -131,6 +131,9 @@ qs_err qs_proto_node_init(qs_proto_node *n, const qs_proto_node_cfg *cfg)
     n->next_seq = n->reply_seq = 0u;
     n->synced = false;
     n->reply_len = 0u;
+    n->frame.open = n->staged_frame.open = false;
+    n->frame.id = n->staged_frame.id = 0u;
+    n->frame.msgs = n->staged_frame.msgs = 0u;
     qs_proto_stats *s = &n->stats;
     s->frames = s->tris = s->msgs_ok = s->msgs_bad = s->transport_errors = 0u;
     s->replies_dropped = s->render_us_last = s->render_us_max = s->render_us_total = 0u;
@@ -142,6 +145,7 @@ qs_err qs_proto_node_init(qs_proto_node *n, const qs_proto_node_cfg *cfg)
 typedef struct {
     qs_exec *ex;
     qs_proto_slot *slot;
+    qs_proto_frame *fr;
     bool apply;
 } pass;
 
@@ -225,13 +229,25 @@ static qs_err step(qs_proto_node *n, const pass *ps, const qs_proto_rec *rec, ui
     qs_proto_req q;
     qs_err e = qs_proto_decode_req(rec, &q, reason);
     if (e != QS_OK) return e;
+    /* drawing only inside a frame: a message of a frame whose FRAME this node never saw
+     * (lost, or sent before a restart) is refused, so nothing partial is ever presented */
+    const bool draws = q.type == QS_PROTO_PRESENT || q.type == QS_PROTO_MESH_DRAW ||
+                       (q.type >= QS_PROTO_VIEWPORT && q.type <= QS_PROTO_PTRI);
+    if (draws && !ps->fr->open) return set_reason(reason, QS_PROTO_R_NO_FRAME, QS_EPROTO);
     switch (q.type) {
+    case QS_PROTO_FRAME:
+        ps->fr->open = true, ps->fr->id = q.u.frame.id, ps->fr->msgs = 0u;
+        return QS_OK;
     case QS_PROTO_MESH_BEGIN:
     case QS_PROTO_MESH_DATA:
     case QS_PROTO_MESH_COMMIT:
     case QS_PROTO_MESH_DRAW: return mesh_step(n, ps, &q, reason);
     case QS_PROTO_PRESENT:
         if (!n->cfg.present) return set_reason(reason, QS_PROTO_R_NO_PRESENT, QS_ENOTSUP);
+        if (q.u.frame.id != ps->fr->id) return set_reason(reason, QS_PROTO_R_FRAME_ID, QS_EPROTO);
+        if ((uint32_t)ps->fr->msgs + 1u != q.u.frame.n_msgs) /* this message counts too */
+            return set_reason(reason, QS_PROTO_R_FRAME_COUNT, QS_EPROTO);
+        ps->fr->open = false;
         if (ps->apply) {
             /* an I/O failure cannot be checked beforehand: reported, the message goes on */
             qs_err pe = n->cfg.present(n->cfg.present_user, &ps->ex->fb);
@@ -328,11 +344,14 @@ qs_err qs_proto_node_handle(qs_proto_node *n, const uint8_t *msg, size_t len)
     pass check, apply;
     check.ex = &n->staged;
     check.slot = n->staged_slot;
+    check.fr = &n->staged_frame;
     check.apply = false;
     apply.ex = n->cfg.ex;
     apply.slot = n->slot;
+    apply.fr = &n->frame;
     apply.apply = true;
     exec_copy(&n->staged, n->cfg.ex);
+    n->staged_frame.open = n->frame.open, n->staged_frame.id = n->frame.id, n->staged_frame.msgs = n->frame.msgs;
     for (unsigned k = 0; k < n->cfg.n_slots; k++) slot_copy(&n->staged_slot[k], &n->slot[k]);
 
     uint32_t count = 0, bad = 0;
@@ -349,6 +368,7 @@ qs_err qs_proto_node_handle(qs_proto_node *n, const uint8_t *msg, size_t len)
     n->next_seq = (uint8_t)(base + count);
     n->synced = true;
     n->stats.msgs_ok++;
+    if (n->frame.open && n->frame.msgs < UINT16_MAX) n->frame.msgs++; /* this message is the frame's */
     uint8_t *p = reply_rec(n, QS_PROTO_ACK, ACK_BYTES, true);
     if (p) {
         p[0] = base;

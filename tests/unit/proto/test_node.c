@@ -51,6 +51,7 @@ static void rig(void)
     reply_seq = 0;
     qs_proto_node_cfg c = {&ex, mem, 2, NULL, NULL, NULL};
     assert_int_equal(qs_proto_node_init(&pn, &c), QS_OK);
+    pn.frame.open = true; /* as after a FRAME record: drawing allowed (test_frames: the rules) */
 }
 
 /* ---- message building and replies ------------------------------------------------------------ */
@@ -81,7 +82,7 @@ static int take(qs_proto_reply *out, int max)
     uint8_t b[RMAX];
     size_t n = qs_proto_node_take_reply(&pn, b, sizeof b);
     if (n == 0) return 0;
-    assert_true(n >= 9 && b[0] == 1);
+    assert_true(n >= 9 && b[0] == QS_PROTO_VERSION);
     uint32_t c = crc32_ref(b, n - 4);
     assert_memory_equal(b + n - 4, ((uint8_t[4]){(uint8_t)c, (uint8_t)(c >> 8), (uint8_t)(c >> 16), (uint8_t)(c >> 24)}), 4);
     qs_proto_reader rd;
@@ -128,12 +129,21 @@ static const qs_hal_can can = {&bus, cap_send, NULL};
 static qs_node node;
 static uint8_t rxbuf[4095];
 
+static int presents;
+static qs_err count_present(void *user, const qs_fb *f)
+{
+    (void)user, (void)f;
+    presents++;
+    return QS_OK;
+}
 static void node_start(bool fd)
 {
     exec_start();
     qs_node_cfg c;
     memset(&c, 0, sizeof c);
     c.proto.ex = &ex, c.proto.slots = mem, c.proto.n_slots = 2;
+    c.proto.present = count_present;
+    presents = 0;
     qs_isotp_cfg_default(&c.isotp, 0, 0);
     c.isotp.fd = fd, c.isotp.tx_dl = fd ? 64 : 8;
     c.can = &can, c.node_id = 5, c.rx_buf = rxbuf, c.rx_bytes = sizeof rxbuf;
@@ -190,38 +200,44 @@ static size_t reply_frames(int i, uint8_t *out)
 
 /* docs/protocol.md section 3, frame for frame: the request, the node's FC, ACK, then a repeat
  * refused with the documented ERROR bytes */
-static const uint8_t doc_msg[48] = {
-    0x01, 0x01, 0x10, 0x04, 0x40, 0x01, 0xf0, 0x00, 0x03, 0x11, 0x03, 0x00, 0x00, 0x00, 0x09, 0x12,
-    0x1b, 0xa0, 0x00, 0x00, 0xa0, 0x00, 0x00, 0xff, 0xff, 0x09, 0xc0, 0x12, 0x00, 0x80, 0x02, 0x00,
-    0xff, 0x3b, 0x09, 0x60, 0x09, 0x00, 0x60, 0x0e, 0x00, 0xff, 0x77, 0x09, 0x6b, 0x1a, 0x62, 0x21};
+static const uint8_t doc_msg[60] = {
+    0x02, 0x23, 0x10, 0x02, 0x01, 0x00, 0x01, 0x11, 0x04, 0x40, 0x01, 0xf0, 0x00, 0x03, 0x12, 0x03,
+    0x00, 0x00, 0x00, 0x09, 0x13, 0x1b, 0xa0, 0x00, 0x00, 0xa0, 0x00, 0x00, 0xff, 0xff, 0x09, 0xc0,
+    0x12, 0x00, 0x80, 0x02, 0x00, 0xff, 0x3b, 0x09, 0x60, 0x09, 0x00, 0x60, 0x0e, 0x00, 0xff, 0x77,
+    0x09, 0x20, 0x14, 0x04, 0x01, 0x00, 0x01, 0x00, 0x55, 0x72, 0x9f, 0x15};
 
 static void test_doc_frames_classic(void **state)
 {
     (void)state;
     node_start(false);
-    static const uint8_t frames[7][8] = {
-        {0x10, 0x30, 0x01, 0x01, 0x10, 0x04, 0x40, 0x01}, {0x21, 0xF0, 0x00, 0x03, 0x11, 0x03, 0x00, 0x00},
-        {0x22, 0x00, 0x09, 0x12, 0x1B, 0xA0, 0x00, 0x00}, {0x23, 0xA0, 0x00, 0x00, 0xFF, 0xFF, 0x09, 0xC0},
-        {0x24, 0x12, 0x00, 0x80, 0x02, 0x00, 0xFF, 0x3B}, {0x25, 0x09, 0x60, 0x09, 0x00, 0x60, 0x0E, 0x00},
-        {0x26, 0xFF, 0x77, 0x09, 0x6B, 0x1A, 0x62, 0x21}};
+    static const uint8_t frames[9][8] = {
+        {0x10, 0x3C, 0x02, 0x23, 0x10, 0x02, 0x01, 0x00}, {0x21, 0x01, 0x11, 0x04, 0x40, 0x01, 0xF0, 0x00},
+        {0x22, 0x03, 0x12, 0x03, 0x00, 0x00, 0x00, 0x09}, {0x23, 0x13, 0x1B, 0xA0, 0x00, 0x00, 0xA0, 0x00},
+        {0x24, 0x00, 0xFF, 0xFF, 0x09, 0xC0, 0x12, 0x00}, {0x25, 0x80, 0x02, 0x00, 0xFF, 0x3B, 0x09, 0x60},
+        {0x26, 0x09, 0x00, 0x60, 0x0E, 0x00, 0xFF, 0x77}, {0x27, 0x09, 0x20, 0x14, 0x04, 0x01, 0x00, 0x01},
+        {0x28, 0x00, 0x55, 0x72, 0x9F, 0x15}};
+    const uint8_t lens[9] = {8, 8, 8, 8, 8, 8, 8, 8, 6};
     feed(0x605, frames[0], 8, 0);
     assert_int_equal(bus.n, 1);
     assert_frame(0, 0x685, (const uint8_t[]){0x30, 0x00, 0x00}, 3);
-    for (int i = 1; i < 6; i++) feed(0x605, frames[i], 8, 0);
+    for (int i = 1; i < 8; i++) feed(0x605, frames[i], lens[i], 0);
     assert_int_equal(ex.tris_drawn, 0); /* not before the last frame */
-    feed(0x605, frames[6], 8, 0);
+    feed(0x605, frames[8], lens[8], 0);
     assert_int_equal(ex.tris_drawn, 1);
+    assert_int_equal(presents, 1);
     const uint8_t *px = fb + (100 * 320 + 150) * 3; /* inside: R 255, G between, B 9 */
     assert_true(px[0] == 255 && px[1] >= 59 && px[2] == 9 && fb[(5 * 320 + 5) * 3] == 0);
-    uint8_t rep[64], want[16] = {0x01, 0x80, 0x00, 0x03, 0x10, 0x03, 0x00};
+    uint8_t rep[64];
+    static const uint8_t want[11] = {0x02, 0x80, 0x00, 0x03, 0x10, 0x05, 0x00, 0x54, 0x22, 0xa7, 0x67};
     assert_int_equal(qs_node_deadline(&node), 1000 + 1000000); /* N_Bs for our FC */
     assert_int_equal(reply_frames(1, rep), 11);
-    assert_memory_equal(rep, want, seal(want, 7));
+    assert_memory_equal(rep, want, 11);
     assert_int_equal(qs_node_deadline(&node), UINT64_MAX);
     /* the same message again: a repeat */
-    for (int i = 0; i < 7; i++) feed(0x605, frames[i], 8, 0);
+    for (int i = 0; i < 9; i++) feed(0x605, frames[i], lens[i], 0);
     assert_int_equal(ex.tris_drawn, 1);
-    static const uint8_t err[15] = {0x01, 0x81, 0x01, 0x07, 0x10, 0x00, 0x00, 0x01, 0x04, 0x06, 0x13, 0x66, 0xa4, 0xff, 0xb4};
+    assert_int_equal(presents, 1);
+    static const uint8_t err[15] = {0x02, 0x81, 0x01, 0x07, 0x10, 0x00, 0x00, 0x23, 0x04, 0x06, 0x15, 0xe7, 0x00, 0x45, 0xce};
     assert_int_equal(reply_frames(bus.n - 1, rep), 15);
     assert_memory_equal(rep, err, 15);
     assert_int_equal(node.proto.stats.msgs_ok, 1);
@@ -233,10 +249,10 @@ static void test_doc_frames_fd(void **state)
 {
     (void)state;
     node_start(true);
-    uint8_t d[64], want[16] = {0x00, 0x0B, 0x01, 0x80, 0x00, 0x03, 0x10, 0x03, 0x00};
+    uint8_t d[64], want[16] = {0x00, 0x0B, 0x02, 0x80, 0x00, 0x03, 0x10, 0x05, 0x00};
     memset(d, 0xCC, sizeof d);
-    d[0] = 0, d[1] = 48;
-    memcpy(d + 2, doc_msg, 48);
+    d[0] = 0, d[1] = 60;
+    memcpy(d + 2, doc_msg, 60);
     feed(0x605, d, 64, QS_CAN_FLAG_FD);
     assert_true(ex.tris_drawn == 1 && bus.n == 1);
     seal(want + 2, 7);
@@ -279,7 +295,7 @@ static void test_transport_errors(void **state)
     assert_true(rep[9] == 0x40 + QS_ISOTP_R_TIMEOUT_CR && node.proto.stats.transport_errors == 4);
     assert_int_equal(ex.tris_drawn, 0);
     bus.n = 0; /* the link works on: the whole message now */
-    send_frames(doc_msg, 48);
+    send_frames(doc_msg, 60);
     assert_true(ex.tris_drawn == 1 && reply_frames(1, rep) == 11 && rep[1] == QS_PROTO_ACK);
 }
 
@@ -388,7 +404,7 @@ static const bad_rec bads[] = {
     {0, 0, {0}, QS_PROTO_VIEWPORT, 4, {0, 8, 0, 8}, QS_ENOSPC, QS_PROTO_R_EXEC},
     {0, 0, {0}, QS_PROTO_LIGHT, 12, {0, 0, 0, 0, 0, 0, 0, 0, 0xFF, 0xFF, 0xFF, 0xFF}, QS_EDEGEN, QS_PROTO_R_EXEC},
     {0, 0, {0}, QS_PROTO_VIEW, 12, {0}, QS_EDEGEN, QS_PROTO_R_EXEC},
-    {0, 0, {0}, QS_PROTO_PRESENT, 0, {0}, QS_ENOTSUP, QS_PROTO_R_NO_PRESENT},
+    {0, 0, {0}, QS_PROTO_PRESENT, 4, {0, 0, 1, 0}, QS_ENOTSUP, QS_PROTO_R_NO_PRESENT},
     {0, 0, {0}, QS_PROTO_MESH_DATA, 6, {0, 0, 0, 0, 0, 7}, QS_EPROTO, QS_PROTO_R_SLOT_STATE},
     {0, 0, {0}, QS_PROTO_MESH_COMMIT, 1, {2}, QS_ERANGE, QS_PROTO_R_SLOT},
     {0, 0, {0}, QS_PROTO_MESH_BEGIN, 9, {0, 19}, QS_ENOSPC, QS_PROTO_R_MESH_SIZE},
@@ -435,10 +451,10 @@ static void test_refused_messages(void **state)
     expect_error(0, QS_PROTO_INDEX_NONE, 0, QS_EPROTO, QS_PROTO_R_VERSION);
     assert_int_equal(qs_proto_node_handle(&pn, NULL, 0), QS_EPROTO);
     expect_error(0, QS_PROTO_INDEX_NONE, 0, QS_EPROTO, QS_PROTO_R_VERSION);
-    msg[0] = 2, seal(msg, n - 4);
+    msg[0] = QS_PROTO_VERSION + 1, seal(msg, n - 4);
     assert_int_equal(qs_proto_node_handle(&pn, msg, n), QS_EPROTO);
     expect_error(0, QS_PROTO_INDEX_NONE, 0, QS_EPROTO, QS_PROTO_R_VERSION);
-    msg[0] = 1, seal(msg, n - 4), msg[9] ^= 4;
+    msg[0] = QS_PROTO_VERSION, seal(msg, n - 4), msg[9] ^= 4;
     assert_int_equal(qs_proto_node_handle(&pn, msg, n), QS_EPROTO);
     expect_error(0, QS_PROTO_INDEX_NONE, 0, QS_EPROTO, QS_PROTO_R_CRC);
     msg[9] ^= 4;
@@ -459,7 +475,7 @@ static void test_empty_message_index(void **state)
 {
     (void)state;
     rig();
-    uint8_t m[5] = {1};
+    uint8_t m[5] = {QS_PROTO_VERSION};
     assert_int_equal(qs_proto_node_handle(&pn, m, seal(m, 1)), QS_EPROTO);
     expect_error(0, QS_PROTO_INDEX_NONE, 0, QS_EPROTO, QS_PROTO_R_EMPTY);
 }

@@ -91,6 +91,7 @@ static void rig_init(rig *r, bool with_present)
     r->time.now_us = clock_cb;
     qs_proto_node_cfg cfg = {&r->ex, r->mem, 2, with_present ? present_cb : 0, r, &r->time};
     assert_int_equal(qs_proto_node_init(&r->node, &cfg), QS_OK);
+    r->node.frame.open = true; /* as after FRAME 0: drawing allowed (test_frames: the rules) */
 }
 
 /* Take the node's pending reply and decode it into out[] (max n); returns the count. */
@@ -235,7 +236,7 @@ static void test_codec_roundtrip(void **state)
     assert_int_equal(qs_proto_put_cmd(&w, &m), QS_EINVAL);
     len = qs_proto_writer_finish(&w);
     assert_int_equal(qs_proto_writer_finish(&w), 0); /* finished */
-    assert_int_equal(qs_proto_put_present(&w), QS_ENOSPC);
+    assert_int_equal(qs_proto_put_present(&w, 0, 1), QS_ENOSPC);
     qs_proto_reader_init(&rd, buf, len, 0);
     qs_proto_read(&rd, &rec, &got);
     assert_int_equal(qs_proto_decode_req(&rec, &q, &why), QS_ERANGE);
@@ -245,7 +246,7 @@ static void test_codec_roundtrip(void **state)
     qs_proto_writer_init(&w, buf, 1 + 30 + 4, 0);
     c = tri_cmd(0, 0, 1, 1, 2, 0, 1);
     assert_int_equal(qs_proto_put_cmd(&w, &c), QS_OK);
-    assert_int_equal(qs_proto_put_present(&w), QS_ENOSPC);
+    assert_int_equal(qs_proto_put_present(&w, 0, 1), QS_ENOSPC);
     assert_int_equal(w.len, 31);
     /* reader: version, CRC, truncation */
     len = build(buf, sizeof buf, 0, &c, 1);
@@ -255,11 +256,11 @@ static void test_codec_roundtrip(void **state)
     assert_int_equal(qs_proto_reader_init(&rd, buf, len, &why), QS_EPROTO);
     assert_int_equal(why, QS_PROTO_R_CRC);
     buf[5] ^= 1;
-    buf[0] = 2;
+    buf[0] = QS_PROTO_VERSION + 1;
     assert_int_equal(qs_proto_reader_init(&rd, buf, len, &why), QS_EPROTO);
     assert_int_equal(why, QS_PROTO_R_VERSION);
     /* a record cut by the end of the message (CRC recomputed so only the framing is wrong) */
-    uint8_t t[16] = {1, QS_PROTO_CLEAR, 0, 3, 1, 2};
+    uint8_t t[16] = {QS_PROTO_VERSION, QS_PROTO_CLEAR, 0, 3, 1, 2};
     uint32_t crc = qs_crc32(t, 6);
     memcpy(t + 6, &crc, 4);
     assert_int_equal(qs_proto_reader_init(&rd, t, 10, 0), QS_OK);
@@ -309,14 +310,20 @@ static void test_doc_example(void **state)
     c[0].type = QS_CMD_VIEWPORT, c[0].u.viewport.w = 320, c[0].u.viewport.h = 240;
     c[1].type = QS_CMD_CLEAR;
     c[2] = tri_cmd(10, 10, 300, 40, 150, 230, 255);
-    size_t len = build(buf, sizeof buf, 0x10, c, 3);
+    qs_proto_writer w;
+    assert_int_equal(qs_proto_writer_init(&w, buf, sizeof buf, 0x10), QS_OK);
+    assert_int_equal(qs_proto_put_frame(&w, 1), QS_OK);
+    for (int i = 0; i < 3; i++) assert_int_equal(qs_proto_put_cmd(&w, &c[i]), QS_OK);
+    assert_int_equal(qs_proto_put_present(&w, 1, 1), QS_OK);
+    size_t len = qs_proto_writer_finish(&w);
     char hex[400] = "";
     for (size_t i = 0; i < len; i++) sprintf(hex + strlen(hex), "%02x%s", buf[i], i + 1 < len ? " " : "");
-    assert_string_equal(hex, "01 01 10 04 40 01 f0 00 03 11 03 00 00 00 09 12 1b a0 00 00 a0 00 00 "
+    assert_string_equal(hex, "02 23 10 02 01 00 01 11 04 40 01 f0 00 03 12 03 00 00 00 09 13 1b a0 00 00 a0 00 00 "
                              "ff ff 09 c0 12 00 80 02 00 ff 3b 09 60 09 00 60 0e 00 ff 77 09 "
-                             "6b 1a 62 21");
+                             "20 14 04 01 00 01 00 55 72 9f 15");
     rig *r = calloc(1, sizeof *r);
-    rig_init(r, false);
+    rig_init(r, true);
+    r->node.frame.open = false; /* a node just started: FRAME opens the frame */
     static uint8_t big[320 * 240 * 3];
     r->ex.buf = big, r->ex.buf_bytes = sizeof big;
     assert_int_equal(qs_proto_node_handle(&r->node, buf, len), QS_OK);
@@ -324,14 +331,16 @@ static void test_doc_example(void **state)
     assert_int_equal(take_replies(&r->node, rep, 4), 1);
     assert_int_equal(rep[0].type, QS_PROTO_ACK);
     assert_int_equal(rep[0].u.ack.first_seq, 0x10);
-    assert_int_equal(rep[0].u.ack.n_records, 3);
+    assert_int_equal(rep[0].u.ack.n_records, 5);
+    assert_int_equal(r->presents, 1);
     /* the reply bytes of the doc */
     qs_proto_node_handle(&r->node, buf, len); /* again: a repeat, refused */
     uint8_t out[64];
     size_t n = qs_proto_node_take_reply(&r->node, out, sizeof out);
     hex[0] = 0;
     for (size_t i = 0; i < n; i++) sprintf(hex + strlen(hex), "%02x%s", out[i], i + 1 < n ? " " : "");
-    assert_string_equal(hex, "01 81 01 07 10 00 00 01 04 06 13 66 a4 ff b4");
+    assert_string_equal(hex, "02 81 01 07 10 00 00 23 04 06 15 e7 00 45 ce");
+    assert_int_equal(r->presents, 1);
     free(r);
 }
 
@@ -476,7 +485,8 @@ static void test_atomic_messages(void **state)
     RAW_CASE("unknown type", 0x55, 0, QS_EINVAL, QS_PROTO_R_TYPE);
     RAW_CASE("reply type", QS_PROTO_ACK, 3, QS_EINVAL, QS_PROTO_R_TYPE);
     RAW_CASE("wrong length", QS_PROTO_VIEWPORT, 3, QS_EPROTO, QS_PROTO_R_LENGTH);
-    RAW_CASE("present without callback", QS_PROTO_PRESENT, 0, QS_ENOTSUP, QS_PROTO_R_NO_PRESENT);
+    RAW_CASE("present without callback", QS_PROTO_PRESENT, 4, QS_ENOTSUP, QS_PROTO_R_NO_PRESENT);
+    b->p[2] = 1; /* frame 0, 1 message */
     RAW_CASE("mesh slot 7", QS_PROTO_MESH_COMMIT, 1, QS_ERANGE, QS_PROTO_R_SLOT);
     b->p[0] = 7;
     RAW_CASE("draw of an empty slot", QS_PROTO_MESH_DRAW, 63, QS_EPROTO, QS_PROTO_R_SLOT_STATE);
@@ -530,13 +540,13 @@ static void test_atomic_messages(void **state)
     assert_int_equal(rep[0].u.error.reason, QS_PROTO_R_CRC);
     assert_int_equal(rep[0].u.error.index, QS_PROTO_INDEX_NONE);
     assert_memory_equal(r->fb, snap->fb, FB_BYTES);
-    uint8_t tr[16] = {1, QS_PROTO_CLEAR, r->node.next_seq, 3, 1, 2};
+    uint8_t tr[16] = {QS_PROTO_VERSION, QS_PROTO_CLEAR, r->node.next_seq, 3, 1, 2};
     uint32_t crc = qs_crc32(tr, 6);
     memcpy(tr + 6, &crc, 4);
     assert_int_equal(qs_proto_node_handle(&r->node, tr, 10), QS_EPROTO);
     take_replies(&r->node, rep, 8);
     assert_int_equal(rep[0].u.error.reason, QS_PROTO_R_TRUNCATED);
-    uint8_t empty[5] = {1};
+    uint8_t empty[5] = {QS_PROTO_VERSION};
     crc = qs_crc32(empty, 1);
     memcpy(empty + 1, &crc, 4);
     assert_int_equal(qs_proto_node_handle(&r->node, empty, 5), QS_EPROTO);
@@ -866,6 +876,92 @@ static void test_mesh_upload_and_draw(void **state)
     free(snap);
 }
 
+/* Frames (docs/protocol.md, "Frames"): drawing needs an open frame, PRESENT shows it only when
+ * it names the open frame and counts its messages; otherwise refused, nothing presented. */
+typedef enum { F_FRAME = 1, F_DRAW = 2, F_PRESENT = 4, F_STATS = 8 } fmsg_part;
+static qs_err frame_msg(rig *r, unsigned parts, uint16_t id, uint16_t n_msgs, uint8_t *reason)
+{
+    uint8_t buf[256];
+    qs_proto_writer w;
+    qs_cmd t = tri_cmd(3, 3, 50, 10, 10, 40, 70);
+    assert_int_equal(qs_proto_writer_init(&w, buf, sizeof buf, r->node.next_seq), QS_OK);
+    if (parts & F_FRAME) assert_int_equal(qs_proto_put_frame(&w, id), QS_OK);
+    if (parts & F_DRAW) assert_int_equal(qs_proto_put_cmd(&w, &t), QS_OK);
+    if (parts & F_STATS) assert_int_equal(qs_proto_put_stats(&w, 0), QS_OK);
+    if (parts & F_PRESENT) assert_int_equal(qs_proto_put_present(&w, id, n_msgs), QS_OK);
+    size_t len = qs_proto_writer_finish(&w);
+    qs_err e = qs_proto_node_handle(&r->node, buf, len);
+    qs_proto_reply rep[8];
+    int n = take_replies(&r->node, rep, 8);
+    assert_true(n >= 1);
+    *reason = rep[n - 1].type == QS_PROTO_ERROR ? rep[n - 1].u.error.reason : 0;
+    assert_int_equal(rep[n - 1].type, e == QS_OK ? QS_PROTO_ACK : QS_PROTO_ERROR);
+    return e;
+}
+
+static void test_frames(void **state)
+{
+    (void)state;
+    rig *r = calloc(1, sizeof *r);
+    rig_init(r, true);
+    r->node.frame.open = false; /* as started */
+    uint8_t why;
+    /* no frame open: drawing and PRESENT refused; uploads and STATS are not drawing */
+    assert_int_equal(frame_msg(r, F_DRAW, 0, 0, &why), QS_EPROTO);
+    assert_int_equal(why, QS_PROTO_R_NO_FRAME);
+    assert_int_equal(frame_msg(r, F_PRESENT, 0, 1, &why), QS_EPROTO);
+    assert_int_equal(why, QS_PROTO_R_NO_FRAME);
+    assert_int_equal(frame_msg(r, F_STATS, 0, 0, &why), QS_OK);
+    assert_int_equal(r->ex.tris_drawn, 0);
+    /* a whole frame over three messages */
+    assert_int_equal(frame_msg(r, F_FRAME, 5, 0, &why), QS_OK);
+    assert_int_equal(frame_msg(r, F_DRAW, 5, 0, &why), QS_OK);
+    assert_int_equal(frame_msg(r, F_DRAW | F_PRESENT, 5, 3, &why), QS_OK);
+    assert_int_equal(r->presents, 1);
+    assert_int_equal(r->ex.tris_drawn, 2);
+    /* closed by PRESENT: the next drawing needs a new FRAME */
+    assert_int_equal(frame_msg(r, F_DRAW, 5, 0, &why), QS_EPROTO);
+    assert_int_equal(why, QS_PROTO_R_NO_FRAME);
+    /* one message: FRAME .. PRESENT */
+    assert_int_equal(frame_msg(r, F_FRAME | F_DRAW | F_PRESENT, 6, 1, &why), QS_OK);
+    assert_int_equal(r->presents, 2);
+    /* the frame's first message lost: the rest refused, nothing drawn, nothing presented */
+    const uint32_t tris = r->ex.tris_drawn;
+    assert_int_equal(frame_msg(r, F_DRAW, 7, 0, &why), QS_EPROTO);
+    assert_int_equal(why, QS_PROTO_R_NO_FRAME);
+    assert_int_equal(frame_msg(r, F_DRAW | F_PRESENT, 7, 3, &why), QS_EPROTO);
+    assert_int_equal(why, QS_PROTO_R_NO_FRAME);
+    assert_int_equal(r->ex.tris_drawn, tris);
+    assert_int_equal(r->presents, 2);
+    /* PRESENT of another frame, or with a count that misses a message */
+    assert_int_equal(frame_msg(r, F_FRAME | F_DRAW, 8, 0, &why), QS_OK);
+    assert_int_equal(frame_msg(r, F_PRESENT, 9, 2, &why), QS_EPROTO);
+    assert_int_equal(why, QS_PROTO_R_FRAME_ID);
+    assert_int_equal(frame_msg(r, F_PRESENT, 8, 3, &why), QS_EPROTO);
+    assert_int_equal(why, QS_PROTO_R_FRAME_COUNT);
+    assert_int_equal(frame_msg(r, F_PRESENT, 8, 1, &why), QS_EPROTO);
+    assert_int_equal(why, QS_PROTO_R_FRAME_COUNT);
+    assert_int_equal(r->presents, 2);
+    assert_int_equal(frame_msg(r, F_PRESENT, 8, 2, &why), QS_OK); /* refusals are not counted */
+    assert_int_equal(r->presents, 3);
+    /* a new FRAME abandons the open one */
+    assert_int_equal(frame_msg(r, F_FRAME, 10, 0, &why), QS_OK);
+    assert_int_equal(frame_msg(r, F_FRAME, 11, 0, &why), QS_OK);
+    assert_int_equal(frame_msg(r, F_PRESENT, 10, 3, &why), QS_EPROTO);
+    assert_int_equal(why, QS_PROTO_R_FRAME_ID);
+    assert_int_equal(frame_msg(r, F_DRAW | F_PRESENT, 11, 2, &why), QS_OK);
+    assert_int_equal(r->presents, 4);
+    /* the node restarts mid-frame: the frame's other messages are refused */
+    assert_int_equal(frame_msg(r, F_FRAME | F_DRAW, 12, 0, &why), QS_OK);
+    qs_proto_node_cfg cfg = r->node.cfg;
+    assert_int_equal(qs_proto_node_init(&r->node, &cfg), QS_OK);
+    assert_int_equal(frame_msg(r, F_DRAW, 12, 0, &why), QS_EPROTO);
+    assert_int_equal(why, QS_PROTO_R_NO_FRAME);
+    assert_int_equal(frame_msg(r, F_DRAW | F_PRESENT, 12, 3, &why), QS_EPROTO);
+    assert_int_equal(r->presents, 4);
+    free(r);
+}
+
 static void test_present_stats_reset(void **state)
 {
     (void)state;
@@ -877,7 +973,7 @@ static void test_present_stats_reset(void **state)
     qs_cmd t = tri_cmd(3, 3, 50, 10, 10, 40, 70);
     qs_proto_writer_init(&w, buf, sizeof buf, 0);
     qs_proto_put_cmd(&w, &t);
-    qs_proto_put_present(&w);
+    qs_proto_put_present(&w, 0, 1); /* the rig's frame 0, this its first message */
     qs_proto_put_stats(&w, 0);
     size_t len = qs_proto_writer_finish(&w);
     assert_int_equal(qs_proto_node_handle(&r->node, buf, len), QS_OK);
@@ -895,7 +991,9 @@ static void test_present_stats_reset(void **state)
     /* a failing present: the message is applied, the ERROR names the present record */
     r->present_result = QS_EIO;
     qs_proto_writer_init(&w, buf, sizeof buf, r->node.next_seq);
-    qs_proto_put_present(&w);
+    qs_proto_put_frame(&w, 7); /* PRESENT closed frame 0: a new one */
+    qs_proto_put_present(&w, 7, 1);
+    qs_proto_put_frame(&w, 8);
     qs_proto_put_cmd(&w, &t);
     len = qs_proto_writer_finish(&w);
     assert_int_equal(qs_proto_node_handle(&r->node, buf, len), QS_OK);
@@ -904,7 +1002,7 @@ static void test_present_stats_reset(void **state)
     assert_int_equal(rep[0].type, QS_PROTO_ERROR);
     assert_int_equal(rep[0].u.error.reason, QS_PROTO_R_PRESENT_IO);
     assert_int_equal(rep[0].u.error.err, QS_EIO);
-    assert_int_equal(rep[0].u.error.index, 0);
+    assert_int_equal(rep[0].u.error.index, 1);
     assert_int_equal(rep[1].type, QS_PROTO_ACK);
     assert_int_equal(r->ex.tris_drawn, 2);
     /* STATS with clear, RESET exec: defaults back, buffer black */
@@ -1102,6 +1200,7 @@ static void can_rig_init(can_rig *cr, const qs_isotp_cfg *client, const qs_isotp
     nc.rx_buf = cr->rx;
     nc.rx_bytes = sizeof cr->rx;
     assert_int_equal(qs_node_init(&cr->node, &nc), QS_OK);
+    cr->node.proto.frame.open = true; /* as after FRAME 0 */
     static ext_end x;
     x.on_frame = ext_on_frame, x.poll = ext_poll, x.deadline = ext_deadline, x.u = &cr->node;
     P.ext[1] = &x;
@@ -1254,6 +1353,7 @@ static void test_scripts_sent_equal_local(void **state)
             qs_proto_node node;
             qs_proto_node_cfg cfg = {&nex, 0, 0, 0, 0, 0};
             qs_proto_node_init(&node, &cfg);
+            node.frame.open = true; /* as after FRAME 0 */
             static qs_exec save;
             static uint8_t save_fb[sizeof rfb];
             uint8_t msg[4096];
@@ -1577,6 +1677,7 @@ int main(void)
         cmocka_unit_test(test_atomic_messages),
         cmocka_unit_test(test_exec_check_matches_apply),
         cmocka_unit_test(test_mesh_upload_and_draw),
+        cmocka_unit_test(test_frames),
         cmocka_unit_test(test_present_stats_reset),
         cmocka_unit_test(test_reset_exec),
         cmocka_unit_test(test_property_random_scripts),
