@@ -294,6 +294,10 @@ static qs_err sim_send(void *ctx, const qs_can_frame *f)
 {
     qsim_can_node *n = ctx;
     n->tx_frames++;
+    /* an SF or FF (PCI 0 or 1) of a data frame starts a reply: the link holds all of it now */
+    const qs_isotp *l = &n->node.link;
+    if (n->cfg.reply && f->len && (f->data[0] >> 4) <= 1u && l->tx_data && l->tx_len)
+        n->cfg.reply(n->cfg.reply_user, l->tx_data, l->tx_len);
     if (n->cfg.tx) n->cfg.tx(n->cfg.tx_user, f);
     return QS_OK;
 }
@@ -309,13 +313,29 @@ static qs_err sim_present(void *user, const qs_fb *fb)
 {
     qsim_can_node *n = user;
     n->presents++;
-    return n->cfg.present ? n->cfg.present(n->cfg.present_user, fb) : QS_OK;
+    qs_err e = n->cfg.present ? n->cfg.present(n->cfg.present_user, fb) : QS_OK;
+    if (e != QS_OK) return e;
+    uint32_t bpp = qs_fb_bytes_per_px(fb->format);
+    if (!bpp || !fb->pixels || !fb->band_rows) return QS_EINVAL;
+    /* the bytes qs_fb_init requires of a band: its last row needs no padding */
+    size_t bytes = (size_t)fb->pitch_bytes * (fb->band_rows - 1u) + (size_t)fb->width_px * bpp;
+    if (bytes > n->shown_cap) {
+        uint8_t *p = realloc(n->shown, bytes);
+        if (!p) return QS_ENOSPC;
+        n->shown = p, n->shown_cap = bytes;
+    }
+    memcpy(n->shown, fb->pixels, bytes);
+    n->shown_fb = *fb;
+    n->shown_fb.pixels = n->shown;
+    n->shown_fb.write_count = NULL;
+    n->shown_count++;
+    return QS_OK;
 }
 
 void qsim_can_node_free(qsim_can_node *n)
 {
     if (!n) return;
-    free(n->frame), free(n->rx), free(n->scratch), free(n->zbuf);
+    free(n->frame), free(n->rx), free(n->scratch), free(n->zbuf), free(n->shown);
     for (unsigned i = 0; i < QS_CFG_PROTO_MAX_SLOTS; i++) free(n->slot_mem[i].buf);
     memset(n, 0, sizeof *n);
 }
@@ -411,20 +431,194 @@ void qsim_proto_listener_init(qsim_proto_listener *l, uint8_t node)
     (void)qs_isotp_init(&l->resp, &c, &l->sink, l->resp_buf, sizeof l->resp_buf);
 }
 
+/* ---- replay: the log read line by line, what the node refused reported by line ----------- */
+enum { LINE_EOF = 0, LINE_FRAME = 1, LINE_EMPTY = 2 };
+
+/* The next line of the log: LINE_FRAME (*r filled), LINE_EMPTY (blank or comment), LINE_EOF,
+ * or -1 with err "PATH:LINE: why" (malformed, longer than QSIM_CANDUMP_MAX_LINE, read error).
+ * *lineno counts every line read. */
+static int next_line(FILE *f, const char *path, uint64_t *lineno, qsim_candump_rec *r, char *err,
+                     size_t errlen)
+{
+    char line[QSIM_CANDUMP_MAX_LINE + 2], why[160];
+    if (!fgets(line, sizeof line, f)) {
+        if (!ferror(f)) return LINE_EOF;
+        if (err && errlen) snprintf(err, errlen, "%s:%llu: read error", path, (unsigned long long)*lineno + 1u);
+        return -1;
+    }
+    ++*lineno;
+    size_t len = strlen(line);
+    int p;
+    if (len && line[len - 1] != '\n' && !feof(f)) {
+        snprintf(why, sizeof why, "line too long (more than %u characters)", QSIM_CANDUMP_MAX_LINE);
+        p = -1;
+    } else {
+        p = qsim_candump_parse_line(line, len, r, why, sizeof why);
+    }
+    if (p < 0) {
+        if (err && errlen) snprintf(err, errlen, "%s:%llu: %s", path, (unsigned long long)*lineno, why);
+        return -1;
+    }
+    return p ? LINE_FRAME : LINE_EMPTY;
+}
+
+/* a classic or FD data frame on a request ID 0x601..0x67F (node 1..127) */
+static bool request_frame(const qsim_candump_rec *r)
+{
+    return !(r->f.flags & (QS_CAN_FLAG_EXT | QS_CAN_FLAG_ERR)) && !r->rtr && r->f.id > 0x600u && r->f.id < 0x680u;
+}
+
+typedef struct {
+    uint64_t line;
+    size_t order;      /* reports of one line keep the order the node made them in */
+    uint32_t lost;     /* > 0: this many reply records dropped, else the ERROR e */
+    qs_proto_reply e;
+} report;
+
 typedef struct {
     qsim_proto_listener *l;
-    FILE *out;
+    FILE *verbose;
     qsim_can_node *n;
-} tx_tap;
+    uint64_t line;         /* log line the node's current call is attributed to */
+    uint8_t seq0;          /* the node's reply_seq before that call */
+    uint64_t line_of[256]; /* reply record seq (mod 256) -> line of the call that made it */
+    report *rep;
+    size_t n_rep, cap_rep;
+    bool oom;
+    uint64_t present_line;
+} replay_ctx;
 
 static void replay_tx(void *user, const qs_can_frame *f)
 {
-    tx_tap *t = user;
-    if (t->out) qsim_proto_listener_frame(t->l, f, t->n->now_us, t->out);
+    replay_ctx *c = user;
+    if (c->verbose) qsim_proto_listener_frame(c->l, f, c->n->now_us, c->verbose);
+}
+
+static void add_report(replay_ctx *c, const report *r)
+{
+    if (c->n_rep == c->cap_rep) {
+        size_t cap = c->cap_rep ? 2 * c->cap_rep : 16;
+        report *p = realloc(c->rep, cap * sizeof *p);
+        if (!p) {
+            c->oom = true;
+            return;
+        }
+        c->rep = p, c->cap_rep = cap;
+    }
+    c->rep[c->n_rep] = *r;
+    c->rep[c->n_rep].order = c->n_rep;
+    c->n_rep++;
+}
+
+/* The ERROR records among len bytes of reply records. A record is attributed to the current
+ * call if its seq is one the node made during it (at most a reply buffer's worth, far below
+ * 256), else to the line recorded for its seq when the call that made it returned. */
+static void scan_replies(replay_ctx *c, const uint8_t *p, size_t len)
+{
+    uint8_t made = (uint8_t)(c->n->node.proto.reply_seq - c->seq0);
+    size_t pos = 0;
+    while (len - pos >= QS_PROTO_REC_HDR) {
+        qs_proto_rec rec;
+        rec.type = p[pos], rec.seq = p[pos + 1], rec.len = p[pos + 2], rec.p = p + pos + QS_PROTO_REC_HDR;
+        if (rec.len > len - pos - QS_PROTO_REC_HDR) return;
+        pos += QS_PROTO_REC_HDR + rec.len;
+        report r;
+        memset(&r, 0, sizeof r);
+        if (rec.type != QS_PROTO_ERROR || qs_proto_decode_reply(&rec, &r.e) != QS_OK) continue;
+        r.line = (uint8_t)(rec.seq - c->seq0) < made ? c->line : c->line_of[rec.seq];
+        add_report(c, &r);
+    }
+}
+
+static void replay_reply(void *user, const uint8_t *msg, size_t len)
+{
+    if (len >= QS_PROTO_MSG_MIN) scan_replies(user, msg + 1, len - 1 - QS_PROTO_CRC_BYTES);
+}
+
+/* One call into the node (a frame, or f NULL: its timers), attributed to log line `line`. */
+static void node_step(replay_ctx *c, uint64_t line, const qs_can_frame *f, uint64_t t)
+{
+    qsim_can_node *n = c->n;
+    const qs_proto_node *pn = &n->node.proto;
+    c->line = line;
+    c->seq0 = pn->reply_seq;
+    uint32_t lost0 = pn->stats.replies_dropped;
+    uint64_t shown0 = n->shown_count;
+    if (f) qs_node_on_frame(&n->node, f, t);
+    else qs_node_poll(&n->node, t);
+    for (uint8_t q = c->seq0; q != pn->reply_seq; q++) c->line_of[q] = line;
+    if (pn->stats.replies_dropped > lost0) { /* (a STATS clear may have zeroed it: then not) */
+        report r;
+        memset(&r, 0, sizeof r);
+        r.line = line, r.lost = pn->stats.replies_dropped - lost0;
+        add_report(c, &r);
+    }
+    if (n->shown_count != shown0) c->present_line = line;
+}
+
+static int report_cmp(const void *a, const void *b)
+{
+    const report *x = a, *y = b;
+    if (x->line != y->line) return x->line < y->line ? -1 : 1;
+    return x->order < y->order ? -1 : x->order > y->order;
+}
+
+static bool transport(const report *r) { return !r->lost && r->e.u.error.reason >= QS_PROTO_R_TRANSPORT; }
+
+static void print_report(FILE *out, const char *path, unsigned node, const report *r)
+{
+    fprintf(out, "%s:%llu: ", path, (unsigned long long)r->line);
+    if (r->lost) {
+        fprintf(out, "node %u's reply buffer was full: %u ERROR or other reply records lost, not itemized", node,
+                (unsigned)r->lost);
+        return;
+    }
+    const char *why = qs_proto_reason_name(r->e.u.error.reason), *en = qs_err_name((qs_err)r->e.u.error.err);
+    if (transport(r)) {
+        unsigned t = r->e.u.error.reason - QS_PROTO_R_TRANSPORT;
+        if (t >= QS_ISOTP_R_WRONG_SN && t <= QS_ISOTP_R_TIMEOUT_CR)
+            fprintf(out, "node %u dropped the request it was receiving: %s (that message is lost)", node, why);
+        else if (t < QS_ISOTP_R_WRONG_SN)
+            fprintf(out, "frame ignored by node %u's ISO-TP: %s", node, why);
+        else
+            fprintf(out, "node %u's ISO-TP: %s", node, why);
+        return;
+    }
+    if (r->e.u.error.reason == QS_PROTO_R_PRESENT_IO) {
+        fprintf(out, "PRESENT failed at node %u (%s); the rest of the message was applied", node, en);
+        return;
+    }
+    fprintf(out, "message refused by node %u: %s (%s)", node, why, en);
+    if (r->e.u.error.index != QS_PROTO_INDEX_NONE)
+        fprintf(out, " at record %u (%s seq 0x%02x)", r->e.u.error.index,
+                r->e.u.error.type ? qs_proto_type_name(r->e.u.error.type) : "-", r->e.u.error.seq);
+    if (r->e.u.error.reason == QS_PROTO_R_SEQ_GAP || r->e.u.error.reason == QS_PROTO_R_SEQ_DUP)
+        fprintf(out, "; the node expects seq 0x%02x", r->e.u.error.next_seq);
+}
+
+/* Each report on a line of its own, runs merged: the rest of a message the node stopped
+ * receiving is one CF_UNEXP per frame, and a full reply buffer loses a record per frame. */
+static void print_reports(FILE *out, const char *path, unsigned node, report *r, size_t n)
+{
+    for (size_t i = 0; i < n;) {
+        size_t j = i + 1;
+        report m = r[i];
+        if (transport(&r[i]))
+            while (j < n && transport(&r[j]) && r[j].e.u.error.reason == r[i].e.u.error.reason && r[j].line > r[j - 1].line) j++;
+        else if (r[i].lost)
+            while (j < n && r[j].lost) m.lost += r[j++].lost;
+        print_report(out, path, node, &m);
+        if (j - i > 1 && !m.lost)
+            fprintf(out, " (and %zu more frames, the last on line %llu)", j - i - 1, (unsigned long long)r[j - 1].line);
+        else if (j - i > 1)
+            fprintf(out, " (lines %llu..%llu)", (unsigned long long)r[i].line, (unsigned long long)r[j - 1].line);
+        fputc('\n', out);
+        i = j;
+    }
 }
 
 int qsim_candump_replay(const char *path, const qsim_can_node_cfg *cfg, qsim_can_node *n,
-                        qsim_candump_stats *st, FILE *verbose, char *err, size_t errlen)
+                        qsim_candump_stats *st, FILE *diag, FILE *verbose, char *err, size_t errlen)
 {
     qsim_candump_stats s;
     memset(&s, 0, sizeof s);
@@ -437,79 +631,110 @@ int qsim_candump_replay(const char *path, const qsim_can_node_cfg *cfg, qsim_can
         return -1;
     }
     uint8_t node = cfg->node_id;
-    char line[QSIM_CANDUMP_MAX_LINE + 2], why[160];
     qsim_candump_rec r;
-    bool fd = cfg->fd, brs = cfg->brs, found = false;
-    /* the first request frame (of the node given, or any 0x601..0x67F): its ID and whether the
-     * client spoke CAN FD (the replies then go as FD, as the node on the bus sent them) */
-    while (!found && fgets(line, sizeof line, f))
-        if (qsim_candump_parse_line(line, strlen(line), &r, NULL, 0) == 1 &&
-            !(r.f.flags & (QS_CAN_FLAG_EXT | QS_CAN_FLAG_ERR)) && r.f.id > 0x600 && r.f.id < 0x680 &&
-            (!node || r.f.id == QS_PROTO_ID_REQ(node))) {
-            found = true;
-            node = (uint8_t)(r.f.id - 0x600);
-            if (r.f.flags & QS_CAN_FLAG_FD) fd = true, brs = (r.f.flags & QS_CAN_FLAG_BRS) != 0;
-        }
-    rewind(f);
-    if (!node) {
+    bool fd = cfg->fd, brs = cfg->brs, seen[128] = {false};
+    int k;
+    /* the first request frame (of the node given, or any): its node, and whether the client
+     * spoke CAN FD (the replies then go as FD, as the node on the bus sent them); a malformed
+     * line before it ends the replay here */
+    uint64_t lineno = 0;
+    while ((k = next_line(f, path, &lineno, &r, err, errlen)) > 0) {
+        if (k != LINE_FRAME || !request_frame(&r)) continue;
+        seen[r.f.id - 0x600u] = true;
+        if (!node || r.f.id == QS_PROTO_ID_REQ(node)) break;
+    }
+    if (k < 0) {
         fclose(f);
-        if (err && errlen) snprintf(err, errlen, "%s: no request frame (ID 601..67F) in the log; give --node", path);
         return -1;
     }
-    qsim_proto_listener *l = calloc(1, sizeof *l);
-    tx_tap tap = {l, verbose, n};
-    qsim_can_node_cfg c = *cfg;
-    c.node_id = node;
-    c.fd = fd, c.brs = brs;
-    c.tx = replay_tx, c.tx_user = &tap;
-    if (!l || qsim_can_node_init(n, &c, err, errlen) != 0) {
+    if (k == LINE_EOF) {
         fclose(f);
-        free(l);
-        return l ? -1 : fail(err, errlen, "out of memory");
+        int w = 0;
+        if (err && errlen) {
+            if (!node) w = snprintf(err, errlen, "%s: no request frame (ID 601..67F) in the log", path);
+            else w = snprintf(err, errlen, "%s: no frame for node %u (request ID %03X) in the log", path, node,
+                              (unsigned)QS_PROTO_ID_REQ(node));
+        }
+        const char *sep = "; requests in it go to node";
+        unsigned listed = 0, more = 0;
+        for (unsigned id = 1; id < 128 && w >= 0 && (size_t)w < errlen; id++) {
+            if (!seen[id]) continue;
+            if (listed == 8) { more++; continue; }
+            w += snprintf(err + w, errlen - (size_t)w, "%s %u", sep, id);
+            sep = ",", listed++;
+        }
+        if (more && w >= 0 && (size_t)w < errlen) snprintf(err + w, errlen - (size_t)w, " and %u more", more);
+        return -1;
     }
+    node = (uint8_t)(r.f.id - 0x600u);
+    if (r.f.flags & QS_CAN_FLAG_FD) fd = true, brs = (r.f.flags & QS_CAN_FLAG_BRS) != 0;
+    rewind(f);
+
+    replay_ctx *c = calloc(1, sizeof *c);
+    qsim_proto_listener *l = calloc(1, sizeof *l);
+    qsim_can_node_cfg nc = *cfg;
+    nc.node_id = node;
+    nc.fd = fd, nc.brs = brs;
+    nc.tx = replay_tx, nc.tx_user = c;
+    nc.reply = replay_reply, nc.reply_user = c;
+    if (!c || !l || qsim_can_node_init(n, &nc, err, errlen) != 0) {
+        fclose(f);
+        bool oom = !c || !l;
+        free(c), free(l);
+        return oom ? fail(err, errlen, "out of memory") : -1;
+    }
+    c->l = l, c->verbose = verbose, c->n = n;
     qsim_proto_listener_init(l, node);
     s.node_id = node;
-    uint64_t t = 0;
+    uint64_t t = 0, last = 0; /* last: line of the node's last frame (a timeout's cause) */
     int rc = 0;
-    while (fgets(line, sizeof line, f)) {
-        s.lines++;
-        size_t len = strlen(line);
-        if (len && line[len - 1] != '\n' && !feof(f)) {
-            if (err && errlen) snprintf(err, errlen, "%s:%llu: line too long", path, (unsigned long long)s.lines);
+    while ((k = next_line(f, path, &s.lines, &r, err, errlen)) != LINE_EOF) {
+        if (k < 0) {
             rc = -1;
             break;
         }
-        int p = qsim_candump_parse_line(line, len, &r, why, sizeof why);
-        if (p < 0) {
-            if (err && errlen) snprintf(err, errlen, "%s:%llu: %s", path, (unsigned long long)s.lines, why);
-            rc = -1;
-            break;
-        }
-        if (p == 0) continue;
+        if (k != LINE_FRAME) continue;
         s.frames++;
         t = r.has_ts && r.t_us > t ? r.t_us : t + 1; /* monotonic: a log's clock never goes back here */
         n->now_us = t;
         if (r.f.flags & QS_CAN_FLAG_ERR) { s.error_frames++; continue; }
-        bool mine = !(r.f.flags & QS_CAN_FLAG_EXT) && !r.rtr && r.f.id == QS_PROTO_ID_REQ(node);
-        if (!mine) {
+        if (!request_frame(&r) || r.f.id != QS_PROTO_ID_REQ(node)) {
             s.other_frames++;
             continue;
         }
         s.node_frames++;
         if (verbose) qsim_proto_listener_frame(l, &r.f, t, verbose);
-        qs_node_poll(&n->node, t);
-        qs_node_on_frame(&n->node, &r.f, t);
-        qs_node_poll(&n->node, t);
+        node_step(c, last ? last : s.lines, NULL, t);
+        node_step(c, s.lines, &r.f, t);
+        node_step(c, s.lines, NULL, t);
+        last = s.lines;
     }
     /* let pending replies and timers run out (virtual time) */
-    for (int k = 0; k < 64 && qs_node_deadline(&n->node) != UINT64_MAX; k++) {
+    for (int i = 0; i < 64 && qs_node_deadline(&n->node) != UINT64_MAX; i++) {
         uint64_t d = qs_node_deadline(&n->node);
         n->now_us = d > n->now_us ? d : n->now_us;
-        qs_node_poll(&n->node, n->now_us);
+        node_step(c, last, NULL, n->now_us);
     }
+    /* reply records never sent (a reply before them still waiting for a client FC) */
+    c->seq0 = n->node.proto.reply_seq;
+    if (n->node.proto.reply_len > 1) scan_replies(c, n->node.proto.reply + 1, n->node.proto.reply_len - 1);
     fclose(f);
-    free(l);
-    n->cfg.tx = NULL; /* the tap lived on this stack frame */
+    n->cfg.tx = NULL, n->cfg.reply = NULL; /* c is freed here */
+    if (c->n_rep) qsort(c->rep, c->n_rep, sizeof *c->rep, report_cmp);
+    for (size_t i = 0; i < c->n_rep; i++) {
+        if (c->rep[i].lost) {
+            s.lost_replies += c->rep[i].lost;
+            continue;
+        }
+        if (!s.errors) s.first_error_line = c->rep[i].line;
+        s.errors++;
+    }
+    s.present_line = c->present_line;
+    if (diag) {
+        print_reports(diag, path, node, c->rep, c->n_rep);
+        if (c->oom) fprintf(diag, "%s: out of memory: not every refusal is listed above\n", path);
+    }
+    free(c->rep), free(c), free(l);
     if (st) *st = s;
     if (rc != 0) qsim_can_node_free(n);
     return rc;

@@ -64,6 +64,9 @@ void qsim_proto_listener_frame(qsim_proto_listener *l, const qs_can_frame *f, ui
 /* ---- the simulated display node ---------------------------------------------------------- */
 typedef qs_err (*qsim_can_present_fn)(void *user, const qs_fb *fb);
 typedef void (*qsim_can_tx_fn)(void *user, const qs_can_frame *f);
+/* A reply message as the node starts sending it: all len bytes (version, records, CRC), even
+ * if its later frames never go out (a client FC missing from a log). */
+typedef void (*qsim_can_reply_fn)(void *user, const uint8_t *msg, size_t len);
 
 typedef struct {
     uint8_t node_id;        /* 1..127 */
@@ -76,6 +79,8 @@ typedef struct {
     void *present_user;
     qsim_can_tx_fn tx;      /* frames the node sends (NULL: dropped) */
     void *tx_user;
+    qsim_can_reply_fn reply; /* optional, called before tx with the reply's first frame */
+    void *reply_user;
 } qsim_can_node_cfg;
 
 typedef struct {
@@ -90,6 +95,13 @@ typedef struct {
     qs_hal_time time;
     uint64_t now_us;        /* the virtual clock (set by the caller before each call) */
     uint64_t tx_frames, presents;
+    /* A copy of the last frame presented (PRESENT applied and cfg.present, if any, returned
+     * QS_OK), which is what a panel would show; the executor's buffer may hold later drawing
+     * never presented. shown_fb describes it (pixels = shown) once shown_count > 0. */
+    uint64_t shown_count;   /* frames copied there */
+    qs_fb shown_fb;
+    uint8_t *shown;
+    size_t shown_cap;
 } qsim_can_node;
 
 /* Allocate and start a node: a full-size frame buffer (2048 x 2048 x 3 bytes, as qshade-sim
@@ -102,14 +114,29 @@ typedef struct {
     uint64_t lines, frames, node_frames; /* lines read, frames parsed, frames on the node's IDs */
     uint64_t other_frames, error_frames; /* other IDs, error frames */
     uint8_t node_id;                     /* the node replayed into */
+    uint64_t errors;       /* ERROR replies of the node (refused messages, transport errors) */
+    uint64_t first_error_line; /* log line of the first of them, 0 = none */
+    uint64_t lost_replies; /* reply records the node dropped (its reply buffer was full) */
+    uint64_t present_line; /* log line completing the message of the last frame presented */
 } qsim_candump_stats;
 
 /* Replay the log at path into a new node (*n initialized here with cfg, cfg->node_id 0 = the
- * first request ID 0x601..0x67F in the log), frames in file order at their timestamps (a line
- * without one: 1 us after the previous). verbose (may be NULL): every request message and
- * node reply decoded. Stops at the first malformed line (-1, "PATH:LINE: why"); -1 also for an
- * unreadable file or a log without a request frame. On 0 the caller owns *n (free it). */
+ * node of the first request frame, ID 0x601..0x67F), frames in file order at their timestamps
+ * (a line without one: 1 us after the previous). Returns 0, or -1 with err:
+ *   "PATH:LINE: why"  at the first malformed line, wherever it is (one before the first request
+ *                     frame, or before cfg->node_id's, stops before anything is replayed);
+ *   "PATH: ..."       an unreadable file, a log without a request frame, or without one for
+ *                     cfg->node_id (err then lists up to 8 nodes the log's requests go to).
+ * On 0 the caller owns *n (free it); n->shown_fb is the last frame presented if
+ * n->shown_count > 0 (st->present_line: the line completing its message).
+ * diag (may be NULL): every ERROR reply of the node as "PATH:LINE: what", LINE the log line
+ * whose frame caused it (the frame completing a refused message, a frame the node's ISO-TP
+ * refused; for a timeout, the node's last frame before it), in line order, even if the reply
+ * itself never went out; a run of the same transport error on successive frames is one line
+ * with its count. Reply records the node dropped (reply buffer full) are reported by count.
+ * verbose (may be NULL): every request message and node reply decoded. */
 int qsim_candump_replay(const char *path, const qsim_can_node_cfg *cfg, qsim_can_node *n,
-                        qsim_candump_stats *st, FILE *verbose, char *err, size_t errlen);
+                        qsim_candump_stats *st, FILE *diag, FILE *verbose, char *err,
+                        size_t errlen);
 
 #endif

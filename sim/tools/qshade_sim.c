@@ -50,7 +50,9 @@ static void usage(FILE *f)
                "  --metrics    error against the reference: per-pixel truth and same-model\n"
                "render: default gouraud-incr, 320x240, rgb888, 1 frame (sphere-bench: 200),\n"
                "  spin 0.703125 deg/frame, tilt 20 deg, shininess 32, one full-frame band;\n"
-               "  --frames N prints the median time per frame and pixels per second\n");
+               "  --frames N prints the median time per frame and pixels per second\n"
+               "--candump: -o writes the last frame the node presented (none: exit 1); what the node\n"
+               "  refused goes to stderr as FILE:LINE: why (docs/protocol.md, section 7)\n");
 }
 
 static const char *why(qs_err e, const qs_cmd *c, qs_method m)
@@ -894,7 +896,7 @@ static int cmd_candump(int argc, char **argv)
     cfg.node_id = (uint8_t)node;
     qsim_can_node *n = calloc(1, sizeof *n);
     qsim_candump_stats st;
-    if (!n || qsim_candump_replay(log, &cfg, n, &st, verbose ? stdout : NULL, err, sizeof err) != 0) {
+    if (!n || qsim_candump_replay(log, &cfg, n, &st, stderr, verbose ? stdout : NULL, err, sizeof err) != 0) {
         fprintf(stderr, "qshade-sim: %s\n", n ? err : "out of memory");
         free(n);
         return 1;
@@ -906,12 +908,24 @@ static int cmd_candump(int argc, char **argv)
     printf("node: %u messages applied, %u refused, %u transport errors, %u presents, %u triangles, %ux%u\n",
            (unsigned)ps->msgs_ok, (unsigned)ps->msgs_bad, (unsigned)ps->transport_errors, (unsigned)ps->frames,
            (unsigned)n->ex.tris_drawn, n->ex.fb.width_px, n->ex.fb.height_px);
+    if (st.errors)
+        printf("node: %llu ERROR replies, on stderr by log line (the first: %s:%llu)\n", (unsigned long long)st.errors,
+               log, (unsigned long long)st.first_error_line);
+    if (st.lost_replies)
+        printf("node: %llu reply records lost in its full reply buffer (on stderr)\n", (unsigned long long)st.lost_replies);
     int rc = 0;
-    if (out && qsim_image_write_fb(out, &n->ex.fb, err, sizeof err) != 0) {
+    if (!out) {
+        /* nothing to write: a log without PRESENT is fine to decode */
+    } else if (!n->shown_count) {
+        /* the executor's buffer is not what a panel showed: never write it */
+        fprintf(stderr, "qshade-sim: %s: no frame was presented (no PRESENT the node applied): %s not written\n", log, out);
+        rc = 1;
+    } else if (qsim_image_write_fb(out, &n->shown_fb, err, sizeof err) != 0) {
         fprintf(stderr, "qshade-sim: %s\n", err);
         rc = 1;
-    } else if (out) {
-        printf("wrote %s\n", out);
+    } else {
+        printf("wrote %s (the frame presented by %s:%llu, %ux%u)\n", out, log, (unsigned long long)st.present_line,
+               n->shown_fb.width_px, n->shown_fb.height_px);
     }
     qsim_can_node_free(n);
     free(n);

@@ -66,35 +66,97 @@ expect_out "^  TRI seq 0x.. len 27 \(20,20 255,0,0\)" "dump decodes TRI"
 expect_out "^reply [0-9]+ bytes" "dump reassembles replies"
 expect_out "^  ACK seq 0x.. len 3 first_seq 0x00" "dump decodes ACK"
 
-# 4. replaying damaged logs: a changed byte is refused (CRC), a malformed line stops with FILE:LINE
+# 4. replaying damaged logs. The image is the last frame the node presented, never the
+#    executor's buffer: a changed byte is refused (CRC) and with it the PRESENT, so no image
+#    and exit 1; each refusal is named by its log line
 awk 'NR == 3 { c = substr($0, length($0)); $0 = substr($0, 1, length($0) - 1) (c == "0" ? "1" : "0") } { print }' \
   "$tmp/basic.classic.log" >"$tmp/swap.log"   # the last data byte of the first CF changed
 if ! cmp -s "$tmp/swap.log" "$tmp/basic.classic.log"; then
-  expect_rc 0 "replay corrupted" -- "$sim" --candump "$tmp/swap.log" -o "$tmp/swap.png"
+  rm -f "$tmp/swap.png"
+  expect_rc 1 "replay corrupted" -- "$sim" --candump "$tmp/swap.log" -o "$tmp/swap.png"
   expect_out "0 messages applied, 1 refused" "a changed byte refuses the message"
+  last=$(grep -n ' 605#[012]' "$tmp/swap.log" | tail -1 | cut -d: -f1)  # its last CF (not a client FC)
+  expect_err "swap.log:$last: message refused by node 5: CRC \(QS_EPROTO\)$" "the refusal names the message's last line"
+  expect_err "swap.log: no frame was presented .*swap.png not written" "no image without a PRESENT"
+  [ ! -e "$tmp/swap.png" ] && ok || bad "replay corrupted wrote an image"
 else bad "could not corrupt the log"; fi
+# a CF dropped from the last of several messages (the one with PRESENT): the node refuses it
+# (WRONG_SN, then the rest of its frames); the image is the frame presented before, by the
+# first recording (basic), not what the second (lit) drew before its lost PRESENT
+expect_rc 0 "lit send" -- "$can" send --sim --node 5 sim/scenes/lit.qss --msg-bytes 64 --log "$tmp/g.log"
+n=$(wc -l <"$tmp/g.log")
+cf=$(awk -v n="$n" 'NR > n - 8 && / 605#2/ { print NR; exit }' "$tmp/g.log")  # a CF of the last message
+{ cat "$tmp/basic.classic.log"; sed "${cf}d" "$tmp/g.log"; } >"$tmp/drop.log"
+nb=$(wc -l <"$tmp/basic.classic.log")
+pl=$(grep -n ' 605#[012]' "$tmp/basic.classic.log" | tail -1 | cut -d: -f1)  # the PRESENT message's end
+expect_rc 0 "replay dropped CF" -- "$sim" --candump "$tmp/drop.log" -o "$tmp/drop.png"
+expect_out "wrote .*drop.png \(the frame presented by .*drop.log:$pl," "the image is basic's PRESENT"
+expect_err "drop.log:$((nb + cf)): node 5 dropped the request it was receiving: isotp:WRONG_SN" "WRONG_SN at the line after the gap"
+same "$tmp/basic.local.png" "$tmp/drop.png" "dropped CF: image != the frame presented before"
+# the same without the first recording: nothing presented, no image, exit 1
+sed "${cf}d" "$tmp/g.log" >"$tmp/drop1.log"
+expect_rc 1 "replay dropped CF alone" -- "$sim" --candump "$tmp/drop1.log" -o "$tmp/drop1.png"
+expect_err "drop1.log:$cf: node 5 dropped the request" "WRONG_SN named"
+expect_err "no frame was presented" "nothing presented"
+[ ! -e "$tmp/drop1.png" ] && ok || bad "replay dropped CF alone wrote an image"
+# a log cut off inside its last message: the node times out (N_Cr) after the last line
+head -n $((n - 6)) "$tmp/g.log" >"$tmp/cut.log"
+expect_rc 1 "replay cut" -- "$sim" --candump "$tmp/cut.log" -o "$tmp/cut.png"
+expect_err "cut.log:$((n - 6)): node 5 dropped the request it was receiving: isotp:TIMEOUT_CR" "the cut named"
+# malformed lines stop with FILE:LINE, with --node or without (the node search reads them too)
 { head -3 "$tmp/basic.classic.log"; echo "(1700000000.5) vcan0 605#2Z"; } >"$tmp/mal.log"
 expect_rc 1 "replay malformed" -- "$sim" --candump "$tmp/mal.log"
 expect_err "mal.log:4: bad hex digit" "malformed line named"
-expect_rc 0 "replay other node" -- "$sim" --candump "$tmp/basic.classic.log" --node 9
-expect_out "\(0 to node 9" "--node 9 takes nothing"
+# candump's default output (not -L): no request frame parses, the first line that does not is named
+printf '# candump vcan0\n  vcan0  605   [8]  10 30 01 01 10 04 40 01\n  vcan0  685   [3]  30 00 00\n' >"$tmp/dflt.log"
+{ echo "# recorded on the bench"; echo "(1699999999.0) vcan0 123#0"; cat "$tmp/basic.classic.log"; } >"$tmp/mal0.log"
+for a in "" "--node 5"; do
+  expect_rc 1 "replay default format ($a)" -- "$sim" --candump "$tmp/dflt.log" $a -o "$tmp/dflt.png"
+  expect_err "^qshade-sim: .*dflt.log:2: too many fields \(want \(TIME\) IFACE FRAME\)$" "default format named ($a)"
+  expect_rc 1 "replay malformed first ($a)" -- "$sim" --candump "$tmp/mal0.log" $a -o "$tmp/mal0.png"
+  expect_err "^qshade-sim: .*mal0.log:2: odd number of hex digits in the data$" "malformed line before the first request ($a)"
+done
+[ ! -e "$tmp/mal0.png" ] && [ ! -e "$tmp/dflt.png" ] && ok || bad "a malformed log wrote an image"
+# a log without a frame for the node given: exit 1, naming the node the log has
+expect_rc 1 "replay other node" -- "$sim" --candump "$tmp/basic.classic.log" --node 9 -o "$tmp/n9.png"
+expect_err "basic.classic.log: no frame for node 9 \(request ID 609\) in the log; requests in it go to node 5$" "--node 9 named"
+[ ! -e "$tmp/n9.png" ] && ok || bad "replay other node wrote an image"
+grep -v ' 605#' "$tmp/basic.classic.log" >"$tmp/noreq.log"
+expect_rc 1 "replay no request" -- "$sim" --candump "$tmp/noreq.log"
+expect_err "noreq.log: no request frame \(ID 601..67F\) in the log$" "no request frame"
 expect_rc 1 "replay missing" -- "$sim" --candump "$tmp/none.log"
 
 # 4b. raw frames as cansend would send them to an FD node (docs/protocol.md's example as one
-#     FD single frame, then the same again, then malformed frames): each reply as specified
+#     FD single frame, then the same again, then malformed frames, then a PRESENT message
+#     01 20 13 00 + CRC): each reply as specified, each refusal named by its line
 doc=0030010110044001f0000311030000000912
 doc=${doc}1ba00000a00000ffff09c01200800200ff3b09600900600e00ff77096b1a6221CCCCCCCCCCCCCCCCCCCCCCCCCCCC
 printf '(1.0) vcan0 606##1%s\n(1.1) vcan0 606##1%s\n(1.2) vcan0 606#2100\n(1.3) vcan0 606#4000\n(1.4) vcan0 606#0101\n(1.5) vcan0 606#00\n(1.6) vcan0 606#\n' \
-  "$doc" "$doc" >"$tmp/raw.log"
+  "$doc" "$doc" >"$tmp/raw0.log"
+{ cat "$tmp/raw0.log"; echo "(1.7) vcan0 606##10008012013000BBF5AC0CCCC"; } >"$tmp/raw.log"
 expect_rc 0 "replay raw frames" -- "$sim" --candump "$tmp/raw.log" --verbose -o "$tmp/raw.png"
 for w in "ACK seq 0x00 len 3 first_seq 0x10 records 3" "reason SEQ_DUP next_seq 0x13" "reason isotp:CF_UNEXP" \
          "reason isotp:PCI" "reason VERSION" "reason isotp:SF_DL" "reason isotp:DLC" \
-         "1 messages applied, 2 refused, 4 transport errors"; do
+         "ACK seq 0x.. len 3 first_seq 0x13 records 1" \
+         "2 messages applied, 2 refused, 4 transport errors, 1 presents" "wrote .*raw.png \(the frame presented by .*raw.log:8, 320x240\)"; do
   expect_out "$w" "raw frames: $w"
 done
+for w in "raw.log:2: message refused by node 6: SEQ_DUP \(QS_EPROTO\) at record 0 \(VIEWPORT seq 0x10\); the node expects seq 0x13" \
+         "raw.log:3: frame ignored by node 6's ISO-TP: isotp:CF_UNEXP$" "raw.log:4: frame ignored by node 6's ISO-TP: isotp:PCI$" \
+         "raw.log:5: message refused by node 6: VERSION \(QS_EPROTO\)$" "raw.log:6: frame ignored by node 6's ISO-TP: isotp:SF_DL$" \
+         "raw.log:7: frame ignored by node 6's ISO-TP: isotp:DLC$"; do
+  expect_err "$w" "raw frames: $w"
+done
+[ "$(wc -l <"$tmp/err")" = 6 ] && ok || { bad "raw frames: 6 refusals on stderr, not:"; cat "$tmp/err"; }
 printf 'viewport 320 240\nclear 0 0 0\ntri 10 10 255 255 9  300 40 255 59 9  150 230 255 119 9\n' >"$tmp/doc.qss"
 expect_rc 0 "doc local" -- "$sim" run "$tmp/doc.qss" -o "$tmp/doc.png"
 same "$tmp/doc.png" "$tmp/raw.png" "raw frames: the doc example"
+# the example alone has no PRESENT: the node draws it but presents nothing, so no image
+expect_rc 1 "replay raw frames, no PRESENT" -- "$sim" --candump "$tmp/raw0.log" -o "$tmp/raw0.png"
+expect_out "1 messages applied, 2 refused, 4 transport errors, 0 presents, 1 triangles" "raw frames without PRESENT"
+expect_err "raw0.log: no frame was presented" "raw frames without PRESENT: no image"
+[ ! -e "$tmp/raw0.png" ] && ok || bad "raw frames without PRESENT wrote an image"
+expect_rc 0 "replay raw frames, no PRESENT, no -o" -- "$sim" --candump "$tmp/raw0.log"
 
 # 5. mesh upload over the virtual bus (BEGIN, DATA chunks, COMMIT in a later message)
 if [ -x "$meshtool" ]; then

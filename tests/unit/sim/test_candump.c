@@ -1,6 +1,8 @@
 /* tests/unit/sim/test_candump.c - sim/candump: the candump log parser (good and malformed lines),
  * the formatter (round trip), and the replay into the simulated node (docs/protocol.md's
- * example frames, a corrupted frame, a malformed line). */
+ * example frames, a corrupted frame, a dropped frame, what was presented, malformed lines
+ * with and without a node given, a log for another node). */
+#define _POSIX_C_SOURCE 200809L /* fileno, ftruncate */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -13,6 +15,7 @@
 
 #include "candump.h"
 #include "qshade/exec.h"
+#include "qshade/proto.h"
 
 static int parse(const char *s, qsim_candump_rec *r, char *err)
 {
@@ -194,6 +197,32 @@ static void local_frame(qs_exec *ex, uint8_t *buf, size_t cap)
     assert_int_equal(qs_exec_apply(ex, &c), QS_OK);
 }
 
+/* the diagnostics a replay printed, read back from the tmpfile it wrote them to */
+static char diag_text[8192];
+static const char *diag_read(FILE *d)
+{
+    rewind(d);
+    size_t n = fread(diag_text, 1, sizeof diag_text - 1, d);
+    diag_text[n] = '\0';
+    rewind(d);
+    assert_int_equal(ftruncate(fileno(d), 0), 0);
+    return diag_text;
+}
+
+static int replay(const char *path, const qsim_can_node_cfg *cfg, qsim_can_node *node, qsim_candump_stats *st,
+                  FILE *diag, char *err)
+{
+    return qsim_candump_replay(path, cfg, node, st, diag, NULL, err, 256);
+}
+
+/* "PATH:LINE: what" for the log written by write_tmp */
+static void assert_diag(const char *d, const char *path, unsigned line, const char *what)
+{
+    char want[256];
+    snprintf(want, sizeof want, "%s:%u: %s", path, line, what);
+    if (!strstr(d, want)) fail_msg("diagnostics lack '%s':\n%s", want, d);
+}
+
 static void test_replay_doc_example(void **state)
 {
     (void)state;
@@ -221,20 +250,27 @@ static void test_replay_doc_example(void **state)
     }
     text[n] = '\0';
     char *path = write_tmp(text);
+    FILE *diag = tmpfile();
+    assert_non_null(diag);
     qsim_can_node_cfg cfg;
     memset(&cfg, 0, sizeof cfg);
     qsim_can_node *node = calloc(1, sizeof *node);
     qsim_candump_stats st;
     char err[256];
-    assert_int_equal(qsim_candump_replay(path, &cfg, node, &st, NULL, err, sizeof err), 0);
+    assert_int_equal(replay(path, &cfg, node, &st, diag, err), 0);
     assert_int_equal(st.node_id, 5); /* found from the first request ID */
     assert_int_equal(st.frames, 8);
     assert_int_equal(st.node_frames, 7);
     assert_int_equal(st.other_frames, 1);
+    assert_int_equal(st.errors, 0);
+    assert_string_equal(diag_read(diag), "");
     assert_int_equal(node->node.proto.stats.msgs_ok, 1);
     assert_int_equal(node->node.proto.stats.msgs_bad, 0);
     assert_int_equal(node->ex.tris_drawn, 1);
     assert_true(node->tx_frames >= 1); /* the ACK went out (its FF at least) */
+    /* the example has no PRESENT: drawn, but nothing presented */
+    assert_int_equal(node->shown_count, 0);
+    assert_int_equal(st.present_line, 0);
     /* pixel for pixel the same as the executor run locally */
     size_t cap = 320 * 240 * 3;
     uint8_t *buf = malloc(cap);
@@ -245,50 +281,277 @@ static void test_replay_doc_example(void **state)
     assert_memory_equal(node->ex.fb.pixels, buf, cap);
     qsim_can_node_free(node);
 
-    /* one data byte changed (the second CF): the CRC refuses the message, nothing drawn */
+    /* one data byte changed (the second CF): the CRC refuses the message, nothing drawn; the
+     * refusal is reported at the line of its last frame */
     char *p = strstr(text, "605#21F0000311030000");
     assert_non_null(p);
     p[10] = '1'; /* 03 -> 13: the CLEAR record type byte */
     path = write_tmp(text);
-    assert_int_equal(qsim_candump_replay(path, &cfg, node, &st, NULL, err, sizeof err), 0);
+    assert_int_equal(replay(path, &cfg, node, &st, diag, err), 0);
     assert_int_equal(node->node.proto.stats.msgs_ok, 0);
     assert_int_equal(node->node.proto.stats.msgs_bad, 1);
     assert_int_equal(node->ex.tris_drawn, 0);
+    assert_int_equal(st.errors, 1);
+    assert_int_equal(st.first_error_line, 8);
+    assert_diag(diag_read(diag), path, 8, "message refused by node 5: CRC (QS_EPROTO)\n");
     qs_exec ex0;
     uint8_t *blank = calloc(cap, 1);
     assert_int_equal(qs_exec_init(&ex0, blank, cap, 0, 0), QS_OK);
     assert_memory_equal(node->ex.fb.pixels, blank, cap);
     qsim_can_node_free(node);
 
-    /* a dropped CF: WRONG_SN at the node, a transport error, nothing drawn */
+    /* a dropped CF: WRONG_SN at the node at the line after the gap, then the rest of the
+     * message's frames ignored (one line for the run), a transport error, nothing drawn */
     p = strstr(text, "(1700000000.000500)");
     assert_non_null(p);
     char *eol = strchr(p, '\n');
     memmove(p, eol + 1, strlen(eol + 1) + 1);
     path = write_tmp(text);
-    assert_int_equal(qsim_candump_replay(path, &cfg, node, &st, NULL, err, sizeof err), 0);
+    assert_int_equal(replay(path, &cfg, node, &st, diag, err), 0);
     assert_int_equal(node->node.proto.stats.msgs_ok, 0);
     assert_true(node->node.proto.stats.transport_errors >= 1);
     assert_int_equal(node->ex.tris_drawn, 0);
+    assert_int_equal(st.errors, 4);
+    assert_int_equal(st.first_error_line, 4);
+    const char *d = diag_read(diag);
+    assert_diag(d, path, 4, "node 5 dropped the request it was receiving: isotp:WRONG_SN (that message is lost)\n");
+    assert_diag(d, path, 5, "frame ignored by node 5's ISO-TP: isotp:CF_UNEXP (and 2 more frames, the last on line 7)\n");
     qsim_can_node_free(node);
 
     /* a malformed line stops the replay with PATH:LINE */
     path = write_tmp("(1.0) vcan0 605#1030010110044001\n(1.1) vcan0 605#21F00003110300\n(1.2) vcan0 605#2G\n");
-    assert_int_equal(qsim_candump_replay(path, &cfg, node, &st, NULL, err, sizeof err), -1);
+    assert_int_equal(replay(path, &cfg, node, &st, diag, err), -1);
     assert_non_null(strstr(err, ":3: "));
-    /* no request in the log, no node given */
-    path = write_tmp("(1.0) vcan0 123#00\n");
-    assert_int_equal(qsim_candump_replay(path, &cfg, node, &st, NULL, err, sizeof err), -1);
-    assert_non_null(strstr(err, "no request frame"));
-    /* the node given: other IDs are skipped */
-    cfg.node_id = 9;
-    assert_int_equal(qsim_candump_replay(path, &cfg, node, &st, NULL, err, sizeof err), 0);
-    assert_int_equal(st.node_frames, 0);
-    assert_int_equal(st.other_frames, 1);
-    qsim_can_node_free(node);
-    assert_int_equal(qsim_candump_replay("/nonexistent/x.log", &cfg, node, &st, NULL, err, sizeof err), -1);
+    assert_int_equal(replay("/nonexistent/x.log", &cfg, node, &st, diag, err), -1);
+    assert_non_null(strstr(err, "cannot open"));
     unlink(path);
+    fclose(diag);
     free(node), free(buf), free(blank);
+}
+
+/* A message as a client sends it on classic CAN (SF, or FF + CFs), as log lines to node 5
+ * without timestamps; returns the number of lines appended. */
+static int put_msg(char *text, size_t cap, const uint8_t *msg, size_t len)
+{
+    qsim_candump_rec r;
+    memset(&r, 0, sizeof r);
+    r.f.id = 0x605;
+    int lines = 0;
+    size_t n = strlen(text), pos = 0;
+    unsigned sn = 1;
+    while (pos < len || !lines) {
+        size_t k;
+        if (!lines && len <= 7) {
+            r.f.data[0] = (uint8_t)len, k = len;
+            memcpy(r.f.data + 1, msg, k);
+            r.f.len = (uint8_t)(1 + k);
+        } else if (!lines) {
+            r.f.data[0] = (uint8_t)(0x10 | len >> 8), r.f.data[1] = (uint8_t)len, k = 6;
+            memcpy(r.f.data + 2, msg, k);
+            r.f.len = 8;
+        } else {
+            k = len - pos < 7 ? len - pos : 7;
+            r.f.data[0] = (uint8_t)(0x20 | (sn++ & 15));
+            memcpy(r.f.data + 1, msg + pos, k);
+            r.f.len = (uint8_t)(1 + k);
+        }
+        pos += k;
+        int w = qsim_candump_format(&r, text + n, cap - n - 1);
+        assert_true(w > 0);
+        n += (size_t)w;
+        text[n++] = '\n';
+        text[n] = '\0';
+        lines++;
+    }
+    return lines;
+}
+
+static size_t msg_present(uint8_t *buf, size_t cap, uint8_t seq)
+{
+    qs_proto_writer w;
+    assert_int_equal(qs_proto_writer_init(&w, buf, cap, seq), QS_OK);
+    assert_int_equal(qs_proto_put_present(&w), QS_OK);
+    return qs_proto_writer_finish(&w);
+}
+
+/* The image is the last frame presented: the doc example + PRESENT, then a CLEAR applied and
+ * its PRESENT lost (FF dropped, or the log cut after it): the executor holds the CLEAR, the
+ * copy presented the example's frame. */
+static void test_replay_presented(void **state)
+{
+    (void)state;
+    static const char doc[] = "0030010110044001f0000311030000000912" /* docs/protocol.md, as an FD SF */
+                              "1ba00000a00000ffff09c01200800200ff3b09600900600e00ff77096b1a6221"
+                              "CCCCCCCCCCCCCCCCCCCCCCCCCCCC"; /* to 64 bytes, a CAN FD length */
+    char text[4096];
+    snprintf(text, sizeof text, "# docs/protocol.md's example as one CAN FD frame\n605##1%s\n", doc);
+    int line = 2;
+    uint8_t m[64];
+    line += put_msg(text, sizeof text, m, msg_present(m, sizeof m, 0x13)); /* line 4: its CF */
+    qs_proto_writer w;
+    assert_int_equal(qs_proto_writer_init(&w, m, sizeof m, 0x14), QS_OK);
+    qs_cmd c;
+    memset(&c, 0, sizeof c);
+    c.type = QS_CMD_CLEAR, c.u.rgb[0] = c.u.rgb[1] = c.u.rgb[2] = 255;
+    assert_int_equal(qs_proto_put_cmd(&w, &c), QS_OK);
+    line += put_msg(text, sizeof text, m, qs_proto_writer_finish(&w)); /* lines 5, 6 */
+    assert_int_equal(line, 6);
+    size_t base = strlen(text);
+    line += put_msg(text, sizeof text, m, msg_present(m, sizeof m, 0x15)); /* FF line 7, CF 8 */
+
+    size_t cap = 320 * 240 * 3;
+    uint8_t *buf = malloc(cap);
+    qs_exec ex;
+    local_frame(&ex, buf, cap);
+    qsim_can_node_cfg cfg;
+    memset(&cfg, 0, sizeof cfg);
+    qsim_can_node *node = calloc(1, sizeof *node);
+    qsim_candump_stats st;
+    char err[256];
+    FILE *diag = tmpfile();
+    assert_non_null(diag);
+
+    /* every message applied: the last PRESENT shows the white frame */
+    char *path = write_tmp(text);
+    assert_int_equal(replay(path, &cfg, node, &st, diag, err), 0);
+    assert_int_equal(node->node.proto.stats.msgs_ok, 4);
+    assert_int_equal(node->shown_count, 2);
+    assert_int_equal(st.present_line, 8);
+    assert_int_equal(st.errors, 0);
+    assert_int_equal(node->shown_fb.width_px, 320), assert_int_equal(node->shown_fb.height_px, 240);
+    for (size_t i = 0; i < cap; i++)
+        if (node->shown_fb.pixels[i] != 255) fail_msg("presented byte %zu is %u, not white", i, node->shown_fb.pixels[i]);
+    qsim_can_node_free(node);
+
+    /* the last PRESENT's FF dropped: its CF is ignored; the image is the example's frame */
+    char save[4096];
+    strcpy(save, text);
+    char *eol = strchr(text + base, '\n');
+    memmove(text + base, eol + 1, strlen(eol + 1) + 1);
+    path = write_tmp(text);
+    assert_int_equal(replay(path, &cfg, node, &st, diag, err), 0);
+    assert_int_equal(node->node.proto.stats.msgs_ok, 3);
+    assert_int_equal(node->shown_count, 1);
+    assert_int_equal(st.present_line, 4);
+    assert_int_equal(st.errors, 1);
+    assert_diag(diag_read(diag), path, 7, "frame ignored by node 5's ISO-TP: isotp:CF_UNEXP\n");
+    assert_int_equal(node->shown_fb.width_px, 320), assert_int_equal(node->shown_fb.height_px, 240);
+    assert_memory_equal(node->shown_fb.pixels, buf, cap);
+    assert_int_equal(node->ex.fb.pixels[0], 255); /* the executor's buffer: the CLEAR after it */
+    qsim_can_node_free(node);
+
+    /* the log cut after that FF: the node times out waiting for the CF, reported at the FF */
+    strcpy(text, save);
+    eol = strchr(text + base, '\n');
+    eol[1] = '\0';
+    path = write_tmp(text);
+    assert_int_equal(replay(path, &cfg, node, &st, diag, err), 0);
+    assert_int_equal(node->shown_count, 1);
+    assert_int_equal(st.present_line, 4);
+    assert_diag(diag_read(diag), path, 7, "node 5 dropped the request it was receiving: isotp:TIMEOUT_CR");
+    assert_memory_equal(node->shown_fb.pixels, buf, cap);
+    qsim_can_node_free(node);
+
+    /* the first PRESENT's message changed (its seq byte): refused (CRC), and then every later
+     * message too, each with its line and reason (the node still wants seq 0x13) */
+    strcpy(text, save);
+    char *p = strstr(text, "605#1008012013");
+    assert_non_null(p);
+    memcpy(p, "605#1008012020", 14);
+    path = write_tmp(text);
+    assert_int_equal(replay(path, &cfg, node, &st, diag, err), 0);
+    assert_int_equal(node->shown_count, 0);
+    assert_int_equal(st.present_line, 0);
+    assert_int_equal(st.errors, 3);
+    assert_int_equal(st.first_error_line, 4);
+    const char *d = diag_read(diag);
+    assert_diag(d, path, 4, "message refused by node 5: CRC (QS_EPROTO)\n");
+    assert_diag(d, path, 6, "message refused by node 5: SEQ_GAP (QS_EPROTO) at record 0 (CLEAR seq 0x14); the node expects seq 0x13\n");
+    assert_diag(d, path, 8, "message refused by node 5: SEQ_GAP (QS_EPROTO) at record 0 (PRESENT seq 0x15); the node expects seq 0x13\n");
+    qsim_can_node_free(node);
+    unlink(path);
+    fclose(diag);
+    free(node), free(buf);
+}
+
+/* The node search (no node given) reports a malformed line before the first request as the
+ * replay does; a node given without a frame in the log is an error naming the nodes seen. */
+static void test_replay_search(void **state)
+{
+    (void)state;
+    qsim_can_node_cfg cfg;
+    memset(&cfg, 0, sizeof cfg);
+    qsim_can_node *node = calloc(1, sizeof *node);
+    qsim_candump_stats st;
+    char err[256], want[320];
+    static const char good[] = "(1.0) vcan0 605#0401200000\n";
+    for (int given = 0; given < 2; given++) {
+        cfg.node_id = given ? 5 : 0;
+        /* candump's default output instead of -L: no request frame parses at all */
+        char *dflt = write_tmp("# candump vcan0\n  vcan0  605   [8]  10 30 01 01 10 04 40 01\n"
+                               "  vcan0  685   [3]  30 00 00\n");
+        assert_int_equal(replay(dflt, &cfg, node, &st, NULL, err), -1);
+        snprintf(want, sizeof want, "%s:2: too many fields (want (TIME) IFACE FRAME)", dflt);
+        assert_string_equal(err, want);
+        /* the only request frame malformed */
+        dflt = write_tmp("(1.0) vcan0 123#00\n(1.1) vcan0 605#0G\n");
+        assert_int_equal(replay(dflt, &cfg, node, &st, NULL, err), -1);
+        snprintf(want, sizeof want, "%s:2: bad hex digit in the data", dflt);
+        assert_string_equal(err, want);
+        /* malformed lines before a good request frame, and after it */
+        char *path = write_tmp("# bench log\n(0.5) vcan0 123#11\n(0.6) vcan0 123#1\n(1.0) vcan0 605#0401200000\n");
+        assert_int_equal(replay(path, &cfg, node, &st, NULL, err), -1);
+        snprintf(want, sizeof want, "%s:3: odd number of hex digits in the data", path);
+        assert_string_equal(err, want);
+        path = write_tmp("\n\n(0.5) vcan0 12#11\n(1.0) vcan0 605#0401200000\n");
+        assert_int_equal(replay(path, &cfg, node, &st, NULL, err), -1);
+        snprintf(want, sizeof want, "%s:3: CAN ID must have 3 (11-bit) or 8 (29-bit) hex digits", path);
+        assert_string_equal(err, want);
+        char lng[QSIM_CANDUMP_MAX_LINE + 40];
+        memset(lng, ' ', sizeof lng);
+        memcpy(lng, "123#00", 6);
+        lng[sizeof lng - 2] = '\n', lng[sizeof lng - 1] = '\0';
+        char text[sizeof lng + 64];
+        snprintf(text, sizeof text, "%s%s", lng, good);
+        path = write_tmp(text);
+        assert_int_equal(replay(path, &cfg, node, &st, NULL, err), -1);
+        snprintf(want, sizeof want, "%s:1: line too long", path);
+        assert_non_null(strstr(err, want));
+        /* the same lines after the request: stopped there too */
+        snprintf(text, sizeof text, "%s(1.1) vcan0 605#2\n", good);
+        path = write_tmp(text);
+        assert_int_equal(replay(path, &cfg, node, &st, NULL, err), -1);
+        snprintf(want, sizeof want, "%s:2: odd number of hex digits in the data", path);
+        assert_string_equal(err, want);
+    }
+
+    /* another node given: nothing to replay, the nodes the log has requests for */
+    char *path = write_tmp("(1.0) vcan0 605#0401200000\n(1.1) vcan0 685#0101\n(1.2) vcan0 607#0101\n(1.3) vcan0 605#00\n");
+    cfg.node_id = 9;
+    assert_int_equal(replay(path, &cfg, node, &st, NULL, err), -1);
+    snprintf(want, sizeof want, "%s: no frame for node 9 (request ID 609) in the log; requests in it go to node 5, 7", path);
+    assert_string_equal(err, want);
+    cfg.node_id = 7;
+    assert_int_equal(replay(path, &cfg, node, &st, NULL, err), 0);
+    assert_int_equal(st.node_id, 7);
+    assert_int_equal(st.node_frames, 1);
+    assert_int_equal(st.other_frames, 3);
+    qsim_can_node_free(node);
+    cfg.node_id = 0;
+    assert_int_equal(replay(path, &cfg, node, &st, NULL, err), 0);
+    assert_int_equal(st.node_id, 5);
+    qsim_can_node_free(node);
+    /* no request at all */
+    path = write_tmp("(1.0) vcan0 123#00\n(1.1) vcan0 685#00\n(1.2) vcan0 605#R\n");
+    assert_int_equal(replay(path, &cfg, node, &st, NULL, err), -1);
+    snprintf(want, sizeof want, "%s: no request frame (ID 601..67F) in the log", path);
+    assert_string_equal(err, want);
+    cfg.node_id = 5;
+    assert_int_equal(replay(path, &cfg, node, &st, NULL, err), -1);
+    snprintf(want, sizeof want, "%s: no frame for node 5 (request ID 605) in the log", path);
+    assert_string_equal(err, want);
+    unlink(path);
+    free(node);
 }
 
 int main(void)
@@ -298,6 +561,8 @@ int main(void)
         cmocka_unit_test(test_parse_malformed),
         cmocka_unit_test(test_format_roundtrip),
         cmocka_unit_test(test_replay_doc_example),
+        cmocka_unit_test(test_replay_presented),
+        cmocka_unit_test(test_replay_search),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
