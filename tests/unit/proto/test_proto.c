@@ -1383,6 +1383,161 @@ static void test_scripts_sent_equal_local(void **state)
     print_message("scripts: %d files sent and compared\n", files);
 }
 
+/* ---- frame soak: random CAN faults at three rates, a client resending refused frames ------------
+ * Frames of three messages each - [RESET (sequence only), FRAME k, CLEAR], [TRI, TRI],
+ * [TRI, PRESENT k 3] - over ISO-TP with every CAN frame, both directions, dropped,
+ * duplicated, held back (reordered) or bit-flipped with probability p. The client resends a
+ * message without a reply or with a transport ERROR, and the whole frame on NO_FRAME,
+ * FRAME_ID, FRAME_COUNT or SEQ_GAP; before a message the node's protocol state restarts with
+ * probability 2p (a reboot mid-frame). Every frame the node presents must equal the local
+ * rendering of that whole frame; every frame must converge. QS_SOAK_FRAMES sets the frames per
+ * rate (default 150; the long run in the notes used 10000). */
+static struct {
+    double p;
+    uint8_t shown[FB_BYTES];
+    int presents;
+    long faults;
+} SK;
+
+static qs_err soak_present(void *user, const qs_fb *fb)
+{
+    (void)user;
+    memcpy(SK.shown, fb->pixels, FB_BYTES);
+    SK.presents++;
+    return QS_OK;
+}
+
+static fault_act soak_fault(pair *p, int dir, size_t k, qs_can_frame *f, uint64_t *delay)
+{
+    (void)p, (void)dir, (void)k, (void)delay;
+    if ((double)(rnd() % 1000000u) >= SK.p * 1e6) return ACT_DELIVER;
+    SK.faults++;
+    switch (rnd() % 4) {
+    case 0: return ACT_DROP;
+    case 1: return ACT_DUP;
+    case 2: return ACT_HOLD;
+    default:
+        if (f->len) f->data[rnd() % f->len] ^= (uint8_t)(1u << (rnd() % 8)); /* past CAN's CRC */
+        return ACT_DELIVER;
+    }
+}
+
+static void test_frame_soak(void **state)
+{
+    (void)state;
+    const char *env = getenv("QS_SOAK_FRAMES");
+    const int frames = env && atoi(env) > 0 ? atoi(env) : 150;
+    can_rig *cr = calloc(1, sizeof *cr);
+    static qs_exec ref;
+    static uint8_t rfb[FB_BYTES];
+    static uint32_t rs[64];
+    static uint16_t rz[W * H];
+    const double rates[3] = {0.001, 0.01, 0.05};
+    for (int ri = 0; ri < 3; ri++) {
+        qs_isotp_cfg cc, nc;
+        qs_proto_isotp_cfg(&cc, 5, false);
+        qs_proto_isotp_cfg(&nc, 5, true);
+        cc.n_bs_us = cc.n_cr_us = nc.n_bs_us = nc.n_cr_us = 5000;
+        can_rig_init(cr, &cc, &nc);
+        cr->node.proto.cfg.present = soak_present; /* the rig's node has none */
+        cr->node.proto.frame.open = false;        /* as started */
+        memset(&SK, 0, sizeof SK);
+        SK.p = rates[ri];
+        P.fault = soak_fault;
+        exec_setup(&ref, rfb, rs, sizeof rs, rz);
+        long presented = 0, frame_resends = 0, msg_resends = 0, refused0 = 0, restarts = 0;
+        uint8_t seq = 0;
+        for (int k = 0; k < frames; k++) {
+            const uint16_t id = (uint16_t)(k + 1);
+            qs_cmd c[5];
+            memset(c, 0, sizeof c);
+            c[0].type = QS_CMD_CLEAR, c[0].u.rgb[0] = (uint8_t)k, c[0].u.rgb[1] = (uint8_t)(k * 7), c[0].u.rgb[2] = 40;
+            for (int i = 1; i < 5; i++) {
+                int x = (int)(rnd() % W), y = (int)(rnd() % H);
+                c[i] = tri_cmd(x, y, (x + 30) % W, y, x, (y + 25) % H, (uint8_t)(k + i));
+            }
+            /* the local rendering of the whole frame */
+            qs_err err;
+            assert_int_equal(local_message(&ref, rfb, c, 5, &err), -1);
+            int attempts = 0;
+            bool done = false;
+            while (!done) {
+                /* the frame from its first message; the RESET resynchronises the sequence */
+                static uint8_t m[3][256];
+                size_t len[3];
+                uint8_t first[3], nrec[3];
+                for (int j = 0; j < 3; j++) {
+                    qs_proto_writer w;
+                    first[j] = seq;
+                    assert_int_equal(qs_proto_writer_init(&w, m[j], sizeof m[j], seq), QS_OK);
+                    if (j == 0) {
+                        assert_int_equal(qs_proto_put_reset(&w, 0), QS_OK);
+                        assert_int_equal(qs_proto_put_frame(&w, id), QS_OK);
+                        assert_int_equal(qs_proto_put_cmd(&w, &c[0]), QS_OK);
+                    } else {
+                        assert_int_equal(qs_proto_put_cmd(&w, &c[2 * j - 1]), QS_OK);
+                        assert_int_equal(qs_proto_put_cmd(&w, &c[2 * j]), QS_OK);
+                        if (j == 2) assert_int_equal(qs_proto_put_present(&w, id, 3), QS_OK);
+                    }
+                    nrec[j] = (uint8_t)w.n_records;
+                    seq = (uint8_t)(seq + w.n_records);
+                    len[j] = qs_proto_writer_finish(&w);
+                }
+                bool restart = false;
+                for (int j = 0; j < 3 && !restart;) {
+                    assert_true(attempts++ < 400); /* converges */
+                    if ((double)(rnd() % 1000000u) < SK.p * 2e6) { /* the node restarts: its state is lost */
+                        qs_proto_node_cfg pc = cr->node.proto.cfg;
+                        assert_int_equal(qs_proto_node_init(&cr->node.proto, &pc), QS_OK);
+                        restarts++;
+                    }
+                    const int shown0 = SK.presents;
+                    exchange(m[j], len[j], 40000);
+                    bool acked = CV.have_ack && CV.ack_first == first[j] && CV.ack_n == nrec[j];
+                    if (CV.have_error && CV.last_error.u.error.reason == QS_PROTO_R_SEQ_DUP &&
+                        CV.last_error.u.error.next_seq == (uint8_t)(first[j] + nrec[j]))
+                        acked = true; /* applied, its ACK lost */
+                    if (!acked && CV.have_error) {
+                        const uint8_t why = CV.last_error.u.error.reason;
+                        if (why == QS_PROTO_R_NO_FRAME || why == QS_PROTO_R_FRAME_ID || why == QS_PROTO_R_FRAME_COUNT ||
+                            why == QS_PROTO_R_SEQ_GAP)
+                            restart = true;
+                    }
+                    /* let the bus settle before the next attempt */
+                    uint64_t settle = P.now + 20000;
+                    while (P.now < settle) {
+                        pair_step(&P);
+                        if (pair_quiet(&P)) P.now += 500;
+                    }
+                    if (!qs_isotp_tx_idle(&P.l[0])) qs_isotp_reset(&P.l[0]);
+                    if (SK.presents != shown0) { /* whatever was presented is this whole frame */
+                        assert_memory_equal(SK.shown, rfb, FB_BYTES);
+                        presented++;
+                    }
+                    if (acked) {
+                        if (j == 2) done = true;
+                        j++;
+                    } else if (!restart) {
+                        msg_resends++;
+                    }
+                }
+                if (restart && !done) frame_resends++;
+            }
+            assert_memory_equal(SK.shown, rfb, FB_BYTES);
+        }
+        refused0 = (long)cr->node.proto.stats.msgs_bad;
+        print_message("soak p=%.3f: %d frames, %ld presented (every one whole), %ld frames resent, %ld messages resent, "
+                      "%ld node restarts, %ld CAN faults; since the last restart: %ld messages refused, %u transport "
+                      "errors\n",
+                      SK.p, frames, presented, frame_resends, msg_resends, restarts, SK.faults, refused0,
+                      (unsigned)cr->node.proto.stats.transport_errors);
+        assert_true(presented >= frames); /* each frame at least once (a repeat presents again) */
+        if (ri == 2) assert_true(SK.faults > frames && restarts > 0 && frame_resends > 0); /* the faults did happen */
+        pair_free(&P);
+    }
+    free(cr);
+}
+
 /* ---- end-to-end fault injection with a retransmitting client ---------------------------------- */
 
 typedef struct {
@@ -1683,6 +1838,7 @@ int main(void)
         cmocka_unit_test(test_property_random_scripts),
         cmocka_unit_test(test_scripts_sent_equal_local),
         cmocka_unit_test(test_fault_injection_end_to_end),
+        cmocka_unit_test(test_frame_soak),
         cmocka_unit_test(test_bus_efficiency),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
