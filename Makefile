@@ -210,3 +210,6 @@ include tests/firmware/firmware.mk
 
 # Linux backends on Debian's kernel under QEMU: `make test-kernel` (docs/kernel-tests.md)
 include tests/kernel/kernel.mk
+
+# line and branch coverage of firmware/: `make coverage` (docs/coverage.md)
+include tests/coverage/coverage.mk

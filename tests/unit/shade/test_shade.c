@@ -389,6 +389,77 @@ static void random_vtx(qs_vtx v[3])
     }
 }
 
+/* Triangles whose normals lie near each other around +z (the Phong-family fast paths), with
+ * the wide random ones of random_vtx one time in four. */
+static void smooth_vtx(qs_vtx v[3])
+{
+    random_vtx(v);
+    if (rr(0, 3) == 0) return;
+    const int32_t cx = rr(-(1 << 27), 1 << 27), cy = rr(-(1 << 27), 1 << 27), sp = 1 << rr(18, 27);
+    for (int i = 0; i < 3; i++) {
+        v[i].n_q29[0] = cx + rr(-sp, sp), v[i].n_q29[1] = cy + rr(-sp, sp), v[i].n_q29[2] = 1 << 29;
+    }
+}
+
+/* Every method in every format, dithered or not, with and without a z-buffer, in bands: the
+ * test build's write counter (its own kernel, not a branch of the release loop) draws the same
+ * pixels and depths as the release loop, counts every pixel it changed, and nothing outside
+ * the band is written. */
+static void test_write_count_matrix(void **state)
+{
+    (void)state;
+    enum { W = 80, H = 56 };
+    static uint8_t pa[W * H * 3 + 64], pb[W * H * 3 + 64], bg[W * H * 3 + 64], wc[W * H];
+    static uint16_t za[W * H], zb[W * H];
+    qs_light light;
+    qs_material mat;
+    const uint8_t rgb[3] = {230, 190, 140};
+    readme_light(&light, &mat, rgb);
+    static const qs_format fmts[] = {QS_FMT_RGB888, QS_FMT_RGB565_LE, QS_FMT_RGB565_BE, QS_FMT_GRAY8};
+    long cases = 0, counted = 0;
+    for (int m = 0; m < QS_METHOD_COUNT; m++) {
+        if (!qs_method_available((qs_method)m)) continue;
+        for (int f = 0; f < 4; f++)
+            for (int variant = 0; variant < 8; variant++) {
+                const bool dither = variant & 1, z = variant & 2, band = variant & 4;
+                const uint16_t y0 = (uint16_t)(band ? rr(1, H / 2) : 0), rows = (uint16_t)(band ? rr(1, H - y0) : H);
+                qs_fb fa, fbb;
+                const size_t need = (size_t)W * qs_fb_bytes_per_px(fmts[f]) * rows;
+                if (qs_fb_init(&fa, pa, need, fmts[f], W, H, y0, rows, 0) != QS_OK) continue; /* compiled out */
+                assert_int_equal(qs_fb_init(&fbb, pb, need, fmts[f], W, H, y0, rows, 0), QS_OK);
+                fa.dither = fbb.dither = dither;
+                for (size_t i = 0; i < sizeof bg; i++) bg[i] = (uint8_t)(i * 37u + 11u);
+                memcpy(pa, bg, sizeof pa), memcpy(pb, bg, sizeof pb);
+                memset(za, 0, sizeof za), memset(zb, 0, sizeof zb), memset(wc, 0, sizeof wc);
+                fbb.write_count = wc;
+                qs_target ta = {&fa, z ? za : 0, 0}, tb = {&fbb, z ? zb : 0, 0};
+                qs_draw_batch ba, bb;
+                assert_int_equal(qs_draw_batch_begin(&ba, &ta, (qs_method)m, &light, &mat), QS_OK);
+                assert_int_equal(qs_draw_batch_begin(&bb, &tb, (qs_method)m, &light, &mat), QS_OK);
+                for (int k = 0; k < 5; k++) {
+                    qs_vtx v[3];
+                    smooth_vtx(v);
+                    for (int i = 0; i < 3; i++)
+                        for (int c = 0; c < 3; c++) v[i].rgb_q16[c] = (uint32_t)mat.rgb[c] << 16; /* base colours */
+                    assert_int_equal(qs_draw_batch_vtx(&ba, v), qs_draw_batch_vtx(&bb, v));
+                }
+                if (memcmp(pa, pb, sizeof pa) != 0)
+                    fail_msg("%s %d variant %d: the write-count build drew other pixels", qs_method_name((qs_method)m), f, variant);
+                assert_memory_equal(za, zb, sizeof za);
+                assert_memory_equal(pa + need, bg + need, sizeof pa - need); /* nothing past the band */
+                const uint32_t bpp = qs_fb_bytes_per_px(fmts[f]);
+                for (uint32_t i = 0; i < (uint32_t)W * rows; i++)
+                    if (memcmp(pa + i * bpp, bg + i * bpp, bpp) != 0) {
+                        assert_true(wc[i] > 0); /* changed: counted */
+                        counted++;
+                    }
+                cases++;
+            }
+    }
+    printf("write count: %ld cases (method x format x dither x depth x band), %ld changed pixels all counted\n", cases, counted);
+    assert_true(counted > 10000);
+}
+
 /* qs_draw_batch_vtx draws exactly what qs_draw_vtx draws (every method, format, with and
  * without a z-buffer, in bands; phong-fd's batch takes the specular term from its table: the
  * same pixels and depths, values within one level), and qs_draw_batch_begin refuses what
@@ -539,7 +610,8 @@ int main(void)
         cmocka_unit_test(test_extremes),             cmocka_unit_test(test_bands_equal_full_frame),
         cmocka_unit_test(test_formats_and_dither),   cmocka_unit_test(test_exec_atomic),
         cmocka_unit_test(test_pack_limits_exhaustive), cmocka_unit_test(test_clear_patterns),
-        cmocka_unit_test(test_batch_equals_draw),    cmocka_unit_test(test_registry_flags),
+        cmocka_unit_test(test_batch_equals_draw),    cmocka_unit_test(test_write_count_matrix),
+        cmocka_unit_test(test_registry_flags),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
