@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # make coverage: line and branch coverage of firmware/ over the unit tests (gcc --coverage,
 # gcovr from Debian), per file into docs/coverage.md; HTML with every line in build/cov/.
-# The firmware and the tests are built at -O0 with --coverage (no sanitizers: `make test` has
+# The firmware and the tests are built at -O1 with --coverage (no sanitizers: `make test` has
 # them); the sim library is the ordinary build (only firmware/ is measured). About 5 minutes.
 COV_CFLAGS := -std=c11 -O1 -g --coverage $(WARN) $(FW_INC)
 COV_BIN := $(patsubst tests/unit/%.c,$(B)/cov/tests/%,$(TEST_SRC))
