@@ -1445,7 +1445,7 @@ static void test_frame_soak(void **state)
         SK.p = rates[ri];
         P.fault = soak_fault;
         exec_setup(&ref, rfb, rs, sizeof rs, rz);
-        long presented = 0, frame_resends = 0, msg_resends = 0, refused0 = 0, restarts = 0;
+        long presented = 0, frame_resends = 0, msg_resends = 0, refused0 = 0, restarts = 0, terr = 0;
         uint8_t seq = 0;
         for (int k = 0; k < frames; k++) {
             const uint16_t id = (uint16_t)(k + 1);
@@ -1488,6 +1488,8 @@ static void test_frame_soak(void **state)
                     assert_true(attempts++ < 400); /* converges */
                     if ((double)(rnd() % 1000000u) < SK.p * 2e6) { /* the node restarts: its state is lost */
                         qs_proto_node_cfg pc = cr->node.proto.cfg;
+                        refused0 += (long)cr->node.proto.stats.msgs_bad; /* the counters restart too */
+                        terr += (long)cr->node.proto.stats.transport_errors;
                         assert_int_equal(qs_proto_node_init(&cr->node.proto, &pc), QS_OK);
                         restarts++;
                     }
@@ -1525,12 +1527,11 @@ static void test_frame_soak(void **state)
             }
             assert_memory_equal(SK.shown, rfb, FB_BYTES);
         }
-        refused0 = (long)cr->node.proto.stats.msgs_bad;
+        refused0 += (long)cr->node.proto.stats.msgs_bad;
+        terr += (long)cr->node.proto.stats.transport_errors;
         print_message("soak p=%.3f: %d frames, %ld presented (every one whole), %ld frames resent, %ld messages resent, "
-                      "%ld node restarts, %ld CAN faults; since the last restart: %ld messages refused, %u transport "
-                      "errors\n",
-                      SK.p, frames, presented, frame_resends, msg_resends, restarts, SK.faults, refused0,
-                      (unsigned)cr->node.proto.stats.transport_errors);
+                      "%ld node restarts, %ld CAN faults, %ld messages refused by the node, %ld transport errors\n",
+                      SK.p, frames, presented, frame_resends, msg_resends, restarts, SK.faults, refused0, terr);
         assert_true(presented >= frames); /* each frame at least once (a repeat presents again) */
         if (ri == 2) assert_true(SK.faults > frames && restarts > 0 && frame_resends > 0); /* the faults did happen */
         pair_free(&P);
