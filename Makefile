@@ -94,6 +94,14 @@ $(B)/san/qshade-%: $(B)/san/obj/sim/tools/qshade_$$(subst -,_,$$*).o $(B)/san/li
 	$(CC) $(SAN_FLAGS) -o $@ $^ $(SIM_LIBS) -lgpiod
 
 # ---- tests -------------------------------------------------------------------------------
+# every public header as C++, linked against the C library (extern "C"): tests/cxx/cxx_link.cpp
+CXX ?= g++
+.PHONY: cxx-link
+cxx-link: $(B)/cxx-link
+	@$(B)/cxx-link
+$(B)/cxx-link: tests/cxx/cxx_link.cpp $(FW_HDR) $(B)/libqshade.a
+	$(CXX) -std=c++17 -Wall -Wextra -Werror $(FW_INC) $< $(B)/libqshade.a -o $@
+
 $(B)/san/tests/%: $(B)/san/obj/tests/unit/%.o $(B)/san/libqshade_sim.a $(B)/san/libqshade.a
 	@mkdir -p $(dir $@)
 	$(CC) $(SAN_FLAGS) -o $@ $^ -lcmocka $(SIM_LIBS)
@@ -113,6 +121,7 @@ test: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) $(B)/san/qshade-can $(B)/san/qshade-node $(B)/qshade-mesh && \
 	  QS_CAN=$(B)/san/qshade-can QS_SIM=$(B)/san/qshade-sim QS_NODE=$(B)/san/qshade-node \
 	  QS_MESH=$(B)/qshade-mesh bash tests/cli/can.sh
+	@$(MAKE) --no-print-directory cxx-link
 	@$(MAKE) --no-print-directory check-freestanding
 	@bash tests/freestanding/plant_test.sh
 	@$(MAKE) --no-print-directory fuzz-short

@@ -6,6 +6,10 @@
 #ifndef QSHADE_CONFIG_H
 #define QSHADE_CONFIG_H
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #if defined(QS_CONFIG_FILE)
 #include QS_CONFIG_FILE
 #elif !defined(QS_CONFIG_SKIP)
@@ -285,6 +289,10 @@
 #define QS_NO_LIBC_IDIOMS __attribute__((optimize("no-tree-loop-distribute-patterns")))
 #else
 #define QS_NO_LIBC_IDIOMS
+#endif
+
+#ifdef __cplusplus
+}
 #endif
 
 #endif

@@ -5,6 +5,10 @@
 #ifndef QSHADE_ERR_H
 #define QSHADE_ERR_H
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum {
     QS_OK = 0,      /* success */
     QS_EINVAL = 1,  /* malformed argument: NULL pointer, bad enum, inconsistent sizes */
@@ -18,5 +22,9 @@ typedef enum {
 
 /* Short constant name for an error code ("QS_ERANGE"); never NULL. Cannot fail. */
 const char *qs_err_name(qs_err e);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -17,6 +17,10 @@
 #include "qshade/scene.h"
 #include "qshade/shade.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum {
     QS_CMD_VIEWPORT = 0, /* u.viewport: w, h in 1..2048; re-describes the buffer */
     QS_CMD_FORMAT,       /* u.format */
@@ -112,5 +116,9 @@ qs_err qs_exec_apply(qs_exec *ex, const qs_cmd *cmd);
  * check a command list on the copy, then apply it to the original, which cannot fail then.
  * Time: O(1), QS_CMD_MESH O(n_vert + n_tri). */
 qs_err qs_exec_check(qs_exec *ex, const qs_cmd *cmd);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -12,6 +12,10 @@
 #include <stdbool.h>
 #include "qshade/err.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum {
     QS_FMT_RGB888 = 0,    /* 3 bytes R, G, B */
     QS_FMT_RGB565_LE = 1, /* 16-bit R5G6B5, little-endian in memory (MCU native) */
@@ -74,5 +78,9 @@ uint32_t qs_px_pack_q8(qs_format fmt, bool dither, uint16_t x, uint16_t y, uint3
 /* Fill a 16-bit z-buffer band (qs_target.zbuf) of n_px entries with 0 (farthest), two
  * entries per 32-bit store. Does nothing for NULL. Cannot fail. */
 void qs_zbuf_clear(uint16_t *zbuf, size_t n_px);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

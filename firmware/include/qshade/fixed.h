@@ -15,6 +15,10 @@
 #include <stdint.h>
 #include <stdbool.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef int32_t q16_16_t;
 typedef int32_t q1_30_t;
 typedef int16_t q1_14_t;
@@ -71,5 +75,9 @@ q1_30_t qs_powi_q30(q1_30_t t, uint32_t n);
  * algorithm D, Hacker's Delight's divlu: one hardware divide each on Cortex-M3/M4/M7 and RV32IM)
  * instead of libgcc's 64-bit division; a native division on 64-bit hosts. */
 uint32_t qs_udiv64_32(uint32_t hi, uint32_t lo, uint32_t d, uint32_t *rem);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -12,6 +12,10 @@
 #include <stdint.h>
 #include "qshade/err.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* ---- SPI: a write-only link to a panel (MOSI, SCK, optional CS) ---------------------------- */
 typedef void (*qs_spi_done_fn)(void *user, qs_err result);
 
@@ -75,5 +79,9 @@ typedef struct {
      * Never blocks; QS_EIO for a bus or socket failure. */
     qs_err (*recv)(void *ctx, qs_can_frame *f, bool *got);
 } qs_hal_can;
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -13,6 +13,10 @@
 #include "qshade/shade.h"
 #include "qshade/vec.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* ==== gouraud-sierpinski ==================================================================== */
 
 /* true if t is split into four lanes (its top lane spans QS_CFG_SHADE_SIERPINSKI_MIN_ROWS). */
@@ -200,5 +204,9 @@ typedef struct {
     uint32_t t[2];    /* per triangle (setup, spans), instructions */
     uint32_t a_x16[2]; /* per covered px, instructions x 16 */
 } qs_auto_cand;
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

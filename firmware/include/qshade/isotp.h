@@ -33,6 +33,10 @@
 #include "qshade/err.h"
 #include "qshade/hal.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define QS_ISOTP_FF_DL_MAX_12BIT 4095u    /* above: FF escape with a 32-bit FF_DL */
 #define QS_ISOTP_MSG_MAX 0xFFFFFFFFu      /* largest message of the 32-bit escape */
 #define QS_ISOTP_TIMEOUT_DEFAULT_US 1000000u /* N_As, N_Bs, N_Cr of ISO 15765-2: 1000 ms */
@@ -168,5 +172,9 @@ uint8_t qs_can_fd_len(size_t n);
 
 /* Short name of a reason ("WRONG_SN"); "?" for an invalid value. Cannot fail. */
 const char *qs_isotp_reason_name(qs_isotp_reason r);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -14,6 +14,10 @@
 #include "qshade/specular.h"
 #include "qshade/vec.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define QS_SHININESS_MAX 1000u
 
 typedef struct {
@@ -65,5 +69,9 @@ void qs_light_from_dots(const qs_material *m, q1_30_t n_dot_l, q1_30_t n_dot_h,
  * interpolated ones): normalizes first. A zero normal lights with ambient only. */
 void qs_light_normal(const qs_light *light, const qs_material *m, int32_t nx, int32_t ny,
                      int32_t nz, uint32_t out_q16[3]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

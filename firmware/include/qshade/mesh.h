@@ -14,6 +14,10 @@
 #include "qshade/err.h"
 #include "qshade/fixed.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     const int16_t *pos;   /* 3 per vertex: model position = pos * scale */
     const q1_14_t *nrm;   /* 3 per vertex: unit normal, Q1.14 */
@@ -53,5 +57,9 @@ qs_err qs_mesh_check(const qs_mesh *m);
 /* As qs_mesh_check, and on QS_OK the largest |pos| component (< 2^15) into *pos_max if not
  * NULL (what a transform's range bound needs, without a second pass). */
 qs_err qs_mesh_check_max(const qs_mesh *m, uint32_t *pos_max);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

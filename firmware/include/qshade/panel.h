@@ -30,6 +30,10 @@
 #include "qshade/fb.h"
 #include "qshade/hal.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* ---- MIPI DCS commands the drivers send --------------------------------------------------- */
 #define QS_DCS_NOP 0x00u
 #define QS_DCS_SWRESET 0x01u
@@ -250,5 +254,9 @@ qs_err qs_panel_stream(qs_panel *p, const qs_panel_rect *area, const qs_panel_ba
  * b = x + y, each mod 256) under three Gouraud triangles whose colours depend on `frame`.
  * Asymmetric, so a wrong rotation or mirror shows. QS_EINVAL for a bad fb. */
 qs_err qs_panel_pattern(const qs_fb *band, uint32_t frame);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -31,6 +31,10 @@
 #include "qshade/hal.h"
 #include "qshade/isotp.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define QS_PROTO_VERSION 2u
 #define QS_PROTO_REC_HDR 3u            /* type, seq, len */
 #define QS_PROTO_CRC_BYTES 4u          /* message trailer */
@@ -331,5 +335,9 @@ void qs_node_on_frame(qs_node *n, const qs_can_frame *f, uint64_t now_us);
 void qs_node_poll(qs_node *n, uint64_t now_us);
 /* Earliest time qs_node_poll has work (see qs_isotp_deadline); UINT64_MAX when idle. */
 uint64_t qs_node_deadline(const qs_node *n);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -14,6 +14,10 @@
 #include <stdbool.h>
 #include "qshade/err.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define QS_SUBPIXEL_BITS 4
 #define QS_SUBPIXEL_ONE (1 << QS_SUBPIXEL_BITS)
 #define QS_COORD_MAX_Q4 (32767 * QS_SUBPIXEL_ONE)
@@ -139,5 +143,9 @@ static inline uint32_t qs_plane_at(const qs_plane *p, int32_t i, int32_t j)
 {
     return p->v_ref + p->dx * (uint32_t)(i - p->ref_x) + p->dy * (uint32_t)(j - p->ref_y);
 }
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -29,6 +29,10 @@
 #include "qshade/mesh.h"
 #include "qshade/shade.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     q1_30_t r[3][3]; /* rotation rows, |r| <= 1 */
     q16_16_t t[3];   /* translation, eye units */
@@ -101,5 +105,9 @@ qs_err qs_scene_prepare(const qs_scene_params *sp, const qs_mesh *m, void *scrat
  * changed cull mode or light draws defined but wrong colours. O(n_tri + pixels). */
 qs_err qs_scene_draw(const qs_target *tg, const qs_scene_params *sp, const qs_mesh *m,
                      const void *scratch, size_t scratch_bytes, qs_scene_stats *stats);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -13,6 +13,10 @@
 #include "qshade/light.h"
 #include "qshade/raster.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Method flags (the FLAGS column of qshade/methods.def): one family, plus what it takes. */
 #define QS_MF_FAMILY_FLAT 0x01u      /* one colour per triangle */
 #define QS_MF_FAMILY_GOURAUD 0x02u   /* interpolated colours (docs/gouraud-family.md) */
@@ -30,6 +34,7 @@ typedef enum {
     QS_METHOD_COUNT = 0
 #define QS_METHOD_DEF(ID, WIRE, NAME, FLAGS, ENTRY) +1
 #include "qshade/methods.def"
+
 #undef QS_METHOD_DEF
 } qs_method;
 
@@ -178,5 +183,9 @@ int qs_highlight_split_count(const qs_light *light, const qs_material *mat, cons
  * QS_CFG_SHADE_ADAPTIVE_HIGHLIGHT), false if diffuse-only gouraud-incr; false for NULLs.
  * Cannot fail. Cost: 3 normalizations, a cone test and up to 3 edge maxima. */
 bool qs_adaptive_needs_specular(const qs_light *light, const qs_material *mat, const qs_vtx v[3]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -43,6 +43,10 @@
 #include "qshade/err.h"
 #include "qshade/fixed.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define QS_SPEC_N_MAX 1000u
 #define QS_SPEC_LUT_MIN 2u      /* table entries */
 #define QS_SPEC_LUT_MAX 65536u
@@ -304,5 +308,9 @@ static inline q1_30_t qs_specular_eval(const qs_specular *spec, q1_30_t t)
         return 0;
     }
 }
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

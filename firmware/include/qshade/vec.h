@@ -7,6 +7,10 @@
 #include "qshade/err.h"
 #include "qshade/fixed.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct { q1_30_t x, y, z; } qs_vec3_q30;
 
 /* a.b for |a|, |b| <= 2 (Q1.30 components), result Q1.30, rn, saturated to int32. */
@@ -16,5 +20,9 @@ q1_30_t qs_vec3_dot_q30(const qs_vec3_q30 *a, const qs_vec3_q30 *b);
  * Direction error <= 2^-28 rad per component, |out| = 1 +- 2^-28.
  * QS_EDEGEN for the zero vector (out untouched). */
 qs_err qs_vec3_normalize_q30(int32_t x, int32_t y, int32_t z, qs_vec3_q30 *out);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: MIT
+// Every public header compiles as C++ and links against the C library (extern "C"): a C++
+// program (Arduino, ESP-IDF, any C++ firmware) draws a triangle and reads it back.
+#include "qshade/config.h"
+#include "qshade/crc.h"
+#include "qshade/err.h"
+#include "qshade/exec.h"
+#include "qshade/fb.h"
+#include "qshade/fixed.h"
+#include "qshade/hal.h"
+#include "qshade/introspect.h"
+#include "qshade/isotp.h"
+#include "qshade/light.h"
+#include "qshade/mesh.h"
+#include "qshade/panel.h"
+#include "qshade/proto.h"
+#include "qshade/raster.h"
+#include "qshade/scene.h"
+#include "qshade/shade.h"
+#include "qshade/specular.h"
+#include "qshade/vec.h"
+#include "qshade/version.h"
+
+#include <cstdio>
+
+int main()
+{
+    if (qs_version() != (uint32_t)QS_VERSION) return 1;
+    static uint8_t px[16 * 16 * 3];
+    qs_fb fb;
+    if (qs_fb_init(&fb, px, sizeof px, QS_FMT_RGB888, 16, 16, 0, 16, 0) != QS_OK) return 2;
+    qs_cvtx v[3] = {};
+    const int32_t xy[3][2] = {{0, 0}, {16, 0}, {0, 16}};
+    for (int i = 0; i < 3; i++) {
+        v[i].p.x_q4 = xy[i][0] * 16, v[i].p.y_q4 = xy[i][1] * 16;
+        v[i].rgb[0] = 200, v[i].rgb[1] = 100, v[i].rgb[2] = 50;
+    }
+    if (qs_draw_tri(&fb, QS_METHOD_GOURAUD_INCR, v) != QS_OK) return 3;
+    uint8_t rgb[3];
+    if (qs_fb_get_rgb888(&fb, 2, 2, rgb) != QS_OK || rgb[0] != 200 || rgb[1] != 100 || rgb[2] != 50) return 4;
+    if (qs_crc32(px, sizeof px) == 0) return 5;
+    std::printf("cxx-link: qshade %s from C++: headers, link and a drawn triangle\n", QS_VERSION_STRING);
+    return 0;
+}
