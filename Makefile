@@ -19,6 +19,8 @@ DEB_PKGS += qemu-system-x86 busybox-static can-utils gpiod libgpiod-dev cpio
 DEB_PKGS += libgpiod-dev
 # the bench's peer renderer (make bench: sim/bench/peer_osmesa.c): Mesa's llvmpipe via OSMesa
 DEB_PKGS += libosmesa6-dev
+# an outside project's build (tests/consumer/check.sh: CMakeLists.txt, pkg-config)
+DEB_PKGS += cmake
 
 WARN := -Wall -Wextra -Wshadow -Wconversion -Wno-sign-conversion -Wstrict-prototypes \
         -Wmissing-prototypes -Wundef -Wcast-align -Wvla
@@ -122,6 +124,7 @@ test: deps
 	  QS_CAN=$(B)/san/qshade-can QS_SIM=$(B)/san/qshade-sim QS_NODE=$(B)/san/qshade-node \
 	  QS_MESH=$(B)/qshade-mesh bash tests/cli/can.sh
 	@$(MAKE) --no-print-directory cxx-link
+	@bash tests/consumer/check.sh
 	@$(MAKE) --no-print-directory check-freestanding
 	@bash tests/freestanding/plant_test.sh
 	@$(MAKE) --no-print-directory fuzz-short

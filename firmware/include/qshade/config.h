@@ -1,7 +1,8 @@
 /* qshade/config.h - compile-time configuration (like LVGL's lv_conf.h).
  *
  * An application puts its own qshade_config.h on the include path (or defines
- * QS_CONFIG_FILE "path"); every switch it leaves undefined takes the default below.
+ * QS_CONFIG_FILE "path"); every switch it leaves undefined takes the default below. Without
+ * one (and a compiler with __has_include: gcc 5, clang) every default applies.
  * Switching a method or format off removes its code from the link. */
 #ifndef QSHADE_CONFIG_H
 #define QSHADE_CONFIG_H
@@ -13,7 +14,13 @@ extern "C" {
 #if defined(QS_CONFIG_FILE)
 #include QS_CONFIG_FILE
 #elif !defined(QS_CONFIG_SKIP)
+#if defined(__has_include)
+#if __has_include("qshade_config.h")
 #include "qshade_config.h"
+#endif /* none on the include path: every default below (-I firmware/include alone builds) */
+#else
+#include "qshade_config.h"
+#endif
 #endif
 
 /* Every switch and tunable of the library, by module. A knob is QS_CFG_<MODULE>_<KNOB>, a
