@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/candump.c - candump log parser/formatter, protocol printer and the simulated CAN node
  * (candump.h). */
 #include "candump.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/candump.h - can-utils candump logs (the `candump -L` text format) and the simulated CAN
  * display node they replay into (qshade-sim --candump, qshade-can --sim, the CLI tests).
  *

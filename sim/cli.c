@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Helpers shared by the command-line tools (see cli.h). */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include "cli.h"

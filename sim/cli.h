@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/cli.h - small helpers the command-line tools (sim/tools/) share. */
 #ifndef QSHADE_SIM_CLI_H
 #define QSHADE_SIM_CLI_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/image.c - PNG / PPM / PGM writers and readers (see image.h). */
 #include "image.h"
 

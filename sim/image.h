@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/image.h - 8-bit image files for the simulator: PNG (libpng) / binary PPM / PGM.
  *
  * Buffers are packed rows, no padding: RGB8 is rgb[(y*w + x)*3 + c], grey is g[y*w + x].

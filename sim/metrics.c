@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/metrics.c - image error statistics (see metrics.h). */
 #include "metrics.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/metrics.h - error of a rendered RGB8 image against a reference RGB8 image.
  *
  * Both images are packed RGB8 of the same size, normally the firmware output and the

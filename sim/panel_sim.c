@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/panel_sim.c - the simulated controller and glass (panel_sim.h). */
 #include "panel_sim.h"
 

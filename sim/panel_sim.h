@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/panel_sim.h - a model of the ST7789 / ILI9341 / GC9A01 controller and its glass.
  *
  * Fed with the exact (DC level, byte, time) stream and the RESET/CS line changes a driver

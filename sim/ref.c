@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/ref.c - double-precision reference renderer (see ref.h).
  *
  * Coverage: exact int64 edge functions on the 1/16 px grid. For oriented vertices q0, q1, q2

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/ref.h - double-precision reference renderer for qs_cmd lists (host only).
  *
  * An implementation independent of the firmware's raster/shade/light code, so that tests and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/ref_gouraud.c - see ref_gouraud.h. */
 #include "ref_gouraud.h"
 

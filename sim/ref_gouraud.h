@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/ref_gouraud.h - the exact models (QSIM_REF_METHOD) of gouraud-highlight (G4) and
  * adaptive (G5), in double (host only), used by ref.c and ref_scene.c.
  *

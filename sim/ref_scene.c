@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/ref_scene.c - double-precision reference of a 3-D frame (see ref_scene.h).
  *
  * Independent of firmware/src/scene: the only firmware code used is qs_edge_q8 (the culling

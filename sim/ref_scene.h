@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/ref_scene.h - double-precision reference of one 3-D frame (host only).
  *
  * The twin of qs_scene_prepare + qs_scene_draw (qshade/scene.h), computed in double from the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/scene_defs.c - named 3-D scenes (see scene_defs.h). */
 #include "scene_defs.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/scene_defs.h - named 3-D scenes (camera, per-frame model-view, light, material) shared by
  * `qshade-sim render`, the benchmark, the demo and the tests.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/script.c - text scene script parser (see script.h). Host code: libc and double. */
 #include "script.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/script.h - text scene scripts (.qss) -> qs_cmd arrays for the executor (exec.h).
  *
  * The parser only checks syntax and ranges and converts to fixed point; it executes nothing,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 set terminal pngcairo size 1100,560 font ",11"
 set output 'slerp_curve.png'  # cd docs/phong && gnuplot slerp_curve.gp
 set logscale xy

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 set terminal pngcairo size 1000,640 font ',9'
 set output 'docs/tradeoffs/cost-curve.png'
 set title 'Cost curve, RGB888, frame 0: span loop (solid) against triangle + vertex part (dashed) per covered pixel; thin: whole frame'

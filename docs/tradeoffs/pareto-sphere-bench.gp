@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 set terminal pngcairo size 1000,640 font ',9'
 set output 'docs/tradeoffs/pareto-sphere-bench.png'
 set title 'sphere-bench, RGB888: cost against max error (Pareto front of the fixed methods in red)'

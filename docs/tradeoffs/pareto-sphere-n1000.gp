@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 set terminal pngcairo size 1000,640 font ',9'
 set output 'docs/tradeoffs/pareto-sphere-n1000.png'
 set title 'sphere-n1000, RGB888: cost against max error (Pareto front of the fixed methods in red)'

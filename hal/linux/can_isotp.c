@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* hal/linux: ISO-TP through the kernel's CAN_ISOTP socket (qshade_linux.h): the kernel does
  * the segmentation, flow control and timers; the caller exchanges whole messages. */
 #define _DEFAULT_SOURCE

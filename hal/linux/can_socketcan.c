@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* hal/linux: CAN through a SocketCAN raw socket (qshade_linux.h). Classic and FD frames,
  * acceptance filters, error frames decoded into a controller state, bus-off reported. */
 #define _DEFAULT_SOURCE

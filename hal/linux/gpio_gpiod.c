@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* hal/linux: GPIO through libgpiod 1.6 (the v1 API Debian 12 ships) (qshade_linux.h).
  * libgpiod 2.x has a different, request-based API and is not supported. */
 #define _POSIX_C_SOURCE 200809L

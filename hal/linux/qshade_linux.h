@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* hal/linux/qshade_linux.h - Linux backends for the qshade HAL (qshade/hal.h).
  *
  *   SPI  : spidev (/dev/spidevB.C) through SPI_IOC_MESSAGE, chunked to spidev's bufsiz

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* hal/linux: SPI through spidev (qshade_linux.h). */
 #define _POSIX_C_SOURCE 200809L
 #include "qshade_linux.h"

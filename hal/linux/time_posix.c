@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* hal/linux: time through clock_gettime / clock_nanosleep (qshade_linux.h). */
 #define _POSIX_C_SOURCE 200809L
 #include "qshade_linux.h"

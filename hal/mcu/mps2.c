@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* hal/mcu for QEMU's MPS2 boards (mps2-an385 Cortex-M3, an386 M4, an500 M7): the ARM PL022
  * (PrimeCell SSP, DDI 0194) wired to the board's LCD connector, and the LCD control lines in the
  * FPGAIO MISC register. QEMU 7.2 models both: the PL022 with its 8-entry FIFOs and loopback

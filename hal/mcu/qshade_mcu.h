@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* hal/mcu - Cortex-M backends of the HAL tables (qshade/hal.h): time from SysTick, SPI and GPIO
  * for the STM32F411 (SPI1, GPIO ODR/BSRR; built, not run) and for QEMU's MPS2 boards (PL022 SPI,
  * the FPGAIO MISC lines of the board's LCD connector; run by `make firmware-test`).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* hal/mcu for the STM32F411 (RM0383): SPI1 as a transmit-only master, GPIO outputs through BSRR
  * (one atomic store per edge, no read-modify-write of ODR), the RCC clock enables. Built for the
  * Cortex-M4 target and linked into build/fw/stm32f411/panel.elf; not run (QEMU has no STM32F4

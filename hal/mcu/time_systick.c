@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* hal/mcu time: SysTick (ARMv6-M and ARMv7-M) as a free-running 24-bit down counter, polled.
  * Registers: CSR +0 (ENABLE bit 0, TICKINT 1, CLKSOURCE 2), RVR +4, CVR +8. */
 #include "qshade_mcu.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* hal/sim: the virtual SPI/GPIO/time bus, the tap and the dump sink (qshade_hal_sim.h). */
 #include "qshade_hal_sim.h"
 

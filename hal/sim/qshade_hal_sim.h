@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* hal/sim/qshade_hal_sim.h - simulated SPI/GPIO/time backends (host only).
  *
  * qs_sim_hal: a virtual bus with a virtual clock. Every byte the driver sends is handed, with

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Cortex-M sections shared by every memory map in this directory (INCLUDEd after MEMORY).
  * Needs regions FLASH and RAM. Link from the repository root (INCLUDE paths are relative to
  * the current directory) or pass -L to it.

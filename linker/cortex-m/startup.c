@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Cortex-M startup (ARMv6-M and ARMv7-M: M0+, M3, M4, M7), freestanding, no libc.
  *
  * Vector table (.vectors, first in FLASH): initial SP = _stack_top, the reset handler, the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* STM32F411xE (Cortex-M4F, e.g. the "Black Pill" and NUCLEO-F411RE boards): 512 KB flash at
  * 0x08000000 (aliased at 0 when booting from flash), 128 KB SRAM at 0x20000000. Built, not
  * run (QEMU 7.2 has no STM32F4 board). The image runs with the reset clock (16 MHz HSI);

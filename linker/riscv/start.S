@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* RV32 machine-mode startup (QEMU virt, -bios none): gp, sp, trap vector, copy .data from
  * its load image, zero .bss, main(), qs_board_exit(main's value). A trap (any exception or
  * interrupt: none are enabled) goes to qs_trap_c (trap.c) with mcause, mepc, mtval on a fresh

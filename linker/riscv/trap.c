@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* RV32 trap reporting and the weak board hooks (the same ones as linker/cortex-m/startup.c):
  * qs_board_exit(code) after main, qs_board_fault(what, pc, a, b) on a trap with pc = mepc,
  * a = mtval, b = mcause. The weak versions park the hart; tests/firmware/semihost.c reports

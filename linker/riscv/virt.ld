@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* RV32 on QEMU `virt` (qemu-system-riscv32 -M virt -bios none): DRAM at 0x80000000, where
  * the reset ROM jumps with -bios none. The first MB stands in for flash (code, read-only data
  * and the .data load image), RAM follows; .bss NOLOAD as on Cortex-M. Link from the

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Regenerate firmware/src/shade/auto/auto_table.h (make auto-table): the auto method's cost model and
 # error bounds, measured on whatever methods are compiled in.
 #   bash sim/bench/auto_table.sh TRADE_BINARY OUT_DIR [SAMPLES]

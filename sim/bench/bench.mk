@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # sim/bench/bench.mk - the speed/accuracy benchmark, included by the Makefile.
 #
 #   make bench [BENCH_ARGS=--quick]   build qshade-trade and qshade-bench, measure every method on

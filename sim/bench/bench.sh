@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The speed/accuracy benchmark (make bench): measure, count, report.
 #   bash sim/bench/bench.sh TRADE_BINARY OUT_DIR [--quick] [--arm]
 # 1. qshade-trade measure: accuracy against the double reference, wall time (medians, rows

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Instructions per covered pixel of the foundation methods, counted by callgrind.
 #
 #   bash sim/bench/callgrind_foundation.sh [BENCH_BINARY]     (make bench-foundation)

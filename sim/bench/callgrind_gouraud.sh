@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Instructions per covered pixel of the Gouraud family on sphere-bench, counted by callgrind
 # (docs/gouraud-family.md).
 #

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Sourced by the callgrind benchmark scripts (after setting bin, out, jobs and who): runs, and
 # numbers out of a callgrind.out file, parsed directly (callgrind_annotate --inclusive=yes
 # splits one function by inlined file).

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Generates sim/scenes/demo.qss: four spheres (orthographic, front half, smooth normals) on a
 320x240 RGB565 panel, each shaded by one of the foundation methods. Run: python3 gen_demo.py"""
 import math, os

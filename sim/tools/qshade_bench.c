@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade-bench - fixed, deterministic scene for instruction-count benchmarks (callgrind).
  *
  *   qshade-bench --method flat|gouraud|gouraud-incr|phong --format rgb888|rgb565 --frames N

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade-can: the client side of the CAN draw-command protocol (docs/protocol.md).
  *
  *   qshade-can send   --can IF --node N SCRIPT.qss   text script -> messages, one ACK awaited

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade-node: the CAN display node daemon (docs/protocol.md). Takes draw-command messages on
  * its request ID (0x600 + node), renders them through the executor, answers on 0x680 + node,
  * and presents to a panel (spidev + libgpiod, as qshade-panel), the simulated panel, or an

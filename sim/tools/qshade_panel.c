@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade-panel: render a scene band by band onto a real SPI panel (spidev + libgpiod) or the
  * simulated one (hal/sim + sim/panel_sim), through the firmware panel driver.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade-sim: host front end. `run` renders a text script (.qss) through the firmware
  * executor, optionally with the double reference, and reports error metrics. `render` renders
  * a mesh or a named 3-D scene through the firmware pipeline (qs_scene_prepare/qs_scene_draw),

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade-slerp - measurements of phong-slerp (P4, docs/phong/slerp.md).
  *
  *   qshade-slerp curve [--trials N] [--dat FILE]

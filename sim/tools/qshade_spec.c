@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade-spec - measures the specular implementations of qshade/specular.h (P1).
  *
  *   qshade-spec fit OUT.h       fit the per-n constants of "schlick-mod" (numerator exponent

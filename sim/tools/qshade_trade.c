@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade-trade - the speed/accuracy trade: measurements for `make bench` and the
  * generator of the auto method's table (`make auto-table`). Driven by sim/bench/bench.sh.
  *

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # End-to-end checks of the CAN tools without kernel CAN: `qshade-can --sim` (the client's
 # library ISO-TP against the simulated node on a virtual bus), its candump -L recording,
 # `qshade-sim --candump` replaying that recording, `qshade-can dump --log`, and the Linux

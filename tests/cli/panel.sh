@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # End-to-end checks of `qshade-panel` on the simulated panel, QSPD dumps and the Linux error
 # paths that a host without SPI/GPIO can show (QS_PANEL=build/san/qshade-panel).
 set -uo pipefail

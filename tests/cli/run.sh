@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # End-to-end checks of `qshade-sim run` (built with sanitizers: QS_SIM=build/san/qshade-sim).
 set -uo pipefail
 cd "$(dirname "$0")/../.."

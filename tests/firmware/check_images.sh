@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The freestanding proof for every firmware target (tests/freestanding/check.sh's check, applied
 # to the linked images and the libraries of every target):
 #  - images (*.elf): no soft-float helper (__aeabi_f*, __aeabi_d*, __*sf*, __*df*) and no heap

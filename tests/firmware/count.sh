@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Exact instruction counts of the sphere-bench scene under QEMU with the qshade-count plugin.
 #   count.sh OUT_DIR PLUGIN.so  NAME:ELF:QEMU_SYSTEM:MACHINE ...
 # For each target: runs the count image (image_count.c) with the plugin watching its marker

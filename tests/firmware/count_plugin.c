@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade instruction counter: a QEMU TCG plugin (QEMU 7.2, plugin API version 1).
  *
  * Debian's qemu has plugin support compiled in but ships neither plugins nor the header, so

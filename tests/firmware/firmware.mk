@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # tests/firmware/firmware.mk - firmware on real targets, included by the Makefile.
 #
 #   make firmware       library (-O2, every method and format) + test, count and fault images

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/firmware/fwt.c - the firmware test set (see fwt.h): scenes, renderers, output.
  *
  * Scenes:

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/firmware/fwt.h - the firmware test set, shared by the target images (run under QEMU)
  * and the host program that prints the expected list (same sources, same library).
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade-fwt-host: the firmware test set compiled for the host from the same sources as the
  * images (tests/firmware/fwt.c + the host build of the library); prints the expected list.
  *

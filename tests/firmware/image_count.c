@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Count image: sphere-bench (frame 0, RGB565 big-endian, z-buffer) with every compiled-in
  * method at six 4:3 sizes, each in 15 bands, and at 320x240 in 1, 5, 15, 30 and 60 bands,
  * between two marker functions whose addresses the instruction-count plugin (count_plugin.c)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Fault image: executes an undefined instruction, so the startup's fault handler must report
  * it over semihosting ("FAULT ...") and exit with status 3 (semihost.c). run.sh checks both:
  * this is the proof that a crash in a test image fails the test instead of hanging. */

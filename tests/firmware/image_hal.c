@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* HAL image (hal/mcu under QEMU's mps2 boards): one line per check over semihosting, "FAIL ..."
  * for a failed one, a last line "end CHECKS FAILURES"; exit status 0 when all passed.
  *   time    SysTick (qs_mcu_time_init at the boards' 25 MHz core clock): monotonic over many

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* STM32F411 panel image (built, not run: QEMU has no STM32F4 board): an ST7789 240x320 module on
  * SPI1 (PA5 SCK, PA7 MOSI), DC on PB0, RESET on PB1, backlight on PB2, CS tied low; SysTick
  * time at the reset clock (16 MHz HSI, APB2 = 16 MHz, so SPI1 runs at 8 MHz); the library's test

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Size image: the smallest application that uses what a qshade_config.h profile offers, for
  * `make size`. Two kinds, 16-row bands of a 320x240 frame handed to a panel stub:
  *   3-D (default): a const mesh (an octahedron) through qs_scene_prepare / qs_scene_draw

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Test image: the firmware test set (fwt.h) over semihosting; exit status 0 when every line
  * was produced without failure, 1 otherwise (3 after a fault, see semihost.c). The run
  * script compares the lines with the host program's. FWT_IMAGE_FLAGS: FWT_SET_SMALL for the

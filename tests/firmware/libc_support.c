@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Image support (not library code): memcpy, memmove, memset and memcmp for the test images.
  * gcc may emit calls to them for struct copies and simple loops even with -ffreestanding;
  * the library itself needs none (make check-freestanding links it without them), but the

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # firmware-test: run the test images under QEMU and compare with the host build.
 #   run.sh OUT_DIR HOST_PROGRAM name:elf:qemu-system:machine:set ...
 # set: full (the whole list), small (the micro:bit list: no sphere-bench), fault (the fault

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Image support for the tests/firmware images (not library code): semihosting calls, the
  * platform output of the test set (fwt_out), the board hooks qs_board_exit / qs_board_fault
  * (weak in linker/cortex-m/startup.c and linker/riscv/trap.c) and the stack high-water mark.

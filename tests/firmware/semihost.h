@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/firmware/semihost.h - image support (not library code): semihosting on ARM (BKPT
  * 0xAB, Cortex-M) and RISC-V (slli/ebreak/srai), the board hooks of the startup code, and a
  * stack high-water mark. */

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # make size: flash and RAM of the size images (image_size.c, -Os) per target and profile, and
 # of the test image on the STM32F411 board map. Flash = .vectors + .text + .rodata + .data load
 # image; RAM = .data + .bss (static; the stack comes on top: the test images report their

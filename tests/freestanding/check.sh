@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Proof that firmware/ is freestanding, integer-only and heap-free:
 #  (a) every source compiles for the host with -ffreestanding -nostdlib -mgeneral-regs-only
 #      -Werror (any float/double use is a compile error there);

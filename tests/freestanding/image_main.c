@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Check image: references the whole public API so every firmware object is linked. */
 #include "qshade/exec.h"
 

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Shows check.sh can fail: a planted float and a planted malloc must each be rejected.
 set -uo pipefail
 cd "$(dirname "$0")/../.."

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # tests/kernel/kernel.mk - `make test-kernel`: qshade's Linux backends on Debian's own kernel,
 # booted under QEMU (TCG), against gpio-sim and a recording virtual SPI controller.
 # Included by the top-level Makefile; see docs/kernel-tests.md.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # tests/kernel/run.sh - qshade's real-kernel tests: Debian's 6.1 kernel under QEMU (TCG).
 #
 #   run.sh host      only the host packages (installed as root; exit 77 = skipped).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/unit/test_rng.h - the tests' one deterministic PRNG (splitmix64). Define
  * TEST_RNG_SEED before including to give a suite its own fixed sequence. */
 #ifndef QSHADE_TEST_RNG_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Profile: gouraud-incr only, RGB565 only (smallest MCU build). A profile lists what it uses:
  * every method not switched on here is off (QS_CFG_METHOD_DEFAULT 0). */
 #ifndef QSHADE_PROFILE_GOURAUD_ONLY_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Profile: phong only (per-pixel lighting), RGB565 only (MCU build with the best shading). A
  * profile lists what it uses: every method not switched on here is off (QS_CFG_METHOD_DEFAULT
  * 0); switch one of the paper's Phong methods on beside it to use it (docs/phong-family.md). */

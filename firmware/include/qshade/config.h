@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade/config.h - compile-time configuration (like LVGL's lv_conf.h).
  *
  * An application puts its own qshade_config.h on the include path (or defines

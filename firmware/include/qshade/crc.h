@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade/crc.h - the CRC-32 that checks the mesh blob and every protocol message. */
 #ifndef QSHADE_CRC_H
 #define QSHADE_CRC_H

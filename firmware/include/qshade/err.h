@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade/err.h - error codes shared by every qshade module.
  *
  * Every public function returns a qs_err (0 on success) or is documented as unable to fail.

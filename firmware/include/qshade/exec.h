@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade/exec.h - the draw-command executor shared by text scripts (sim) and CAN (proto).
  *
  * A command is validated completely before anything changes: qs_exec_apply either applies it

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade/fb.h - framebuffer and band descriptors, pixel formats, pixel packing.
  *
  * A qs_fb describes caller-owned pixel memory holding rows [band_y0, band_y0 + band_rows)

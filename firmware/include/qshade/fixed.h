@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade/fixed.h - fixed-point formats and integer math primitives.
  *
  * Formats (the suffix of a name says its format):

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade/hal.h - the small hardware interfaces the firmware drives (SPI, GPIO, time, CAN).
  *
  * Firmware code (panel drivers, the CAN node) only calls these function tables; backends in

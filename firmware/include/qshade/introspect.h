@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade/introspect.h - internal states of the methods, for measurement tools and tests.
  *
  * What the bench, the trade report (its auto table generator) and the slerp explorer read

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade/isotp.h - ISO 15765-2 (ISO-TP) transport over classic CAN and CAN FD, no heap.
  *
  * One link = one pair of CAN IDs, full duplex: a receive state machine (SF, FF, CF in; FC out)

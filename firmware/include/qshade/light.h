@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade/light.h - directional light, viewer at infinity, Blinn-Phong material.
  *
  * The one lighting formula of qshade, per channel c with base colour C (0..255):

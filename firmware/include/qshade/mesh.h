@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade/mesh.h - meshes as const data (flash) and the versioned binary mesh blob.
  *
  * Vertex positions are int16 steps times a per-mesh scale (model units, Q16.16 per step),

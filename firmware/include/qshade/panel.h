@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade/panel.h - SPI panel drivers (ST7789, ILI9341, GC9A01) and band streaming.
  *
  * Model: Zephyr's display API (a driver vtable + a buffer descriptor whose units are stated)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade/proto.h - the CAN draw-command protocol, version 2 (docs/protocol.md): messages,
  * records, frames, the node that applies them (all or nothing) and the glue to ISO-TP.
  *

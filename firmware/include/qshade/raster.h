@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade/raster.h - triangle setup and exact scanline walking, shared by every method.
  *
  * Coordinates: window space, x right, y down, 28.4 sub-pixel fixed point (x_q4 = x * 16),

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade/scene.h - the 3-D pipeline: transform, light, cull, clip, project, draw.
  *
  * Eye space is right-handed, camera at the origin looking down -z, y up. A model-view

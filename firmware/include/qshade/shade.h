@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade/shade.h - shading methods and the triangle draw calls.
  *
  * A method is a per-triangle setup plus a span kernel; the rasterizer (raster.h) owns the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade/specular.h - the specular factor s(t) ~ t^n, t = N.H, exact and approximated.
  *
  * One material sets up a qs_specular once (qs_specular_setup: every

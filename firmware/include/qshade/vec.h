@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qshade/vec.h - 3-vectors in Q1.30 (unit vectors, cosines).
  * All integer, no division; 64-bit products. Cannot fail unless returning qs_err. */
 #ifndef QSHADE_VEC_H

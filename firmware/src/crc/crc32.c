@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* CRC-32 of the wire formats (qshade/crc.h). */
 #include "qshade/crc.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The draw-command executor (see qshade/exec.h). Each command is validated in full before any
  * state or pixel changes, so a failing command leaves everything as it was. */
 #include "qshade/config.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Framebuffer/band descriptors and the public pixel packer (see qshade/fb.h). */
 #include "qshade/fb.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal: the one pixel quantizer, inlined into every span kernel.
  *
  * Input channels are "biased Q8.8": c = round(v * 256) + QS_PACK_BIAS_Q8 for a channel value v

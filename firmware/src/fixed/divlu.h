@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal: floor((u1 * 2^32 + u0) / v) and the remainder for u1 < v (quotient < 2^32) with
  * two 32-by-32 divisions of 16-bit digits (Knuth's algorithm D, as in Hacker's Delight's
  * divlu): a hardware divide each on Cortex-M3/M4/M7 and RV32IM, against a libgcc 64-bit

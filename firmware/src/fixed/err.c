@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* err.c - names of the qshade error codes. */
 #include "qshade/err.h"
 

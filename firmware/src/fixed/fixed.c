@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* fixed.c - Q16.16 / Q1.30 arithmetic, integer square roots, rsqrt and powi.
  * Freestanding, integer only. Every bound on an intermediate is stated next to the code. */
 #include "qshade/fixed.h"

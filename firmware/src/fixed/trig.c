@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* trig.c - sin, cos and acos on binary angles (2^32 = one turn), integer only.
  *
  * One table: sin(k * pi/128) for k = 0..64 (a quarter turn) in Q1.31, 260 bytes. Inside an

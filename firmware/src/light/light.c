@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Directional light and Blinn-Phong material (see qshade/light.h). */
 #include "qshade/light.h"
 

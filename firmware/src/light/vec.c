@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Q1.30 3-vectors (see qshade/vec.h). */
 #include "qshade/vec.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* mesh.c - mesh checks, the mesh blob decoder and CRC-32 (qshade/mesh.h, docs/mesh-blob.md).
  *
  * The decoder reads the blob bytewise (header, indices, CRC) and never reads outside

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* firmware/panel: GC9A01 (Galaxycore), 240x240 round glass, 18-bit GRAM. Its datasheet
  * documents few registers: the table is the vendor's reference init (inner register enables
  * FEh/EFh, analog and gamma registers); untested on hardware here. */

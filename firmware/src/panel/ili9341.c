@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* firmware/panel: ILI9341 (Ilitek), 240x320 GRAM, 18-bit. Power, VCOM, frame rate and gamma
  * registers as in the vendor's reference init (EFh is undocumented, sent by that init);
  * untested on hardware here. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* firmware/panel: the MIPI-DCS panel driver shared by ST7789, ILI9341 and GC9A01, module
  * presets, and band streaming (qshade/panel.h). */
 #include "qshade/panel.h"

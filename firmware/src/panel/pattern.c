@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* firmware/panel: a deterministic, asymmetric test pattern for any band (qs_panel_pattern). */
 #include "qshade/panel.h"
 #include "qshade/shade.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* firmware/panel: ST7789 (Sitronix), 240x320 GRAM, 18-bit. The register values are the
  * vendor's reference init (porch, gate, VCOM, power, gamma); untested on hardware here. */
 #include "qshade/config.h"

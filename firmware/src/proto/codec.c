@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Protocol byte codecs (see qshade/proto.h): message reader, record decoders, writer, names.
  * Pure functions over caller buffers; every read is bounds-checked against the record. */
 #include "qshade/config.h"

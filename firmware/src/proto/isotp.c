@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ISO 15765-2 transport (see qshade/isotp.h): receive and send state machines, no heap. */
 #include "qshade/isotp.h"
 #include "qshade/config.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* A protocol node on a CAN bus (see qshade/proto.h): qs_proto_node behind a qs_isotp link. */
 #include "qshade/proto.h"
 #include "proto_wire.h"

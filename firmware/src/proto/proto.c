@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The protocol node (see qshade/proto.h): a message is checked whole on a copy of the state
  * (executor and mesh-slot metadata), then applied; replies collect in the node's buffer. */
 #include "qshade/config.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* proto_wire.h - little-endian field access for the protocol codecs (internal). Bytewise, so
  * no alignment is needed and the code is the same on any byte order. */
 #ifndef QSHADE_PROTO_WIRE_H

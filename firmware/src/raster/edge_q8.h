@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal: qs_edge_q8's body, inline for the scene's cull of every triangle (a call there
  * costs as much as the two products). */
 #ifndef QSHADE_SRC_RASTER_EDGE_Q8_H

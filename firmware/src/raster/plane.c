@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Exact plane fitting for linear attributes (see qs_plane in qshade/raster.h).
  *
  * With sorted vertices P0, P1, P2, e1 = P1 - P0, e2 = P2 - P0 (sub-pixel units),

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Triangle setup and exact scanline walking (see qshade/raster.h). */
 #include "qshade/raster.h"
 

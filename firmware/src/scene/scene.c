@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The 3-D pipeline (see qshade/scene.h): vertex pass into caller scratch, then per band:
  * reject, clip, project, cull and draw each triangle through qs_draw_vtx. */
 #include "qshade/scene.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The draw calls (see qshade/shade.h): validate, set up the raster once, hand the triangle to
  * the method's entry (registry.c). Every draw call ends in qs_draw_vtx. */
 #include "qshade/config.h"

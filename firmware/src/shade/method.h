@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal: the registry's face towards the methods and the draw calls - every entry's
  * prototype, the method masks and the dispatch, all derived from qshade/methods.def. */
 #ifndef QSHADE_SRC_SHADE_METHOD_H

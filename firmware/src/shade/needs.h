@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal: which shared kernels the configuration compiles in. A method may be switched off
  * while another draws with its code: gouraud-incr's span serves G2, G3, G4, adaptive and
  * auto; phong's serves adaptive, quadratic, auto and phong-fd (its fallback); the peak search serves G4, adaptive,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The method registry: every table of the methods derives from qshade/methods.def. A method
  * switched off has no entry, so nothing references its code and it drops out of the link;
  * the names are linked only where a name is printed or parsed. */

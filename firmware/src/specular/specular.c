@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* spec.c - set-up, names and the measured choice of specular implementations (qshade/specular.h).
  *
  * The per-n constants of the fitted methods (spec_fit.h) and the measured error bounds and

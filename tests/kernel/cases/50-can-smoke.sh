@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # Smoke test of the CAN stack the CAN issue builds on: can-utils over vcan0, classic and FD
 # frames through can-raw, and an ISO-TP message through can-isotp (isotpsend -> isotprecv).
 . /lib/kt/lib.sh

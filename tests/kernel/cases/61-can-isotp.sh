@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # The library's ISO-TP against the kernel's CAN_ISOTP socket (in kt_can, both directions,
 # classic and FD, sizes 1..4095, BS/STmin variants) and against can-utils isotpsend/isotprecv.
 . /lib/kt/lib.sh

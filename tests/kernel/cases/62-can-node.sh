@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # qshade-node and qshade-can over vcan: a script sent equals the same script run locally,
 # pixel for pixel (library and kernel ISO-TP on either side, classic and FD, BS/STmin); a
 # sustained stream of one-triangle messages, every one acknowledged, none lost; the ack

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # /lib/kt/lib.sh - helpers for the guest's /init and the case scripts (busybox sh).
 # A case script prints result lines through kt_pass / kt_fail (or a test program prints
 # "kt: PASS ..." / "kt: FAIL ..." itself) and exits non-zero if something failed.

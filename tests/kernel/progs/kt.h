@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/kernel/progs/kt.h - helpers shared by the programs that run inside the test VM.
  * Results are printed as "kt: PASS name" / "kt: FAIL name: why" (counted by the host).
  * Paths and line numbers come from the environment /init exports (see guest/init). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/kernel/progs/kt_can.c - CAN checks on the real kernel (vcan), run by cases/6x-*.sh:
  *
  *   kt_can backend IF          hal/linux raw-socket backend: filters, classic/FD, error frames

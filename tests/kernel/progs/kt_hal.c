@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* kt_hal - qshade's hal/linux backends (spidev SPI, libgpiod GPIO, POSIX time) on a real
  * kernel: gpio-sim lines read back through sysfs while held, spidev transfers read back from
  * the qshade_vspi recorder, and the error paths (missing device, busy line, bad offset) leave

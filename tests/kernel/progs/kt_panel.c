@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* kt_panel - qshade's panel driver through the hal/linux backends on a real kernel.
  *
  * The driver (firmware/panel) runs on spidev (/dev/spidev0.0 on the qshade_vspi recorder) and

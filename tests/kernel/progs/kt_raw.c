@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* kt_raw - baseline checks of the VM's simulated hardware with raw kernel interfaces (spidev
  * ioctls, libgpiod 1.6), independent of qshade's backends: if these fail, the VM is broken,
  * not the library. Runs inside the test VM (see tests/kernel/guest/init). */

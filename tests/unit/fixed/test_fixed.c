@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_fixed.c - qshade/fixed.h against exact integer and double references.
  *
  * Exhaustive over 16-bit domains, dense (fixed-seed splitmix64) over 32-bit ones. Every test

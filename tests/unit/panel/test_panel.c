@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/unit/panel/test_panel.c - panel drivers (firmware/src/panel) through hal/sim into the
  * simulated controller (sim/panel_sim): the image on the simulated glass equals the library's
  * framebuffer render for every module, rotation, mirror, band height and buffering mode; the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/unit/proto/isotp_harness.h - a simulated CAN bus between two ISO-TP endpoints, with fault
  * injection (drop, duplicate, hold = reorder, delay, corrupt), for test_isotp.c and
  * test_proto.c. Header-only (static functions): include it in one test file. Time is simulated

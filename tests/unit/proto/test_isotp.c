@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/unit/proto/test_isotp.c - qshade/isotp.h: sender against receiver (every size 1..4095,
  * classic and CAN FD, block sizes and STmin codes, the > 4095 escape), hand-written frame
  * sequences in the formats of ISO 15765-2, every malformed frame (ignored or aborting, with its

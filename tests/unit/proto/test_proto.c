@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/unit/proto/test_proto.c - qshade/proto.h and the executor's dry run (qs_exec_check):
  * codecs (every record type, limits, the documented hex example), the node's all-or-nothing
  * messages (a bad record anywhere refuses the whole message: state, pixels and mesh slots

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Rasterizer: exact coverage against the independent reference (sim/ref.c), watertight
  * meshes (each pixel written exactly once), clipping, extremes. */
 #include <stdarg.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* firmware/scene: transforms, projection accuracy, clipping (watertight across the near plane),
  * guard band, culling, depth test, bands, error paths. Includes scene.c to reach internals. */
 #include <stdarg.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/unit/shade/phong_harness.h - shared harness of the Phong-method tests (test_phong_pair.c,
  * test_phong_segments.c): guarded targets, a double per-pixel Blinn-Phong reference, error
  * counting against it, random lit triangles. Include after cmocka.h, <math.h> and test_rng.h. */

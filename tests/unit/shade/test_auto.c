@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/unit/shade/test_auto.c - the auto method (docs/tradeoffs.md).
  *
  * What is asserted:

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/unit/shade/test_gouraud_family.c - the paper's Gouraud methods (docs/gouraud-family.md):
  * gouraud-sierpinski (G2), gouraud-evenodd and gouraud-packed565 (G3), gouraud-highlight
  * (G4), adaptive (G5).

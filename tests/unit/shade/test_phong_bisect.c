@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/unit/shade/test_phong_bisect.c - phong-bisect (P3, docs/phong/bisect.md).
  *
  * What is asserted:

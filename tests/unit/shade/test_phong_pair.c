@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/unit/shade/test_phong_pair.c - phong-pair (P5, docs/phong/pair.md).
  *
  * What is asserted:

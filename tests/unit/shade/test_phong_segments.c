@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/unit/shade/test_phong_segments.c - phong-segments (P2, docs/phong/segments.md).
  *
  * What is asserted:

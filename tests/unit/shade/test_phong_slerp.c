@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/unit/shade/test_phong_slerp.c - phong-slerp (P4, docs/phong/slerp.md).
  *
  * What is asserted, each bound of firmware/src/shade/phong/phong_slerp.c and qshade/introspect.h at its limit:

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/unit/shade/test_quadratic.c - method `quadratic` (Q1, firmware/src/shade/quadratic/quadratic.c,
  * docs/phong/quadratic.md).
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Shading methods against the double reference (sim/ref.c): accuracy bounds, extremes,
  * band equivalence, buffer guards, formats and dithering, executor atomicity. */
 #include <stdarg.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/unit/sim/test_candump.c - sim/candump: the candump log parser (good and malformed lines),
  * the formatter (round trip), and the replay into the simulated node (docs/protocol.md's
  * example frames, a corrupted frame, a dropped frame, what was presented, malformed lines

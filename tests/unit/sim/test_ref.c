@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/unit/sim/test_ref.c - the host reference renderer (sim/ref), image files (sim/image) and
  * metrics (sim/metrics): fill-rule properties, lighting spot values, quantization through the
  * firmware packer, file round trips. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/unit/sim/test_render.c - the 3-D pipeline (firmware/src/scene) against the double
  * reference (sim/ref_scene), band rendering, limits, and the sphere-bench scene (sim/scene_defs).
  *

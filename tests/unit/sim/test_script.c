@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/unit/sim/test_script.c - the .qss text-script parser (sim/script.c). */
 #define _POSIX_C_SOURCE 200809L
 #include <stdarg.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_spec.c - qshade/specular.h: every specular implementation against double t^n.
  *
  * Input format Q1.30: for n in {1, 2, 3, 10, 32, 100, 999, 1000} and every method (and "lut"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* auto: per triangle the cheapest compiled-in method whose error bound for this
  * triangle stays under the budget qs_shade_opts.max_error_q8 (docs/tradeoffs.md).
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* flat: one colour per triangle - the mean of its lit vertex colours, or (flat's own step
  * for base colours and normals, qs_flat_light_tri) the lighting of the mean unit normal. */
 #include "qshade/config.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal: flat's per-triangle colour step (qs_method_tri_colour). */
 #ifndef QSHADE_SRC_SHADE_FLAT_H
 #define QSHADE_SRC_SHADE_FLAT_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* adaptive (method G5): model only what the triangle needs. Per triangle the largest
  * specular term is found exactly for normals interpolated linearly (peak.h): 1 when H lies
  * in the cone of the vertex normals, else the largest of the vertices and the edge maxima

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal: adaptive's per-triangle rule (for the public qs_adaptive_needs_specular). */
 #ifndef QSHADE_SRC_SHADE_ADAPTIVE_H
 #define QSHADE_SRC_SHADE_ADAPTIVE_H

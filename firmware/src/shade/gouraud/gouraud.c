@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* gouraud: the classic baseline. Colours are interpolated down both edges (one slope per edge
  * and channel, fixed per triangle), then along each span with one division per span and
  * channel. Error <= 1/32 of an 8-bit step plus edge rounding (truncated slopes, 2^-16). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* gouraud-evenodd (method G3): on a span, the even pixels x0, x0 + 2, ... and the odd ones
  * x0 + 1, x0 + 3, ... are two independent chains stepping by 2 dI/dx. Per channel one 32-bit
  * register holds both as 16-bit fields (odd << 16 | even): one add advances two pixels.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* gouraud-incr (method G1): per channel one plane, constant increments dI/dx, dI/dy fixed once
  * per triangle; the fused walker carries the planes down the left edge and adds dI/dx per
  * pixel. No division after setup. Error <= 1/32 of an 8-bit step inside a 2048 px clip

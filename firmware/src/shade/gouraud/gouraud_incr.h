@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal: gouraud-incr's triangle state and span function, shared by the methods built on
  * it (gouraud-sierpinski, -evenodd, -packed565, -highlight, adaptive). */
 #ifndef QSHADE_SRC_SHADE_GOURAUD_INCR_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* gouraud-packed565 (G3 variant): the three channels of an RGB565 pixel in one 32-bit
  * accumulator, one add per pixel, three masks and shifts to the pixel:
  *   bit 31      27 26     21 20      15 14     10 9       5 4       0

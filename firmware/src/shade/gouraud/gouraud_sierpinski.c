@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* gouraud-sierpinski (method G2): the triangle is cut at its edge midpoints into four lanes,
  *   T1 = (A, Mab, Mca), T2 = (Mab, B, Mbc), T3 = (Mca, Mbc, C), T4 = (Mbc, Mca, Mab),
  * T1..T3 half-size translates of the triangle, T4 turned by 180 degrees. Each lane is walked

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* gouraud-highlight (method G4): Gouraud shading that keeps the highlights on edges.
  *
  * Plan (qs_hl_plan_make): light the vertices exactly; on each edge find t*, the peak of the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal: gouraud-highlight's per-triangle plan (G4), exposed for adaptive and
  * the tests. */
 #ifndef QSHADE_SRC_SHADE_HIGHLIGHT_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal: RGB565 channels as fixed-point fields, for the kernels that skip the quantizer's
  * multiplies (G3 even/odd, packed 565). A field is the quantizer's own numerator
  * (fb/pack.h, qs_pack_565_round) kept to `frac` fraction bits instead of rounded:

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal: what a method is given per triangle - the target and raster state (qs_tri_job)
  * and the triangle's inputs (qs_tri_in) - and the one signature of every method's entry. */
 #ifndef QSHADE_SRC_SHADE_KERNEL_JOB_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Specular peaks of interpolated normals (see peak.h). */
 #include "qshade/config.h"
 #include "span.h"

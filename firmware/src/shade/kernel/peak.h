@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal: where the specular term N.H / |N| peaks over an edge or a triangle whose normals
  * are interpolated linearly (G4, G5), shared by gouraud-highlight and adaptive.
  * All Q1.30, integer, no division except the one per edge for t*. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal: the span loop every method composes with its colour source.
  *
  * Per span, a method fills a small LOCAL run state (start values, increments) and calls

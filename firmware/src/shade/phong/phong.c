@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* phong: the per-pixel baseline, the Phong family's base kernel as it stands (phong_base.h):
  * per pixel the interpolated normal normalized (rsqrt, no division), N.L and N.H, exact t^n,
  * the lighting formula with the interpolated base colour. Everything the faster Phong

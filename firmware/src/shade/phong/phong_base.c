@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The Phong family's base (phong_base.h): plane setup. */
 #include "qshade/config.h"
 #include "../needs.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal: the Phong family's base - a triangle's normal and base-colour planes and phong's
  * exact per-pixel lighting over them, written once for every Phong-family method.
  *

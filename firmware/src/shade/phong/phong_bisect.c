@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* phong-bisect (P3, docs/phong/bisect.md): adaptive normalization by bisection.
  *
  * Per span: the exact normal planes (Q2.29, as phong) give the end normals, normalized once

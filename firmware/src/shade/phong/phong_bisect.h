@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal: phong-bisect (P3) planning, exposed for tests/unit/test_phong_bisect.c.
  *
  * A span's unit end normals Na, Nb (angle psi) are bisected L times with the z recurrence

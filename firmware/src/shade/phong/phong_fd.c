@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* phong-fd: phong's pixels without a per-pixel normalization. Along a span the interpolated
  * normal N is linear, so N.L and N.H are linear (one add each per pixel) and |N|^2 quadratic
  * (two adds: forward differences); all three are exact integers (modulo 2^64), the same values

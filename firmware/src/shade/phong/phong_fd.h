@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal: phong-fd's per-batch preparation (draw.c). */
 #ifndef QSHADE_SRC_SHADE_PHONG_FD_H
 #define QSHADE_SRC_SHADE_PHONG_FD_H

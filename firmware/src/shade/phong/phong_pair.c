@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* phong-pair (P5): two neighbouring pixels per step on the Phong path, sharing
  * one normalization (phong_pair.h: formats, the per-span tiers and the error budget).
  *

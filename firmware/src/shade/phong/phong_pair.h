@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal: phong-pair (P5), its formats and error budget, for the method and
  * its tests.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* phong-segments (P2): exact Phong at the ends of 2^k px segments of each span,
  * linear in between (phong_segments.h: segment layout, interpolation bound, the rule).
  *

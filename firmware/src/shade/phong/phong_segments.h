@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal: phong-segments' rule (P2), for the method and its tests.
  *
  * A span [x0, x1) is cut into segments of 2^k px from x0; the last segment ends at x1 - 1 and

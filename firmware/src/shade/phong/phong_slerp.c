@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* phong-slerp (P4): N.L and N.H along each piece of a span by the slerp recurrence
  * x(t+1) = 2 cos(theta) x(t) - x(t-1) (difference form and formats: phong_slerp.h), instead of
  * phong's per-pixel normalization and two dot products: two multiplies per pixel for the

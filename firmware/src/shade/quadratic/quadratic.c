@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* quadratic (Q1): per channel a quadratic through six exact lighting samples (the
  * vertices and edge midpoints, normals and base colours interpolated as phong does there),
  * fitted on the unit right triangle and rasterized by forward differences: two 32-bit adds per

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal: quadratic (Q1), exposed for the tests (docs/phong/quadratic.md).
  *
  * Per channel I(u, v) = c0 + c1 u + c2 v + c3 u^2 + c4 u v + c5 v^2 on the unit right triangle
