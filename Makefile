@@ -55,8 +55,9 @@ TEST_BIN := $(patsubst tests/unit/%.c,$(B)/san/tests/%,$(TEST_SRC))
 all: $(B)/libqshade.a $(B)/libqshade_sim.a $(TOOLS)
 
 # ---- dependencies --------------------------------------------------------------------
-deps:
-	@missing=""; for p in $(DEB_PKGS); do \
+# install_pkgs(LIST): the missing ones of LIST via apt-get as root, else the exact command
+define install_pkgs
+	@missing=""; for p in $(1); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
 	done; \
 	if [ -n "$$missing" ]; then \
@@ -70,6 +71,14 @@ deps:
 	    echo "  sudo apt-get install -y$$missing"; exit 1; \
 	  fi; \
 	fi
+endef
+deps:
+	$(call install_pkgs,$(DEB_PKGS))
+# the demo needs only a compiler, libpng and assimp
+DEMO_PKGS := build-essential libpng-dev pkg-config libassimp-dev
+.PHONY: deps-demo
+deps-demo:
+	$(call install_pkgs,$(DEMO_PKGS))
 
 # ---- host libraries --------------------------------------------------------------------
 $(B)/obj/%.o: %.c $(FW_HDR) $(SIM_HDR)
@@ -90,10 +99,11 @@ $(B)/san/libqshade_sim.a: $(patsubst %.c,$(B)/san/obj/%.o,$(SIM_SRC))
 
 # tools: build/qshade-foo-bar from sim/tools/qshade_foo_bar.c (-lgpiod for the panel and node)
 .SECONDEXPANSION:
+GPIOD_TOOLS := qshade-panel qshade-node
 $(B)/qshade-%: $(B)/obj/sim/tools/qshade_$$(subst -,_,$$*).o $(B)/libqshade_sim.a $(B)/libqshade.a
-	$(CC) -o $@ $^ $(SIM_LIBS) -lgpiod
+	$(CC) -o $@ $^ $(SIM_LIBS) $(if $(filter $(GPIOD_TOOLS),$(notdir $@)),-lgpiod)
 $(B)/san/qshade-%: $(B)/san/obj/sim/tools/qshade_$$(subst -,_,$$*).o $(B)/san/libqshade_sim.a $(B)/san/libqshade.a
-	$(CC) $(SAN_FLAGS) -o $@ $^ $(SIM_LIBS) -lgpiod
+	$(CC) $(SAN_FLAGS) -o $@ $^ $(SIM_LIBS) $(if $(filter $(GPIOD_TOOLS),$(notdir $@)),-lgpiod)
 
 # ---- tests -------------------------------------------------------------------------------
 # every public header as C++, linked against the C library (extern "C"): tests/cxx/cxx_link.cpp
@@ -157,8 +167,8 @@ check-freestanding: deps
 	@QS_CONFIG_FILE=profiles/gouraud_only.h OUT=$(B)/freestanding-gouraud bash tests/freestanding/check.sh
 
 # ---- demo --------------------------------------------------------------------------------
-demo: deps
-	@$(MAKE) --no-print-directory -j$(JOBS) $(TOOLS)
+demo: deps-demo
+	@$(MAKE) --no-print-directory -j$(JOBS) $(B)/qshade-sim
 	$(B)/qshade-sim demo -o $(B)/demo.png
 
 # instructions per shaded pixel (callgrind) for the foundation methods; prints a table
