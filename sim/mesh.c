@@ -1,6 +1,6 @@
 /* sim/mesh.c - host-side meshes: assimp import with validation and repair, procedural meshes,
  * C header and blob output (sim/mesh.h, docs/mesh-blob.md). */
-#define _POSIX_C_SOURCE 200809L /* stat, strdup-free; fileno */
+#define _POSIX_C_SOURCE 200809L /* stat, fork, pipe, poll, setrlimit, clock_gettime */
 #include "mesh.h"
 
 #include <ctype.h>
@@ -10,7 +10,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
 
 #include <assimp/cimport.h>
 #include <assimp/config.h>
@@ -90,6 +97,32 @@ static int alloc_mesh(qsim_mesh *out, size_t nv, size_t nt, bool rgb)
     out->m.n_vert = (uint16_t)nv;
     out->m.n_tri = (uint16_t)nt;
     out->m.scale = SCALE_Q16;
+    return 0;
+}
+
+static void wr16(uint8_t *p, uint16_t v)
+{
+    p[0] = (uint8_t)v, p[1] = (uint8_t)(v >> 8);
+}
+
+static void wr32(uint8_t *p, uint32_t v)
+{
+    for (int k = 0; k < 4; k++)
+        p[k] = (uint8_t)(v >> (8 * k));
+}
+
+/* An owned copy of a decoded mesh m (arrays and scale; name and radius are the caller's). */
+static int own_copy(const qs_mesh *m, qsim_mesh *out)
+{
+    if (alloc_mesh(out, m->n_vert, m->n_tri, m->rgb != NULL) != 0)
+        return -1;
+    memcpy(out->pos, m->pos, 6u * m->n_vert);
+    memcpy(out->nrm, m->nrm, 6u * m->n_vert);
+    if (m->rgb)
+        memcpy(out->rgb, m->rgb, 3u * m->n_vert);
+    if (m->n_tri)
+        memcpy(out->idx, m->idx, 6u * m->n_tri);
+    out->m.scale = m->scale;
     return 0;
 }
 
@@ -618,8 +651,12 @@ done:
 /* Formats that declare element counts up front make assimp allocate them before reading
  * (invalid/OutOfMemory.off: 3.5e11 faces, minutes and gigabytes): refuse an OFF or PLY file
  * whose declared counts exceed its size in bytes (every element takes at least one byte).
- * Also refuse a PLY header without end_header (assimp 5.2 loops forever on one). Only the
- * first 64 KiB are read. 0 = plausible or another format, -1 = refused with a message. */
+ * PLY headers are checked as text before assimp sees them (assimp 5.2 loops forever on a
+ * header whose end line is not exactly end_header, e.g. "end_headerX" or end_header followed
+ * by another byte than a newline): every byte up to the end line's newline is printable, a
+ * byte >= 0x80, tab, CR or LF; the end line is [ \t]*end_header[ \t\r]*\n. Only the first
+ * 64 KiB are read (a longer PLY header is refused). 0 = plausible or another format, -1 =
+ * refused with a message. */
 static bool tok_ieq(const char *a, size_t n, const char *b)
 {
     if (strlen(b) != n)
@@ -655,57 +692,117 @@ static int precheck_counts(const char *path, long long size, char *err, size_t e
     return rc;
 }
 
+/* s[0..n) shown in a message: at most 24 bytes, non-printable ones as \xNN */
+static void show_bytes(const char *s, size_t n, char *dst, size_t dn)
+{
+    size_t o = 0;
+    for (size_t i = 0; i < n && i < 24 && o + 5 < dn; i++) {
+        unsigned char c = (unsigned char)s[i];
+        if (c >= 0x20 && c < 0x7f && c != '\\')
+            dst[o++] = (char)c;
+        else
+            o += (size_t)snprintf(dst + o, dn - o, "\\x%02x", c);
+    }
+    if (n > 24 && o + 4 < dn)
+        dst[o++] = '.', dst[o++] = '.', dst[o++] = '.';
+    dst[o] = 0;
+}
+
+static bool ply_blank(char c)
+{
+    return c == ' ' || c == '\t';
+}
+
+/* The PLY header in buf[0..n) (raw bytes, the "ply" line first), see precheck above. */
+static int precheck_ply(const char *path, long long size, const char *buf, size_t n, char *err,
+                        size_t errlen)
+{
+    unsigned line = 0;
+    for (size_t i = 0; i < n;) {
+        size_t eol = i;
+        while (eol < n && buf[eol] != '\n')
+            eol++;
+        line++;
+        size_t t = i;
+        while (t < eol && ply_blank(buf[t]))
+            t++;
+        size_t te = t;
+        while (te < eol && !ply_blank(buf[te]) && buf[te] != '\r')
+            te++;
+        char shown[128];
+        if (te - t >= 10 && memcmp(buf + t, "end_header", 10) == 0) {
+            size_t k = t + 10;
+            while (k < eol && (ply_blank(buf[k]) || buf[k] == '\r'))
+                k++;
+            if (te != t + 10 || k != eol) {
+                show_bytes(buf + t, eol - t, shown, sizeof shown);
+                msg(err, errlen, "%s: PLY header line %u is \"%s\", not exactly end_header",
+                    path, line, shown);
+                return -1;
+            }
+            if (eol == n) {
+                msg(err, errlen, "%s: PLY header: no newline after end_header (truncated?)",
+                    path);
+                return -1;
+            }
+            return 0;
+        }
+        for (size_t k = i; k < eol; k++) {
+            unsigned char c = (unsigned char)buf[k];
+            if ((c < 0x20 && c != '\t' && c != '\r') || c == 0x7f) {
+                msg(err, errlen, "%s: PLY header line %u has the control byte 0x%02x at offset "
+                    "%zu (the header is text)", path, line, c, k);
+                return -1;
+            }
+        }
+        if (te - t == 7 && memcmp(buf + t, "element", 7) == 0) {
+            /* "element NAME COUNT": the count from a bounded copy of the line */
+            char l[256];
+            size_t ln = eol - te < sizeof l - 1 ? eol - te : sizeof l - 1;
+            memcpy(l, buf + te, ln);
+            l[ln] = 0;
+            const char *q = l;
+            while (ply_blank(*q))
+                q++;
+            while (*q && !ply_blank(*q))
+                q++;
+            char *end;
+            errno = 0;
+            unsigned long long c = strtoull(q, &end, 10);
+            if (errno || c > (unsigned long long)size) {
+                msg(err, errlen, "%s: PLY header declares %s elements in a %lld-byte file",
+                    path, errno ? "too many" : "more", size);
+                return -1;
+            }
+        }
+        i = eol + 1;
+    }
+    msg(err, errlen, "%s: PLY header without end_header (truncated, or longer than %d bytes?)",
+        path, PRECHECK_BYTES);
+    return -1;
+}
+
 static int precheck_counts_buf(const char *path, long long size, char *buf, size_t n, char *err,
                                size_t errlen)
 {
     buf[n] = 0;
-    for (size_t i = 0; i < n; i++)
-        if (buf[i] == 0)
-            buf[i] = ' '; /* binary bodies: keep strto* inside the text */
-    const char *p = buf;
-    while (isspace((unsigned char)*p))
-        p++;
-    const char *t = p;
-    while (*p && !isspace((unsigned char)*p))
-        p++;
-    size_t tl = (size_t)(p - t);
+    /* the first token, NULs counted as blanks as below */
+    size_t i = 0;
+    while (i < n && (buf[i] == 0 || isspace((unsigned char)buf[i])))
+        i++;
+    size_t t0 = i;
+    while (i < n && buf[i] != 0 && !isspace((unsigned char)buf[i]))
+        i++;
+    if (tok_ieq(buf + t0, i - t0, "ply"))
+        return precheck_ply(path, size, buf, n, err, errlen);
+    for (size_t k = 0; k < n; k++)
+        if (buf[k] == 0)
+            buf[k] = ' '; /* binary bodies: keep strto* inside the text */
+    const char *p = buf + i, *t = buf + t0;
+    size_t tl = i - t0;
     const char *dot = strrchr(path, '.');
     bool off_ext = dot && tok_ieq(dot, strlen(dot), ".off");
     unsigned long long cnt[2] = {0, 0};
-    if (tok_ieq(t, tl, "ply")) {
-        /* "element NAME COUNT" lines up to end_header */
-        bool hdr_end = false;
-        for (const char *l = p; *l;) {
-            while (*l == '\r' || *l == '\n' || *l == ' ' || *l == '\t')
-                l++;
-            if (strncmp(l, "end_header", 10) == 0) {
-                hdr_end = true;
-                break;
-            }
-            if (strncmp(l, "element", 7) == 0 && isspace((unsigned char)l[7])) {
-                const char *q = l + 7;
-                while (*q == ' ' || *q == '\t')
-                    q++;
-                while (*q && !isspace((unsigned char)*q))
-                    q++;
-                char *end;
-                errno = 0;
-                unsigned long long c = strtoull(q, &end, 10);
-                if (errno || c > (unsigned long long)size) {
-                    msg(err, errlen, "%s: PLY header declares %s elements in a %lld-byte file",
-                        path, errno ? "too many" : "more", size);
-                    return -1;
-                }
-            }
-            while (*l && *l != '\n')
-                l++;
-        }
-        if (!hdr_end) {
-            msg(err, errlen, "%s: PLY header without end_header (truncated?)", path);
-            return -1;
-        }
-        return 0;
-    }
     size_t kl = strlen("OFF");
     if (off_ext || (tl >= kl && tl <= kl + 3 && tok_ieq(t + tl - kl, kl, "OFF"))) {
         if (!(tl >= kl && tok_ieq(t + tl - kl, kl, "OFF")))
@@ -778,17 +875,9 @@ static void log_cb(const char *m, char *user)
         }
 }
 
-int qsim_mesh_load(const char *path, qsim_mesh *out, char *err, size_t errlen)
+/* The checks that need no importer: argument, file type and size, the format prechecks. */
+static int check_file(const char *path, char *err, size_t errlen)
 {
-    if (!out) {
-        msg(err, errlen, "mesh: NULL argument");
-        return -1;
-    }
-    memset(out, 0, sizeof *out);
-    if (!path) {
-        msg(err, errlen, "mesh: NULL argument");
-        return -1;
-    }
     struct stat st;
     if (stat(path, &st) != 0) {
         msg(err, errlen, "%s: %s", path, strerror(errno));
@@ -807,9 +896,12 @@ int qsim_mesh_load(const char *path, qsim_mesh *out, char *err, size_t errlen)
             (long long)st.st_size, MAX_FILE_BYTES);
         return -1;
     }
-    if (precheck_counts(path, (long long)st.st_size, err, errlen) != 0)
-        return -1;
+    return precheck_counts(path, (long long)st.st_size, err, errlen);
+}
 
+/* assimp and the repair, in this process. */
+static int import_in_process(const char *path, qsim_mesh *out, char *err, size_t errlen)
+{
     struct aiPropertyStore *props = aiCreatePropertyStore();
     if (!props) {
         msg(err, errlen, "%s: out of memory", path);
@@ -847,18 +939,363 @@ int qsim_mesh_load(const char *path, qsim_mesh *out, char *err, size_t errlen)
     return rc;
 }
 
+/* ---- isolated import ------------------------------------------------------------------------
+ * The child writes one reply on a pipe and exits 0: 16-byte header "QSIR", kind, payload
+ * length, CRC-32 of the payload (u32 little-endian each), then the payload: a mesh blob
+ * (qsim_mesh_encode_blob, exact), or an error message (at most REPLY_MSG_MAX bytes). The
+ * parent reads at most one maximal blob plus the header. The child's stdout goes to
+ * /dev/null, its stderr (assimp's assert messages, a sanitizer's report) to a second pipe of
+ * which the parent keeps the first CHILD_ERR_KEEP bytes, only to tell a sanitizer's report or
+ * out-of-memory death from a crash. */
+#define REPLY_HEADER 16u
+#define REPLY_MSG_MAX 1024u
+#define CHILD_ERR_KEEP 2048u
+enum { REPLY_MESH = 1, REPLY_ERROR = 2, REPLY_NOMEM = 3 };
+
+static uint64_t now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint64_t)ts.tv_sec * 1000u + (uint64_t)ts.tv_nsec / 1000000u;
+}
+
+static uint32_t rd32(const uint8_t *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
+static bool write_full(int fd, const uint8_t *p, size_t n)
+{
+    while (n) {
+        ssize_t w = write(fd, p, n);
+        if (w < 0 && errno == EINTR)
+            continue;
+        if (w <= 0)
+            return false;
+        p += w;
+        n -= (size_t)w;
+    }
+    return true;
+}
+
+/* This process's address-space size (VmSize), 0 if unknown: the child's RLIMIT_AS is set
+ * above it, since a sanitizer's shadow mappings alone exceed any absolute limit. */
+static uint64_t address_space_bytes(void)
+{
+    FILE *f = fopen("/proc/self/statm", "r");
+    if (!f)
+        return 0;
+    unsigned long long pages = 0;
+    int n = fscanf(f, "%llu", &pages);
+    fclose(f);
+    long ps = sysconf(_SC_PAGESIZE);
+    if (n != 1 || ps <= 0)
+        return 0;
+    return (uint64_t)pages * (uint64_t)ps;
+}
+
+/* Lower a resource limit to want (never above the current hard limit: raising it needs
+ * privileges). */
+static int limit_to(int res, uint64_t soft, uint64_t hard)
+{
+    struct rlimit r;
+    if (getrlimit(res, &r) != 0)
+        return -1;
+    if (r.rlim_max != RLIM_INFINITY && hard > r.rlim_max)
+        hard = r.rlim_max;
+    if (soft > hard)
+        soft = hard;
+    r.rlim_cur = (rlim_t)soft;
+    r.rlim_max = (rlim_t)hard;
+    return setrlimit(res, &r);
+}
+
+/* In the child: import under the limits, reply, _exit (no atexit handlers, no stdio flush of
+ * the parent's buffers). */
+static void child_import(const char *path, const qsim_mesh_import_opts *o, uint64_t base_as,
+                         int wfd, int efd)
+{
+    /* default action for the signals a crash or a limit raises: the parent sees the signal
+     * (a test runner's or sanitizer's handler would otherwise carry on inside the child) */
+    static const int sigs[] = {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT, SIGSYS,
+                               SIGTRAP, SIGXCPU, SIGXFSZ, SIGPIPE, SIGALRM};
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = SIG_DFL;
+    sigemptyset(&sa.sa_mask);
+    for (size_t i = 0; i < sizeof sigs / sizeof *sigs; i++)
+        sigaction(sigs[i], &sa, NULL);
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, NULL);
+    int nul = open("/dev/null", O_RDWR);
+    if (nul >= 0) {
+        dup2(nul, STDIN_FILENO);
+        dup2(nul, STDOUT_FILENO);
+        if (nul > STDERR_FILENO)
+            close(nul);
+    }
+    if (efd != STDERR_FILENO) {
+        dup2(efd, STDERR_FILENO);
+        close(efd);
+    }
+    uint64_t as = base_as + o->as_bytes;
+    if (limit_to(RLIMIT_CORE, 0, 0) != 0 || limit_to(RLIMIT_CPU, o->cpu_s, o->cpu_s + 1u) != 0 ||
+        limit_to(RLIMIT_AS, as, as) != 0)
+        _exit(3);
+    qsim_mesh m;
+    char e[REPLY_MSG_MAX + 1];
+    e[0] = 0;
+    const uint8_t *pl;
+    uint8_t *blob = NULL;
+    size_t len = 0;
+    uint32_t kind;
+    if (import_in_process(path, &m, e, sizeof e) == 0 &&
+        qsim_mesh_encode_blob(&m.m, &blob, &len, e, sizeof e) == 0) {
+        kind = REPLY_MESH, pl = blob;
+    } else {
+        /* assimp turns std::bad_alloc into an error string; the repair says "out of memory" */
+        kind = strstr(e, "bad_alloc") || strstr(e, "out of memory") ? REPLY_NOMEM : REPLY_ERROR;
+        pl = (const uint8_t *)e, len = strlen(e);
+    }
+    uint8_t h[REPLY_HEADER];
+    memcpy(h, "QSIR", 4);
+    wr32(h + 4, kind);
+    wr32(h + 8, (uint32_t)len);
+    wr32(h + 12, qs_crc32(pl, len));
+    _exit(write_full(wfd, h, sizeof h) && write_full(wfd, pl, len) ? 0 : 4);
+}
+
+/* Wait for pid until deadline_ms, then SIGKILL it. *st its status; returns false if it could not
+ * be reaped (ECHILD: someone else reaped it). *late: killed here at the deadline. */
+static bool reap(pid_t pid, uint64_t deadline_ms, int *st, bool *late)
+{
+    *late = false;
+    for (;;) {
+        pid_t r = waitpid(pid, st, WNOHANG);
+        if (r == pid)
+            return true;
+        if (r < 0 && errno != EINTR)
+            return false;
+        if (now_ms() >= deadline_ms) {
+            kill(pid, SIGKILL);
+            *late = true;
+            while ((r = waitpid(pid, st, 0)) < 0 && errno == EINTR)
+                ;
+            return r == pid;
+        }
+        struct timespec ts = {0, 2 * 1000 * 1000};
+        nanosleep(&ts, NULL);
+    }
+}
+
+static void close_pair(int *p)
+{
+    if (p[0] >= 0)
+        close(p[0]);
+    if (p[1] >= 0)
+        close(p[1]);
+    p[0] = p[1] = -1;
+}
+
+/* one line: control bytes of a message from the child become blanks */
+static void one_line(char *s)
+{
+    for (; *s; s++)
+        if ((unsigned char)*s < 0x20 || *s == 0x7f)
+            *s = ' ';
+}
+
+static int import_isolated(const char *path, const qsim_mesh_import_opts *o, qsim_mesh *out,
+                           char *err, size_t errlen)
+{
+    const size_t cap = REPLY_HEADER + qs_mesh_blob_bytes(65535, 65535, true);
+    uint8_t *buf = malloc(cap + 1); /* + 1: a longer reply is noticed */
+    int rp[2] = {-1, -1}, ep[2] = {-1, -1};
+    if (!buf) {
+        msg(err, errlen, "%s: out of memory", path);
+        return -1;
+    }
+    if (pipe(rp) != 0 || pipe(ep) != 0) {
+        msg(err, errlen, "%s: cannot start the importer: pipe: %s", path, strerror(errno));
+        close_pair(rp), close_pair(ep), free(buf);
+        return -1;
+    }
+    for (int i = 0; i < 2; i++) { /* none of them leaks into a program the caller starts */
+        fcntl(rp[i], F_SETFD, FD_CLOEXEC);
+        fcntl(ep[i], F_SETFD, FD_CLOEXEC);
+    }
+    uint64_t base_as = address_space_bytes();
+    uint64_t deadline = now_ms() + o->wall_ms;
+    pid_t pid = fork();
+    if (pid < 0) {
+        msg(err, errlen, "%s: cannot start the importer: fork: %s", path, strerror(errno));
+        close_pair(rp), close_pair(ep), free(buf);
+        return -1;
+    }
+    if (pid == 0) {
+        close(rp[0]);
+        close(ep[0]);
+        child_import(path, o, base_as, rp[1], ep[1]);
+        _exit(5); /* not reached */
+    }
+    close(rp[1]), close(ep[1]);
+    rp[1] = ep[1] = -1;
+
+    char ebuf[CHILD_ERR_KEEP + 1];
+    size_t got = 0, elen = 0;
+    bool r_open = true, e_open = true, timed_out = false, too_long = false;
+    while ((r_open || e_open) && !too_long) {
+        uint64_t t = now_ms();
+        if (t >= deadline) {
+            timed_out = true;
+            break;
+        }
+        struct pollfd pf[2];
+        int np = 0, ri = -1, ei = -1;
+        if (r_open)
+            ri = np, pf[np].fd = rp[0], pf[np].events = POLLIN, pf[np++].revents = 0;
+        if (e_open)
+            ei = np, pf[np].fd = ep[0], pf[np].events = POLLIN, pf[np++].revents = 0;
+        uint64_t left = deadline - t;
+        int pr = poll(pf, (nfds_t)np, left > 60000 ? 60000 : (int)left);
+        if (pr < 0 && errno != EINTR)
+            break;
+        if (pr <= 0)
+            continue;
+        if (ri >= 0 && pf[ri].revents) {
+            ssize_t r = read(rp[0], buf + got, cap + 1 - got);
+            if (r > 0) {
+                got += (size_t)r;
+                too_long = got > cap;
+            } else if (r == 0 || (errno != EINTR && errno != EAGAIN)) {
+                r_open = false;
+            }
+        }
+        if (ei >= 0 && pf[ei].revents) {
+            char tmp[512];
+            ssize_t r = read(ep[0], tmp, sizeof tmp);
+            if (r > 0) {
+                size_t k = (size_t)r < CHILD_ERR_KEEP - elen ? (size_t)r : CHILD_ERR_KEEP - elen;
+                memcpy(ebuf + elen, tmp, k);
+                elen += k;
+            } else if (r == 0 || (errno != EINTR && errno != EAGAIN)) {
+                e_open = false;
+            }
+        }
+    }
+    ebuf[elen] = 0;
+    close_pair(rp), close_pair(ep);
+    if (timed_out || too_long)
+        kill(pid, SIGKILL);
+    int st = 0;
+    bool late = false;
+    bool reaped = reap(pid, deadline, &st, &late);
+    timed_out = timed_out || late;
+    int sig = reaped && WIFSIGNALED(st) ? WTERMSIG(st) : 0;
+    bool clean = !timed_out && !too_long && (!reaped || (WIFEXITED(st) && WEXITSTATUS(st) == 0));
+
+    /* a complete reply: header, exact length, CRC */
+    uint32_t kind = 0, len = 0;
+    if (clean && got >= REPLY_HEADER && memcmp(buf, "QSIR", 4) == 0) {
+        len = rd32(buf + 8);
+        if ((size_t)len == got - REPLY_HEADER &&
+            rd32(buf + 12) == qs_crc32(buf + REPLY_HEADER, len))
+            kind = rd32(buf + 4);
+    }
+    int rc = -1;
+    const uint8_t *pl = buf + REPLY_HEADER;
+    if (kind == REPLY_MESH) {
+        qs_mesh m;
+        if (qs_mesh_from_blob(&m, pl, len) == QS_OK) {
+            if (own_copy(&m, out) != 0) {
+                msg(err, errlen, "%s: out of memory", path);
+            } else {
+                char nm[64];
+                base_name(path, nm, sizeof nm);
+                set_name(out, nm);
+                finish_radius(out);
+                rc = 0;
+            }
+            free(buf);
+            return rc;
+        }
+        kind = 0; /* garbled */
+    }
+    if (kind == REPLY_ERROR && len <= REPLY_MSG_MAX) {
+        char m[REPLY_MSG_MAX + 1];
+        memcpy(m, pl, len);
+        m[len] = 0;
+        one_line(m);
+        msg(err, errlen, "%s", m);
+    } else if (timed_out) {
+        msg(err, errlen, "%s: cannot be read (the importer ran out of time: no reply within %u ms)",
+            path, o->wall_ms);
+    } else if (sig == SIGINT || sig == SIGTERM || sig == SIGHUP || sig == SIGQUIT) {
+        /* from outside (Ctrl-C reaches the child too): not the file's fault */
+        msg(err, errlen, "%s: cannot be read (the importer was stopped by signal %d)", path, sig);
+    } else if (sig == SIGXCPU || (sig == SIGKILL && !too_long)) { /* the hard CPU limit */
+        msg(err, errlen, "%s: cannot be read (the importer ran out of time: more than %u s of CPU)",
+            path, o->cpu_s);
+    } else if (kind == REPLY_NOMEM || (strstr(ebuf, "Sanitizer") && (strstr(ebuf, "out of memory") ||
+                                                                      strstr(ebuf, "failed to allocate")))) {
+        msg(err, errlen, "%s: cannot be read (the importer ran out of memory: more than %llu MiB)",
+            path, (unsigned long long)(o->as_bytes >> 20));
+    } else if (!sig && strstr(ebuf, "Sanitizer")) {
+        /* only in a sanitized build: a fault in our own code in the child, not a crash of the
+         * importer: named, so that a test sees it */
+        char *l = strstr(ebuf, "ERROR: ");
+        l = l ? l : strstr(ebuf, "Sanitizer");
+        char *nl = strchr(l, '\n');
+        if (nl)
+            *nl = 0;
+        one_line(l);
+        msg(err, errlen, "%s: cannot be read (the import process failed a sanitizer check: %.200s)",
+            path, l);
+    } else {
+        msg(err, errlen, "%s: cannot be read (the importer crashed on it: malformed?)", path);
+    }
+    free(buf);
+    return -1;
+}
+
+int qsim_mesh_load_opts(const char *path, const qsim_mesh_import_opts *opts, qsim_mesh *out,
+                        char *err, size_t errlen)
+{
+    static const qsim_mesh_import_opts def = {QSIM_MESH_IMPORT_CPU_S, QSIM_MESH_IMPORT_WALL_MS,
+                                              QSIM_MESH_IMPORT_AS_BYTES, false};
+    if (!out) {
+        msg(err, errlen, "mesh: NULL argument");
+        return -1;
+    }
+    memset(out, 0, sizeof *out);
+    if (!path) {
+        msg(err, errlen, "mesh: NULL argument");
+        return -1;
+    }
+    const qsim_mesh_import_opts *o = opts ? opts : &def;
+    if (!o->in_process && (o->cpu_s < 1 || o->cpu_s > 3600 || o->wall_ms < 1 ||
+                           o->wall_ms > 3600000u || o->as_bytes < (1ull << 20) ||
+                           o->as_bytes > (1ull << 40))) {
+        msg(err, errlen, "mesh: import limits out of range (CPU 1..3600 s, wall 1..3600000 ms, "
+            "address space 1 MiB..1 TiB)");
+        return -1;
+    }
+    if (check_file(path, err, errlen) != 0)
+        return -1;
+    int rc = o->in_process ? import_in_process(path, out, err, errlen)
+                           : import_isolated(path, o, out, err, errlen);
+    if (rc != 0)
+        qsim_mesh_free(out);
+    return rc;
+}
+
+int qsim_mesh_load(const char *path, qsim_mesh *out, char *err, size_t errlen)
+{
+    return qsim_mesh_load_opts(path, NULL, out, err, errlen);
+}
+
 /* ---- blob ------------------------------------------------------------------------------- */
-
-static void wr16(uint8_t *p, uint16_t v)
-{
-    p[0] = (uint8_t)v, p[1] = (uint8_t)(v >> 8);
-}
-
-static void wr32(uint8_t *p, uint32_t v)
-{
-    for (int k = 0; k < 4; k++)
-        p[k] = (uint8_t)(v >> (8 * k));
-}
 
 int qsim_mesh_encode_blob(const qs_mesh *m, uint8_t **blob, size_t *len, char *err,
                           size_t errlen)
@@ -963,18 +1400,11 @@ int qsim_mesh_read_blob(const char *path, qsim_mesh *out, char *err, size_t errl
         free(b);
         return -1;
     }
-    if (alloc_mesh(out, m.n_vert, m.n_tri, m.rgb != NULL) != 0) {
+    if (own_copy(&m, out) != 0) {
         free(b);
         msg(err, errlen, "%s: out of memory", path);
         return -1;
     }
-    memcpy(out->pos, m.pos, 6u * m.n_vert);
-    memcpy(out->nrm, m.nrm, 6u * m.n_vert);
-    if (m.rgb)
-        memcpy(out->rgb, m.rgb, 3u * m.n_vert);
-    if (m.n_tri)
-        memcpy(out->idx, m.idx, 6u * m.n_tri);
-    out->m.scale = m.scale;
     free(b);
     char nm[64];
     base_name(path, nm, sizeof nm);

@@ -30,8 +30,44 @@ typedef struct {
  * the first colour set if any mesh has one (meshes without use their material's diffuse
  * colour, or white), else rgb = NULL. Refuses (-1 with a message) missing, non-regular,
  * empty or > 1 GiB files, files assimp cannot read, no usable triangle, more than 65535
- * vertices or triangles after repair. On error *out is zeroed (qsim_mesh_free is harmless). */
+ * vertices or triangles after repair, a PLY header that is not text (a control byte other
+ * than tab, CR, LF) or whose end line is not exactly `end_header` (leading blanks, trailing
+ * blanks/CR allowed) within the first 64 KiB. On error *out is zeroed (qsim_mesh_free is
+ * harmless).
+ *
+ * assimp crashes or loops on some damaged files, so it runs in a child process (fork) with
+ * the limits below; the child sends the mesh back as a blob over a pipe, and the parent reads
+ * at most one maximal blob and waits at most wall_ms, then kills the child. Whatever goes wrong
+ * in the child becomes one line, the tools exit 1: a signal, an early exit or a short or
+ * garbled reply -> "FILE: cannot be read (the importer crashed on it: malformed?)"; the CPU
+ * limit, the wall-clock limit or an allocation failure -> "FILE: cannot be read (the importer
+ * ran out of time: ...)" / "(... ran out of memory: ...)"; SIGINT, SIGTERM, SIGHUP, SIGQUIT
+ * (sent from outside) -> "(the importer was stopped by signal N)". The mesh is the one the
+ * import gives in process (the blob is exact). The child's stdin and stdout are /dev/null, its
+ * stderr (assimp's messages) is read and dropped. Uses fork and waitpid: the caller must not
+ * reap children behind its back (SIGCHLD ignored) while it runs, and should have no other
+ * threads (the child inherits their locks as they are); it installs no signal handler. */
+/* Default limits of the child. CPU: the largest import the tools accept (65535 triangles, a
+ * 1.6 MB OBJ) takes about 0.2 s, the test models at most 0.05 s. Wall clock: 4x the CPU limit,
+ * for a loaded machine. Address space: 2 GiB above the child's mapping at fork; the largest
+ * import peaks near 50 MB resident. */
+#define QSIM_MESH_IMPORT_CPU_S 5u
+#define QSIM_MESH_IMPORT_WALL_MS 20000u
+#define QSIM_MESH_IMPORT_AS_BYTES (2048ull << 20)
+typedef struct {
+    unsigned cpu_s;    /* RLIMIT_CPU of the child, 1..3600 s (SIGXCPU, SIGKILL one second later) */
+    unsigned wall_ms;  /* the parent kills the child after this, 1..3600000 ms */
+    uint64_t as_bytes; /* RLIMIT_AS of the child above its address-space size at fork (read from
+                          /proc/self/statm; absolute if that is unreadable), 1 MiB..1 TiB */
+    bool in_process;   /* run assimp in this process without limits (debugging; unsafe on
+                          untrusted files); the other fields are then ignored */
+} qsim_mesh_import_opts;
+
 int qsim_mesh_load(const char *path, qsim_mesh *out, char *err, size_t errlen);
+/* qsim_mesh_load with other limits (opts NULL = the defaults above); -1 with a message for
+ * limits out of range. */
+int qsim_mesh_load_opts(const char *path, const qsim_mesh_import_opts *opts, qsim_mesh *out,
+                        char *err, size_t errlen);
 
 /* Procedural meshes, radius 1 (unit model units, scale 1/16384 per step, m.scale = 4), y up,
  * counter-clockwise seen from outside, analytic unit normals:

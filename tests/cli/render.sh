@@ -80,6 +80,13 @@ if [ -d "$models/invalid" ]; then
   done
 fi
 
+# a PLY cube with a NUL after its first face's count: assimp 5.2.5 raises SIGBUS on it in
+# process; the import runs in a child, so this is one line and exit 1
+printf 'ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\nelement face 6\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n0 0 1\n0 1 1\n0 1 0\n1 0 0\n1 0 1\n1 1 1\n1 1 0\n4\0000 1 2 3\n4 7 6 5 4\n4 0 4 5 1\n4 1 5 6 2\n4 2 6 7 3\n4 3 7 4 0\n' >"$tmp/nul.ply"
+expect_rc 1 "NUL in a PLY face line" -- "$sim" render --mesh "$tmp/nul.ply" -o "$tmp/nul.png"
+expect_err "nul.ply: cannot be read \(the importer" "NUL in a PLY face line message"
+[ "$(wc -l <"$tmp/err")" = 1 ] && ok || bad "NUL in a PLY face line: stderr is not one line"
+
 # errors: bad values exit 1 with a message
 head -c 3000 /dev/urandom >"$tmp/garbage.obj"
 expect_rc 1 "garbage mesh" -- "$sim" render --mesh "$tmp/garbage.obj"

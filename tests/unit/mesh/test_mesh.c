@@ -22,6 +22,7 @@
 
 #include "qshade/mesh.h"
 #include "mesh.h"
+#include "mesh/mesh_test.h"
 
 static char g_tmp[64]; /* per-run temp dir */
 
@@ -32,73 +33,6 @@ static const char *tmp_path(const char *name)
     k = (k + 1) % 8;
     snprintf(buf[k], sizeof buf[k], "%s/%s", g_tmp, name);
     return buf[k];
-}
-
-static uint8_t *read_all(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    assert_non_null(f);
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    uint8_t *b = malloc((size_t)n + 1);
-    assert_non_null(b);
-    assert_int_equal(fread(b, 1, (size_t)n, f), (size_t)n);
-    fclose(f);
-    *len = (size_t)n;
-    return b;
-}
-
-static void write_all(const char *path, const void *p, size_t n)
-{
-    FILE *f = fopen(path, "wb");
-    assert_non_null(f);
-    assert_int_equal(fwrite(p, 1, n, f), n);
-    fclose(f);
-}
-
-static void write_text(const char *path, const char *s)
-{
-    write_all(path, s, strlen(s));
-}
-
-/* Properties every mesh we produce has: checks pass, |pos| <= 16384, unit normals, no
- * zero-area triangle after quantization. Returns the radius from the positions. */
-static double check_mesh_props(const qsim_mesh *q)
-{
-    const qs_mesh *m = &q->m;
-    assert_int_equal(qs_mesh_check(m), QS_OK);
-    assert_int_equal(m->scale, 4);
-    assert_ptr_equal(m->pos, q->pos);
-    double r2 = 0;
-    for (size_t i = 0; i < m->n_vert; i++) {
-        double p2 = 0, n2 = 0;
-        for (int k = 0; k < 3; k++) {
-            assert_true(abs(m->pos[3 * i + k]) <= 16384);
-            p2 += (double)m->pos[3 * i + k] * m->pos[3 * i + k];
-            n2 += (double)m->nrm[3 * i + k] * m->nrm[3 * i + k];
-        }
-        if (p2 > r2)
-            r2 = p2;
-        double nl = sqrt(n2) / 16384.0;
-        if (fabs(nl - 1.0) > 2e-4) {
-            print_error("%s: vertex %zu normal length %.6f\n", q->name, i, nl);
-            fail();
-        }
-    }
-    for (size_t t = 0; t < m->n_tri; t++) {
-        const int16_t *a = m->pos + 3 * m->idx[3 * t], *b = m->pos + 3 * m->idx[3 * t + 1],
-                      *c = m->pos + 3 * m->idx[3 * t + 2];
-        int64_t u[3], w[3];
-        for (int k = 0; k < 3; k++)
-            u[k] = b[k] - a[k], w[k] = c[k] - a[k];
-        int64_t x = u[1] * w[2] - u[2] * w[1], y = u[2] * w[0] - u[0] * w[2],
-                z = u[0] * w[1] - u[1] * w[0];
-        assert_false(x == 0 && y == 0 && z == 0);
-    }
-    double r = sqrt(r2) / 16384.0;
-    assert_true(fabs(r - q->radius) < 1e-9);
-    return r;
 }
 
 /* Every triangle faces outward: cross product against a direction out of the surface. For
@@ -246,19 +180,6 @@ static void test_procedural(void **state)
 }
 
 /* ---- blob ------------------------------------------------------------------------------- */
-
-static void expect_same(const qs_mesh *a, const qs_mesh *b)
-{
-    assert_int_equal(a->n_vert, b->n_vert);
-    assert_int_equal(a->n_tri, b->n_tri);
-    assert_int_equal(a->scale, b->scale);
-    assert_memory_equal(a->pos, b->pos, 6u * a->n_vert);
-    assert_memory_equal(a->nrm, b->nrm, 6u * a->n_vert);
-    assert_int_equal(a->rgb != NULL, b->rgb != NULL);
-    if (a->rgb)
-        assert_memory_equal(a->rgb, b->rgb, 3u * a->n_vert);
-    assert_memory_equal(a->idx, b->idx, 6u * a->n_tri);
-}
 
 static void test_blob_round_trip(void **state)
 {
@@ -553,17 +474,6 @@ static void test_header_compiles(void **state)
 
 /* ---- import ------------------------------------------------------------------------------- */
 
-static const char *models_dir(void)
-{
-    static const char *cand[] = {"/usr/share/assimp/models", "/usr/share/assimp-testmodels"};
-    for (size_t i = 0; i < sizeof cand / sizeof *cand; i++) {
-        struct stat st;
-        if (stat(cand[i], &st) == 0 && S_ISDIR(st.st_mode))
-            return cand[i];
-    }
-    return NULL;
-}
-
 static void test_import_real(void **state)
 {
     (void)state;
@@ -572,44 +482,24 @@ static void test_import_real(void **state)
         printf("test_import_real: skipped (assimp-testmodels not installed)\n");
         return;
     }
-    /* name, min/max vertices, min/max triangles, expect rgb (plausible ranges around the counts
-     * seen with assimp 5.2.5: a newer assimp may split or join a little differently) */
-    static const struct {
-        const char *file;
-        unsigned v_lo, v_hi, t_lo, t_hi;
-        bool rgb;
-    } M[] = {
-        {"BLEND/Suzanne_248.blend", 500, 4000, 900, 4000, false},
-        {"Collada/teapots.DAE", 1000, 3000, 2500, 3500, false},
-        {"OBJ/spider.obj", 700, 1500, 1200, 1400, false},
-        {"STL/Spider_binary.stl", 700, 4500, 1200, 1400, false},
-        {"STL/Wuson.stl", 1800, 2400, 3600, 3800, false},
-        {"OFF/Wuson.off", 1800, 2400, 3600, 3800, false},
-        {"OBJ/WusonOBJ.obj", 1800, 12000, 3600, 3800, false},
-        {"STL/sphereWithHole.stl", 100, 3000, 100, 5000, false},
-        {"Collada/sphere.dae", 40, 3000, 60, 5000, false},
-        {"OBJ/cube_with_vertexcolors.obj", 8, 36, 12, 12, true},
-        {"PLY/float-color.ply", 3, 3, 1, 1, true},
-        {"PLY/cube_binary.ply", 8, 36, 12, 12, false},
-    };
     char err[512];
-    for (size_t i = 0; i < sizeof M / sizeof *M; i++) {
+    for (size_t i = 0; i < N_TEST_MODELS; i++) {
         char path[512];
-        snprintf(path, sizeof path, "%s/%s", dir, M[i].file);
+        snprintf(path, sizeof path, "%s/%s", dir, TEST_MODELS[i].file);
         qsim_mesh q;
         err[0] = 0;
         int rc = qsim_mesh_load(path, &q, err, sizeof err);
         if (rc != 0) {
-            print_error("%s: %s\n", M[i].file, err);
+            print_error("%s: %s\n", TEST_MODELS[i].file, err);
             fail();
         }
         double r = check_mesh_props(&q);
-        printf("  import %-32s %5u vertices %5u triangles %s radius %.5f\n", M[i].file,
+        printf("  import %-32s %5u vertices %5u triangles %s radius %.5f\n", TEST_MODELS[i].file,
                q.m.n_vert, q.m.n_tri, q.m.rgb ? "rgb" : "   ", r);
         assert_true(fabs(r - 1.0) < 1e-3);
-        assert_in_range(q.m.n_vert, M[i].v_lo, M[i].v_hi);
-        assert_in_range(q.m.n_tri, M[i].t_lo, M[i].t_hi);
-        assert_int_equal(q.m.rgb != NULL, M[i].rgb);
+        assert_in_range(q.m.n_vert, TEST_MODELS[i].v_lo, TEST_MODELS[i].v_hi);
+        assert_in_range(q.m.n_tri, TEST_MODELS[i].t_lo, TEST_MODELS[i].t_hi);
+        assert_int_equal(q.m.rgb != NULL, TEST_MODELS[i].rgb);
         assert_true(q.name[0] != 0);
         uint8_t *b; /* and through a blob */
         size_t n;
