@@ -113,6 +113,7 @@ test: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) $(B)/san/qshade-can $(B)/san/qshade-node $(B)/qshade-mesh && \
 	  QS_CAN=$(B)/san/qshade-can QS_SIM=$(B)/san/qshade-sim QS_NODE=$(B)/san/qshade-node \
 	  QS_MESH=$(B)/qshade-mesh bash tests/cli/can.sh
+	@$(MAKE) --no-print-directory $(B)/san/qshade-mesh && QS_MESH=$(B)/san/qshade-mesh bash tests/cli/mesh.sh
 	@$(MAKE) --no-print-directory check-freestanding
 	@bash tests/freestanding/plant_test.sh
 	@$(MAKE) --no-print-directory fuzz-short

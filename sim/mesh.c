@@ -1423,15 +1423,117 @@ int qsim_mesh_read_blob(const char *path, qsim_mesh *out, char *err, size_t errl
 
 /* ---- C header --------------------------------------------------------------------------- */
 
-static bool is_ident(const char *s)
+#define SYMBOL_MAX 48 /* + "_pos" etc. and the QSM_..._H guard stay well inside 64 */
+
+static bool ascii_alpha(char c)
 {
-    if (!s || !(isalpha((unsigned char)*s) || *s == '_'))
-        return false;
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z');
+}
+
+static bool ascii_digit(char c)
+{
+    return c >= '0' && c <= '9';
+}
+
+static bool starts_with(const char *s, const char *p)
+{
+    return strncmp(s, p, strlen(p)) == 0;
+}
+
+static bool ends_with(const char *s, const char *p)
+{
+    size_t a = strlen(s), b = strlen(p);
+    return a >= b && strcmp(s + a - b, p) == 0;
+}
+
+int qsim_mesh_check_symbol(const char *symbol, char *err, size_t errlen)
+{
+    static const char *const KEYWORDS[] = {
+        "auto", "break", "case", "char", "const", "continue", "default", "do", "double",
+        "else", "enum", "extern", "float", "for", "goto", "if", "inline", "int", "long",
+        "register", "restrict", "return", "short", "signed", "sizeof", "static", "struct",
+        "switch", "typedef", "union", "unsigned", "void", "volatile", "while", "_Alignas",
+        "_Alignof", "_Atomic", "_Bool", "_Complex", "_Generic", "_Imaginary", "_Noreturn",
+        "_Static_assert", "_Thread_local"};
+    /* the library's name spaces, and the generated header's own guard and QSM_DECLARE_ONLY */
+    static const char *const PREFIXES[] = {"qs_", "QS_", "qsim_", "QSIM_", "QSM_", "QSHADE_"};
+    /* declared by what the header includes: <stddef.h>, <stdbool.h>, <stdint.h> (macros not
+     * of the INT..._MAX/_MIN/_C form) */
+    static const char *const DECLARED[] = {
+        "NULL", "offsetof", "ptrdiff_t", "size_t", "max_align_t", "wchar_t", "bool", "true",
+        "false", "PTRDIFF_MIN", "PTRDIFF_MAX", "SIG_ATOMIC_MIN", "SIG_ATOMIC_MAX", "SIZE_MAX",
+        "WCHAR_MIN", "WCHAR_MAX", "WINT_MIN", "WINT_MAX"};
+    if (!symbol || !*symbol) {
+        msg(err, errlen, "mesh: empty symbol (a C identifier is needed)");
+        return -1;
+    }
     size_t n = 0;
-    for (; *s; s++, n++)
-        if (!(isalnum((unsigned char)*s) || *s == '_'))
-            return false;
-    return n <= 48;
+    for (const char *c = symbol; *c; c++, n++)
+        if (!(ascii_alpha(*c) || *c == '_' || (n > 0 && ascii_digit(*c)))) {
+            msg(err, errlen, "mesh: symbol '%.64s' is not a C identifier (ASCII letters, digits "
+                "and '_', not starting with a digit)", symbol);
+            return -1;
+        }
+    if (n > SYMBOL_MAX) {
+        msg(err, errlen, "mesh: symbol '%.48s...' is longer than %d characters", symbol,
+            SYMBOL_MAX);
+        return -1;
+    }
+    for (size_t i = 0; i < sizeof KEYWORDS / sizeof *KEYWORDS; i++)
+        if (strcmp(symbol, KEYWORDS[i]) == 0) {
+            msg(err, errlen, "mesh: symbol '%s' is a C11 keyword", symbol);
+            return -1;
+        }
+    if (symbol[0] == '_' && (symbol[1] == '_' || (symbol[1] >= 'A' && symbol[1] <= 'Z'))) {
+        msg(err, errlen, "mesh: symbol '%s' is reserved (C11 7.1.3: an underscore followed by "
+            "an uppercase letter or another underscore)", symbol);
+        return -1;
+    }
+    if (symbol[0] == '_') {
+        msg(err, errlen, "mesh: symbol '%s' is reserved at file scope, where the header "
+            "defines it (C11 7.1.3: a leading underscore)", symbol);
+        return -1;
+    }
+    for (size_t i = 0; i < sizeof PREFIXES / sizeof *PREFIXES; i++)
+        if (starts_with(symbol, PREFIXES[i])) {
+            msg(err, errlen, "mesh: symbol '%s' uses the prefix '%s' of qshade's own names",
+                symbol, PREFIXES[i]);
+            return -1;
+        }
+    for (size_t i = 0; i < sizeof DECLARED / sizeof *DECLARED; i++)
+        if (strcmp(symbol, DECLARED[i]) == 0) {
+            msg(err, errlen, "mesh: symbol '%s' is declared by a standard header the generated "
+                "header includes (stddef.h, stdbool.h, stdint.h)", symbol);
+            return -1;
+        }
+    if (((starts_with(symbol, "int") || starts_with(symbol, "uint")) && ends_with(symbol, "_t")) ||
+        ((starts_with(symbol, "INT") || starts_with(symbol, "UINT")) &&
+         (ends_with(symbol, "_MAX") || ends_with(symbol, "_MIN") || ends_with(symbol, "_C")))) {
+        msg(err, errlen, "mesh: symbol '%s' is reserved by <stdint.h>, which the header includes "
+            "(C11 7.31.10: int..._t, uint..._t, INT.../UINT..._MAX, _MIN, _C)", symbol);
+        return -1;
+    }
+    /* q<digits>_<digits>_t: the fixed-point types of qshade/fixed.h (q1_14_t, q16_16_t, ...) */
+    if (symbol[0] == 'q' && ascii_digit(symbol[1])) {
+        const char *c = symbol + 1;
+        while (ascii_digit(*c))
+            c++;
+        if (*c == '_' && ascii_digit(c[1])) {
+            c++;
+            while (ascii_digit(*c))
+                c++;
+            if (strcmp(c, "_t") == 0) {
+                msg(err, errlen, "mesh: symbol '%s' has the form of qshade's fixed-point types "
+                    "(q1_14_t, q16_16_t, ...: qshade/fixed.h, which the header includes)", symbol);
+                return -1;
+            }
+        }
+    }
+    if (strcmp(symbol, "main") == 0) {
+        msg(err, errlen, "mesh: symbol 'main' is the program's entry point, not an object");
+        return -1;
+    }
+    return 0;
 }
 
 static void write_i16s(FILE *f, const int16_t *v, size_t n)
@@ -1447,10 +1549,8 @@ int qsim_mesh_write_header(const qsim_mesh *m, const char *path, const char *sym
         msg(err, errlen, "mesh: NULL argument");
         return -1;
     }
-    if (!is_ident(symbol)) {
-        msg(err, errlen, "mesh: '%s' is not a C identifier (at most 48 characters)", symbol);
+    if (qsim_mesh_check_symbol(symbol, err, errlen) != 0)
         return -1;
-    }
     qs_err e = qs_mesh_check(&m->m);
     if (e != QS_OK) {
         msg(err, errlen, "mesh: invalid mesh: %s", qs_err_name(e));

@@ -92,9 +92,18 @@ int qsim_mesh_from_spec(const char *spec, qsim_mesh *out, char *err, size_t errl
 /* Write m as a C header (static const arrays SYMBOL_pos/_nrm/_rgb/_idx + a `const qs_mesh
  * SYMBOL` with external linkage; with QSM_DECLARE_ONLY defined before the include only the
  * extern declaration, for other .c files), or as a blob (qshade/mesh.h format); 0 or -1 with
- * a message. symbol: a C identifier of at most 48 characters. */
+ * a message. symbol: checked by qsim_mesh_check_symbol (nothing is written if it fails). */
 int qsim_mesh_write_header(const qsim_mesh *m, const char *path, const char *symbol, char *err,
                            size_t errlen);
+/* Whether symbol can name the mesh of a generated header: 0, or -1 with a message naming the
+ * rule it breaks: a C identifier [A-Za-z_][A-Za-z0-9_]* of 1..48 characters (the header adds
+ * "_pos" etc. and a QSM_..._H guard); not a C11 keyword; not reserved (C11 7.1.3: a leading
+ * underscore, reserved at file scope where the header defines it; "_X..." and "__..."
+ * everywhere); not in the library's name spaces (prefixes qs_, QS_, qsim_, QSIM_, QSM_,
+ * QSHADE_); not a name the header's own includes declare or reserve (stddef.h, stdint.h
+ * incl. C11 7.31.10 int..._t / INT..._MAX|_MIN|_C, stdbool.h, the q..._t fixed-point
+ * types); not main. */
+int qsim_mesh_check_symbol(const char *symbol, char *err, size_t errlen);
 int qsim_mesh_write_blob(const qsim_mesh *m, const char *path, char *err, size_t errlen);
 
 /* Encode any valid qs_mesh (qs_mesh_check) as a blob in memory: *blob malloc'ed (free() it,

@@ -4,9 +4,11 @@
  *
  * IN: a file assimp reads (OBJ, PLY, STL, OFF, Collada, glTF, ...), a blob (*.qsm) or a
  * procedural spec (sphere:32:32, torus:48:24[:0.4], cube, each with an optional :rgb); see
- * qsim_mesh_from_spec in sim/mesh.h for the repairs an import applies. NAME defaults to the
- * base name of OUT.h (else of OUT.qsm) made a C identifier. Prints one summary line; on any
- * error a message on stderr and exit status 1. */
+ * qsim_mesh_from_spec in sim/mesh.h for the repairs an import applies. NAME must pass
+ * qsim_mesh_check_symbol (a C identifier of at most 48 characters, no keyword, no reserved
+ * name, none of qshade's prefixes; checked even without -o); it defaults to the base name of
+ * OUT.h (else of OUT.qsm) made a C identifier, prefixed "mesh_" where that name would break a
+ * rule. Prints one summary line; on any error one message on stderr and exit status 1. */
 #include <ctype.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -22,19 +24,24 @@ static int usage(void)
     return 1;
 }
 
-/* base name of path without extension, non-identifier characters -> '_', "mesh" if empty */
+/* base name of path without extension, non-identifier characters -> '_', "mesh" if empty;
+ * "mesh_" + that if the name breaks a rule of qsim_mesh_check_symbol (a leading digit or
+ * underscore, a keyword, a reserved or library name): "mesh_" + [A-Za-z0-9_]* breaks none */
 static void symbol_from(const char *path, char *dst, size_t n)
 {
     const char *b = strrchr(path, '/');
     b = b ? b + 1 : path;
+    char s[49];
     size_t i = 0;
-    if (isdigit((unsigned char)*b) && i + 1 < n)
-        dst[i++] = '_';
-    for (; *b && *b != '.' && i + 1 < n && i < 48; b++)
-        dst[i++] = (isalnum((unsigned char)*b) || *b == '_') ? *b : '_';
-    dst[i] = 0;
+    for (; *b && *b != '.' && i + 1 < sizeof s; b++)
+        s[i++] = (isalnum((unsigned char)*b) && (unsigned char)*b < 0x80) || *b == '_' ? *b : '_';
+    s[i] = 0;
     if (i == 0)
-        snprintf(dst, n, "mesh");
+        snprintf(s, sizeof s, "mesh");
+    if (qsim_mesh_check_symbol(s, NULL, 0) == 0)
+        snprintf(dst, n, "%s", s);
+    else
+        snprintf(dst, n, "mesh_%.43s", s);
 }
 
 int main(int argc, char **argv)
@@ -64,6 +71,10 @@ int main(int argc, char **argv)
         return usage();
 
     char err[512], symbuf[64];
+    if (sym && qsim_mesh_check_symbol(sym, err, sizeof err) != 0) {
+        fprintf(stderr, "qshade-mesh: --symbol: %s\n", err);
+        return 1;
+    }
     if (!sym) {
         symbol_from(hdr ? hdr : blob, symbuf, sizeof symbuf);
         sym = symbuf;

@@ -472,6 +472,125 @@ static void test_header_compiles(void **state)
     qsim_mesh_free(&c);
 }
 
+/* Symbols: every rule of qsim_mesh_check_symbol on a table, through qsim_mesh_write_header
+ * (a refused name writes no file, and the message names the rule), and every accepted name
+ * of the table in one program that compiles with -pedantic -Werror (distinct upper-case
+ * forms: the include guard is QSM_<SYMBOL in upper case>_H). */
+static void test_header_symbols(void **state)
+{
+    (void)state;
+    static const char *const ok[] = {
+        "ball", "Box9", "a", "Z", "mesh_int", "intx", "x__y", "int8", "uint8_", "q1_14",
+        "qx_t", "Main", "size", "INTMAX", "truex", "qsm_ball", "QSMx", "qs", "Qs_ball", "mesh__a",
+        "AbcdefghijAbcdefghijAbcdefghijAbcdefghijAbcdefgh" /* 48 */};
+    static const struct {
+        const char *sym, *rule;
+    } bad[] = {
+        {"", "empty"},
+        {"1bad", "not a C identifier"},
+        {"a-b", "not a C identifier"},
+        {"a b", "not a C identifier"},
+        {"caf\xc3\xa9", "not a C identifier"},
+        {"ab\x7f", "not a C identifier"},
+        {"x$", "not a C identifier"},
+        {"AbcdefghijAbcdefghijAbcdefghijAbcdefghijAbcdefghi", "longer than 48"},
+        {"_Foo", "reserved (C11 7.1.3"},
+        {"__x", "reserved (C11 7.1.3"},
+        {"__", "reserved (C11 7.1.3"},
+        {"_x", "reserved at file scope"},
+        {"_", "reserved at file scope"},
+        {"_1", "reserved at file scope"},
+        {"qs_ball", "prefix 'qs_'"},
+        {"QS_X", "prefix 'QS_'"},
+        {"qsim_m", "prefix 'qsim_'"},
+        {"QSIM_M", "prefix 'QSIM_'"},
+        {"QSM_DECLARE_ONLY", "prefix 'QSM_'"},
+        {"QSHADE_MESH_H", "prefix 'QSHADE_'"},
+        {"size_t", "standard header"},
+        {"NULL", "standard header"},
+        {"offsetof", "standard header"},
+        {"bool", "standard header"},
+        {"true", "standard header"},
+        {"false", "standard header"},
+        {"wchar_t", "standard header"},
+        {"max_align_t", "standard header"},
+        {"ptrdiff_t", "standard header"},
+        {"SIZE_MAX", "standard header"},
+        {"WINT_MIN", "standard header"},
+        {"int16_t", "<stdint.h>"},
+        {"uint8_t", "<stdint.h>"},
+        {"int_t", "<stdint.h>"},
+        {"intmax_t", "<stdint.h>"},
+        {"uintptr_t", "<stdint.h>"},
+        {"INT8_MAX", "<stdint.h>"},
+        {"UINT64_C", "<stdint.h>"},
+        {"INTMAX_MIN", "<stdint.h>"},
+        {"q1_14_t", "fixed-point"},
+        {"q16_16_t", "fixed-point"},
+        {"q1_30_t", "fixed-point"},
+        {"q99_1_t", "fixed-point"},
+        {"main", "entry point"},
+    };
+    static const char *const keywords[] = {
+        "auto", "break", "case", "char", "const", "continue", "default", "do", "double",
+        "else", "enum", "extern", "float", "for", "goto", "if", "inline", "int", "long",
+        "register", "restrict", "return", "short", "signed", "sizeof", "static", "struct",
+        "switch", "typedef", "union", "unsigned", "void", "volatile", "while", "_Alignas",
+        "_Alignof", "_Atomic", "_Bool", "_Complex", "_Generic", "_Imaginary", "_Noreturn",
+        "_Static_assert", "_Thread_local"};
+    char err[256];
+    qsim_mesh c;
+    assert_int_equal(qsim_mesh_cube(false, &c), 0);
+    for (size_t i = 0; i < sizeof bad / sizeof *bad + sizeof keywords / sizeof *keywords; i++) {
+        size_t nb = sizeof bad / sizeof *bad;
+        const char *sym = i < nb ? bad[i].sym : keywords[i - nb];
+        const char *rule = i < nb ? bad[i].rule : "C11 keyword";
+        const char *path = tmp_path("refused.h");
+        remove(path);
+        err[0] = 0;
+        assert_int_equal(qsim_mesh_check_symbol(sym, NULL, 0), -1);
+        int rc = qsim_mesh_write_header(&c, path, sym, err, sizeof err);
+        if (rc != -1 || !strstr(err, rule) || access(path, F_OK) == 0) {
+            print_error("symbol '%s': rc %d, message '%s' (expected -1 naming '%s', no file)\n",
+                        sym, rc, err, rule);
+            fail();
+        }
+    }
+    assert_int_equal(qsim_mesh_check_symbol(NULL, err, sizeof err), -1);
+    assert_int_equal(qsim_mesh_write_header(&c, tmp_path("x.h"), NULL, err, sizeof err), -1);
+
+    if (access("firmware/include/qshade/mesh.h", R_OK) != 0) {
+        printf("test_header_symbols: compile part skipped (not run from the repository root)\n");
+        qsim_mesh_free(&c);
+        return;
+    }
+    FILE *f = fopen(tmp_path("syms.c"), "w");
+    assert_non_null(f);
+    for (size_t i = 0; i < sizeof ok / sizeof *ok; i++) {
+        char name[64];
+        snprintf(name, sizeof name, "sym%zu.h", i);
+        err[0] = 0;
+        assert_int_equal(qsim_mesh_check_symbol(ok[i], err, sizeof err), 0);
+        if (qsim_mesh_write_header(&c, tmp_path(name), ok[i], err, sizeof err) != 0) {
+            print_error("symbol '%s' refused: %s\n", ok[i], err);
+            fail();
+        }
+        fprintf(f, "#include \"%s\"\n", name);
+    }
+    fprintf(f, "int syms(void);\nint syms(void)\n{\n    return 0");
+    for (size_t i = 0; i < sizeof ok / sizeof *ok; i++)
+        fprintf(f, "\n        + (qs_mesh_check(&%s) == QS_OK)", ok[i]);
+    fprintf(f, ";\n}\n");
+    fclose(f);
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd,
+             "cc -std=c11 -pedantic -Wall -Wextra -Wconversion -Wshadow -Wstrict-prototypes "
+             "-Wmissing-prototypes -Wundef -Werror -Ifirmware/include -Ifirmware/config -I%s "
+             "-fsyntax-only %s", g_tmp, tmp_path("syms.c"));
+    assert_int_equal(system(cmd), 0);
+    qsim_mesh_free(&c);
+}
+
 /* ---- import ------------------------------------------------------------------------------- */
 
 static void test_import_real(void **state)
@@ -670,7 +789,8 @@ int main(void)
         cmocka_unit_test(test_crc_vectors),     cmocka_unit_test(test_blob_bytes),
         cmocka_unit_test(test_procedural),      cmocka_unit_test(test_blob_round_trip),
         cmocka_unit_test(test_blob_corruption), cmocka_unit_test(test_mesh_check),
-        cmocka_unit_test(test_header_compiles), cmocka_unit_test(test_import_real),
+        cmocka_unit_test(test_header_compiles), cmocka_unit_test(test_header_symbols),
+        cmocka_unit_test(test_import_real),
         cmocka_unit_test(test_import_invalid),  cmocka_unit_test(test_import_repairs),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
