@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* sim/mesh.h - host-side meshes: import (assimp), procedural meshes, C header and blob output.
  * A qsim_mesh owns its arrays (malloc) and exposes them as a firmware qs_mesh. */
 #ifndef QSIM_MESH_H
@@ -30,8 +31,44 @@ typedef struct {
  * the first colour set if any mesh has one (meshes without use their material's diffuse
  * colour, or white), else rgb = NULL. Refuses (-1 with a message) missing, non-regular,
  * empty or > 1 GiB files, files assimp cannot read, no usable triangle, more than 65535
- * vertices or triangles after repair. On error *out is zeroed (qsim_mesh_free is harmless). */
+ * vertices or triangles after repair, a PLY header that is not text (a control byte other
+ * than tab, CR, LF) or whose end line is not exactly `end_header` (leading blanks, trailing
+ * blanks/CR allowed) within the first 64 KiB. On error *out is zeroed (qsim_mesh_free is
+ * harmless).
+ *
+ * assimp crashes or loops on some damaged files, so it runs in a child process (fork) with
+ * the limits below; the child sends the mesh back as a blob over a pipe, and the parent reads
+ * at most one maximal blob and waits at most wall_ms, then kills the child. Whatever goes wrong
+ * in the child becomes one line, the tools exit 1: a signal, an early exit or a short or
+ * garbled reply -> "FILE: cannot be read (the importer crashed on it: malformed?)"; the CPU
+ * limit, the wall-clock limit or an allocation failure -> "FILE: cannot be read (the importer
+ * ran out of time: ...)" / "(... ran out of memory: ...)"; SIGINT, SIGTERM, SIGHUP, SIGQUIT
+ * (sent from outside) -> "(the importer was stopped by signal N)". The mesh is the one the
+ * import gives in process (the blob is exact). The child's stdin and stdout are /dev/null, its
+ * stderr (assimp's messages) is read and dropped. Uses fork and waitpid: the caller must not
+ * reap children behind its back (SIGCHLD ignored) while it runs, and should have no other
+ * threads (the child inherits their locks as they are); it installs no signal handler. */
+/* Default limits of the child. CPU: the largest import the tools accept (65535 triangles, a
+ * 1.6 MB OBJ) takes about 0.2 s, the test models at most 0.05 s. Wall clock: 4x the CPU limit,
+ * for a loaded machine. Address space: 2 GiB above the child's mapping at fork; the largest
+ * import peaks near 50 MB resident. */
+#define QSIM_MESH_IMPORT_CPU_S 5u
+#define QSIM_MESH_IMPORT_WALL_MS 20000u
+#define QSIM_MESH_IMPORT_AS_BYTES (2048ull << 20)
+typedef struct {
+    unsigned cpu_s;    /* RLIMIT_CPU of the child, 1..3600 s (SIGXCPU, SIGKILL one second later) */
+    unsigned wall_ms;  /* the parent kills the child after this, 1..3600000 ms */
+    uint64_t as_bytes; /* RLIMIT_AS of the child above its address-space size at fork (read from
+                          /proc/self/statm; absolute if that is unreadable), 1 MiB..1 TiB */
+    bool in_process;   /* run assimp in this process without limits (debugging; unsafe on
+                          untrusted files); the other fields are then ignored */
+} qsim_mesh_import_opts;
+
 int qsim_mesh_load(const char *path, qsim_mesh *out, char *err, size_t errlen);
+/* qsim_mesh_load with other limits (opts NULL = the defaults above); -1 with a message for
+ * limits out of range. */
+int qsim_mesh_load_opts(const char *path, const qsim_mesh_import_opts *opts, qsim_mesh *out,
+                        char *err, size_t errlen);
 
 /* Procedural meshes, radius 1 (unit model units, scale 1/16384 per step, m.scale = 4), y up,
  * counter-clockwise seen from outside, analytic unit normals:
@@ -56,9 +93,18 @@ int qsim_mesh_from_spec(const char *spec, qsim_mesh *out, char *err, size_t errl
 /* Write m as a C header (static const arrays SYMBOL_pos/_nrm/_rgb/_idx + a `const qs_mesh
  * SYMBOL` with external linkage; with QSM_DECLARE_ONLY defined before the include only the
  * extern declaration, for other .c files), or as a blob (qshade/mesh.h format); 0 or -1 with
- * a message. symbol: a C identifier of at most 48 characters. */
+ * a message. symbol: checked by qsim_mesh_check_symbol (nothing is written if it fails). */
 int qsim_mesh_write_header(const qsim_mesh *m, const char *path, const char *symbol, char *err,
                            size_t errlen);
+/* Whether symbol can name the mesh of a generated header: 0, or -1 with a message naming the
+ * rule it breaks: a C identifier [A-Za-z_][A-Za-z0-9_]* of 1..48 characters (the header adds
+ * "_pos" etc. and a QSM_..._H guard); not a C11 keyword; not reserved (C11 7.1.3: a leading
+ * underscore, reserved at file scope where the header defines it; "_X..." and "__..."
+ * everywhere); not in the library's name spaces (prefixes qs_, QS_, qsim_, QSIM_, QSM_,
+ * QSHADE_); not a name the header's own includes declare or reserve (stddef.h, stdint.h
+ * incl. C11 7.31.10 int..._t / INT..._MAX|_MIN|_C, stdbool.h, the q..._t fixed-point
+ * types); not main. */
+int qsim_mesh_check_symbol(const char *symbol, char *err, size_t errlen);
 int qsim_mesh_write_blob(const qsim_mesh *m, const char *path, char *err, size_t errlen);
 
 /* Encode any valid qs_mesh (qs_mesh_check) as a blob in memory: *blob malloc'ed (free() it,
