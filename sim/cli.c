@@ -4,8 +4,20 @@
 #include "cli.h"
 
 #include <errno.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
+
+#include "qshade/proto.h"
+#include "qshade/version.h"
+
+bool qsim_cli_version(int argc, char **argv, const char *tool)
+{
+    if (argc < 2 || strcmp(argv[1], "--version") != 0) return false;
+    printf("%s qshade %s (CAN protocol %u)\n", tool, QS_VERSION_STRING, (unsigned)QS_PROTO_VERSION);
+    return true;
+}
 
 bool qsim_parse_long(const char *s, int base, long lo, long hi, long *out)
 {

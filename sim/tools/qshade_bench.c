@@ -51,6 +51,7 @@
 #include "ref_gouraud.h"
 #include "ref_scene.h"
 #include "scene_defs.h"
+#include "cli.h"
 #include "qshade/introspect.h" /* qs_sierpinski_splits: G2's size rule */
 
 #if defined(__GNUC__) && !defined(__clang__)
@@ -888,6 +889,7 @@ static int quality_main(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+    if (qsim_cli_version(argc, argv, "qshade-bench")) return 0;
     if (argc >= 2 && !strcmp(argv[1], "sphere")) return sphere_main(argc - 2, argv + 2);
     if (argc >= 2 && !strcmp(argv[1], "walltime")) return walltime_main(argc - 2, argv + 2);
     if (argc >= 2 && !strcmp(argv[1], "paths")) return paths_main(argc - 2, argv + 2);

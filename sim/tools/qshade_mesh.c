@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "mesh.h"
+#include "cli.h"
 
 static int usage(void)
 {
@@ -47,6 +48,7 @@ static void symbol_from(const char *path, char *dst, size_t n)
 
 int main(int argc, char **argv)
 {
+    if (qsim_cli_version(argc, argv, "qshade-mesh")) return 0;
     const char *in = NULL, *hdr = NULL, *blob = NULL, *sym = NULL;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "-o") == 0 && i + 1 < argc)

@@ -136,6 +136,7 @@ static void glass_of(const qs_panel_module *m, qsim_glass *g)
 
 int main(int argc, char **argv)
 {
+    if (qsim_cli_version(argc, argv, "qshade-node")) return 0;
     const char *ifname = NULL, *sim_out = NULL, *panel_s = NULL, *spi_dev = NULL, *chip = NULL, *mirror_s = NULL;
     long node_l = 0, bs = 0, stmin = 0, slots = 4, slot_kb = 1024, max_msgs = 0;
     long lines_l[QS_GPIO_COUNT] = {-1, -1, -1, -1, -1};

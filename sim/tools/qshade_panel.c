@@ -108,6 +108,7 @@ static void glass_of(const qs_panel_module *m, qsim_glass *g)
 
 int main(int argc, char **argv)
 {
+    if (qsim_cli_version(argc, argv, "qshade-panel")) return 0;
     const char *spi_dev = NULL, *chip = NULL, *panel_s = NULL, *mesh_s = NULL, *method_s = "gouraud-incr";
     const char *sim_out = NULL, *dump_s = NULL, *mosi_s = NULL, *decode_s = NULL, *mirror_s = NULL;
     long lines_l[QS_GPIO_COUNT] = {-1, -1, -1, -1, -1};

@@ -935,6 +935,7 @@ static int cmd_candump(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+    if (qsim_cli_version(argc, argv, "qshade-sim")) return 0;
     if (argc >= 2 && !strcmp(argv[1], "--candump")) return cmd_candump(argc - 2, argv + 2);
     if (argc >= 2 && !strcmp(argv[1], "demo")) return cmd_demo(argc - 2, argv + 2);
     if (argc >= 2 && !strcmp(argv[1], "run")) return cmd_run(argc - 2, argv + 2);

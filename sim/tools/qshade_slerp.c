@@ -38,6 +38,7 @@
 #include "ref_scene.h"
 #include "scene_defs.h"
 #include "qshade/introspect.h"
+#include "cli.h"
 
 #if defined(__GNUC__) && !defined(__clang__)
 #define TOOL_NOINLINE __attribute__((noinline, noipa))
@@ -401,6 +402,7 @@ done:
 
 int main(int argc, char **argv)
 {
+    if (qsim_cli_version(argc, argv, "qshade-slerp")) return 0;
     if (argc >= 2 && !strcmp(argv[1], "curve")) return curve_main(argc - 2, argv + 2);
     if (argc >= 2 && !strcmp(argv[1], "scene")) return scene_main(argc - 2, argv + 2);
     return usage();

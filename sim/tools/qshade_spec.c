@@ -44,6 +44,7 @@
 
 #include "qshade/fixed.h"
 #include "qshade/specular.h"
+#include "cli.h"
 
 #if defined(__GNUC__) && !defined(__clang__)
 #define NOINLINE __attribute__((noinline, noipa))
@@ -1352,6 +1353,7 @@ static int cmd_report(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+    if (qsim_cli_version(argc, argv, "qshade-spec")) return 0;
     if (argc >= 3 && strcmp(argv[1], "fit") == 0) return cmd_fit(argv[2]);
     if (argc >= 2 && strcmp(argv[1], "report") == 0) return cmd_report(argc - 2, argv + 2);
     if (argc >= 3 && strcmp(argv[1], "cost-driver") == 0) return cmd_cost_driver(atoi(argv[2]));

@@ -46,6 +46,7 @@
 #include "ref_scene.h"
 #include "scene_defs.h"
 #include "qshade/introspect.h"
+#include "cli.h"
 
 #if defined(__GNUC__) && !defined(__clang__)
 #define NOINL __attribute__((noinline, noipa))
@@ -1991,6 +1992,7 @@ static int usage(void)
 
 int main(int argc, char **argv)
 {
+    if (qsim_cli_version(argc, argv, "qshade-trade")) return 0;
     rows_init();
     if (argc < 2) return usage();
     const char *mode = argv[1];

@@ -58,6 +58,8 @@ expect_rc 1 "missing file" -- "$sim" run "$tmp/nope.qss"
 expect_rc 2 "unknown method" -- "$sim" run sim/scenes/basic.qss --method nope
 expect_rc 2 "no script" -- "$sim" run
 expect_rc 1 "unwritable output" -- "$sim" run sim/scenes/basic.qss -o /nonexistent/dir/x.png
+# --version: the library's version and the protocol's
+v=$("$sim" --version) && [[ "$v" =~ ^qshade-sim\ qshade\ [0-9]+\.[0-9]+\.[0-9]+\ \(CAN\ protocol\ [0-9]+\)$ ]] && ok || bad "--version: '$v'"
 
 echo "cli: $pass passed, $fail failed"
 [ $fail = 0 ]
