@@ -130,4 +130,31 @@ static inline void expect_same(const qs_mesh *a, const qs_mesh *b)
     assert_memory_equal(a->idx, b->idx, 6u * a->n_tri);
 }
 
+
+/* The per-run temp directory of a mesh test: tmp_path(name) inside it; tmp_setup(prefix) and
+ * tmp_teardown() make and remove it (cmocka group setup and teardown wrap them). */
+static char g_tmp[64];
+
+static const char *tmp_path(const char *name)
+{
+    static char buf[8][256];
+    static int k;
+    k = (k + 1) % 8;
+    snprintf(buf[k], sizeof buf[k], "%s/%s", g_tmp, name);
+    return buf[k];
+}
+
+static int tmp_setup(const char *prefix)
+{
+    snprintf(g_tmp, sizeof g_tmp, "/tmp/%s.XXXXXX", prefix);
+    return mkdtemp(g_tmp) ? 0 : -1;
+}
+
+static int tmp_teardown(void)
+{
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_tmp);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
 #endif

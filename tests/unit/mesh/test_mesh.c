@@ -25,17 +25,6 @@
 #include "mesh.h"
 #include "mesh/mesh_test.h"
 
-static char g_tmp[64]; /* per-run temp dir */
-
-static const char *tmp_path(const char *name)
-{
-    static char buf[8][256];
-    static int k;
-    k = (k + 1) % 8;
-    snprintf(buf[k], sizeof buf[k], "%s/%s", g_tmp, name);
-    return buf[k];
-}
-
 /* Every triangle faces outward: cross product against a direction out of the surface. For
  * the sphere and cube the centroid; for the torus the mean vertex normal. */
 static void check_outward(const qsim_mesh *q, bool use_normal)
@@ -772,16 +761,13 @@ static void test_import_repairs(void **state)
 static int setup(void **state)
 {
     (void)state;
-    snprintf(g_tmp, sizeof g_tmp, "/tmp/test_mesh.XXXXXX");
-    return mkdtemp(g_tmp) ? 0 : -1;
+    return tmp_setup("test_mesh");
 }
 
 static int teardown(void **state)
 {
     (void)state;
-    char cmd[128];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_tmp);
-    return system(cmd) == 0 ? 0 : -1;
+    return tmp_teardown();
 }
 
 int main(void)

@@ -28,17 +28,6 @@
 #define TEST_RNG_SEED 0x6d6573685f696d70u
 #include "test_rng.h"
 
-static char g_tmp[64]; /* per-run temp dir */
-
-static const char *tmp_path(const char *name)
-{
-    static char buf[8][256];
-    static int k;
-    k = (k + 1) % 8;
-    snprintf(buf[k], sizeof buf[k], "%s/%s", g_tmp, name);
-    return buf[k];
-}
-
 static double now_s(void)
 {
     struct timespec ts;
@@ -453,16 +442,13 @@ static void test_mutation_run(void **state)
 static int setup(void **state)
 {
     (void)state;
-    snprintf(g_tmp, sizeof g_tmp, "/tmp/test_mesh_import.XXXXXX");
-    return mkdtemp(g_tmp) ? 0 : -1;
+    return tmp_setup("test_mesh_import");
 }
 
 static int teardown(void **state)
 {
     (void)state;
-    char cmd[128];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_tmp);
-    return system(cmd) == 0 ? 0 : -1;
+    return tmp_teardown();
 }
 
 int main(void)

@@ -10,6 +10,7 @@
 
 #include "qshade/proto.h"
 #include "test_rng.h"
+#include "proto/doc_example.h"
 
 #define FB (320 * 240 * 3)
 #define RMAX sizeof(((qs_proto_node *)0)->reply) /* the node's reply buffer, 192 bytes */
@@ -210,19 +211,12 @@ static void test_doc_frames_classic(void **state)
 {
     (void)state;
     node_start(false);
-    static const uint8_t frames[9][8] = {
-        {0x10, 0x3C, 0x02, 0x23, 0x10, 0x02, 0x01, 0x00}, {0x21, 0x01, 0x11, 0x04, 0x40, 0x01, 0xF0, 0x00},
-        {0x22, 0x03, 0x12, 0x03, 0x00, 0x00, 0x00, 0x09}, {0x23, 0x13, 0x1B, 0xA0, 0x00, 0x00, 0xA0, 0x00},
-        {0x24, 0x00, 0xFF, 0xFF, 0x09, 0xC0, 0x12, 0x00}, {0x25, 0x80, 0x02, 0x00, 0xFF, 0x3B, 0x09, 0x60},
-        {0x26, 0x09, 0x00, 0x60, 0x0E, 0x00, 0xFF, 0x77}, {0x27, 0x09, 0x20, 0x14, 0x04, 0x01, 0x00, 0x01},
-        {0x28, 0x00, 0x55, 0x72, 0x9F, 0x15}};
-    const uint8_t lens[9] = {8, 8, 8, 8, 8, 8, 8, 8, 6};
-    feed(0x605, frames[0], 8, 0);
+    feed(0x605, doc_frames[0], 8, 0);
     assert_int_equal(bus.n, 1);
     assert_frame(0, 0x685, (const uint8_t[]){0x30, 0x00, 0x00}, 3);
-    for (int i = 1; i < 8; i++) feed(0x605, frames[i], lens[i], 0);
+    for (int i = 1; i < 8; i++) feed(0x605, doc_frames[i], doc_frame_len[i], 0);
     assert_int_equal(ex.tris_drawn, 0); /* not before the last frame */
-    feed(0x605, frames[8], lens[8], 0);
+    feed(0x605, doc_frames[8], doc_frame_len[8], 0);
     assert_int_equal(ex.tris_drawn, 1);
     assert_int_equal(presents, 1);
     const uint8_t *px = fb + (100 * 320 + 150) * 3; /* inside: R 255, G between, B 9 */
@@ -234,7 +228,7 @@ static void test_doc_frames_classic(void **state)
     assert_memory_equal(rep, want, 11);
     assert_int_equal(qs_node_deadline(&node), UINT64_MAX);
     /* the same message again: a repeat */
-    for (int i = 0; i < 9; i++) feed(0x605, frames[i], lens[i], 0);
+    for (int i = 0; i < 9; i++) feed(0x605, doc_frames[i], doc_frame_len[i], 0);
     assert_int_equal(ex.tris_drawn, 1);
     assert_int_equal(presents, 1);
     static const uint8_t err[15] = {0x02, 0x81, 0x01, 0x07, 0x10, 0x00, 0x00, 0x23, 0x04, 0x06, 0x15, 0xe7, 0x00, 0x45, 0xce};

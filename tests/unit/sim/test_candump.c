@@ -17,6 +17,7 @@
 #include "candump.h"
 #include "qshade/exec.h"
 #include "qshade/proto.h"
+#include "proto/doc_example.h"
 
 static int parse(const char *s, qsim_candump_rec *r, char *err)
 {
@@ -229,12 +230,6 @@ static void test_replay_doc_example(void **state)
     (void)state;
     /* docs/protocol.md section 3: the example message to node 5 on classic CAN, with the
      * node's FC after the FF, written as candump -L prints it */
-    static const uint8_t frames[9][8] = {
-        {0x10, 0x3C, 0x02, 0x23, 0x10, 0x02, 0x01, 0x00}, {0x21, 0x01, 0x11, 0x04, 0x40, 0x01, 0xF0, 0x00},
-        {0x22, 0x03, 0x12, 0x03, 0x00, 0x00, 0x00, 0x09}, {0x23, 0x13, 0x1B, 0xA0, 0x00, 0x00, 0xA0, 0x00},
-        {0x24, 0x00, 0xFF, 0xFF, 0x09, 0xC0, 0x12, 0x00}, {0x25, 0x80, 0x02, 0x00, 0xFF, 0x3B, 0x09, 0x60},
-        {0x26, 0x09, 0x00, 0x60, 0x0E, 0x00, 0xFF, 0x77}, {0x27, 0x09, 0x20, 0x14, 0x04, 0x01, 0x00, 0x01},
-        {0x28, 0x00, 0x55, 0x72, 0x9F, 0x15}};
     char text[2048];
     size_t n = 0;
     for (int i = 0; i < 9; i++) {
@@ -242,8 +237,8 @@ static void test_replay_doc_example(void **state)
         memset(&r, 0, sizeof r);
         r.has_ts = true, r.t_us = 1700000000000100ull + 200u * (uint64_t)i;
         strcpy(r.ifname, "vcan0");
-        r.f.id = 0x605, r.f.len = i < 8 ? 8 : 6;
-        memcpy(r.f.data, frames[i], r.f.len);
+        r.f.id = 0x605, r.f.len = doc_frame_len[i];
+        memcpy(r.f.data, doc_frames[i], r.f.len);
         int w = qsim_candump_format(&r, text + n, sizeof text - n);
         assert_true(w > 0);
         n += (size_t)w;
