@@ -165,39 +165,80 @@ spec-table spec-report: deps
 	@$(B)/qshade-spec report --jobs $(JOBS) --table firmware/src/specular/spec_table.h \
 	  $(if $(filter spec-report,$@),--docs docs/specular.md --plots docs/specular)
 
-# libFuzzer targets (clang): build them and run each for FUZZ_SECONDS
-FUZZ_SECONDS ?= 60
-FUZZ_CC := clang -std=c11 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all $(FW_INC) -Isim
-fuzz:
-	@mkdir -p $(B)/fuzz
-	$(FUZZ_CC) -o $(B)/fuzz/fuzz_raster tests/fuzz/fuzz_raster.c $(FW_SRC)
-	$(FUZZ_CC) -o $(B)/fuzz/fuzz_script tests/fuzz/fuzz_script.c sim/script.c $(FW_SRC) -lm
-	@mkdir -p $(B)/fuzz/corpus_raster
-	$(B)/fuzz/fuzz_raster -max_total_time=$(FUZZ_SECONDS) $(B)/fuzz/corpus_raster
-	$(B)/fuzz/fuzz_script -max_total_time=$(FUZZ_SECONDS) tests/fuzz/corpus_script
-	$(FUZZ_CC) -o $(B)/fuzz/fuzz_isotp tests/fuzz/fuzz_isotp.c $(FW_SRC)
-	$(FUZZ_CC) -o $(B)/fuzz/fuzz_proto tests/fuzz/fuzz_proto.c $(FW_SRC)
-	@mkdir -p $(B)/fuzz/corpus_isotp $(B)/fuzz/corpus_proto
-	$(B)/fuzz/fuzz_isotp -max_total_time=$(FUZZ_SECONDS) $(B)/fuzz/corpus_isotp tests/fuzz/corpus_isotp
-	$(B)/fuzz/fuzz_proto -max_total_time=$(FUZZ_SECONDS) $(B)/fuzz/corpus_proto tests/fuzz/corpus_proto
+# libFuzzer targets (clang), tests/fuzz/fuzz_NAME.c with seeds in tests/fuzz/corpus_NAME (none for
+# raster). The firmware (and the sim sources a target needs) is compiled once with the fuzzer's
+# coverage and sanitizers into build/fuzz/obj; each target links its harness against that.
+# Runs write new inputs into build/fuzz/corpus_NAME, never into tests/ (the committed seeds are
+# read as a second corpus directory).
+FUZZ_TARGETS := raster script isotp proto node candump blob bands
+FUZZ_FLAGS := -std=c11 -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all $(FW_INC) -Isim
+FUZZ_CC := clang $(FUZZ_FLAGS) -fsanitize=fuzzer
+FUZZ_BIN := $(addprefix $(B)/fuzz/fuzz_,$(FUZZ_TARGETS))
+FUZZ_OBJ_script := $(B)/fuzz/obj/sim/script.o
+FUZZ_OBJ_candump := $(B)/fuzz/obj/sim/candump.o
+FUZZ_LIBS_script := -lm
+.SECONDARY: $(FUZZ_OBJ_script) $(FUZZ_OBJ_candump)
+# fuzz_candump keeps the simulated node's large blocks across inputs (see there)
+$(B)/fuzz/obj/sim/candump.o: FUZZ_DEFS := -Dmalloc=qsim_fuzz_malloc -Dcalloc=qsim_fuzz_calloc -Dfree=qsim_fuzz_free
+$(B)/fuzz/obj/%.o: %.c $(FW_HDR) $(SIM_HDR)
+	@mkdir -p $(dir $@)
+	clang $(FUZZ_FLAGS) $(FUZZ_DEFS) -fsanitize=fuzzer-no-link -c $< -o $@
+$(B)/fuzz/libqshade_fuzz.a: $(patsubst %.c,$(B)/fuzz/obj/%.o,$(FW_SRC))
+	@rm -f $@; ar rcs $@ $^
+$(B)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $$(FUZZ_OBJ_$$*) $(B)/fuzz/libqshade_fuzz.a $(FW_HDR) $(SIM_HDR)
+	$(FUZZ_CC) $(WARN) -o $@ $< $(FUZZ_OBJ_$*) $(B)/fuzz/libqshade_fuzz.a $(FUZZ_LIBS_$*)
 
-# A short bounded run of the ISO-TP and protocol fuzzers (part of `make test`): the seed corpus
-# (with the regression inputs) and then FUZZ_SHORT_RUNS new inputs or 20 s each, whichever
-# comes first; skipped with a message if clang is absent.
+# build every target and run each for FUZZ_SECONDS
+FUZZ_SECONDS ?= 60
+.PHONY: fuzz fuzz-build fuzz-short fuzz-long fuzz-seeds
+fuzz-build: $(FUZZ_BIN)
+	@true
+fuzz:
+	@$(MAKE) --no-print-directory -j$(JOBS) fuzz-build
+	@for f in $(FUZZ_TARGETS); do \
+	  mkdir -p $(B)/fuzz/corpus_$$f && \
+	  $(B)/fuzz/fuzz_$$f -max_total_time=$(FUZZ_SECONDS) $(B)/fuzz/corpus_$$f \
+	    $$(test -d tests/fuzz/corpus_$$f && echo tests/fuzz/corpus_$$f) || exit 1; \
+	done
+
+# A short bounded run of the protocol, node, candump, blob and band fuzzers (part of `make
+# test`): the seed corpus (with the regression inputs) and then FUZZ_SHORT_RUNS_NAME new inputs
+# or FUZZ_SHORT_SECONDS each, whichever comes first (build/fuzz/short_NAME starts empty each
+# time, so the run is the same every time); skipped with a message if clang is absent. The
+# counts keep each of node, candump, blob and bands to a few seconds on one core.
 FUZZ_SHORT_RUNS ?= 300000
-.PHONY: fuzz-short
+FUZZ_SHORT_SECONDS ?= 20
+FUZZ_SHORT := isotp proto node candump blob bands
+FUZZ_SHORT_RUNS_isotp = $(FUZZ_SHORT_RUNS)
+FUZZ_SHORT_RUNS_proto = $(FUZZ_SHORT_RUNS)
+FUZZ_SHORT_RUNS_node ?= 40000
+FUZZ_SHORT_RUNS_candump ?= 4000
+FUZZ_SHORT_RUNS_blob ?= 100000
+FUZZ_SHORT_RUNS_bands ?= 8000
 fuzz-short:
 	@if ! command -v clang >/dev/null 2>&1; then \
 	  echo "fuzz-short: skipped: clang not installed (apt-get install clang)"; exit 0; fi; \
-	mkdir -p $(B)/fuzz/short_isotp $(B)/fuzz/short_proto && \
-	$(FUZZ_CC) -o $(B)/fuzz/fuzz_isotp tests/fuzz/fuzz_isotp.c $(FW_SRC) && \
-	$(FUZZ_CC) -o $(B)/fuzz/fuzz_proto tests/fuzz/fuzz_proto.c $(FW_SRC) && \
-	for f in isotp proto; do \
-	  $(B)/fuzz/fuzz_$$f -runs=$(FUZZ_SHORT_RUNS) -max_total_time=20 -print_final_stats=1 \
-	    $(B)/fuzz/short_$$f tests/fuzz/corpus_$$f 2>$(B)/fuzz/short_$$f.log \
-	    || { tail -40 $(B)/fuzz/short_$$f.log; echo "fuzz-short: fuzz_$$f FAILED"; exit 1; }; \
-	  echo "fuzz-short: fuzz_$$f $$(grep -o 'stat::number_of_executed_units: *[0-9]*' $(B)/fuzz/short_$$f.log | grep -o '[0-9]*$$') runs, no crash"; \
-	done
+	mkdir -p $(B)/fuzz && \
+	$(MAKE) --no-print-directory -j$(JOBS) $(addprefix $(B)/fuzz/fuzz_,$(FUZZ_SHORT)) >$(B)/fuzz/build.log 2>&1 \
+	  || { tail -30 $(B)/fuzz/build.log; echo "fuzz-short: build FAILED"; exit 1; }; \
+	$(foreach f,$(FUZZ_SHORT),rm -rf $(B)/fuzz/short_$(f) && mkdir -p $(B)/fuzz/short_$(f) && \
+	  $(B)/fuzz/fuzz_$(f) -runs=$(FUZZ_SHORT_RUNS_$(f)) -max_total_time=$(FUZZ_SHORT_SECONDS) -print_final_stats=1 \
+	    -artifact_prefix=$(B)/fuzz/short_$(f)- $(B)/fuzz/short_$(f) tests/fuzz/corpus_$(f) 2>$(B)/fuzz/short_$(f).log \
+	    || { tail -40 $(B)/fuzz/short_$(f).log; echo "fuzz-short: fuzz_$(f) FAILED"; exit 1; }; \
+	  echo "fuzz-short: fuzz_$(f) $$(grep -o 'stat::number_of_executed_units: *[0-9]*' $(B)/fuzz/short_$(f).log | grep -o '[0-9]*$$') runs, no crash" &&) true
+
+# Every target for FUZZ_LONG_SECONDS each, one after the other, on a copy of its seeds in
+# build/fuzz/long/NAME; per target execs, coverage and crashes, the table in build/fuzz/long.txt
+# (tests/fuzz/long.sh). Fails if any target crashed (artifacts in build/fuzz/long/).
+FUZZ_LONG_SECONDS ?= 600
+fuzz-long:
+	@$(MAKE) --no-print-directory -j$(JOBS) fuzz-build
+	@FUZZ_LONG_SECONDS=$(FUZZ_LONG_SECONDS) bash tests/fuzz/long.sh $(B)/fuzz $(FUZZ_TARGETS)
+
+# Regenerate the seed corpora of node, bands, blob and candump from the project's encoders
+# and tools (tests/fuzz/gen_seeds.c, qshade-mesh, qshade-can --sim --log); writes into tests/.
+fuzz-seeds: $(B)/qshade-mesh $(B)/qshade-can $(B)/libqshade.a
+	@bash tests/fuzz/gen_seeds.sh $(B)
 
 clean:
 	rm -rf $(B) $(B).deps.log

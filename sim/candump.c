@@ -443,15 +443,24 @@ static int next_line(FILE *f, const char *path, uint64_t *lineno, qsim_candump_r
                      size_t errlen)
 {
     char line[QSIM_CANDUMP_MAX_LINE + 2], why[160];
-    if (!fgets(line, sizeof line, f)) {
-        if (!ferror(f)) return LINE_EOF;
+    /* byte by byte rather than fgets and strlen: a NUL byte stays part of its line (which the
+     * parser refuses), and a line's length is known beyond the buffer (a CR LF pair after
+     * QSIM_CANDUMP_MAX_LINE characters still fits) */
+    size_t len = 0;
+    int c = EOF;
+    while ((c = getc(f)) != EOF) {
+        if (len < sizeof line) line[len] = (char)c;
+        len++;
+        if (c == '\n') break;
+    }
+    if (c == EOF && ferror(f)) {
         if (err && errlen) snprintf(err, errlen, "%s:%llu: read error", path, (unsigned long long)*lineno + 1u);
         return -1;
     }
+    if (len == 0) return LINE_EOF;
     ++*lineno;
-    size_t len = strlen(line);
     int p;
-    if (len && line[len - 1] != '\n' && !feof(f)) {
+    if (len > sizeof line) {
         snprintf(why, sizeof why, "line too long (more than %u characters)", QSIM_CANDUMP_MAX_LINE);
         p = -1;
     } else {

@@ -50,8 +50,9 @@ qs_err qs_mesh_from_blob(qs_mesh *m, const uint8_t *blob, size_t len);
  * 2-byte aligned; QS_ERANGE for n_vert == 0, scale <= 0, |pos * scale| >= 2^31 for some
  * component, or an index >= n_vert. rgb may be NULL. O(n_vert + n_tri). */
 qs_err qs_mesh_check(const qs_mesh *m);
-/* As qs_mesh_check, and on QS_OK the largest |pos| component (< 2^15) into *pos_max if not
- * NULL (what a transform's range bound needs, without a second pass). */
+/* As qs_mesh_check, and on QS_OK the largest |pos| component (<= 2^15: a position may be
+ * -32768) into *pos_max if not NULL (what a transform's range bound needs, without a second
+ * pass). */
 qs_err qs_mesh_check_max(const qs_mesh *m, uint32_t *pos_max);
 
 #endif

@@ -130,6 +130,13 @@ static void test_spec_cut(void **state)
 #if QS_CFG_SHADE_FD_LUT_ENTRIES
     qs_fd_spec_table t;
     assert_false(qs_phong_fd_spec_table(&t, &m));
+    /* ks = 2^-16, the smallest nonzero: the cut is 1, no table either (and no division by
+     * its zero width), for every n */
+    for (uint32_t n = 1; n <= 1000; n += 333) {
+        assert_int_equal(qs_material_set(&m, 13107, 52429, 1, n, w), QS_OK);
+        assert_int_equal(qs_phong_fd_spec_cut(&m), 1 << 30);
+        assert_false(qs_phong_fd_spec_table(&t, &m));
+    }
     const uint32_t tn[] = {1, 3, 12, 32, 100, 1000};
     for (size_t i = 0; i < sizeof tn / sizeof tn[0]; i++) {
         assert_int_equal(qs_material_set(&m, 0, 0, 45000, tn[i], w), QS_OK);

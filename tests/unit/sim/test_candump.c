@@ -166,16 +166,17 @@ static void test_format_roundtrip(void **state)
     assert_int_equal(qsim_candump_format(&r, small, sizeof small), -1);
 }
 
-static char *write_tmp(const char *text)
+static char *write_tmp_n(const char *text, size_t n)
 {
     static char path[64];
     snprintf(path, sizeof path, "/tmp/test_candump_%d.log", (int)getpid());
     FILE *f = fopen(path, "w");
     assert_non_null(f);
-    fputs(text, f);
+    assert_int_equal(fwrite(text, 1, n, f), n);
     fclose(f);
     return path;
 }
+static char *write_tmp(const char *text) { return write_tmp_n(text, strlen(text)); }
 
 /* the same commands through the executor directly */
 static void local_frame(qs_exec *ex, uint8_t *buf, size_t cap)
@@ -524,6 +525,21 @@ static void test_replay_search(void **state)
         assert_int_equal(replay(path, &cfg, node, &st, NULL, err), -1);
         snprintf(want, sizeof want, "%s:1: line too long", path);
         assert_non_null(strstr(err, want));
+        /* a NUL byte, also first on its line, is refused as the parser refuses it */
+        static const char nul[] = "(0.5) vcan0 123#11\n\0(0.6) vcan0 123#11\n(1.0) vcan0 605#0401200000\n";
+        path = write_tmp_n(nul, sizeof nul - 1);
+        assert_int_equal(replay(path, &cfg, node, &st, NULL, err), -1);
+        snprintf(want, sizeof want, "%s:2: NUL byte in the line", path);
+        assert_string_equal(err, want);
+        /* the longest line, CR LF after it */
+        memset(lng, 'x', QSIM_CANDUMP_MAX_LINE);
+        lng[0] = '#';
+        memcpy(lng + QSIM_CANDUMP_MAX_LINE, "\r\n", 3);
+        snprintf(text, sizeof text, "%s%s", lng, good);
+        path = write_tmp(text);
+        assert_int_equal(replay(path, &cfg, node, &st, NULL, err), 0);
+        assert_int_equal(st.lines, 2);
+        qsim_can_node_free(node);
         /* the same lines after the request: stopped there too */
         snprintf(text, sizeof text, "%s(1.1) vcan0 605#2\n", good);
         path = write_tmp(text);

@@ -216,9 +216,13 @@ bool qs_phong_fd_spec_table(qs_fd_spec_table *t, const qs_material *m)
     const uint32_t ne = QS_CFG_SHADE_FD_LUT_ENTRIES;
     const int32_t cut = qs_phong_fd_spec_cut(m); /* m->spec is NULL here */
     if (cut == INT32_MAX) return false;
-    /* [cut, 1]: width >= 2^30 (1 - e^-y) > 2^20 (y >= 11 ln 2 / 1000) > ne 2^8: scale < 2^32;
-     * its relative rounding <= width / (ne 2^40) <= 2^-19 moves a position by < 2^-10 entries */
+    /* [cut, 1]: width >= 2^30 (1 - e^-y) > 2^19 for ks > 2^-16 (y >= ln 2 / 1000), above ne 2^8
+     * (scale < 2^32) for ne <= 2048. No table where it is not: ks = 2^-16 (the term stays
+     * <= 2^-16 up to t = 1, the cut is 1: no width at all), and with ne > 2048 ks = 2^-15 at n
+     * near 1000. Its relative rounding <= width / (ne 2^40) <= 2^-19 moves a position by
+     * < 2^-10 entries */
     const uint32_t width = (uint32_t)QS_Q30_ONE - (uint32_t)cut;
+    if (width <= ne << 8) return false;
     t->t_base_q30 = cut;
     t->scale = qs_udiv64_32(ne << 8, 0, width, 0); /* floor(ne 2^40 / width) */
     for (uint32_t i = 0; i <= ne; i++) {
