@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/fuzz/fuzz_isotp.c - libFuzzer target for the ISO-TP link (firmware/src/proto/isotp.c).
  * Build: make fuzz (or clang -g -O1 -fsanitize=fuzzer,address,undefined -Ifirmware/include
  *   -Ifirmware/config tests/fuzz/fuzz_isotp.c $(FW_SRC) -o fuzz_isotp)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/fuzz/fuzz_proto.c - libFuzzer target for the command decoder and node
  * (firmware/src/proto/codec.c, proto.c; the executor's dry run in exec.c).
  * Build: make fuzz (or clang -g -O1 -fsanitize=fuzzer,address,undefined -Ifirmware/include

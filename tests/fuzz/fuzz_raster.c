@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer target for the rasterizer and every method: arbitrary vertices (any int32, also out
  * of range), normals, colours, band and format; checks that nothing is written outside the band
  * and that out-of-range input is refused. Build: make fuzz (clang -fsanitize=fuzzer,...). */

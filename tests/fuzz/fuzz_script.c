@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tests/fuzz/fuzz_script.c - libFuzzer target for the .qss parser (sim/script.c).
  * Build (from the repo root; qs_method_parse comes from the library):
  *   clang -g -O1 -fsanitize=fuzzer,address,undefined -Ifirmware/include -Ifirmware/config \
