@@ -84,11 +84,11 @@ qshade-node --can $dev --node 6 --fd --sim /tmp/n6.ppm >/tmp/n6.out 2>&1 &
 npid=$!
 if ! kt_wait_rcv $dev $((n0 + 1)); then kt_fail cansend-setup "node never registered"; kill $npid $cpid; exit 1; fi
 usleep 100000
-doc=0030010110044001f0000311030000000912 # SF escape, 48 bytes: VIEWPORT, CLEAR, TRI, CRC
-doc=${doc}1ba00000a00000ffff09c01200800200ff3b09600900600e00ff77096b1a6221
-doc=${doc}CCCCCCCCCCCCCCCCCCCCCCCCCCCC  # padded to 64 bytes
-cansend $dev 606##1$doc; usleep 100000     # applied: ACK first_seq 0x10, 3 records
-cansend $dev 606##1$doc; usleep 100000     # the same again: SEQ_DUP, next_seq 0x13
+doc=003C0223100201000111044001f0000312030000000913 # SF escape, 60 bytes: FRAME, VIEWPORT, CLEAR,
+doc=${doc}1ba00000a00000ffff09c01200800200ff3b09600900600e00ff7709 # TRI,
+doc=${doc}2014040100010055729f15CCCC  # PRESENT, CRC; padded to 64 bytes
+cansend $dev 606##1$doc; usleep 100000     # applied: ACK first_seq 0x10, 5 records
+cansend $dev 606##1$doc; usleep 100000     # the same again: SEQ_DUP, next_seq 0x15
 cansend $dev 606#2100; usleep 50000        # a CF with no FF: isotp:CF_UNEXP
 cansend $dev 606#4000; usleep 50000        # N_PCI 4: isotp:PCI
 cansend $dev 606#0101; usleep 50000        # a 1-byte message: VERSION
@@ -97,7 +97,7 @@ cansend $dev 606#; usleep 100000           # an empty frame: isotp:DLC
 kill -TERM $npid; wait $npid; kill $cpid; wait $cpid 2>/dev/null
 qshade-can dump --log /tmp/r6.log --node 6 >/tmp/d6.out 2>&1
 sed 's/^/  | /' /tmp/d6.out
-for w in "ack|ACK seq 0x.. len 3 first_seq 0x10 records 3" "seq-dup|reason SEQ_DUP next_seq 0x13" \
+for w in "ack|ACK seq 0x.. len 3 first_seq 0x10 records 5" "seq-dup|reason SEQ_DUP next_seq 0x15" \
          "cf-unexp|reason isotp:CF_UNEXP" "pci|reason isotp:PCI" "version|reason VERSION" \
          "sf-dl|reason isotp:SF_DL" "dlc|reason isotp:DLC"; do
   if grep -qE "${w#*|}" /tmp/d6.out; then kt_pass "cansend-${w%%|*}"
