@@ -1353,7 +1353,7 @@ static void report_curve(FILE *o, const char *tsv, const char *plots, const char
         }
         static const char *const col[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2",
                                           "#7f7f7f"};
-        fprintf(g, "set terminal pngcairo size 1000,640 font ',9'\nset output '%s/cost-curve.png'\n"
+        fprintf(g, "# SPDX-License-Identifier: MIT\nset terminal pngcairo size 1000,640 font ',9'\nset output '%s/cost-curve.png'\n"
                    "set title 'Cost curve, %s, frame 0: span loop (solid) against triangle + vertex part (dashed) per "
                    "covered pixel; thin: whole frame'\n"
                    "set xlabel 'drawn triangles per 1000 covered px (log)'\n"
@@ -1781,7 +1781,7 @@ static int report_main(int argc, char **argv)
                         strncmp(rows[r].name, "auto", 4) && on_front(scn, "rgb888", x));
         }
         fclose(d);
-        fprintf(g, "set terminal pngcairo size 1000,640 font ',9'\nset output '%s/pareto-%s.png'\n"
+        fprintf(g, "# SPDX-License-Identifier: MIT\nset terminal pngcairo size 1000,640 font ',9'\nset output '%s/pareto-%s.png'\n"
                    "set title '%s, RGB888: cost against max error (Pareto front of the fixed methods in red)'\n"
                    "set xlabel 'x86 instructions per covered pixel, whole frame (log)'\nset ylabel 'max abs error (1/255, log; 0 drawn at 0.5)'\n"
                    "set logscale xy\nset grid\nset key off\nset yrange [0.4:*]\n"
