@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* sim/image.c - PNG / PPM / PGM writers and readers (see image.h). */
 #include "image.h"
+#include "qshade/crc.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -197,6 +198,18 @@ int qsim_fb_to_rgb8(const qs_fb *fb, uint8_t *rgb)
                 return -1;
         }
     return 0;
+}
+
+int qsim_fb_crc32(const qs_fb *fb, uint32_t *crc)
+{
+    if (!fb || !crc || fb->width_px < 1 || fb->band_rows < 1) return -1;
+    size_t n = (size_t)fb->width_px * fb->band_rows * 3;
+    uint8_t *rgb = malloc(n);
+    if (!rgb) return -1;
+    int rc = qsim_fb_to_rgb8(fb, rgb);
+    if (rc == 0) *crc = qs_crc32(rgb, n);
+    free(rgb);
+    return rc;
 }
 
 int qsim_image_write_fb(const char *path, const qs_fb *fb, char *err, size_t errlen)

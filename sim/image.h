@@ -29,6 +29,10 @@ int qsim_image_write_counts(const char *path, const uint16_t *count, int w, int 
  * rgb (width_px * band_rows * 3 bytes, row 0 = frame row band_y0). -1 for a bad fb. */
 int qsim_fb_to_rgb8(const qs_fb *fb, uint8_t *rgb);
 
+/* CRC-32 (qs_crc32) of fb's band as qsim_fb_to_rgb8 gives it: the pixels a written image
+ * holds, in any format, so two frames compare by value. -1 for a bad fb or out of memory. */
+int qsim_fb_crc32(const qs_fb *fb, uint32_t *crc);
+
 /* Write fb's band as an RGB8 image (qsim_fb_to_rgb8 + qsim_image_write_rgb8). */
 int qsim_image_write_fb(const char *path, const qs_fb *fb, char *err, size_t errlen);
 

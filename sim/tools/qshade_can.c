@@ -218,9 +218,10 @@ static void cl_close(client *c)
     c->node = NULL, c->log = NULL;
 }
 
-/* Send one message and wait for its reply message. 0 with the reply in reply (*rlen bytes) and the
- * latency (last request frame queued -> reply complete) in *lat_us; -1 with err on a timeout
- * or transport failure (retryable); -2 on a fatal one (socket gone). */
+/* Send one message (msg NULL: send nothing, wait for a further reply) and wait for a reply
+ * message. 0 with the reply in reply (*rlen bytes) and the latency (last request frame queued ->
+ * reply complete) in *lat_us; -1 with err on a timeout or transport failure (retryable); -2 on
+ * a fatal one (socket gone). */
 static int cl_exchange(client *c, const uint8_t *msg, size_t len, uint8_t *reply, size_t *rlen, uint64_t *lat_us,
                        char *err, size_t errlen)
 {
@@ -229,7 +230,7 @@ static int cl_exchange(client *c, const uint8_t *msg, size_t len, uint8_t *reply
     if (o->kernel) {
         uint8_t reason = 0;
         uint64_t t_w = mono_us();
-        if (qs_linux_isotp_send(&c->kis, msg, len, &reason) != QS_OK) {
+        if (msg && qs_linux_isotp_send(&c->kis, msg, len, &reason) != QS_OK) {
             snprintf(err, errlen, "CAN_ISOTP send failed: %s", qs_isotp_reason_name((qs_isotp_reason)reason));
             return -1;
         }
@@ -249,11 +250,13 @@ static int cl_exchange(client *c, const uint8_t *msg, size_t len, uint8_t *reply
             }
         }
     }
-    qs_isotp_reset(&c->link);
-    qs_err e = qs_isotp_send(&c->link, msg, len);
-    if (e != QS_OK) { snprintf(err, errlen, "ISO-TP send: %s", qs_err_name(e)); return -2; }
-    uint64_t t_sent = 0, start = cl_now(c), end = start + (uint64_t)o->timeout_ms * 1000u;
-    bool sent = false;
+    if (msg) {
+        qs_isotp_reset(&c->link);
+        qs_err e = qs_isotp_send(&c->link, msg, len);
+        if (e != QS_OK) { snprintf(err, errlen, "ISO-TP send: %s", qs_err_name(e)); return -2; }
+    }
+    uint64_t start = cl_now(c), t_sent = start, end = start + (uint64_t)o->timeout_ms * 1000u;
+    bool sent = !msg;
     for (;;) {
         uint64_t t = cl_now(c);
         qs_isotp_ev ev = qs_isotp_poll(&c->link, t);
@@ -445,6 +448,7 @@ typedef struct {
     uint64_t bytes;
     qs_proto_stats node_stats;
     bool have_stats;
+    unsigned msg_resends, frame_resends; /* messages sent again (no or a bad reply), frames sent again */
 } run_result;
 
 static int cmp_u64(const void *a, const void *b)
@@ -468,22 +472,25 @@ static int run_messages(client *c, const msg_list *l, src_name_fn name, void *us
         bool again = false; /* the frame was refused: all of it again, from its first message */
         uint8_t end_seq = (uint8_t)(m->first_seq + m->n_records);
         int tries = 0;
+        bool listen = false; /* the last reply was about an earlier message: wait for ours */
+        int stale = 0;       /* such replies to this message (bounded: one per earlier copy) */
         for (;;) {
             uint8_t reply[QS_CFG_PROTO_REPLY_MAX];
             size_t rl = 0;
             uint64_t lat = 0;
             char err[256] = "";
-            int x = cl_exchange(c, m->buf, m->len, reply, &rl, &lat, err, sizeof err);
+            int x = cl_exchange(c, listen ? NULL : m->buf, m->len, reply, &rl, &lat, err, sizeof err);
+            listen = false;
             if (x == -2 || (x == -1 && tries >= o->retries)) {
                 fprintf(stderr, "qshade-can: message %zu of %zu: %s\n", i + 1, l->n, err);
                 return 1;
             }
             if (x == -1) {
                 if (o->verbose) fprintf(stderr, "qshade-can: message %zu: %s, sending it again\n", i + 1, err);
-                tries++;
+                tries++, res->msg_resends++;
                 continue;
             }
-            res->bytes += m->len;
+            res->bytes += m->len; /* (a reply to an earlier copy counts its message again) */
             if (o->verbose) {
                 printf("message %zu: %zu bytes, %u records, reply after %llu us\n", i + 1, m->len, m->n_records,
                        (unsigned long long)lat);
@@ -492,11 +499,14 @@ static int run_messages(client *c, const msg_list *l, src_name_fn name, void *us
             qs_proto_reader rd;
             uint8_t why = 0;
             if (qs_proto_reader_init(&rd, reply, rl, &why) != QS_OK) {
-                if (tries++ < o->retries) continue;
+                if (tries++ < o->retries) {
+                    res->msg_resends++;
+                    continue;
+                }
                 fprintf(stderr, "qshade-can: message %zu: malformed reply (%s)\n", i + 1, qs_proto_reason_name(why));
                 return 1;
             }
-            bool acked = false, transport = false;
+            bool acked = false, transport = false, ours = false;
             int fatal = 0;
             for (;;) {
                 qs_proto_rec rec;
@@ -504,9 +514,17 @@ static int run_messages(client *c, const msg_list *l, src_name_fn name, void *us
                 if (qs_proto_read(&rd, &rec, &got) != QS_OK || !got) break;
                 qs_proto_reply r;
                 if (qs_proto_decode_reply(&rec, &r) != QS_OK) continue;
+                /* A duplicated or delayed request brings a reply about an earlier message: an ACK
+                 * of other records, or an ERROR naming a record outside this message. */
+                if (r.type == QS_PROTO_ERROR && r.u.error.index != QS_PROTO_INDEX_NONE &&
+                    (uint8_t)(r.u.error.seq - m->first_seq) >= m->n_records)
+                    continue;
                 if (r.type == QS_PROTO_ACK) {
                     if (r.u.ack.first_seq == m->first_seq && r.u.ack.n_records == m->n_records) acked = true;
-                } else if (r.type == QS_PROTO_STATS_REPLY) {
+                    continue;
+                }
+                ours = true;
+                if (r.type == QS_PROTO_STATS_REPLY) {
                     res->node_stats = r.u.stats, res->have_stats = true;
                 } else if (r.type == QS_PROTO_ERROR) {
                     if (r.u.error.reason == QS_PROTO_R_SEQ_DUP && r.u.error.next_seq == end_seq) {
@@ -539,6 +557,11 @@ static int run_messages(client *c, const msg_list *l, src_name_fn name, void *us
                 }
             }
             if (again) break;
+            if (!acked && !ours && stale++ < 8) { /* nothing about this message: its reply may still come */
+                if (o->verbose) fprintf(stderr, "qshade-can: message %zu: a reply to an earlier message, waiting\n", i + 1);
+                listen = true;
+                continue;
+            }
             if (acked) {
                 res->lat[res->n_lat++] = lat;
                 if (fatal) return 1;
@@ -548,9 +571,10 @@ static int run_messages(client *c, const msg_list *l, src_name_fn name, void *us
                 fprintf(stderr, "qshade-can: message %zu: no ACK in the reply%s\n", i + 1, transport ? " (transport error at the node)" : "");
                 return 1;
             }
+            res->msg_resends++;
         }
         if (again) {
-            frame_tries++;
+            frame_tries++, res->frame_resends++;
             res->n_lat = 0;
             i = (size_t)-1; /* ++: the first message, whose RESET resynchronises the sequence */
         }
@@ -565,6 +589,8 @@ static void print_summary(const client *c, const msg_list *l, run_result *res, u
            l->n, (unsigned long long)res->bytes, (unsigned long long)c->frames_tx, (unsigned long long)c->frames_rx,
            secs, c->o->sim ? " (virtual bus, 500 kbit/s worst case)" : "");
     if (tris && secs > 0) printf(", %.0f tri/s", tris / secs);
+    if (res->msg_resends || res->frame_resends)
+        printf("; sent again: %u messages (no or a bad reply), %u frames (refused)", res->msg_resends, res->frame_resends);
     printf("\n");
     if (res->n_lat) {
         qsort(res->lat, res->n_lat, sizeof *res->lat, cmp_u64);

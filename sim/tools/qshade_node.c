@@ -9,11 +9,11 @@
  *               --gpiochip gpiochip0 --dc 25 [--reset 27] [--backlight 18] [--rotate 90] ..
  *   qshade-node --can can0 --node 5 --panel st7789:240x320 --sim OUT.png   (simulated glass)
  *   options: [--fd [--brs]] [--bs N] [--stmin CODE] [--isotp-kernel] [--slots N] [--slot-kb K]
- *            [--max-msgs N] [--quiet]
+ *            [--max-msgs N] [--present-log FILE] [--quiet]
  *
  * Transport: the library's ISO-TP (firmware/proto qs_node) on a SocketCAN raw socket, or with
  * --isotp-kernel the kernel's CAN_ISOTP socket and only the message layer (qs_proto_node).
- * SIGINT/SIGTERM end it cleanly (stats printed, the last frame written). Exit 0 on a clean
+ * SIGINT/SIGTERM end it cleanly (stats printed). Exit 0 on a clean
  * stop, 1 on a setup failure (one line: what and why), 2 for bad arguments. */
 #define _GNU_SOURCE
 #include <errno.h>
@@ -47,9 +47,11 @@ static void usage(FILE *f)
             "                   [--rotate 0|90|180|270] [--mirror none|x|y|xy] [--bgr 0|1] [--invert 0|1]\n"
             "                   [--hz HZ] [--spi-mode 0..3] [--band ROWS]\n"
             "                   [--fd [--brs]] [--bs N] [--stmin CODE] [--isotp-kernel]\n"
-            "                   [--slots N] [--slot-kb K] [--max-msgs N] [--quiet]\n"
-            "  requests on 0x600+N, replies on 0x680+N; --sim without --panel writes the frame buffer\n"
-            "  at every PRESENT and at exit; --isotp-kernel uses the kernel's CAN_ISOTP socket\n");
+            "                   [--slots N] [--slot-kb K] [--max-msgs N] [--present-log FILE] [--quiet]\n"
+            "  requests on 0x600+N, replies on 0x680+N; --sim without --panel writes the frame at every\n"
+            "  PRESENT (only presented frames: none presented, no file); --present-log appends a line per\n"
+            "  presented frame (its id, messages and the CRC-32 of its RGB8 pixels, as qshade-sim --crc);\n"
+            "  --isotp-kernel uses the kernel's CAN_ISOTP socket\n");
 }
 
 static bool parse_long(const char *s, long lo, long hi, long *out)
@@ -66,6 +68,8 @@ typedef struct {
     qs_panel_bands bands;
     const qs_fb *src;        /* the executor's frame during a present */
     uint32_t presents, present_errors;
+    FILE *log;               /* --present-log */
+    const qs_proto_node *node; /* the frame being presented */
     bool backlight_on;
     bool quiet;
 } present_ctx;
@@ -102,6 +106,13 @@ static qs_err present(void *user, const qs_fb *fb)
         }
     }
     c->presents++;
+    if (c->log) {
+        uint32_t crc = 0;
+        if (qsim_fb_crc32(fb, &crc) != 0) e = QS_EIO;
+        fprintf(c->log, "present %u frame 0x%04x msgs %u crc32 %08x%s\n", (unsigned)c->presents, (unsigned)c->node->frame.id,
+                (unsigned)c->node->frame.msgs + 1u, (unsigned)crc, e == QS_OK ? "" : " failed");
+        if (fflush(c->log) != 0) e = QS_EIO;
+    }
     if (e != QS_OK) c->present_errors++;
     return e;
 }
@@ -137,7 +148,7 @@ static void glass_of(const qs_panel_module *m, qsim_glass *g)
 int main(int argc, char **argv)
 {
     if (qsim_cli_version(argc, argv, "qshade-node")) return 0;
-    const char *ifname = NULL, *sim_out = NULL, *panel_s = NULL, *spi_dev = NULL, *chip = NULL, *mirror_s = NULL;
+    const char *ifname = NULL, *sim_out = NULL, *log_path = NULL, *panel_s = NULL, *spi_dev = NULL, *chip = NULL, *mirror_s = NULL;
     long node_l = 0, bs = 0, stmin = 0, slots = 4, slot_kb = 1024, max_msgs = 0;
     long lines_l[QS_GPIO_COUNT] = {-1, -1, -1, -1, -1};
     long rotate = 0, hz = 40000000, spi_mode = -1, band = 16, bgr = -1, invert = -1;
@@ -175,7 +186,8 @@ int main(int argc, char **argv)
         if (done) continue;
         const char **slot = !strcmp(a, "--can") ? &ifname : !strcmp(a, "--sim") ? &sim_out
                           : !strcmp(a, "--panel") ? &panel_s : !strcmp(a, "--spi") ? &spi_dev
-                          : !strcmp(a, "--gpiochip") ? &chip : !strcmp(a, "--mirror") ? &mirror_s : NULL;
+                          : !strcmp(a, "--gpiochip") ? &chip : !strcmp(a, "--mirror") ? &mirror_s
+                          : !strcmp(a, "--present-log") ? &log_path : NULL;
         if (!slot) {
             fprintf(stderr, "qshade-node: unexpected argument '%s'\n", a);
             usage(stderr);
@@ -290,6 +302,11 @@ int main(int argc, char **argv)
     } else {
         pc.image = sim_out;
     }
+    pc.node = kernel ? pn : &qn->proto;
+    if (log_path && !(pc.log = fopen(log_path, "a"))) {
+        snprintf(err, sizeof err, "%s: cannot open for appending: %s", log_path, strerror(errno));
+        goto fail;
+    }
 
     qs_proto_node_cfg pcfg;
     memset(&pcfg, 0, sizeof pcfg);
@@ -386,9 +403,8 @@ int main(int argc, char **argv)
     }
     rc = 0;
     print_stats(ifname, st, &pc, kernel ? NULL : &can, kernel ? &kis : NULL);
-    if (sim_out && !panel_s) {
-        if (qsim_image_write_fb(sim_out, &ex->fb, err, sizeof err) != 0) { rc = 1; fprintf(stderr, "qshade-node: %s\n", err); }
-    }
+    /* --sim without a panel: the file already holds the last presented frame; the executor's
+     * buffer may hold a frame still being drawn, which is never shown */
     if (glass_used) {
         qsim_panel_finish(&glass);
         if (glass.n_errors) { qsim_panel_print_errors(&glass, stdout, 10); rc = 1; }
@@ -403,6 +419,7 @@ fail:
     rc = 1;
 out:
     if (pc.panel && !glass_used && rc != 0) (void)qs_panel_backlight(&panel, false);
+    if (pc.log) fclose(pc.log);
     qs_linux_can_close(&can);
     qs_linux_isotp_close(&kis);
     qs_linux_gpio_close(&lgpio);

@@ -12,7 +12,8 @@
  *   kt_can lib-recv IF TX RX [fd] [bs stmin]        receive one message, print it as hex
  *   kt_can pattern SIZE                             the pattern as hex (isotpsend's input)
  *   kt_can gen-script N OUT.qss [SEED]              a script of N triangles (mixed methods)
- *   kt_can render SCRIPT OUT.ppm                    the script through the executor, locally
+ *   kt_can render SCRIPT OUT.ppm                    the script through the executor, locally;
+ *                                                   prints "crc32 X" of its pixels (qsim_fb_crc32)
  * Results: "kt: PASS/FAIL name" lines (kt.h), figures as "kt: INFO". */
 #define _GNU_SOURCE
 #include <errno.h>
@@ -448,6 +449,8 @@ static int render_main(int argc, char **argv)
     for (size_t i = 0; i < s.n; i++)
         if (qs_exec_apply(&ex, &s.cmds[i]) != QS_OK) { fprintf(stderr, "render: line %zu refused\n", s.lines[i]); return 1; }
     int rc = qsim_image_write_fb(argv[3], &ex.fb, err, sizeof err) == 0 ? 0 : 1;
+    uint32_t crc = 0;
+    if (rc == 0 && qsim_fb_crc32(&ex.fb, &crc) == 0) printf("crc32 %08x\n", (unsigned)crc);
     free(buf);
     qsim_script_free(&s);
     return rc;
