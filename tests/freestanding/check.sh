@@ -2,6 +2,7 @@
 # SPDX-License-Identifier: MIT
 # Proof that firmware/ is freestanding, integer-only and heap-free:
 #  (a) every source compiles for the host with -ffreestanding -nostdlib -mgeneral-regs-only
+#      -Wpedantic
 #      -Werror (any float/double use is a compile error there);
 #  (b) every source compiles for Cortex-M0+ soft-float and links into an image with libgcc only
 #      (an undefined symbol = a libc or heap dependency), and the image holds no soft-float
@@ -17,7 +18,7 @@ inc=(-Ifirmware/include -Ifirmware/config)
 cfg=()
 [ -n "${QS_CONFIG_FILE:-}" ] && cfg=("-DQS_CONFIG_FILE=\"$QS_CONFIG_FILE\"")
 warn=(-Wall -Wextra -Wshadow -Wconversion -Wno-sign-conversion -Wstrict-prototypes
-      -Wmissing-prototypes -Wundef -Wcast-align -Wvla -Werror)
+      -Wmissing-prototypes -Wundef -Wcast-align -Wvla -Wpedantic -Werror)
 fail=0
 
 for s in "${srcs[@]}"; do

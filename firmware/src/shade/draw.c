@@ -170,7 +170,7 @@ qs_err qs_draw_tri(const qs_fb *fb, qs_method m, const qs_cvtx v[3])
         p[i] = v[i].p;
         for (int k = 0; k < 3; k++) c[i][k] = (uint32_t)v[i].rgb[k] << 16;
     }
-    return qs_draw_tri_q16(fb, m, p, c);
+    return qs_draw_tri_q16(fb, m, p, (const uint32_t(*)[3])c); /* C11 converts T(*)[3] to const only by a cast */
 }
 
 qs_err qs_draw_ptri_target(const qs_target *tg, qs_method m, const qs_light *light,
@@ -229,7 +229,7 @@ int qs_highlight_split_count(const qs_light *light, const qs_material *mat, cons
     uint32_t c[3][3];
     if (!light || !mat || !vtx_split(v, p, n, c)) return 0;
     qs_hl_plan pl;
-    qs_hl_plan_make(light, mat, p, n, c, QS_CFG_SHADE_HIGHLIGHT_SPLIT_Q16, &pl);
+    qs_hl_plan_make(light, mat, p, (const int32_t(*)[3])n, (const uint32_t(*)[3])c, QS_CFG_SHADE_HIGHLIGHT_SPLIT_Q16, &pl);
     return pl.n_split;
 #else
     (void)light, (void)mat, (void)v;
@@ -244,7 +244,7 @@ bool qs_adaptive_needs_specular(const qs_light *light, const qs_material *mat, c
     int32_t n[3][3];
     uint32_t c[3][3];
     if (!light || !mat || !vtx_split(v, p, n, c)) return false;
-    return qs_adaptive_specular(light, mat, n);
+    return qs_adaptive_specular(light, mat, (const int32_t(*)[3])n);
 #else
     (void)light, (void)mat, (void)v;
     return false;

@@ -54,6 +54,6 @@ void qs_shade_adaptive(const qs_tri_job *job, const qs_tri_in *in)
         qs_light_normal_terms(in->light, in->mat, in->n_q29[i][0], in->n_q29[i][1], in->n_q29[i][2], &diff, &spec);
         qs_light_combine(in->rgb_q16[i], diff, 0, lit[i]);
     }
-    qs_incr_draw(job, lit);
+    qs_incr_draw(job, (const uint32_t(*)[3])lit);
 }
 #endif

@@ -3,9 +3,9 @@
  * and channel, fixed per triangle), then along each span with one division per span and
  * channel. Error <= 1/32 of an 8-bit step plus edge rounding (truncated slopes, 2^-16). */
 #include "qshade/config.h"
+#include "../method.h" /* (also keeps the unit non-empty when the method is compiled out) */
 #if QS_CFG_METHOD_GOURAUD
 #include "../kernel/span.h"
-#include "../method.h"
 #include "../needs.h"
 
 /* one edge a->b with ya < yb: x and colour as functions of the row centre */

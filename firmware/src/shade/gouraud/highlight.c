@@ -332,7 +332,7 @@ void qs_shade_gouraud_highlight(const qs_tri_job *job, const qs_tri_in *in)
         pl.n_split--;
     }
     if (pl.n_split == 0) {
-        qs_incr_draw(job, pl.lit_q16);
+        qs_incr_draw(job, (const uint32_t(*)[3])pl.lit_q16);
         return;
     }
     qs_raster_walk(t, hl_span, &h);

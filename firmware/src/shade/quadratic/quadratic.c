@@ -287,6 +287,6 @@ void qs_shade_quadratic(const qs_tri_job *job, const qs_tri_in *in)
         quad_light(in->light, in->mat, na[0] / 2 + nb[0] / 2, na[1] / 2 + nb[1] / 2, na[2] / 2 + nb[2] / 2,
                    base, s[3 + e]);
     }
-    qs_quad_draw(job, s);
+    qs_quad_draw(job, (const int32_t(*)[3])s);
 }
 #endif
