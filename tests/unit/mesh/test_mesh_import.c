@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <malloc.h>
 #include <unistd.h>
 
 #include "qshade/mesh.h"
@@ -453,6 +454,12 @@ static int teardown(void **state)
 
 int main(void)
 {
+    /* The importer's memory limit is counted from the child's address space at the fork; heap
+     * this process freed but glibc kept would be a silent bonus of any size. Fixed thresholds
+     * return large blocks to the kernel at free (no dynamic mmap threshold), so every run
+     * starts the child alike. (ASan's allocator ignores these and maps its own.) */
+    mallopt(M_MMAP_THRESHOLD, 64 * 1024);
+    mallopt(M_TRIM_THRESHOLD, 64 * 1024);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_damaged_ply),
         cmocka_unit_test(test_limits),
