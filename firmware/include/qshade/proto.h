@@ -281,7 +281,7 @@ typedef struct {
 
 /* Start a node: every slot empty, counters 0, sequence unsynchronised (the first message sets
  * it). QS_EINVAL for NULL ex, n_slots > QS_CFG_PROTO_MAX_SLOTS, a slot NULL or not 2-byte
- * aligned. O(slots). Memory: sizeof(qs_proto_node), 1184 bytes on Cortex-M0+. */
+ * aligned. O(slots). Memory: sizeof(qs_proto_node), 1192 bytes on Cortex-M0+. */
 qs_err qs_proto_node_init(qs_proto_node *n, const qs_proto_node_cfg *cfg);
 
 /* Check every record of one request message against a copy of the state, then apply them
@@ -330,7 +330,11 @@ qs_err qs_proto_isotp_cfg(qs_isotp_cfg *c, uint8_t node_id, bool node);
  * bad node_id. */
 qs_err qs_node_init(qs_node *n, const qs_node_cfg *cfg);
 /* Feed a received CAN frame (any ID: others are skipped); a complete request is applied here
- * and its reply started. Time: O(frame) + qs_proto_node_handle of a completed message. */
+ * and its reply started. A frame the link ignored and a reception it aborted become ERROR
+ * replies (qs_proto_node_transport_error); a reply whose transmission the link aborted
+ * (TIMEOUT_BS, WFT_OVRN, FC_OVFLW, FC_FS, TIMEOUT_AS, SEND) is lost and only counted in
+ * proto.stats.transport_errors: the client's wait for it times out (docs/protocol.md,
+ * "Transport reasons"). Time: O(frame) + qs_proto_node_handle of a completed message. */
 void qs_node_on_frame(qs_node *n, const qs_can_frame *f, uint64_t now_us);
 /* Timers and pending sends; call every loop and by qs_node_deadline. O(tx_burst frames). */
 void qs_node_poll(qs_node *n, uint64_t now_us);
