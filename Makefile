@@ -138,6 +138,7 @@ test: deps
 	@$(MAKE) --no-print-directory cxx-link
 	@bash tests/consumer/check.sh
 	@bash tests/license/check.sh
+	@bash tests/docs/protocol_tables.sh && bash tests/docs/plant_test.sh
 	@$(MAKE) --no-print-directory check-freestanding
 	@bash tests/freestanding/plant_test.sh
 	@$(MAKE) --no-print-directory fuzz-short
