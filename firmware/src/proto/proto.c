@@ -364,8 +364,10 @@ qs_err qs_proto_node_handle(qs_proto_node *n, const uint8_t *msg, size_t len)
         return e;
     }
     e = run(n, &apply, &rd, base, &count, &bad, &bad_seq, &bad_type, &reason);
-    if (e != QS_OK) /* cannot happen: every record passed the same checks on the same state */
+    if (e != QS_OK) { /* cannot happen: every record passed the same checks on the same state */
         reply_error(n, bad_seq, bad, bad_type, e, QS_PROTO_R_INTERNAL, false);
+        n->frame.open = false; /* should it: the frame's PRESENT is refused, nothing partial shown */
+    }
     n->next_seq = (uint8_t)(base + count);
     n->synced = true;
     n->stats.msgs_ok++;

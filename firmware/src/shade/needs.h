@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* Internal: which shared kernels the configuration compiles in. A method may be switched off
- * while another draws with its code: gouraud-incr's span serves G2, G3, G4, adaptive and
- * auto; phong's serves adaptive, quadratic, auto and phong-fd (its fallback); the peak search serves G4, adaptive,
+ * while another draws with its code: gouraud-incr's span serves G2, G3, G4, adaptive, auto
+ * and, for triangles given colours without normals (TRI), quadratic; phong's serves adaptive, quadratic, auto and phong-fd (its fallback); the peak search serves G4, adaptive,
  * phong-segments and auto. */
 #ifndef QSHADE_SRC_SHADE_NEEDS_H
 #define QSHADE_SRC_SHADE_NEEDS_H
@@ -11,7 +11,8 @@
 #define QS_NEED_INCR                                                                        \
     (QS_CFG_METHOD_GOURAUD_INCR || QS_CFG_METHOD_GOURAUD_SIERPINSKI ||                       \
      QS_CFG_METHOD_GOURAUD_EVENODD || QS_CFG_METHOD_GOURAUD_PACKED565 ||                     \
-     QS_CFG_METHOD_GOURAUD_HIGHLIGHT || QS_CFG_METHOD_ADAPTIVE || QS_CFG_METHOD_AUTO)
+     QS_CFG_METHOD_GOURAUD_HIGHLIGHT || QS_CFG_METHOD_ADAPTIVE || QS_CFG_METHOD_AUTO ||      \
+     QS_CFG_METHOD_QUADRATIC)
 #define QS_NEED_PHONG \
     (QS_CFG_METHOD_PHONG || (QS_CFG_METHOD_ADAPTIVE && !QS_CFG_SHADE_ADAPTIVE_HIGHLIGHT) || \
      QS_CFG_METHOD_AUTO || QS_CFG_METHOD_QUADRATIC || QS_CFG_METHOD_PHONG_FD)
