@@ -1,6 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /* sim/mesh.h - host-side meshes: import (assimp), procedural meshes, C header and blob output.
- * A qsim_mesh owns its arrays (malloc) and exposes them as a firmware qs_mesh. */
+ * A qsim_mesh owns its arrays (malloc) and exposes them as a firmware qs_mesh. In a build
+ * without assimp (QSIM_WITH_ASSIMP 0, sim/mesh_import.c) qsim_mesh_load refuses every file with
+ * a message that names the missing library; everything else here works the same. */
 #ifndef QSIM_MESH_H
 #define QSIM_MESH_H
 
