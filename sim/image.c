@@ -1,11 +1,28 @@
 /* SPDX-License-Identifier: MIT */
-/* sim/image.c - PNG / PPM / PGM writers and readers (see image.h). */
+/* sim/image.c - PNG / PPM / PGM writers and readers (see image.h). PNG goes through libpng
+ * when QSIM_WITH_PNG is 1 (the Makefile sets it from pkg-config; left undefined, it is 1 where
+ * <png.h> is on the include path); with 0 a .png path is refused with a message saying that
+ * libpng is missing, and PPM / PGM work as before. */
 #include "image.h"
 #include "qshade/crc.h"
 
+#ifndef QSIM_WITH_PNG
+#if defined(__has_include)
+#if __has_include(<png.h>)
+#define QSIM_WITH_PNG 1
+#else
+#define QSIM_WITH_PNG 0
+#endif
+#else
+#define QSIM_WITH_PNG 1
+#endif
+#endif
+
 #include <ctype.h>
 #include <errno.h>
+#if QSIM_WITH_PNG
 #include <png.h>
+#endif
 #include <stdarg.h>
 #include <stdbool.h>
 #include <stdio.h>
@@ -64,6 +81,7 @@ static int check_args(const char *path, const void *data, int w, int h, char *er
 }
 
 /* ---- libpng glue ------------------------------------------------------------------------- */
+#if QSIM_WITH_PNG
 
 typedef struct {
     char *err;
@@ -112,6 +130,17 @@ static int png_write_file(FILE *f, png_ectx *ctx, const uint8_t *data, int w, in
     png_destroy_write_struct(&png, &info);
     return 0;
 }
+#endif
+
+/* without libpng: the refusal of a .png path, before anything is opened */
+static int png_missing(const char *path, const char *instead, char *err, size_t errlen)
+{
+    if (QSIM_WITH_PNG)
+        return 0;
+    msg(err, errlen, "%s: PNG needs libpng, which this build lacks: install libpng-dev and rebuild, "
+        "or use %s", path, instead);
+    return -1;
+}
 
 /* Write an image with 1 or 3 channels as PNG or as PNM of the given magic ("P5"/"P6"). */
 static int write_image(const char *path, const uint8_t *data, int w, int h, int chan,
@@ -124,8 +153,12 @@ static int write_image(const char *path, const uint8_t *data, int w, int h, int 
     }
     int rc = 0;
     if (png) {
+#if QSIM_WITH_PNG
         png_ectx ctx = {err, errlen, path};
         rc = png_write_file(f, &ctx, data, w, h, chan);
+#else
+        rc = png_missing(path, chan == 3 ? "a .ppm file" : "a .pgm file", err, errlen);
+#endif
     } else {
         size_t n = (size_t)w * (size_t)h * (size_t)chan;
         if (fprintf(f, "%s\n%d %d\n255\n", chan == 3 ? "P6" : "P5", w, h) < 0 ||
@@ -153,6 +186,8 @@ int qsim_image_write_rgb8(const char *path, const uint8_t *rgb, int w, int h, ch
         msg(err, errlen, "%s: unknown RGB image extension (use .png or .ppm)", path);
         return -1;
     }
+    if (e == EXT_PNG && png_missing(path, "a .ppm file", err, errlen) != 0)
+        return -1;
     return write_image(path, rgb, w, h, 3, e == EXT_PNG, err, errlen);
 }
 
@@ -166,6 +201,8 @@ int qsim_image_write_gray8(const char *path, const uint8_t *g, int w, int h, cha
         msg(err, errlen, "%s: unknown grey image extension (use .pgm or .png)", path);
         return -1;
     }
+    if (e == EXT_PNG && png_missing(path, "a .pgm file", err, errlen) != 0)
+        return -1;
     return write_image(path, g, w, h, 1, e == EXT_PNG, err, errlen);
 }
 
@@ -237,6 +274,9 @@ int qsim_image_write_fb(const char *path, const qs_fb *fb, char *err, size_t err
 
 /* ---- readers ----------------------------------------------------------------------------- */
 
+static const unsigned char PNG_SIG[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+
+#if QSIM_WITH_PNG
 static int read_png(FILE *f, png_ectx *ctx, uint8_t **out, int *ow, int *oh)
 {
     png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, ctx, png_err_fn,
@@ -293,6 +333,7 @@ static int read_png(FILE *f, png_ectx *ctx, uint8_t **out, int *ow, int *oh)
     *oh = (int)h;
     return 0;
 }
+#endif
 
 /* Next PNM header integer, skipping whitespace and '#' comments; -1 if malformed. */
 static long pnm_int(FILE *f)
@@ -360,9 +401,13 @@ int qsim_image_read_rgb8(const char *path, uint8_t **rgb, int *w, int *h, char *
     unsigned char sig[8];
     size_t got = fread(sig, 1, sizeof sig, f);
     int rc;
-    if (got == sizeof sig && png_sig_cmp(sig, 0, sizeof sig) == 0) {
+    if (got == sizeof sig && memcmp(sig, PNG_SIG, sizeof sig) == 0) {
+#if QSIM_WITH_PNG
         png_ectx ctx = {err, errlen, path};
         rc = read_png(f, &ctx, rgb, w, h);
+#else
+        rc = png_missing(path, "a P6 .ppm file", err, errlen);
+#endif
     } else if (got >= 3 && sig[0] == 'P' && sig[1] == '6' && isspace(sig[2])) {
         if (fseek(f, 2, SEEK_SET) == 0) {
             rc = read_ppm(f, path, rgb, w, h, err, errlen);

@@ -3,7 +3,9 @@
  *
  * Buffers are packed rows, no padding: RGB8 is rgb[(y*w + x)*3 + c], grey is g[y*w + x].
  * Sizes 1..65535 per side. Every function returns 0, or -1 with a one-line message in err
- * (if err is not NULL) and never crashes on a bad path or a malformed file. */
+ * (if err is not NULL) and never crashes on a bad path or a malformed file. In a build without
+ * libpng (QSIM_WITH_PNG 0, see image.c) writing or reading a PNG gives -1 with a message that
+ * names the missing library; PPM and PGM need nothing but stdio. */
 #ifndef QSIM_IMAGE_H
 #define QSIM_IMAGE_H
 
