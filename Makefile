@@ -35,12 +35,33 @@ HOST_CFLAGS := -std=c11 -O2 -g $(WARN) $(FW_INC)
 SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 SAN_CFLAGS := -std=c11 -O1 -g $(WARN) $(FW_INC) $(SAN_FLAGS)
 
-# hal backends for the host (sim bus, spidev, libgpiod, POSIX time) live in libqshade_sim.a
-HAL_SRC := $(sort $(wildcard hal/sim/*.c hal/linux/*.c))
-SIM_SRC := $(sort $(wildcard sim/*.c)) $(HAL_SRC)
+# Optional libraries of the host code (sim/image.c: libpng, sim/mesh_import.c: assimp): 1 links
+# it in, 0 leaves it out; by default, whatever pkg-config finds. Without libpng the tools write
+# and read PPM/PGM only, without assimp they take procedural meshes and .qsm blobs only; asking
+# for a .png or a model file then fails with a message naming the missing library.
+ifeq ($(origin WITH_PNG),undefined)
+WITH_PNG := $(shell pkg-config --exists libpng 2>/dev/null && echo 1 || echo 0)
+endif
+ifeq ($(origin WITH_ASSIMP),undefined)
+WITH_ASSIMP := $(shell pkg-config --exists assimp 2>/dev/null && echo 1 || echo 0)
+endif
+ifneq ($(filter-out 0 1,$(WITH_PNG) $(WITH_ASSIMP)),)
+$(error WITH_PNG and WITH_ASSIMP take 0 or 1)
+endif
+
+# The Linux HAL (spidev, libgpiod, SocketCAN, CAN_ISOTP, POSIX time) is libqshade_linux.a, needing
+# only libc and libgpiod; the simulated bus (hal/sim) goes with the host code in libqshade_sim.a.
+# libqshade_host.a: the few host pieces qshade-panel and qshade-node use (options, PPM/PNG,
+# meshes, the simulated bus and glass), so those two build without the rest of sim/.
+LINUX_SRC := $(sort $(wildcard hal/linux/*.c))
+HAL_SIM_SRC := $(sort $(wildcard hal/sim/*.c))
+SIM_SRC := $(sort $(wildcard sim/*.c)) $(HAL_SIM_SRC)
+HOST_SRC := sim/cli.c sim/image.c sim/mesh.c sim/mesh_import.c sim/panel_sim.c sim/scene_defs.c $(HAL_SIM_SRC)
 SIM_HDR := $(wildcard sim/*.h hal/*/*.h)
-SIM_CFLAGS_EXTRA := -Isim -Ihal/sim -Ihal/linux $(shell pkg-config --cflags libpng 2>/dev/null)
-SIM_LIBS := $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng) -lassimp -lm
+SIM_CFLAGS_EXTRA := -Isim -Ihal/sim -Ihal/linux $(if $(filter 1,$(WITH_PNG)),$(shell pkg-config --cflags libpng 2>/dev/null)) \
+                    -DQSIM_WITH_PNG=$(WITH_PNG) -DQSIM_WITH_ASSIMP=$(WITH_ASSIMP)
+SIM_LIBS := $(if $(filter 1,$(WITH_PNG)),$(shell pkg-config --libs libpng 2>/dev/null || echo -lpng)) \
+            $(if $(filter 1,$(WITH_ASSIMP)),-lassimp) -lm
 
 # every sim/tools/qshade_NAME.c is a tool build/qshade-NAME (underscores become hyphens)
 TOOL_SRC := $(sort $(wildcard sim/tools/qshade_*.c))
@@ -53,7 +74,7 @@ TEST_HDR := $(shell find tests/unit -name '*.h')
 TEST_BIN := $(patsubst tests/unit/%.c,$(B)/san/tests/%,$(TEST_SRC))
 
 .PHONY: all deps test unit-tests demo check-freestanding clean bench-foundation fuzz check-layering check-registry
-all: $(B)/libqshade.a $(B)/libqshade_sim.a $(TOOLS)
+all: $(B)/libqshade.a $(B)/libqshade_linux.a $(B)/libqshade_sim.a $(TOOLS)
 
 # ---- dependencies --------------------------------------------------------------------
 # install_pkgs(LIST): the missing ones of LIST via apt-get as root, else the exact command
@@ -89,22 +110,50 @@ $(B)/san/obj/%.o: %.c $(FW_HDR) $(SIM_HDR) $(TEST_HDR)
 	@mkdir -p $(dir $@)
 	$(CC) $(SAN_CFLAGS) $(SIM_CFLAGS_EXTRA) $(if $(filter tests/%,$<),$(TEST_INC)) -c $< -o $@
 
+# the objects that depend on WITH_PNG / WITH_ASSIMP are rebuilt when either changes
+HOST_FEATURES := png=$(WITH_PNG) assimp=$(WITH_ASSIMP)
+$(B)/host-features: FORCE
+	@mkdir -p $(B); [ "$$(cat $@ 2>/dev/null)" = "$(HOST_FEATURES)" ] || echo "$(HOST_FEATURES)" >$@
+$(foreach d,obj san/obj,$(B)/$(d)/sim/image.o $(B)/$(d)/sim/mesh_import.o): $(B)/host-features
+.PHONY: FORCE
+FORCE:
+
 $(B)/libqshade.a: $(patsubst %.c,$(B)/obj/%.o,$(FW_SRC))
+	@rm -f $@; ar rcs $@ $^
+$(B)/libqshade_linux.a: $(patsubst %.c,$(B)/obj/%.o,$(LINUX_SRC))
+	@rm -f $@; ar rcs $@ $^
+$(B)/libqshade_host.a: $(patsubst %.c,$(B)/obj/%.o,$(HOST_SRC))
 	@rm -f $@; ar rcs $@ $^
 $(B)/libqshade_sim.a: $(patsubst %.c,$(B)/obj/%.o,$(SIM_SRC))
 	@rm -f $@; ar rcs $@ $^
 $(B)/san/libqshade.a: $(patsubst %.c,$(B)/san/obj/%.o,$(FW_SRC))
 	@rm -f $@; ar rcs $@ $^
+$(B)/san/libqshade_linux.a: $(patsubst %.c,$(B)/san/obj/%.o,$(LINUX_SRC))
+	@rm -f $@; ar rcs $@ $^
+$(B)/san/libqshade_host.a: $(patsubst %.c,$(B)/san/obj/%.o,$(HOST_SRC))
+	@rm -f $@; ar rcs $@ $^
 $(B)/san/libqshade_sim.a: $(patsubst %.c,$(B)/san/obj/%.o,$(SIM_SRC))
 	@rm -f $@; ar rcs $@ $^
 
-# tools: build/qshade-foo-bar from sim/tools/qshade_foo_bar.c (-lgpiod for the panel and node)
+# tools: build/qshade-foo-bar from sim/tools/qshade_foo_bar.c with libqshade_sim.a and the Linux
+# HAL. qshade-panel and qshade-node (PANEL_TOOLS) link libqshade_host.a instead, and -lgpiod:
+# with WITH_PNG=0 WITH_ASSIMP=0 they need only a C compiler and libgpiod (`make panel-tools`).
 .SECONDEXPANSION:
-GPIOD_TOOLS := qshade-panel qshade-node
-$(B)/qshade-%: $(B)/obj/sim/tools/qshade_$$(subst -,_,$$*).o $(B)/libqshade_sim.a $(B)/libqshade.a
-	$(CC) -o $@ $^ $(SIM_LIBS) $(if $(filter $(GPIOD_TOOLS),$(notdir $@)),-lgpiod)
-$(B)/san/qshade-%: $(B)/san/obj/sim/tools/qshade_$$(subst -,_,$$*).o $(B)/san/libqshade_sim.a $(B)/san/libqshade.a
-	$(CC) $(SAN_FLAGS) -o $@ $^ $(SIM_LIBS) $(if $(filter $(GPIOD_TOOLS),$(notdir $@)),-lgpiod)
+PANEL_TOOLS := qshade-panel qshade-node
+$(B)/qshade-%: $(B)/obj/sim/tools/qshade_$$(subst -,_,$$*).o $(B)/libqshade_sim.a $(B)/libqshade_linux.a $(B)/libqshade.a
+	$(CC) -o $@ $^ $(SIM_LIBS)
+$(B)/san/qshade-%: $(B)/san/obj/sim/tools/qshade_$$(subst -,_,$$*).o $(B)/san/libqshade_sim.a $(B)/san/libqshade_linux.a $(B)/san/libqshade.a
+	$(CC) $(SAN_FLAGS) -o $@ $^ $(SIM_LIBS)
+$(addprefix $(B)/,$(PANEL_TOOLS)): $(B)/qshade-%: $(B)/obj/sim/tools/qshade_%.o $(B)/libqshade_host.a $(B)/libqshade_linux.a $(B)/libqshade.a
+	$(CC) -o $@ $^ $(SIM_LIBS) -lgpiod
+$(addprefix $(B)/san/,$(PANEL_TOOLS)): $(B)/san/qshade-%: $(B)/san/obj/sim/tools/qshade_%.o $(B)/san/libqshade_host.a $(B)/san/libqshade_linux.a $(B)/san/libqshade.a
+	$(CC) $(SAN_FLAGS) -o $@ $^ $(SIM_LIBS) -lgpiod
+
+# just the panel and node tools (a Raspberry Pi with a C compiler and libgpiod-dev; add
+# WITH_PNG=0 WITH_ASSIMP=0 to leave libpng and assimp out where they are installed)
+.PHONY: panel-tools
+panel-tools:
+	@$(MAKE) --no-print-directory -j$(JOBS) $(addprefix $(B)/,$(PANEL_TOOLS))
 
 # ---- tests -------------------------------------------------------------------------------
 # every public header as C++, linked against the C library (extern "C"): tests/cxx/cxx_link.cpp
@@ -131,6 +180,7 @@ test: deps
 	@QS_SIM=$(B)/san/qshade-sim bash tests/cli/run.sh
 	@QS_SIM=$(B)/san/qshade-sim bash tests/cli/render.sh
 	@$(MAKE) --no-print-directory $(B)/san/qshade-panel && QS_PANEL=$(B)/san/qshade-panel bash tests/cli/panel.sh
+	@bash tests/consumer/panel_tools.sh
 	@$(MAKE) --no-print-directory -j$(JOBS) $(B)/san/qshade-can $(B)/san/qshade-node $(B)/qshade-mesh && \
 	  QS_CAN=$(B)/san/qshade-can QS_SIM=$(B)/san/qshade-sim QS_NODE=$(B)/san/qshade-node \
 	  QS_MESH=$(B)/qshade-mesh bash tests/cli/can.sh
