@@ -161,7 +161,7 @@ CXX ?= g++
 .PHONY: cxx-link
 cxx-link: $(B)/cxx-link
 	@$(B)/cxx-link
-$(B)/cxx-link: tests/cxx/cxx_link.cpp $(FW_HDR) $(B)/libqshade.a
+$(B)/cxx-link: tests/cxx/cxx_link.cpp firmware/include/qshade.h $(FW_HDR) $(B)/libqshade.a
 	$(CXX) -std=c++17 -Wall -Wextra -Werror $(FW_INC) $< $(B)/libqshade.a -o $@
 
 $(B)/san/tests/%: $(B)/san/obj/tests/unit/%.o $(B)/san/libqshade_sim.a $(B)/san/libqshade.a

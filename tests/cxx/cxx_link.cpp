@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Every public header compiles as C++ and links against the C library (extern "C"): a C++
-// program (Arduino, ESP-IDF, any C++ firmware) draws a triangle and reads it back.
+// program (Arduino, ESP-IDF, any C++ firmware) draws a triangle and reads it back. The umbrella
+// header first, then each header on its own (a second include of each must be harmless).
+#include "qshade.h"
+
 #include "qshade/config.h"
 #include "qshade/crc.h"
 #include "qshade/err.h"

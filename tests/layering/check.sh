@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # Layering check for firmware/: every #include must stay within its own module or go down the
-# order declared in modules.txt, form no cycle, and name a file that exists in the tree.
+# order declared in modules.txt, form no cycle, and name a file that exists in the tree; the
+# umbrella header (firmware/include/qshade.h, module "umbrella") includes every public header
+# but those declared umbrella-skip.
 # Usage: check.sh [ROOT]   (default: this checkout). Exit 0 and a summary line, or 1 and one
 # line per offence. The order comes from ROOT/tests/layering/modules.txt (or the one beside this
 # script), so a planted tree is judged by its own declaration.
@@ -16,14 +18,16 @@ import os, re, sys
 root, mods_file = sys.argv[1:]
 SYSTEM = {"stdint.h", "stddef.h", "stdbool.h", "limits.h"}  # all firmware may use (README)
 FW, SRC, PUB, CFG = "firmware", "firmware/src", "firmware/include/qshade", "firmware/config"
+TOP = "firmware/include"  # the umbrella header's folder
 SEARCH = ["firmware/include", CFG]  # the compiler's -I paths, after the includer's folder
 
-rank, folder, header = {}, {}, {}
+rank, folder, header, skip = {}, {}, {}, set()
 for line in open(mods_file):
     w = line.split("#", 1)[0].split()
     if len(w) == 1: rank[w[0]] = len(rank); folder[w[0]] = w[0]
     elif len(w) == 3 and w[0] == "folder": folder[w[1]] = w[2]
     elif len(w) == 3 and w[0] == "header": header[w[1]] = w[2]
+    elif len(w) == 2 and w[0] == "umbrella-skip": skip.add(w[1])
     elif w: sys.exit(f"{mods_file}: cannot read line: {line.strip()}")
 for name, m in list(folder.items()) + list(header.items()):
     if m not in rank: sys.exit(f"{mods_file}: {name} maps to undeclared module {m}")
@@ -33,12 +37,15 @@ def module(path):  # None: a file the declaration does not place
     parts = path.split("/")
     if path.startswith(SRC + "/"): return folder.get(parts[2]) if len(parts) > 3 else None
     if path.startswith(PUB + "/"): return header.get(parts[3])
+    if os.path.dirname(path) == TOP: return header.get(parts[2])
     if path.startswith(CFG + "/"): return "config"
     return None
 
 files = sorted(os.path.relpath(os.path.join(d, f), root)
                for top in (SRC, PUB, CFG) for d, _, fs in os.walk(os.path.join(root, top))
                for f in fs if f.endswith((".c", ".h")))
+files += sorted(os.path.join(TOP, f) for f in os.listdir(os.path.join(root, TOP))
+                if f.endswith(".h") and os.path.isfile(os.path.join(root, TOP, f)))
 
 def resolve(f, name, quoted):
     dirs = ([os.path.dirname(f)] if quoted else []) + SEARCH
@@ -72,6 +79,14 @@ for f in files:
     if module(f) is None:
         what = f"folder {f.split('/')[2]}" if f.count("/") > 2 and f.startswith(SRC) else "file"
         bad.append(f"{f}: {what} not declared in {os.path.relpath(mods_file, root)}")
+
+# the umbrella: every public header but the skipped ones, directly
+for f in files:
+    if module(f) != "umbrella" or os.path.dirname(f) != TOP: continue
+    got = {t for t, _ in edges.get(f, [])}
+    for h in sorted(os.listdir(os.path.join(root, PUB))):
+        if h.endswith(".h") and h not in skip and os.path.join(PUB, h) not in got:
+            bad.append(f"{f}: does not include qshade/{h} (the umbrella includes every public header)")
 
 state, stack, seen = {}, [], set()  # depth-first search; an edge back into the stack closes a cycle
 def visit(f):
