@@ -9,4 +9,4 @@ MEMORY
   FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 4M
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 4M
 }
-INCLUDE linker/cortex-m/sections.ld
+INCLUDE qshade_sections.ld /* found through -L <qshade>/linker/cortex-m */

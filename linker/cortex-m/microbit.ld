@@ -7,4 +7,4 @@ MEMORY
   FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 256K
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 16K
 }
-INCLUDE linker/cortex-m/sections.ld
+INCLUDE qshade_sections.ld /* found through -L <qshade>/linker/cortex-m */

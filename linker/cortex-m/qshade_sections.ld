@@ -1,7 +1,10 @@
 /* SPDX-License-Identifier: MIT */
-/* Cortex-M sections shared by every memory map in this directory (INCLUDEd after MEMORY).
- * Needs regions FLASH and RAM. Link from the repository root (INCLUDE paths are relative to
- * the current directory) or pass -L to it.
+/* Cortex-M sections shared by every memory map in this directory (INCLUDEd by bare name after
+ * MEMORY). Needs regions FLASH and RAM. ld looks for an INCLUDEd script in the current
+ * directory and then in the -L directories, so link from anywhere with
+ *   -L <qshade>/linker/cortex-m -T generic.ld    (or microbit.ld, stm32f411.ld, or your own map)
+ * A memory map of your own: ENTRY(qs_reset_handler), MEMORY with FLASH and RAM, then
+ * INCLUDE qshade_sections.ld (the name is prefixed so that no sections.ld of yours is taken).
  *   .vectors  first word of FLASH (initial SP, reset handler, exceptions, IRQs)
  *   .text/.rodata in FLASH; .data in RAM with its load image in FLASH (copied by the reset
  *   handler); .bss NOLOAD in RAM: no flash load address, so a loader (QEMU's among them) does

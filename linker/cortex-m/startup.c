@@ -8,7 +8,7 @@
  * reads the stacked PC, LR and xPSR and calls qs_board_fault(). Both hooks are weak here (they
  * park the core, which is right for a board without a debugger); a test image or board
  * support package overrides them, e.g. tests/firmware/semihost.c reports over semihosting and
- * exits QEMU with a non-zero status. Symbols from linker/cortex-m/sections.ld. */
+ * exits QEMU with a non-zero status. Symbols from linker/cortex-m/qshade_sections.ld. */
 #include <stdint.h>
 
 extern uint32_t _data_load[], _data_start[], _data_end[], _bss_start[], _bss_end[], _stack_top[];

@@ -9,4 +9,4 @@ MEMORY
   FLASH (rx)  : ORIGIN = 0x08000000, LENGTH = 512K
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 128K
 }
-INCLUDE linker/cortex-m/sections.ld
+INCLUDE qshade_sections.ld /* found through -L <qshade>/linker/cortex-m */

@@ -49,6 +49,13 @@ FWT_m4_LIBGCC := $(FWT_ARM_LIBGCC)
 FWT_m7_LIBGCC := $(FWT_ARM_LIBGCC)
 FWT_rv32_LIBGCC := $(FWT_RV_LIBGCC)
 FWT_ARM_LD := linker/cortex-m/generic.ld
+# the directory the memory maps INCLUDE their shared sections from (by bare name)
+FWT_ARM_LDDIR := -Llinker/cortex-m
+FWT_m0plus_LDDIR := $(FWT_ARM_LDDIR)
+FWT_m3_LDDIR := $(FWT_ARM_LDDIR)
+FWT_m4_LDDIR := $(FWT_ARM_LDDIR)
+FWT_m7_LDDIR := $(FWT_ARM_LDDIR)
+FWT_rv32_LDDIR := -Llinker/riscv
 FWT_m0plus_LD := $(FWT_ARM_LD)
 FWT_m3_LD := $(FWT_ARM_LD)
 FWT_m4_LD := $(FWT_ARM_LD)
@@ -90,7 +97,7 @@ define FWT_IMAGE
 $(1): $(4) $(FWT_$(2)_START) $(6) $(FWT_HDRS) $(FWT_LDS)
 	@mkdir -p $$(dir $$@)
 	$(FWT_$(2)_TC)gcc $(FWT_$(2)_ARCH) -O2 $(FWT_CFLAGS) $(FWT_IMG_INC) $(5) $(FWT_LDFLAGS) \
-	  -T $(3) -Wl,-Map=$$@.map -o $$@ $(FWT_$(2)_START) $(4) $(6) $(FWT_$(2)_LIBGCC)
+	  $(FWT_$(2)_LDDIR) -T $(3) -Wl,-Map=$$@.map -o $$@ $(FWT_$(2)_START) $(4) $(6) $(FWT_$(2)_LIBGCC)
 endef
 FWT_LIB_O2 = $(FWT)/$(1)/lib-all-O2/libqshade.a
 # test images: every cpu with the generic map; the micro:bit set; the board image
@@ -120,7 +127,7 @@ define FWT_SIZE_IMAGE
 $(FWT)/$(1)/size-$(2)-$(3).elf: $(FWT_DIR)/image_size.c $(FWT_DIR)/libc_support.c $(FWT_$(1)_START) $(FWT)/$(1)/lib-$(2)-Os/libqshade.a $(FW_HDR) $(FWT_LDS)
 	@mkdir -p $$(dir $$@)
 	$(FWT_$(1)_TC)gcc $(FWT_$(1)_ARCH) -Os $(FWT_CFLAGS) $(FWT_PROF_$(2)) $(if $(filter 2d,$(3)),-DSIZE_2D) \
-	  $(FWT_LDFLAGS) -T $(FWT_$(1)_LD) -Wl,-Map=$$@.map -o $$@ $(FWT_$(1)_START) $(FWT_DIR)/image_size.c \
+	  $(FWT_LDFLAGS) $(FWT_$(1)_LDDIR) -T $(FWT_$(1)_LD) -Wl,-Map=$$@.map -o $$@ $(FWT_$(1)_START) $(FWT_DIR)/image_size.c \
 	  $(FWT_DIR)/libc_support.c $(FWT)/$(1)/lib-$(2)-Os/libqshade.a $(FWT_$(1)_LIBGCC)
 endef
 $(foreach c,$(FWT_CPUS),$(foreach p,$(FWT_PROFILES),$(foreach k,3d 2d,$(eval $(call FWT_SIZE_IMAGE,$(c),$(p),$(k))))))

@@ -39,7 +39,7 @@ done
 [ $fail = 0 ] || exit 1
 
 img="$out/m0/check.elf"
-if ! arm-none-eabi-gcc "${m0[@]}" -T linker/cortex-m/generic.ld -Wl,--no-gc-sections "${objs[@]}" \
+if ! arm-none-eabi-gcc "${m0[@]}" -L linker/cortex-m -T linker/cortex-m/generic.ld -Wl,--no-gc-sections "${objs[@]}" \
       -lgcc -o "$img" 2>"$out/m0/link.log"; then
   undef=$(grep -o "undefined reference to \`[^']*'" "$out/m0/link.log" | sort -u | sed "s/undefined reference to //")
   echo "check-freestanding: the firmware needs symbols outside libgcc (libc or heap): ${undef:-see log}"
