@@ -2,9 +2,9 @@
 /* Cortex-M startup (ARMv6-M and ARMv7-M: M0+, M3, M4, M7), freestanding, no libc.
  *
  * Vector table (.vectors, first in FLASH): initial SP = _stack_top, the reset handler, the
- * ARMv7-M system exceptions and 32 external interrupts. The reset handler copies .data from
- * its flash load image, zeroes .bss, calls main() and hands its return value to
- * qs_board_exit(). Every fault and unexpected exception or interrupt goes to one handler that
+ * ARMv7-M system exceptions and 32 external interrupts. The reset handler enables the FPU in
+ * an FPU build (__ARM_FP: -mfloat-abi=softfp or hard), copies .data from its flash load image,
+ * zeroes .bss, calls main() and hands its return value to qs_board_exit(). Every fault and unexpected exception or interrupt goes to one handler that
  * reads the stacked PC, LR and xPSR and calls qs_board_fault(). Both hooks are weak here (they
  * park the core, which is right for a board without a debugger); a test image or board
  * support package overrides them, e.g. tests/firmware/semihost.c reports over semihosting and
@@ -33,8 +33,23 @@ __attribute__((weak)) void qs_board_fault(const char *what, uint32_t pc, uint32_
     }
 }
 
+/* The copy and clear loops stay loops in any build: with optimization and without
+ * -ffreestanding the compiler would call memcpy/memset, which may not exist and whose .data and
+ * .bss are not ready yet. */
+#if defined(__clang__)
+__attribute__((no_builtin("memcpy", "memset")))
+#elif defined(__GNUC__)
+__attribute__((optimize("no-tree-loop-distribute-patterns")))
+#endif
 void qs_reset_handler(void)
 {
+#if defined(__ARM_FP)
+    /* An FPU build (-mfloat-abi=softfp or hard): full access to CP10/CP11 (CPACR) before any
+     * code runs, since the compiler may keep 64-bit integers in FPU registers. */
+    *(volatile uint32_t *)0xE000ED88u |= 0xFu << 20;
+    __asm volatile("dsb\n"
+                   "isb" ::: "memory");
+#endif
     for (uint32_t *s = _data_load, *d = _data_start; d < _data_end;) *d++ = *s++;
     for (uint32_t *d = _bss_start; d < _bss_end;) *d++ = 0;
     qs_board_exit(main());
