@@ -155,6 +155,51 @@ $(addprefix $(B)/san/,$(PANEL_TOOLS)): $(B)/san/qshade-%: $(B)/san/obj/sim/tools
 panel-tools:
 	@$(MAKE) --no-print-directory -j$(JOBS) $(addprefix $(B)/,$(PANEL_TOOLS))
 
+# ---- install -------------------------------------------------------------------------------
+# make install [PREFIX=/usr/local] [DESTDIR=] [INSTALL_TOOLS="qshade-panel qshade-node"]:
+#   include/      qshade.h, qshade/*.h (with the qshade_config.h the library was built with:
+#                 every default), qshade_linux.h
+#   lib/          libqshade.a, libqshade_linux.a, pkgconfig/qshade.pc and qshade_linux.pc
+#                 (relocatable), cmake/qshade/ (find_package(qshade): qshade::qshade, qshade::linux)
+#   bin/          the tools (INSTALL_TOOLS, default all of them)
+# install-lib and install-tools do one half each; uninstall removes what install writes. A
+# profile or a method set: build with CMake (docs/adopting.md).
+PREFIX ?= /usr/local
+DESTDIR ?=
+INSTALL_TOOLS ?= $(notdir $(TOOLS))
+QS_VERSION := $(shell sed -n 's/^\#define QS_VERSION_STRING "\(.*\)"/\1/p' firmware/include/qshade/version.h)
+I_INC := $(DESTDIR)$(PREFIX)/include
+I_LIB := $(DESTDIR)$(PREFIX)/lib
+I_BIN := $(DESTDIR)$(PREFIX)/bin
+I_PC := $(I_LIB)/pkgconfig
+I_CMAKE := $(I_LIB)/cmake/qshade
+PUB_HDR := $(sort $(wildcard firmware/include/qshade/*.h firmware/include/qshade/*.def))
+# the .pc templates are CMake's (configure_file): the same values by sed
+PC_SED := sed -e 's|@QSHADE_PC_UP@|../..|' -e 's|@CMAKE_INSTALL_LIBDIR@|lib|' \
+              -e 's|@CMAKE_INSTALL_INCLUDEDIR@|include|' -e 's|@PROJECT_VERSION@|$(QS_VERSION)|'
+.PHONY: install install-lib install-tools uninstall
+install: install-lib install-tools
+install-lib: $(B)/libqshade.a $(B)/libqshade_linux.a
+	install -d $(I_INC)/qshade $(I_PC) $(I_CMAKE)
+	install -m 644 $(PUB_HDR) $(I_INC)/qshade/
+	printf '/* SPDX-License-Identifier: MIT */\n/* qshade_config.h of this installation (make install): libqshade.a was built with every\n * default of qshade/config.h, so nothing is set here. */\n' >$(I_INC)/qshade/qshade_config.h
+	install -m 644 firmware/include/qshade.h hal/linux/qshade_linux.h $(I_INC)/
+	install -m 644 $(B)/libqshade.a $(B)/libqshade_linux.a $(I_LIB)/
+	$(PC_SED) firmware/qshade.pc.in >$(I_PC)/qshade.pc
+	$(PC_SED) hal/linux/qshade_linux.pc.in >$(I_PC)/qshade_linux.pc
+	install -m 644 cmake/qshadeConfig-make.cmake $(I_CMAKE)/qshadeConfig.cmake
+	sed -e 's|@VERSION@|$(QS_VERSION)|' -e 's|@MAJOR@|$(word 1,$(subst ., ,$(QS_VERSION)))|' \
+	    -e 's|@MINOR@|$(word 2,$(subst ., ,$(QS_VERSION)))|' cmake/qshadeConfigVersion-make.cmake.in \
+	    >$(I_CMAKE)/qshadeConfigVersion.cmake
+install-tools: $(addprefix $(B)/,$(INSTALL_TOOLS))
+	install -d $(I_BIN)
+	install -m 755 $^ $(I_BIN)/
+uninstall:
+	rm -f $(addprefix $(I_INC)/qshade/,$(notdir $(PUB_HDR)) qshade_config.h) $(I_INC)/qshade.h $(I_INC)/qshade_linux.h \
+	  $(I_LIB)/libqshade.a $(I_LIB)/libqshade_linux.a $(I_PC)/qshade.pc $(I_PC)/qshade_linux.pc \
+	  $(I_CMAKE)/qshadeConfig.cmake $(I_CMAKE)/qshadeConfigVersion.cmake $(addprefix $(I_BIN)/,$(notdir $(TOOLS)))
+	-rmdir $(I_INC)/qshade $(I_CMAKE) $(I_LIB)/cmake $(I_PC) 2>/dev/null; true
+
 # ---- tests -------------------------------------------------------------------------------
 # every public header as C++, linked against the C library (extern "C"): tests/cxx/cxx_link.cpp
 CXX ?= g++
