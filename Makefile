@@ -232,6 +232,7 @@ test: deps
 	@$(MAKE) --no-print-directory $(B)/san/qshade-mesh && QS_MESH=$(B)/san/qshade-mesh bash tests/cli/mesh.sh
 	@$(MAKE) --no-print-directory cxx-link
 	@bash tests/consumer/check.sh
+	@bash tests/consumer/cortex_m.sh
 	@bash tests/license/check.sh
 	@$(MAKE) --no-print-directory check-freestanding
 	@bash tests/freestanding/plant_test.sh
