@@ -7,6 +7,7 @@
 #ifndef QSIM_IMAGE_H
 #define QSIM_IMAGE_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 #include "qshade/fb.h"
@@ -15,6 +16,11 @@
  * case-insensitive. -1 for another extension or an unwritable path. */
 int qsim_image_write_rgb8(const char *path, const uint8_t *rgb, int w, int h, char *err,
                           size_t errlen);
+
+/* Whether path has an extension the writer takes: gray = false: qsim_image_write_rgb8's
+ * (.png, .ppm), true: qsim_image_write_gray8's (.pgm, .png); case-insensitive. Lets a tool
+ * refuse an output name before any work. Cannot fail (NULL: false). */
+bool qsim_image_path_ok(const char *path, bool gray);
 
 /* Write an 8-bit grey image: ".pgm" (P5) or ".png" (grey PNG). */
 int qsim_image_write_gray8(const char *path, const uint8_t *g, int w, int h, char *err,
