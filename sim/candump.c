@@ -42,11 +42,11 @@ static int parse_bytes(const char *p, const char *end, uint8_t *out, size_t max,
     return 0;
 }
 
-static int parse_frame(const char *p, const char *end, qsim_candump_rec *r, char *err, size_t errlen)
+/* The CAN ID p..end (3 or 8 hex digits) into r->f.id and its flags (EXT, or ERR for an 8-digit
+ * ID with bit 0x20000000: candump's way of printing CAN_ERR_FLAG). 0, or -1 with err. */
+static int parse_id(const char *p, const char *end, qsim_candump_rec *r, char *err, size_t errlen)
 {
-    const char *hash = memchr(p, '#', (size_t)(end - p));
-    if (!hash) return fail(err, errlen, "no '#' in the frame (want ID#DATA or ID##FLAGS DATA)");
-    size_t idlen = (size_t)(hash - p);
+    size_t idlen = (size_t)(end - p);
     if (idlen != 3 && idlen != 8) return fail(err, errlen, "CAN ID must have 3 (11-bit) or 8 (29-bit) hex digits");
     uint32_t id = 0;
     for (size_t i = 0; i < idlen; i++) {
@@ -66,6 +66,14 @@ static int parse_frame(const char *p, const char *end, qsim_candump_rec *r, char
         }
     }
     r->f.id = id;
+    return 0;
+}
+
+static int parse_frame(const char *p, const char *end, qsim_candump_rec *r, char *err, size_t errlen)
+{
+    const char *hash = memchr(p, '#', (size_t)(end - p));
+    if (!hash) return fail(err, errlen, "no '#' in the frame (want ID#DATA or ID##FLAGS DATA)");
+    if (parse_id(p, hash, r, err, errlen) != 0) return -1;
     const char *d = hash + 1;
     size_t n = 0;
     const char *stop = end;
@@ -104,6 +112,98 @@ static int parse_frame(const char *p, const char *end, qsim_candump_rec *r, char
     return 1;
 }
 
+/* "(SECONDS.FRACTION)" q..e into rec; 0, or -1 with err */
+static int parse_ts(const char *q, const char *e, qsim_candump_rec *rec, char *err, size_t errlen)
+{
+    q++; /* '(' */
+    if (e - q < 2 || e[-1] != ')') return fail(err, errlen, "bad timestamp (want (SECONDS.FRACTION))");
+    e--;
+    uint64_t sec = 0, us = 0;
+    int nd = 0, fd = 0;
+    for (; q < e && *q != '.'; q++, nd++) {
+        if (*q < '0' || *q > '9' || nd >= 12) return fail(err, errlen, "bad timestamp seconds");
+        sec = sec * 10 + (uint64_t)(*q - '0');
+    }
+    if (!nd) return fail(err, errlen, "bad timestamp seconds");
+    if (q < e) {
+        q++;
+        for (; q < e; q++, fd++) {
+            if (*q < '0' || *q > '9') return fail(err, errlen, "bad timestamp fraction");
+            if (fd < 6) us = us * 10 + (uint64_t)(*q - '0');
+        }
+        for (int k = fd; k < 6; k++) us *= 10;
+    }
+    rec->has_ts = true;
+    rec->t_us = sec * 1000000u + us;
+    return 0;
+}
+
+static bool tok_is(const char *t, const char *e, const char *s)
+{
+    size_t n = strlen(s);
+    return (size_t)(e - t) == n && !memcmp(t, s, n);
+}
+
+/* next whitespace-separated token of *p..end: true with [*t, *te), *p moved past it */
+static bool next_tok(const char **p, const char *end, const char **t, const char **te)
+{
+    const char *q = *p;
+    while (q < end && (*q == ' ' || *q == '\t')) q++;
+    if (q >= end) return false;
+    *t = q;
+    while (q < end && *q != ' ' && *q != '\t') q++;
+    *te = q, *p = q;
+    return true;
+}
+
+/* The rest of a plain candump line from the ID on: `ID [LEN] B0 B1 ..` (LEN one digit 0..8: a
+ * classic frame; two digits 00..64: CAN FD), `ID [LEN] remote request`, data optionally
+ * followed by candump -a's ASCII column ('...') or an error frame's ERRORFRAME. brs: candump
+ * -x showed the bit-rate-switch flag. Bounded by the line: every byte is looked at once. */
+static int parse_plain(const char *p, const char *end, bool brs, qsim_candump_rec *r, char *err, size_t errlen)
+{
+    const char *t, *te;
+    if (!next_tok(&p, end, &t, &te) || parse_id(t, te, r, err, errlen) != 0) return -1;
+    if (!next_tok(&p, end, &t, &te)) return fail(err, errlen, "no length field after the CAN ID");
+    size_t nd = (size_t)(te - t) - 2;
+    if (te - t < 3 || t[0] != '[' || te[-1] != ']' || nd > 2 || !(t[1] >= '0' && t[1] <= '9') ||
+        (nd == 2 && !(t[2] >= '0' && t[2] <= '9')))
+        return fail(err, errlen, "bad length field (want [0]..[8], or [00]..[64] for CAN FD)");
+    unsigned n = nd == 1 ? (unsigned)(t[1] - '0') : (unsigned)(t[1] - '0') * 10u + (unsigned)(t[2] - '0');
+    bool fd = nd == 2;
+    if (!fd && n > 8) return fail(err, errlen, "classic frame longer than 8 bytes (CAN FD prints [NN])");
+    if (fd && qs_can_fd_len(n) != n) return fail(err, errlen, "not a CAN FD length (0..8, 12, 16, 20, 24, 32, 48, 64)");
+    if (fd && (r->f.flags & QS_CAN_FLAG_ERR)) return fail(err, errlen, "an error frame cannot be CAN FD");
+    if (brs && !fd) return fail(err, errlen, "bit rate switch (B) on a classic frame");
+    const char *save = p;
+    if (!fd && next_tok(&p, end, &t, &te) && tok_is(t, te, "remote")) {
+        if (r->f.flags & QS_CAN_FLAG_ERR) return fail(err, errlen, "an error frame cannot be a remote frame");
+        if (!next_tok(&p, end, &t, &te) || !tok_is(t, te, "request") || next_tok(&p, end, &t, &te))
+            return fail(err, errlen, "bad remote frame (want ID [LEN] remote request)");
+        r->rtr = true;
+        r->f.len = (uint8_t)n;
+        return 1;
+    }
+    p = save;
+    unsigned got = 0;
+    while (next_tok(&p, end, &t, &te)) {
+        if (*t == '\'') break; /* candump -a: the bytes as ASCII, to the end of the line */
+        if (tok_is(t, te, "ERRORFRAME") && (r->f.flags & QS_CAN_FLAG_ERR)) {
+            if (next_tok(&p, end, &t, &te)) return fail(err, errlen, "text after ERRORFRAME");
+            break;
+        }
+        if (got == n) return fail(err, errlen, "more data bytes than the length field says");
+        int h = te - t == 2 ? hexval(t[0]) : -1, l = te - t == 2 ? hexval(t[1]) : -1;
+        if (h < 0 || l < 0) return fail(err, errlen, "bad data byte (want two hex digits)");
+        r->f.data[got++] = (uint8_t)(h << 4 | l);
+    }
+    if (got != n) return fail(err, errlen, "fewer data bytes than the length field says");
+    if ((r->f.flags & QS_CAN_FLAG_ERR) && n != 8) return fail(err, errlen, "an error frame has 8 data bytes");
+    if (fd) r->f.flags |= QS_CAN_FLAG_FD | (brs ? QS_CAN_FLAG_BRS : 0);
+    r->f.len = (uint8_t)n;
+    return 1;
+}
+
 int qsim_candump_parse_line(const char *line, size_t len, qsim_candump_rec *rec, char *err, size_t errlen)
 {
     if (!line || !rec) return fail(err, errlen, "bad arguments");
@@ -111,44 +211,34 @@ int qsim_candump_parse_line(const char *line, size_t len, qsim_candump_rec *rec,
     while (len && (line[len - 1] == '\n' || line[len - 1] == '\r')) len--;
     if (len > QSIM_CANDUMP_MAX_LINE) return fail(err, errlen, "line too long");
     if (memchr(line, '\0', len)) return fail(err, errlen, "NUL byte in the line");
-    /* split into at most 4 tokens */
-    const char *tok[5], *tend[5];
+    /* the first 8 tokens (a plain line has more: its data, read by parse_plain) */
+    const char *tok[8], *tend[8];
     int nt = 0;
     const char *p = line, *end = line + len;
-    while (p < end) {
-        while (p < end && (*p == ' ' || *p == '\t')) p++;
-        if (p >= end) break;
-        if (nt == 0 && *p == '#') return 0; /* comment */
-        if (nt == 5) return fail(err, errlen, "too many fields (want (TIME) IFACE FRAME)");
-        tok[nt] = p;
-        while (p < end && *p != ' ' && *p != '\t') p++;
-        tend[nt++] = p;
+    while (nt < 8 && next_tok(&p, end, &tok[nt], &tend[nt])) {
+        if (nt == 0 && *tok[0] == '#') return 0; /* comment */
+        nt++;
     }
     if (nt == 0) return 0;
-    int i = 0;
-    if (*tok[0] == '(') {
-        const char *q = tok[0] + 1, *e = tend[0];
-        if (e - q < 2 || e[-1] != ')') return fail(err, errlen, "bad timestamp (want (SECONDS.FRACTION))");
-        e--;
-        uint64_t sec = 0, us = 0;
-        int nd = 0, fd = 0;
-        for (; q < e && *q != '.'; q++, nd++) {
-            if (*q < '0' || *q > '9' || nd >= 12) return fail(err, errlen, "bad timestamp seconds");
-            sec = sec * 10 + (uint64_t)(*q - '0');
-        }
-        if (!nd) return fail(err, errlen, "bad timestamp seconds");
-        if (q < e) {
-            q++;
-            for (; q < e; q++, fd++) {
-                if (*q < '0' || *q > '9') return fail(err, errlen, "bad timestamp fraction");
-                if (fd < 6) us = us * 10 + (uint64_t)(*q - '0');
-            }
-            for (int k = fd; k < 6; k++) us *= 10;
-        }
-        rec->has_ts = true;
-        rec->t_us = sec * 1000000u + us;
-        i = 1;
+    int i = *tok[0] == '(' ? 1 : 0;
+    if (i && parse_ts(tok[0], tend[0], rec, err, errlen) != 0) return -1;
+    /* plain candump output: [(TIME)] IFACE [RX|TX B|- E|-] ID [LEN] DATA.. (candump without -L;
+     * -x adds the direction and the BRS / ESI flags) */
+    int k = i + 1;
+    bool brs = false;
+    if (k + 3 < nt && (tok_is(tok[k], tend[k], "RX") || tok_is(tok[k], tend[k], "TX"))) {
+        bool b = tok_is(tok[k + 1], tend[k + 1], "B"), e = tok_is(tok[k + 2], tend[k + 2], "E");
+        if ((b || tok_is(tok[k + 1], tend[k + 1], "-")) && (e || tok_is(tok[k + 2], tend[k + 2], "-"))) brs = b, k += 3;
     }
+    if (k + 1 < nt && *tok[k + 1] == '[' && !memchr(tok[k], '#', (size_t)(tend[k] - tok[k]))) {
+        size_t il = (size_t)(tend[i] - tok[i]);
+        if (il > 16 || memchr(tok[i], '#', il)) return fail(err, errlen, "bad interface name");
+        memcpy(rec->ifname, tok[i], il);
+        rec->ifname[il] = '\0';
+        return parse_plain(tok[k], end, brs, rec, err, errlen);
+    }
+    /* candump -L: [(TIME)] [IFACE] FRAME [R|T] */
+    if (nt > 5) return fail(err, errlen, "too many fields (want (TIME) IFACE FRAME)");
     int left = nt - i;
     /* trailing direction marker of candump -x logs: R (received) or T (sent) */
     if (left >= 2 && tend[nt - 1] - tok[nt - 1] == 1 && (*tok[nt - 1] == 'R' || *tok[nt - 1] == 'T')) left--;

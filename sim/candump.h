@@ -1,9 +1,11 @@
 /* SPDX-License-Identifier: MIT */
-/* sim/candump.h - can-utils candump logs (the `candump -L` text format) and the simulated CAN
- * display node they replay into (qshade-sim --candump, qshade-can --sim, the CLI tests).
+/* sim/candump.h - can-utils candump logs (the `candump -L` text format and candump's plain
+ * console output) and the simulated CAN display node they replay into (qshade-sim --candump,
+ * qshade-can dump --log, qshade-can --sim, the CLI tests).
  *
- * Log line: `(SECONDS.FRACTION) IFACE FRAME [R|T]`; the timestamp and the interface may be
- * left out (a bare `FRAME`, cansend's syntax); blank lines and `#` comments are skipped.
+ * Log line (candump -L): `(SECONDS.FRACTION) IFACE FRAME [R|T]`; the timestamp and the
+ * interface may be left out (a bare `FRAME`, cansend's syntax); blank lines and `#` comments
+ * are skipped.
  *   FRAME  = ID#DATA             classic: 0..8 bytes as hex pairs ('.' between bytes allowed),
  *                                optionally `_D` (DLC 9..F of an 8-byte frame)
  *          | ID#R[L]             remote frame, L = DLC 0..8
@@ -11,6 +13,13 @@
  *                                prints on 6.x kernels), DATA 0..64 bytes of a CAN FD length
  *   ID     = 3 hex digits (11-bit, <= 7FF) or 8 hex digits (29-bit; bit 0x20000000 set: an
  *            error frame, candump's way of printing CAN_ERR_FLAG)
+ * Plain line (candump without -L, -t a|d|z allowed):
+ *   `[(SECONDS.FRACTION)] IFACE [RX|TX B|- E|-] ID [LEN] B0 B1 ..`
+ *          LEN one digit (0..8): a classic frame; two digits (00..64, a CAN FD length): CAN FD,
+ *          with BRS only where candump -x printed B; each byte two hex digits, exactly LEN of
+ *          them, then optionally candump -a's ASCII column ('..') or ERRORFRAME (an error
+ *          frame); `ID [LEN] remote request`: a remote frame. Not read: -t A dates, -S
+ *          swapped bytes, -b binary bytes, the indented detail lines of -e.
  * Nothing here opens a socket: the node runs on a virtual clock (the log's timestamps). */
 #ifndef QSIM_CANDUMP_H
 #define QSIM_CANDUMP_H

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # End-to-end checks of the CAN tools without kernel CAN: `qshade-can --sim` (the client's
-# library ISO-TP against the simulated node on a virtual bus), its candump -L recording,
-# `qshade-sim --candump` replaying that recording, `qshade-can dump --log`, and the Linux
-# error paths a host without SocketCAN can show.
+# library ISO-TP against the simulated node on a virtual bus), its candump -L recording and
+# the same frames as candump prints them without -L, `qshade-sim --candump` replaying them,
+# `qshade-can dump --log`, and the Linux error paths a host without SocketCAN can show.
 #   QS_CAN=build/san/qshade-can QS_SIM=build/san/qshade-sim QS_NODE=build/san/qshade-node
 #   QS_MESH=build/qshade-mesh bash tests/cli/can.sh
 set -uo pipefail
@@ -109,16 +109,51 @@ expect_err "cut.log:$((n - 6)): node 5 dropped the request it was receiving: iso
 { head -3 "$tmp/basic.classic.log"; echo "(1700000000.5) vcan0 605#2Z"; } >"$tmp/mal.log"
 expect_rc 1 "replay malformed" -- "$sim" --candump "$tmp/mal.log"
 expect_err "mal.log:4: bad hex digit" "malformed line named"
-# candump's default output (not -L): no request frame parses, the first line that does not is named
-printf '# candump vcan0\n  vcan0  605   [8]  10 30 01 01 10 04 40 01\n  vcan0  685   [3]  30 00 00\n' >"$tmp/dflt.log"
+# candump's plain output (without -L; can-utils lib.c: "%03X  " then " [%d] " classic,
+# "[%02d] " CAN FD, " %02X" per byte; -x adds "RX|TX B|- E|-"), made from the -L recordings:
+# the same frames, so the same replay and the same decoded dump
+plain() { # plain [-x] [--no-ts] < LOG.L
+  awk -v x="$([ "${1:-}" = -x ] && echo 1)" -v nots="$([ "${2:-}" = --no-ts ] && echo 1)" '{
+    fr = $3; i = index(fr, "#"); id = substr(fr, 1, i - 1); d = substr(fr, i + 1)
+    fd = substr(d, 1, 1) == "#"; brs = fd && substr(d, 2, 1) ~ /[13579BbDdFf]/
+    if (fd) d = substr(d, 3)
+    n = length(d) / 2; b = ""
+    for (k = 0; k < n; k++) b = b " " substr(d, 2 * k + 1, 2)
+    printf "%s  %s  ", nots ? "" : $1, $2
+    if (x) printf "%s %s -  ", NR % 2 ? "TX" : "RX", brs ? "B" : "-"
+    if (fd) printf "%s  [%02d] %s\n", id, n, b; else printf "%s   [%d] %s\n", id, n, b
+  }'
+}
+for m in classic fd small; do
+  plain <"$tmp/basic.$m.log" >"$tmp/basic.$m.plain.log"
+  expect_rc 0 "replay plain $m" -- "$sim" --candump "$tmp/basic.$m.plain.log" -o "$tmp/basic.$m.plain.png"
+  expect_out " 0 refused, 0 transport errors, 1 presents" "plain $m counters"
+  same "$tmp/basic.local.png" "$tmp/basic.$m.plain.png" "plain $m: replayed != local"
+done
+grep -q '^(.*)  vcan0  605  \[64\]  ' "$tmp/basic.fd.plain.log" && ok || bad "the plain FD log has no [64] frames"
+plain -x <"$tmp/lit.fd.log" >"$tmp/lit.fd.x.log"
+expect_rc 0 "replay plain -x fd" -- "$sim" --candump "$tmp/lit.fd.x.log" --node 5 -o "$tmp/lit.fd.x.png"
+same "$tmp/lit.local.png" "$tmp/lit.fd.x.png" "plain -x fd: replayed != local"
+plain "" --no-ts <"$tmp/demo.classic.log" >"$tmp/demo.nots.log"
+expect_rc 0 "replay plain without timestamps" -- "$sim" --candump "$tmp/demo.nots.log" -o "$tmp/demo.nots.png"
+same "$tmp/demo.local.png" "$tmp/demo.nots.png" "plain without timestamps: replayed != local"
+# qshade-can dump decodes a plain log as the -L log it came from (classic: the same lines)
+expect_rc 0 "dump -L" -- "$can" dump --log "$tmp/basic.classic.log"
+cp "$tmp/out" "$tmp/dump.L.txt"
+expect_rc 0 "dump plain" -- "$can" dump --log "$tmp/basic.classic.plain.log"
+same "$tmp/dump.L.txt" "$tmp/out" "dump of the plain log != dump of the -L log"
+# a malformed line stops the replay with FILE:LINE, in plain and -L logs, with --node or without
+{ head -3 "$tmp/basic.classic.plain.log"; echo "  vcan0  605   [8]  21 00 00"; } >"$tmp/malp.log"
 { echo "# recorded on the bench"; echo "(1699999999.0) vcan0 123#0"; cat "$tmp/basic.classic.log"; } >"$tmp/mal0.log"
-for a in "" "--node 5"; do
-  expect_rc 1 "replay default format ($a)" -- "$sim" --candump "$tmp/dflt.log" $a -o "$tmp/dflt.png"
-  expect_err "^qshade-sim: .*dflt.log:2: too many fields \(want \(TIME\) IFACE FRAME\)$" "default format named ($a)"
+for a in "" "--node 5" "--node 9"; do
+  expect_rc 1 "replay malformed plain ($a)" -- "$sim" --candump "$tmp/malp.log" $a -o "$tmp/malp.png"
+  expect_err "^qshade-sim: .*malp.log:4: fewer data bytes than the length field says$" "malformed plain line named ($a)"
   expect_rc 1 "replay malformed first ($a)" -- "$sim" --candump "$tmp/mal0.log" $a -o "$tmp/mal0.png"
   expect_err "^qshade-sim: .*mal0.log:2: odd number of hex digits in the data$" "malformed line before the first request ($a)"
 done
-[ ! -e "$tmp/mal0.png" ] && [ ! -e "$tmp/dflt.png" ] && ok || bad "a malformed log wrote an image"
+expect_rc 1 "dump malformed plain" -- "$can" dump --log "$tmp/malp.log"
+expect_err "malp.log:4: fewer data bytes" "dump names the malformed line"
+[ ! -e "$tmp/mal0.png" ] && [ ! -e "$tmp/malp.png" ] && ok || bad "a malformed log wrote an image"
 # a log without a frame for the node given: exit 1, naming the node the log has
 expect_rc 1 "replay other node" -- "$sim" --candump "$tmp/basic.classic.log" --node 9 -o "$tmp/n9.png"
 expect_err "basic.classic.log: no frame for node 9 \(request ID 609\) in the log; requests in it go to node 5$" "--node 9 named"

@@ -4,8 +4,9 @@
 # fuzz-seeds) with the project's own encoders and tools:
 #   node, bands   tests/fuzz/gen_seeds.c (qs_proto_writer messages, inputs in the targets' formats)
 #   blob          qshade-mesh cube|sphere|torus --blob, behind gen_seeds.c's control header
-#   candump       qshade-can send|upload --sim --log (the logs as recorded), and one log of the
-#                 other line forms built from a recorded one
+#   candump       qshade-can send|upload --sim --log (the logs as recorded), one log of the
+#                 other line forms built from a recorded one, and recorded logs rewritten as
+#                 candump prints frames without -L (classic and CAN FD, with -x's fields)
 # Seeds are overwritten by name; regress_* inputs (minimized crashes) are left alone.
 #   usage: bash tests/fuzz/gen_seeds.sh BUILD_DIR
 set -euo pipefail
@@ -56,4 +57,32 @@ c=tests/fuzz/corpus_candump
     echo "(1700000001.000505) vcan0 321#0102030405060708_C"
     tail -n +4 "$src/bs.log"
 } >"$c/04_line_forms.log"
+# candump's plain output (can-utils lib.c: "%03X  " then " [%d] " classic, "[%02d] " CAN FD,
+# " %02X" per byte; -x adds "RX|TX B|- E|-"), from candump -L lines: $1 -x adds the -x fields,
+# $2 drops the timestamps
+to_plain() {
+    awk -v x="$1" -v nots="$2" '{
+        fr = $3; i = index(fr, "#"); id = substr(fr, 1, i - 1); d = substr(fr, i + 1)
+        fd = substr(d, 1, 1) == "#"; brs = fd && substr(d, 2, 1) ~ /[13579BbDdFf]/
+        if (fd) d = substr(d, 3)
+        n = length(d) / 2; b = ""
+        for (k = 0; k < n; k++) b = b " " substr(d, 2 * k + 1, 2)
+        printf "%s  %s  ", nots ? "" : $1, $2
+        if (x) printf "%s %s -  ", NR % 2 ? "TX" : "RX", brs ? "B" : "-"
+        if (fd) printf "%s  [%02d] %s\n", id, n, b; else printf "%s   [%d] %s\n", id, n, b
+    }'
+}
+to_plain "" "" <"$c/01_send_classic.log" >"$c/05_plain_classic.log"
+to_plain 1 "" <"$c/02_send_fd.log" >"$c/06_plain_fd_x.log"
+# the other plain line forms around a recorded exchange: no timestamps, remote, error and
+# 29-bit frames, candump -a's ASCII column
+{
+    echo "# candump vcan0 (plain output)"
+    to_plain "" 1 <"$src/bs.log" | head -3
+    echo "  vcan0  123   [4]  remote request"
+    echo "  vcan0  20000004   [8]  00 04 00 00 00 00 00 00   ERRORFRAME"
+    echo "  vcan1  1ABCDEF0   [3]  01 02 03"
+    echo "  vcan0  456   [4]  41 42 20 43   'AB C'"
+    to_plain "" 1 <"$src/bs.log" | tail -n +4
+} >"$c/07_plain_forms.log"
 ls -l tests/fuzz/corpus_node tests/fuzz/corpus_bands tests/fuzz/corpus_blob tests/fuzz/corpus_candump

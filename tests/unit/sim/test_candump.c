@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
-/* tests/unit/sim/test_candump.c - sim/candump: the candump log parser (good and malformed lines),
- * the formatter (round trip), and the replay into the simulated node (docs/protocol.md's
+/* tests/unit/sim/test_candump.c - sim/candump: the candump log parser (good and malformed lines,
+ * candump -L and candump's plain output), the formatter (round trip), and the replay into the
+ * simulated node (docs/protocol.md's
  * example frames, a corrupted frame, a dropped frame, what was presented, malformed lines
  * with and without a node given, a log for another node). */
 #define _POSIX_C_SOURCE 200809L /* fileno, ftruncate */
@@ -140,6 +141,117 @@ static void test_parse_malformed(void **state)
     assert_int_equal(qsim_candump_parse_line(NULL, 0, &r, NULL, 0), -1); /* err may be NULL */
 }
 
+/* candump's plain output (without -L): the lines as candump prints them (can-utils lib.c's long
+ * frame form: "%03X  " then " [%d] " for classic, "[%02d] " for CAN FD, " %02X" per byte) */
+static void test_parse_plain(void **state)
+{
+    (void)state;
+    qsim_candump_rec r;
+    char err[160];
+    assert_int_equal(parse("  vcan0  606   [8]  10 3C 02 23 10 02 01 00\n", &r, err), 1);
+    assert_false(r.has_ts);
+    assert_string_equal(r.ifname, "vcan0");
+    assert_int_equal(r.f.id, 0x606);
+    assert_int_equal(r.f.flags, 0);
+    assert_int_equal(r.f.len, 8);
+    assert_int_equal(r.f.data[0], 0x10), assert_int_equal(r.f.data[1], 0x3C), assert_int_equal(r.f.data[7], 0x00);
+
+    /* CAN FD: two length digits; 12 bytes; no BRS unless -x printed B */
+    assert_int_equal(parse("  vcan0  606  [12]  01 02 03 04 05 06 07 08 09 0A 0B 0C", &r, err), 1);
+    assert_int_equal(r.f.flags, QS_CAN_FLAG_FD);
+    assert_int_equal(r.f.len, 12);
+    assert_int_equal(r.f.data[11], 0x0C);
+    assert_int_equal(parse("  vcan0  686  [03]  30 00 00", &r, err), 1); /* an FD frame of 3 bytes */
+    assert_int_equal(r.f.flags, QS_CAN_FLAG_FD);
+    assert_int_equal(r.f.len, 3);
+    char fd64[512];
+    int n = snprintf(fd64, sizeof fd64, "  can0  606  [64] ");
+    for (int i = 0; i < 64; i++) n += snprintf(fd64 + n, sizeof fd64 - (size_t)n, " %02X", i);
+    assert_int_equal(parse(fd64, &r, err), 1);
+    assert_int_equal(r.f.len, 64);
+    assert_int_equal(r.f.data[63], 63);
+
+    /* timestamps: absolute (-t a), relative (-t d) */
+    assert_int_equal(parse("(1700000000.123456)  vcan0  605   [2]  02 11", &r, err), 1);
+    assert_true(r.has_ts && r.t_us == 1700000000123456ull);
+    assert_int_equal(parse(" (000.000250)  vcan0  605   [0] ", &r, err), 1);
+    assert_true(r.t_us == 250u);
+    assert_int_equal(r.f.len, 0);
+
+    /* -x: direction and the BRS / ESI flags */
+    assert_int_equal(parse("(1.0)  vcan0  TX B -  606  [08]  01 02 03 04 05 06 07 08", &r, err), 1);
+    assert_int_equal(r.f.flags, QS_CAN_FLAG_FD | QS_CAN_FLAG_BRS);
+    assert_int_equal(parse("(1.0)  vcan0  RX - -  605   [1]  55", &r, err), 1);
+    assert_int_equal(r.f.flags, 0);
+    assert_int_equal(r.f.data[0], 0x55);
+
+    /* 29-bit ID, remote frames, error frames, the ASCII column of -a */
+    assert_int_equal(parse("  vcan1  1ABCDEF0   [3]  01 02 03", &r, err), 1);
+    assert_int_equal(r.f.flags, QS_CAN_FLAG_EXT);
+    assert_int_equal(r.f.id, 0x1ABCDEF0);
+    assert_int_equal(parse("  vcan0  123   [4]  remote request", &r, err), 1);
+    assert_true(r.rtr);
+    assert_int_equal(r.f.len, 4);
+    assert_int_equal(parse("  vcan0  20000004   [8]  00 04 00 00 00 00 00 00   ERRORFRAME", &r, err), 1);
+    assert_int_equal(r.f.flags, QS_CAN_FLAG_ERR);
+    assert_int_equal(r.f.id, 0x4);
+    assert_int_equal(parse("  vcan0  20000004   [8]  00 04 00 00 00 00 00 00", &r, err), 1);
+    assert_int_equal(parse("  vcan0  605   [4]  41 42 20 43   'AB C'", &r, err), 1);
+    assert_int_equal(r.f.len, 4);
+    assert_int_equal(r.f.data[2], 0x20);
+
+    static const struct { const char *line, *why; } bad[] = {
+        {"  vcan0  606   [8]  10 3C 02", "fewer data bytes"},
+        {"  vcan0  606   [2]  10 3C 02", "more data bytes"},
+        {"  vcan0  606   [9]  10 3C 02 23 10 02 01 00 00", "longer than 8"},
+        {"  vcan0  606  [11]  00", "not a CAN FD length"},
+        {"  vcan0  606  [65]  00", "not a CAN FD length"},
+        {"  vcan0  606   [x]  00", "bad length field"},
+        {"  vcan0  606   []", "bad length field"},
+        {"  vcan0  606   [123]  00", "bad length field"},
+        {"  vcan0  606   [2]  1 22", "bad data byte"},
+        {"  vcan0  606   [2]  123 2", "bad data byte"},
+        {"  vcan0  606   [1]  G0", "bad data byte"},
+        {"  vcan0  6061   [1]  00", "3 (11-bit) or 8"},
+        {"  vcan0  806   [1]  00", "beyond 7FF"},
+        {"  vcan0  TX B -  606   [1]  00", "classic frame"},
+        {"  vcan0  20000004  [08]  00 00 00 00 00 00 00 00", "cannot be CAN FD"},
+        {"  vcan0  20000004   [2]  00 00", "8 data bytes"},
+        {"  vcan0  20000004   [8]  remote request", "remote frame"},
+        {"  vcan0  123   [4]  remote", "remote"},
+        {"  vcan0  123   [4]  remote request now", "remote"},
+        {"  vcan0  123   [1]  00 ERRORFRAME", "more data bytes"},
+        {"  vcan0  20000004   [8]  00 00 00 00 00 00 00 00 ERRORFRAME x", "after ERRORFRAME"},
+        {"  vcan0#1  606   [1]  00", "interface"},
+        {"  averyveryverylongname0  606   [1]  00", "interface"},
+        {"(1.x)  vcan0  606   [1]  00", "fraction"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+        char e[160] = "";
+        int rc = parse(bad[i].line, &r, e);
+        if (rc != -1 || !strstr(e, bad[i].why)) fail_msg("'%s': rc %d, err '%s' (want '%s')", bad[i].line, rc, e, bad[i].why);
+    }
+
+    /* what a plain line holds formats as the candump -L line of the same frame */
+    static const struct { const char *plain, *l; } same[] = {
+        {"(1700000000.123456)  vcan0  605   [4]  02 11 A0 FF", "(1700000000.123456) vcan0 605#0211A0FF"},
+        {"(0.000001)  can0  TX B -  7FF  [12]  11 22 33 44 55 66 77 88 99 AA BB CC",
+         "(0.000001) can0 7FF##5112233445566778899AABBCC"},
+        {"  vcan0  123   [8]  remote request", "vcan0 123#R8"},
+        {"(2.000000)  vcan0  20000040   [8]  00 00 00 00 00 00 00 00   ERRORFRAME",
+         "(2.000000) vcan0 20000040#0000000000000000"},
+    };
+    for (size_t i = 0; i < sizeof same / sizeof *same; i++) {
+        char buf[QSIM_CANDUMP_MAX_LINE];
+        qsim_candump_rec r2;
+        assert_int_equal(parse(same[i].plain, &r, err), 1);
+        assert_true(qsim_candump_format(&r, buf, sizeof buf) > 0);
+        assert_string_equal(buf, same[i].l);
+        assert_int_equal(parse(same[i].l, &r2, err), 1);
+        assert_memory_equal(&r, &r2, sizeof r);
+    }
+}
+
 static void test_format_roundtrip(void **state)
 {
     (void)state;
@@ -276,6 +388,32 @@ static void test_replay_doc_example(void **state)
     local_frame(&ex, buf, cap);
     assert_int_equal(node->ex.fb.width_px, 320);
     assert_int_equal(node->ex.fb.height_px, 240);
+    assert_memory_equal(node->ex.fb.pixels, buf, cap);
+    qsim_can_node_free(node);
+
+    /* the same example as candump prints it without -L: the same frame drawn and presented */
+    char plain[4096];
+    size_t pn = 0;
+    for (const char *line = text; *line;) {
+        const char *nl = strchr(line, '\n');
+        qsim_candump_rec r;
+        assert_int_equal(qsim_candump_parse_line(line, (size_t)(nl - line), &r, err, 160), 1);
+        pn += (size_t)snprintf(plain + pn, sizeof plain - pn, "(%llu.%06llu)  %s  %03X   [%u] ",
+                               (unsigned long long)(r.t_us / 1000000u), (unsigned long long)(r.t_us % 1000000u),
+                               r.ifname, (unsigned)r.f.id, (unsigned)r.f.len);
+        for (unsigned k = 0; k < r.f.len; k++) pn += (size_t)snprintf(plain + pn, sizeof plain - pn, " %02X", r.f.data[k]);
+        plain[pn++] = '\n';
+        line = nl + 1;
+    }
+    plain[pn] = '\0';
+    path = write_tmp(plain);
+    assert_int_equal(replay(path, &cfg, node, &st, diag, err), 0);
+    assert_int_equal(st.node_id, 5);
+    assert_int_equal(st.frames, 10);
+    assert_int_equal(st.errors, 0);
+    assert_string_equal(diag_read(diag), "");
+    assert_int_equal(node->shown_count, 1);
+    assert_int_equal(st.present_line, 10);
     assert_memory_equal(node->ex.fb.pixels, buf, cap);
     qsim_can_node_free(node);
 
@@ -491,11 +629,18 @@ static void test_replay_search(void **state)
     static const char good[] = "(1.0) vcan0 605#0401200000\n";
     for (int given = 0; given < 2; given++) {
         cfg.node_id = given ? 5 : 0;
-        /* candump's default output instead of -L: no request frame parses at all */
+        /* candump's plain output instead of -L: read as well (the request found on line 2) */
         char *dflt = write_tmp("# candump vcan0\n  vcan0  605   [8]  10 30 01 01 10 04 40 01\n"
                                "  vcan0  685   [3]  30 00 00\n");
+        assert_int_equal(replay(dflt, &cfg, node, &st, NULL, err), 0);
+        assert_int_equal(st.node_id, 5);
+        assert_int_equal(st.node_frames, 1);
+        assert_int_equal(st.other_frames, 1);
+        qsim_can_node_free(node);
+        /* a malformed plain line among them is named by its line, the node given or not */
+        dflt = write_tmp("  vcan0  123   [1]  00\n  vcan0  605   [8]  10 30 01\n(1.0) vcan0 605#00\n");
         assert_int_equal(replay(dflt, &cfg, node, &st, NULL, err), -1);
-        snprintf(want, sizeof want, "%s:2: too many fields (want (TIME) IFACE FRAME)", dflt);
+        snprintf(want, sizeof want, "%s:2: fewer data bytes than the length field says", dflt);
         assert_string_equal(err, want);
         /* the only request frame malformed */
         dflt = write_tmp("(1.0) vcan0 123#00\n(1.1) vcan0 605#0G\n");
@@ -560,6 +705,7 @@ static void test_replay_search(void **state)
     assert_int_equal(replay(path, &cfg, node, &st, NULL, err), 0);
     assert_int_equal(st.node_id, 5);
     qsim_can_node_free(node);
+
     /* no request at all */
     path = write_tmp("(1.0) vcan0 123#00\n(1.1) vcan0 685#00\n(1.2) vcan0 605#R\n");
     assert_int_equal(replay(path, &cfg, node, &st, NULL, err), -1);
@@ -578,6 +724,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_parse_good),
         cmocka_unit_test(test_parse_malformed),
+        cmocka_unit_test(test_parse_plain),
         cmocka_unit_test(test_format_roundtrip),
         cmocka_unit_test(test_replay_doc_example),
         cmocka_unit_test(test_replay_presented),
