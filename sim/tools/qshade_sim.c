@@ -29,32 +29,104 @@
 
 #define MAX_FRAME_BYTES ((size_t)QS_FB_MAX_DIM * QS_FB_MAX_DIM * 3u)
 
-static void usage(FILE *f)
+static void usage_run(FILE *f)
 {
-    fprintf(f, "usage: qshade-sim run SCRIPT [-o OUT.png|OUT.ppm] [--method M] [--ref] [--specular NAME]\n"
+    fprintf(f, "usage: qshade-sim run SCRIPT.qss [-o OUT.png|OUT.ppm] [--method M] [--ref] [--specular NAME]\n"
                "                  [--writes W.pgm] [--metrics] [--max-error E] [method options]\n"
-               "       qshade-sim --candump FILE.log [-o OUT.png|OUT.ppm] [--node N] [--verbose]\n"
-               "       qshade-sim render --mesh FILE|sphere:32:32|torus|cube | --scene sphere-bench\n"
+               "  renders a text script (sim/script.h) through the firmware executor; errors as\n"
+               "  SCRIPT.qss:LINE: why\n"
+               "  --method M     override the script's methods (");
+    char names[512];
+    fprintf(f, "%s)\n", qsim_cli_method_names(names, sizeof names));
+    fprintf(f, "  --ref          render with the double-precision reference instead\n"
+               "  --writes W.pgm how many times the firmware wrote each pixel (.pgm or .png)\n"
+               "  --metrics      error against the reference: per-pixel truth and same-model\n"
+               "  --specular NAME  the specular term (%s)\n",
+            qsim_cli_specular_names(names, sizeof names));
+}
+
+static void usage_method_opts(FILE *f)
+{
+    fprintf(f, "  --max-error E  auto's error budget in 1/255 (0 < E <= 255, e.g. 1.5; default 2)\n"
+               "  method options (qs_shade_opts): --segments K (phong-segments: 0 = adaptive rule,\n"
+               "               1..5 = fixed 2^K px), --bisect-tol T (phong-bisect: relative length error,\n"
+               "               e.g. 6.1e-5), --slerp-restart N (phong-slerp: exact restart every N px)\n");
+}
+
+static void usage_render(FILE *f)
+{
+    fprintf(f, "usage: qshade-sim render --mesh FILE|sphere:32:32|torus|cube | --scene sphere-bench\n"
                "                  [--method M] [--size WxH] [--format rgb565|rgb565be|rgb888|gray8]\n"
                "                  [--frames N] [--spin DEG] [--tilt DEG] [--shininess N]\n"
                "                  [--band ROWS] [--specular NAME] [-o OUT.png|OUT.ppm] [--metrics]\n"
                "                  [--max-error E] [method options]\n"
-               "  --method M   override the script's methods / render's method (");
-    for (int m = 0; m < QS_METHOD_COUNT; m++)
-        if (qs_method_available((qs_method)m)) fprintf(f, "%s%s", m ? " " : "", qs_method_name((qs_method)m));
-    fprintf(f, ")\n  --max-error E  auto's error budget in 1/255 (0 < E <= 255, e.g. 1.5; default 2)\n"
-               "  method options (qs_shade_opts): --segments K (phong-segments: 0 = adaptive rule,\n"
-               "               1..5 = fixed 2^K px), --bisect-tol T (phong-bisect: relative length error,\n"
-               "               e.g. 6.1e-5), --slerp-restart N (phong-slerp: exact restart every N px)\n"
-               "  --ref        render with the double-precision reference instead\n"
-               "  --writes F   PGM of how many times the firmware wrote each pixel\n"
-               "  --metrics    error against the reference: per-pixel truth and same-model\n"
-               "render: default gouraud-incr, 320x240, rgb888, 1 frame (sphere-bench: 200),\n"
-               "  spin 0.703125 deg/frame, tilt 20 deg, shininess 32, one full-frame band;\n"
-               "  --frames N prints the median time per frame and pixels per second\n"
-               "--candump: -o writes the last frame the node presented (none: exit 1); what the node\n"
-               "  refused goes to stderr as FILE:LINE: why (docs/protocol.md, section 7)\n");
+               "  renders a mesh (a file assimp reads, a .qsm blob or a generator) or a named scene\n"
+               "  through the firmware's 3-D pipeline; frame k: mv = T(0, 0, -d) Rx(tilt) Ry(k spin)\n"
+               "  defaults: gouraud-incr, 320x240, rgb888, 1 frame (sphere-bench: 200), spin 0.703125\n"
+               "  deg/frame, tilt 20 deg, shininess 32, one full-frame band; -o writes the last frame;\n"
+               "  --frames N prints the median time per frame and pixels per second\n");
 }
+
+static void usage_demo(FILE *f)
+{
+    fprintf(f, "usage: qshade-sim demo [-o OUT.png|OUT.ppm] [--frames N]\n"
+               "  four meshes on a simulated 320x240 ILI9341 through the panel driver (default\n"
+               "  build/demo.png, 16 frames per viewport)\n");
+}
+
+static void usage_candump(FILE *f)
+{
+    fprintf(f, "usage: qshade-sim --candump FILE.log [-o OUT.png|OUT.ppm] [--node N] [--verbose]\n"
+               "  replays a candump log (candump -L, or candump's plain output) into a simulated node\n"
+               "  (docs/protocol.md, section 7); --node N (1..127, default: the first request's node);\n"
+               "  -o writes the last frame the node presented (none presented: exit 1); what the\n"
+               "  node refused goes to stderr as FILE.log:LINE: why; --verbose decodes every message\n");
+}
+
+static void usage(FILE *f)
+{
+    usage_run(f);
+    usage_render(f);
+    usage_method_opts(f);
+    usage_demo(f);
+    usage_candump(f);
+    fprintf(f, "  TOOL COMMAND --help: that command's usage\n");
+    qsim_cli_exit_help(f, "runtime error: unreadable or bad file, refused command, no frame presented");
+}
+
+static void usage_run_all(FILE *f)
+{
+    usage_run(f);
+    usage_method_opts(f);
+    qsim_cli_exit_help(f, "runtime error: unreadable script, a command the executor refused, unwritable output");
+}
+static void usage_render_all(FILE *f)
+{
+    usage_render(f);
+    usage_method_opts(f);
+    qsim_cli_exit_help(f, "runtime error: the mesh not loaded, a firmware error, unwritable output");
+}
+static void usage_demo_all(FILE *f)
+{
+    usage_demo(f);
+    qsim_cli_exit_help(f, "runtime error: the panel, a render or the output failed");
+}
+static void usage_candump_all(FILE *f)
+{
+    usage_candump(f);
+    qsim_cli_exit_help(f, "runtime error: unreadable or malformed log, no frame for the node, none presented (-o)");
+}
+
+/* options of the commands (long-only ones from QSIM_OPT_LONG) */
+enum {
+    O_METHOD = QSIM_OPT_LONG, O_WRITES, O_MAX_ERROR, O_SEGMENTS, O_BISECT_TOL, O_SLERP_RESTART, O_SPECULAR,
+    O_REF, O_METRICS, O_MESH, O_SCENE, O_SIZE, O_FORMAT, O_FRAMES, O_SPIN, O_TILT, O_SHININESS, O_BAND,
+    O_NODE, O_VERBOSE
+};
+#define METHOD_OPTIONS                                                                                     \
+    {"max-error", required_argument, NULL, O_MAX_ERROR}, {"segments", required_argument, NULL, O_SEGMENTS}, \
+        {"bisect-tol", required_argument, NULL, O_BISECT_TOL},                                              \
+        {"slerp-restart", required_argument, NULL, O_SLERP_RESTART}
 
 static const char *why(qs_err e, const qs_cmd *c, qs_method m)
 {
@@ -74,55 +146,48 @@ static const char *why(qs_err e, const qs_cmd *c, qs_method m)
 static const qs_spec_method *run_spec;
 /* --max-error E (run and render): auto's budget, qs_shade_opts.max_error_q8 = round(256 E) */
 static qs_shade_opts sim_opts;
-static int parse_max_error(const char *v)
+static bool parse_max_error(qsim_cli *c)
 {
-    char *end;
-    double e = strtod(v, &end);
-    if (*end || !(e > 0.0) || e > 255.0) {
-        fprintf(stderr, "qshade-sim: --max-error '%s': want 0 < E <= 255 (1/255 units)\n", v);
-        return -1;
+    double e;
+    if (!qsim_cli_double(c, &e)) return false;
+    if (!(e > 0.0) || e > 255.0) {
+        qsim_cli_bad_value(c, "want 0 < E <= 255 (1/255 units)");
+        return false;
     }
     sim_opts.max_error_q8 = (uint32_t)lround(e * 256.0);
-    return 0;
+    return true;
 }
 /* --segments K, --bisect-tol T, --slerp-restart N (run and render): the other qs_shade_opts
- * fields. 1 if a was one of them (value parsed, -1 on a bad one), 0 otherwise. */
-static int parse_method_opt(const char *a, const char *v)
+ * fields, from option o's value; false after reporting a bad one. */
+static bool parse_method_opt(qsim_cli *c, int o)
 {
-    char *end;
-    if (!strcmp(a, "--segments")) {
-        long k = strtol(v, &end, 10);
-        if (*end || k < 0 || k > 5) {
-            fprintf(stderr, "qshade-sim: --segments '%s': want 0 (adaptive) .. 5\n", v);
-            return -1;
+    long k;
+    double t;
+    switch (o) {
+    case O_SEGMENTS:
+        if (!qsim_parse_long(c->arg, 10, 0, 5, &k)) {
+            qsim_cli_bad_value(c, "want 0 (adaptive) .. 5");
+            return false;
         }
         sim_opts.segments_log2 = (uint8_t)k;
-        return 1;
-    }
-    if (!strcmp(a, "--bisect-tol")) {
-        double t = strtod(v, &end);
-        if (*end || !(t > 0.0) || t >= 2.0) {
-            fprintf(stderr, "qshade-sim: --bisect-tol '%s': want 0 < T < 2 (relative, e.g. 6.1e-5)\n", v);
-            return -1;
+        return true;
+    case O_BISECT_TOL:
+        if (!qsim_cli_double(c, &t)) return false;
+        if (!(t > 0.0) || t >= 2.0) {
+            qsim_cli_bad_value(c, "want 0 < T < 2 (relative, e.g. 6.1e-5)");
+            return false;
         }
         double q = t * 1073741824.0;
         sim_opts.bisect_tol_q30 = q < 1.0 ? 1u : (uint32_t)lround(q);
-        return 1;
-    }
-    if (!strcmp(a, "--slerp-restart")) {
-        long n = strtol(v, &end, 10);
-        if (*end || n < 1 || n > 65535) {
-            fprintf(stderr, "qshade-sim: --slerp-restart '%s': want 1 .. 65535 px\n", v);
-            return -1;
+        return true;
+    default: /* O_SLERP_RESTART */
+        if (!qsim_parse_long(c->arg, 10, 1, 65535, &k)) {
+            qsim_cli_bad_value(c, "want 1 .. 65535 px");
+            return false;
         }
-        sim_opts.slerp_restart_px = (uint16_t)n;
-        return 1;
+        sim_opts.slerp_restart_px = (uint16_t)k;
+        return true;
     }
-    return 0;
-}
-static bool is_method_opt(const char *a)
-{
-    return !strcmp(a, "--segments") || !strcmp(a, "--bisect-tol") || !strcmp(a, "--slerp-restart");
 }
 static void run_apply_spec(qs_exec *ex)
 {
@@ -181,55 +246,56 @@ static int metrics_line(const char *label, const qs_fb *fw, const qs_cmd *cmds, 
 
 static int cmd_run(int argc, char **argv)
 {
-    const char *script = NULL, *out = NULL, *writes_path = NULL, *method = NULL;
-    bool use_ref = false, metrics = false;
-    for (int i = 0; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "-o") && i + 1 < argc) out = argv[++i];
-        else if (!strcmp(a, "--method") && i + 1 < argc) method = argv[++i];
-        else if (!strcmp(a, "--writes") && i + 1 < argc) writes_path = argv[++i];
-        else if (!strcmp(a, "--max-error") && i + 1 < argc) {
-            if (parse_max_error(argv[++i]) != 0) return 2;
-        }
-        else if (is_method_opt(a) && i + 1 < argc) {
-            if (parse_method_opt(a, argv[++i]) < 0) return 2;
-        }
-        else if (!strcmp(a, "--specular") && i + 1 < argc) {
-            static qs_spec_method sm;
-            if (qs_specular_parse(argv[++i], &sm) != QS_OK) {
-                fprintf(stderr, "qshade-sim run: --specular '%s' is unknown\n", argv[i]);
-                return 2;
-            }
+    static const struct option longopts[] = {
+        {"method", required_argument, NULL, O_METHOD}, {"writes", required_argument, NULL, O_WRITES},
+        {"specular", required_argument, NULL, O_SPECULAR}, {"ref", no_argument, NULL, O_REF},
+        {"metrics", no_argument, NULL, O_METRICS}, METHOD_OPTIONS, QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-sim", "run", usage_run_all, "o:", longopts);
+    const char *script = NULL, *out = NULL, *writes_path = NULL;
+    bool use_ref = false, metrics = false, have_method = false;
+    qs_method m = QS_METHOD_GOURAUD_INCR;
+    static qs_spec_method sm;
+    for (int o; (o = qsim_cli_next(&cl, argc, argv)) != QSIM_CLI_END;) {
+        switch (o) {
+        case QSIM_CLI_STOP: return cl.status;
+        case 'o':
+            if (!qsim_cli_image_out(&cl, cl.name, cl.arg, false)) return cl.status;
+            out = cl.arg;
+            break;
+        case O_METHOD:
+            if (!qsim_cli_method(&cl, &m)) return cl.status;
+            have_method = true;
+            break;
+        case O_WRITES:
+            if (!qsim_cli_image_out(&cl, cl.name, cl.arg, true)) return cl.status;
+            writes_path = cl.arg;
+            break;
+        case O_SPECULAR:
+            if (!qsim_cli_specular(&cl, &sm)) return cl.status;
             run_spec = &sm;
-        }
-        else if (!strcmp(a, "--ref")) use_ref = true;
-        else if (!strcmp(a, "--metrics")) metrics = true;
-        else if (a[0] != '-' && !script) script = a;
-        else {
-            fprintf(stderr, "qshade-sim run: unexpected argument '%s'\n", a);
-            usage(stderr);
-            return 2;
+            break;
+        case O_MAX_ERROR:
+            if (!parse_max_error(&cl)) return cl.status;
+            break;
+        case O_SEGMENTS: case O_BISECT_TOL: case O_SLERP_RESTART:
+            if (!parse_method_opt(&cl, o)) return cl.status;
+            break;
+        case O_REF: use_ref = true; break;
+        case O_METRICS: metrics = true; break;
+        default: return qsim_cli_usage_error(&cl, "option '%s' not handled", cl.name);
         }
     }
-    if (!script) {
-        usage(stderr);
-        return 2;
-    }
+    if (optind < argc) script = argv[optind++];
+    if (optind < argc) return qsim_cli_usage_error(&cl, "unexpected argument '%s' (one script)", argv[optind]);
+    if (!script) return qsim_cli_usage_error(&cl, "missing the script to run (SCRIPT.qss)");
     char err[512];
     qsim_script s = {0};
     if (qsim_script_load(script, &s, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
         return 1;
     }
-    if (method) {
-        qs_method m;
-        qs_err e = qs_method_parse(method, &m);
-        if (e != QS_OK) {
-            fprintf(stderr, "qshade-sim: --method '%s' is %s\n", method,
-                    e == QS_ENOTSUP ? "not compiled in" : "unknown");
-            qsim_script_free(&s);
-            return 2;
-        }
+    if (have_method) {
         /* override: every method command, plus one before the first triangle */
         qs_cmd *c = realloc(s.cmds, (s.n + 1) * sizeof *c);
         size_t *l = realloc(s.lines, (s.n + 1) * sizeof *l);
@@ -409,35 +475,6 @@ static int render_metrics(const render_ctx *r, uint32_t k, const qs_fb *fw, cons
     return rc;
 }
 
-/* strtod/strtol with the whole string consumed */
-static bool parse_double(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (end == s || *end || errno || !isfinite(v)) return false;
-    *out = v;
-    return true;
-}
-
-static bool parse_long(const char *s, long lo, long hi, long *out)
-{
-    return qsim_parse_long(s, 10, lo, hi, out);
-}
-
-static bool parse_format(const char *s, qs_format *f)
-{
-    static const struct { const char *name; qs_format f; } names[] = {
-        {"rgb888", QS_FMT_RGB888}, {"rgb565", QS_FMT_RGB565_LE}, {"rgb565le", QS_FMT_RGB565_LE},
-        {"rgb565be", QS_FMT_RGB565_BE}, {"gray8", QS_FMT_GRAY8}};
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
-        if (!strcmp(s, names[i].name)) {
-            *f = names[i].f;
-            return true;
-        }
-    return false;
-}
-
 static const char *format_name(qs_format f)
 {
     switch (f) {
@@ -449,112 +486,61 @@ static const char *format_name(qs_format f)
     }
 }
 
-static int render_usage(const char *fmt, const char *arg)
-{
-    fprintf(stderr, "qshade-sim render: ");
-    fprintf(stderr, fmt, arg);
-    fputc('\n', stderr);
-    usage(stderr);
-    return 2;
-}
-
 static int cmd_render(int argc, char **argv)
 {
-    const char *mesh_spec = NULL, *scene = NULL, *out = NULL, *method_s = "gouraud-incr";
-    const char *size_s = NULL, *format_s = "rgb888", *frames_s = NULL, *spin_s = NULL;
-    const char *tilt_s = NULL, *shin_s = NULL, *band_s = NULL, *spec_s = NULL;
-    bool metrics = false;
-    for (int i = 0; i < argc; i++) {
-        const char *a = argv[i];
-        const char **slot = NULL;
-        if (!strcmp(a, "--metrics")) { metrics = true; continue; }
-        if (!strcmp(a, "--mesh")) slot = &mesh_spec;
-        else if (!strcmp(a, "--scene")) slot = &scene;
-        else if (!strcmp(a, "-o")) slot = &out;
-        else if (!strcmp(a, "--method")) slot = &method_s;
-        else if (!strcmp(a, "--size")) slot = &size_s;
-        else if (!strcmp(a, "--format")) slot = &format_s;
-        else if (!strcmp(a, "--frames")) slot = &frames_s;
-        else if (!strcmp(a, "--spin")) slot = &spin_s;
-        else if (!strcmp(a, "--tilt")) slot = &tilt_s;
-        else if (!strcmp(a, "--shininess")) slot = &shin_s;
-        else if (!strcmp(a, "--band")) slot = &band_s;
-        else if (!strcmp(a, "--specular")) slot = &spec_s;
-        else if (!strcmp(a, "--max-error")) {
-            if (i + 1 >= argc) return render_usage("%s needs a value", a);
-            if (parse_max_error(argv[++i]) != 0) return 2;
-            continue;
-        }
-        else if (is_method_opt(a)) {
-            if (i + 1 >= argc) return render_usage("%s needs a value", a);
-            if (parse_method_opt(a, argv[++i]) < 0) return 2;
-            continue;
-        }
-        else return render_usage("unexpected argument '%s'", a);
-        if (i + 1 >= argc) return render_usage("%s needs a value", a);
-        *slot = argv[++i];
-    }
-    if (!mesh_spec == !scene) return render_usage("%s", "give exactly one of --mesh and --scene");
-    if (scene && (spin_s || tilt_s || shin_s))
-        return render_usage("%s", "--spin, --tilt and --shininess apply to --mesh (a scene is fixed)");
-
-    /* values: bad ones are errors (exit 1) with a clear message */
-    qs_method method;
-    qs_err me = qs_method_parse(method_s, &method);
-    if (me != QS_OK) {
-        fprintf(stderr, "qshade-sim render: --method '%s' is %s (", method_s,
-                me == QS_ENOTSUP ? "not compiled in" : "unknown");
-        for (int m = 0; m < QS_METHOD_COUNT; m++)
-            if (qs_method_available((qs_method)m))
-                fprintf(stderr, "%s%s", m ? " " : "", qs_method_name((qs_method)m));
-        fprintf(stderr, ")\n");
-        return 1;
-    }
-    qs_format fmt;
-    if (!parse_format(format_s, &fmt)) {
-        fprintf(stderr, "qshade-sim render: --format '%s' is unknown (rgb565 rgb565be rgb888 gray8)\n",
-                format_s);
-        return 1;
-    }
+    static const struct option longopts[] = {
+        {"mesh", required_argument, NULL, O_MESH}, {"scene", required_argument, NULL, O_SCENE},
+        {"method", required_argument, NULL, O_METHOD}, {"size", required_argument, NULL, O_SIZE},
+        {"format", required_argument, NULL, O_FORMAT}, {"frames", required_argument, NULL, O_FRAMES},
+        {"spin", required_argument, NULL, O_SPIN}, {"tilt", required_argument, NULL, O_TILT},
+        {"shininess", required_argument, NULL, O_SHININESS}, {"band", required_argument, NULL, O_BAND},
+        {"specular", required_argument, NULL, O_SPECULAR}, {"metrics", no_argument, NULL, O_METRICS},
+        METHOD_OPTIONS, QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}};
+    qsim_cli c;
+    qsim_cli_init(&c, "qshade-sim", "render", usage_render_all, "o:", longopts);
+    const char *mesh_spec = NULL, *scene = NULL, *out = NULL, *band_s = NULL;
+    bool metrics = false, have_spec = false, scene_opts = false, have_size = false, have_frames = false;
+    qs_method method = QS_METHOD_GOURAUD_INCR;
+    qs_format fmt = QS_FMT_RGB888;
+    qs_spec_method spec_m = QS_SPEC_EXACT;
     int w = QSIM_SPHERE_BENCH_W, h = QSIM_SPHERE_BENCH_H;
-    if (size_s) {
-        char xc, extra;
-        if (sscanf(size_s, "%d%c%d%c", &w, &xc, &h, &extra) != 3 || xc != 'x' || w < 1 || h < 1 ||
-            w > QS_FB_MAX_DIM || h > QS_FB_MAX_DIM) {
-            fprintf(stderr, "qshade-sim render: --size '%s': want WxH with W, H in 1..%d\n", size_s,
-                    QS_FB_MAX_DIM);
-            return 1;
-        }
-    }
-    if (scene && (w != QSIM_SPHERE_BENCH_W || h != QSIM_SPHERE_BENCH_H)) {
-        fprintf(stderr, "qshade-sim render: scene %s is %dx%d (--size cannot change it)\n", scene,
-                QSIM_SPHERE_BENCH_W, QSIM_SPHERE_BENCH_H);
-        return 1;
-    }
     double spin = 360.0 / 512.0, tilt = 20.0;
-    long shin = 32, frames = 0, band = h;
-    if (spin_s && !parse_double(spin_s, &spin)) {
-        fprintf(stderr, "qshade-sim render: --spin '%s' is not a number (degrees per frame)\n", spin_s);
-        return 1;
+    long shin = 32, frames = 0, band = 0;
+    static const char *const scenes[] = {"sphere-bench"};
+    int scene_i;
+    for (int o; (o = qsim_cli_next(&c, argc, argv)) != QSIM_CLI_END;) {
+        bool ok = true;
+        switch (o) {
+        case QSIM_CLI_STOP: return c.status;
+        case O_MESH: mesh_spec = c.arg; break;
+        case O_SCENE: ok = qsim_cli_pick(&c, "scene", scenes, 1, &scene_i), scene = c.arg; break;
+        case 'o': ok = qsim_cli_image_out(&c, c.name, c.arg, false), out = c.arg; break;
+        case O_METHOD: ok = qsim_cli_method(&c, &method); break;
+        case O_SIZE: ok = qsim_cli_size(&c, 1, QS_FB_MAX_DIM, &w, &h), have_size = true; break;
+        case O_FORMAT: ok = qsim_cli_format(&c, 0xFu, &fmt); break;
+        case O_FRAMES: ok = qsim_cli_long(&c, 10, 1, 1000000, &frames), have_frames = true; break;
+        case O_SPIN: ok = qsim_cli_double(&c, &spin), scene_opts = true; break;
+        case O_TILT: ok = qsim_cli_double(&c, &tilt), scene_opts = true; break;
+        case O_SHININESS: ok = qsim_cli_long(&c, 10, 1, QS_SHININESS_MAX, &shin), scene_opts = true; break;
+        case O_BAND: band_s = c.arg; break; /* checked against the height below */
+        case O_SPECULAR: ok = qsim_cli_specular(&c, &spec_m), have_spec = true; break;
+        case O_METRICS: metrics = true; break;
+        case O_MAX_ERROR: ok = parse_max_error(&c); break;
+        case O_SEGMENTS: case O_BISECT_TOL: case O_SLERP_RESTART: ok = parse_method_opt(&c, o); break;
+        default: return qsim_cli_usage_error(&c, "option '%s' not handled", c.name);
+        }
+        if (!ok) return c.status;
     }
-    if (tilt_s && !parse_double(tilt_s, &tilt)) {
-        fprintf(stderr, "qshade-sim render: --tilt '%s' is not a number (degrees)\n", tilt_s);
-        return 1;
-    }
-    if (shin_s && !parse_long(shin_s, 1, QS_SHININESS_MAX, &shin)) {
-        fprintf(stderr, "qshade-sim render: --shininess '%s': want an integer in 1..%u\n", shin_s,
-                QS_SHININESS_MAX);
-        return 1;
-    }
-    if (frames_s && !parse_long(frames_s, 1, 1000000, &frames)) {
-        fprintf(stderr, "qshade-sim render: --frames '%s': want an integer in 1..1000000\n", frames_s);
-        return 1;
-    }
-    if (band_s && !parse_long(band_s, 1, h, &band)) {
-        fprintf(stderr, "qshade-sim render: --band '%s': want rows in 1..%d (the frame height)\n",
-                band_s, h);
-        return 1;
-    }
+    if (optind < argc) return qsim_cli_usage_error(&c, "unexpected argument '%s'", argv[optind]);
+    if (!mesh_spec == !scene) return qsim_cli_usage_error(&c, "give exactly one of --mesh and --scene");
+    if (scene && scene_opts)
+        return qsim_cli_usage_error(&c, "--spin, --tilt and --shininess apply to --mesh (a scene is fixed)");
+    if (scene && have_size && (w != QSIM_SPHERE_BENCH_W || h != QSIM_SPHERE_BENCH_H))
+        return qsim_cli_usage_error(&c, "scene %s is %dx%d (--size cannot change it)", scene, QSIM_SPHERE_BENCH_W,
+                                    QSIM_SPHERE_BENCH_H);
+    band = h;
+    if (band_s && !qsim_parse_long(band_s, 10, 1, h, &band))
+        return qsim_cli_bad(&c, "--band", band_s, "want rows in 1..%d (the frame height)", h);
 
     char err[512] = "";
     qsim_mesh mesh;
@@ -562,10 +548,6 @@ static int cmd_render(int argc, char **argv)
     memset(&mesh, 0, sizeof mesh);
     const char *what;
     if (scene) {
-        if (strcmp(scene, "sphere-bench") != 0) {
-            fprintf(stderr, "qshade-sim render: unknown scene '%s' (known: sphere-bench)\n", scene);
-            return 1;
-        }
         if (qsim_scene_sphere_bench(&sc, err, sizeof err) != 0 ||
             qsim_scene_sphere_bench_mesh(&mesh) != 0) {
             fprintf(stderr, "qshade-sim render: sphere-bench: %s\n", err[0] ? err : "mesh failed");
@@ -592,13 +574,11 @@ static int cmd_render(int argc, char **argv)
      * reference stays exact: --metrics then measures the approximation's error too) */
     static qs_specular spec;
     static uint16_t spec_lut[256];
-    if (spec_s) {
-        qs_spec_method sm;
-        qs_err se = qs_specular_parse(spec_s, &sm);
-        if (se == QS_OK) se = qs_specular_setup(&spec, sm, sc.mat.n, spec_lut, 256);
+    if (have_spec) {
+        qs_err se = qs_specular_setup(&spec, spec_m, sc.mat.n, spec_lut, 256);
         if (se != QS_OK) {
-            fprintf(stderr, "qshade-sim render: --specular '%s': %s\n", spec_s,
-                    se == QS_ENOTSUP ? "not compiled in" : "unknown (see qshade/specular.h names)");
+            fprintf(stderr, "qshade-sim render: --specular '%s': setup for n = %u failed (%s)\n",
+                    qs_specular_name(spec_m), (unsigned)sc.mat.n, qs_err_name(se));
             qsim_mesh_free(&mesh);
             return 1;
         }
@@ -653,7 +633,7 @@ static int cmd_render(int argc, char **argv)
            "%u outside, %u drawn%s\n",
            last, covered, writes, st.tris_in, st.tris_culled, st.tris_clipped, st.tris_outside,
            st.tris_drawn, band < h ? " (summed over bands)" : "");
-    if (frames_s) {
+    if (have_frames) {
         qsort(times, (size_t)frames, sizeof *times, cmp_double);
         double med = frames % 2 ? times[frames / 2] : 0.5 * (times[frames / 2 - 1] + times[frames / 2]);
         printf("time: median %.4f ms/frame (min %.4f, max %.4f) over %ld frames, %.2f Mpx/s "
@@ -718,16 +698,23 @@ static qs_err demo_band_cb(void *user, const qs_fb *band)
 
 static int cmd_demo(int argc, char **argv)
 {
+    static const struct option longopts[] = {{"frames", required_argument, NULL, O_FRAMES}, QSIM_CLI_STD_OPTIONS,
+                                             {NULL, 0, NULL, 0}};
+    qsim_cli c;
+    qsim_cli_init(&c, "qshade-sim", "demo", usage_demo_all, "o:", longopts);
     const char *out = "build/demo.png";
     long frames = 16;
-    for (int i = 0; i < argc; i++) {
-        if (!strcmp(argv[i], "-o") && i + 1 < argc) out = argv[++i];
-        else if (!strcmp(argv[i], "--frames") && i + 1 < argc && parse_long(argv[i + 1], 1, 100000, &frames)) i++;
-        else {
-            fprintf(stderr, "usage: qshade-sim demo [-o OUT.png] [--frames N]\n");
-            return 2;
+    for (int o; (o = qsim_cli_next(&c, argc, argv)) != QSIM_CLI_END;) {
+        bool ok = true;
+        switch (o) {
+        case QSIM_CLI_STOP: return c.status;
+        case 'o': ok = qsim_cli_image_out(&c, c.name, c.arg, false), out = c.arg; break;
+        case O_FRAMES: ok = qsim_cli_long(&c, 10, 1, 100000, &frames); break;
+        default: return qsim_cli_usage_error(&c, "option '%s' not handled", c.name);
         }
+        if (!ok) return c.status;
     }
+    if (optind < argc) return qsim_cli_usage_error(&c, "unexpected argument '%s'", argv[optind]);
     /* four 160x120 viewports of one 320x240 panel, each a mesh with its own method */
     const demo_panel panels[4] = {
         /* Blender is Z-up: tilt -90 stands Suzanne up facing the camera */
@@ -876,21 +863,28 @@ static int cmd_demo(int argc, char **argv)
 /* ---- --candump: replay a can-utils candump log into the simulated node (sim/candump.h) ---- */
 static int cmd_candump(int argc, char **argv)
 {
+    static const struct option longopts[] = {{"node", required_argument, NULL, O_NODE},
+                                             {"verbose", no_argument, NULL, O_VERBOSE}, QSIM_CLI_STD_OPTIONS,
+                                             {NULL, 0, NULL, 0}};
+    qsim_cli c;
+    qsim_cli_init(&c, "qshade-sim", "--candump", usage_candump_all, "o:", longopts);
     const char *log = NULL, *out = NULL;
     long node = 0;
     bool verbose = false;
-    for (int i = 0; i < argc; i++) {
-        if (!strcmp(argv[i], "-o") && i + 1 < argc) out = argv[++i];
-        else if (!strcmp(argv[i], "--node") && i + 1 < argc && parse_long(argv[i + 1], 1, 127, &node)) i++;
-        else if (!strcmp(argv[i], "--verbose")) verbose = true;
-        else if (argv[i][0] != '-' && !log) log = argv[i];
-        else {
-            fprintf(stderr, "qshade-sim --candump: unexpected argument '%s' (--node wants 1..127)\n", argv[i]);
-            usage(stderr);
-            return 2;
+    for (int o; (o = qsim_cli_next(&c, argc, argv)) != QSIM_CLI_END;) {
+        bool ok = true;
+        switch (o) {
+        case QSIM_CLI_STOP: return c.status;
+        case 'o': ok = qsim_cli_image_out(&c, c.name, c.arg, false), out = c.arg; break;
+        case O_NODE: ok = qsim_cli_long(&c, 10, 1, 127, &node); break;
+        case O_VERBOSE: verbose = true; break;
+        default: return qsim_cli_usage_error(&c, "option '%s' not handled", c.name);
         }
+        if (!ok) return c.status;
     }
-    if (!log) { usage(stderr); return 2; }
+    if (optind < argc) log = argv[optind++];
+    if (optind < argc) return qsim_cli_usage_error(&c, "unexpected argument '%s' (one log)", argv[optind]);
+    if (!log) return qsim_cli_usage_error(&c, "missing the log to replay (FILE.log)");
     char err[512];
     qsim_can_node_cfg cfg;
     memset(&cfg, 0, sizeof cfg);
@@ -935,15 +929,7 @@ static int cmd_candump(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
-    if (qsim_cli_version(argc, argv, "qshade-sim")) return 0;
-    if (argc >= 2 && !strcmp(argv[1], "--candump")) return cmd_candump(argc - 2, argv + 2);
-    if (argc >= 2 && !strcmp(argv[1], "demo")) return cmd_demo(argc - 2, argv + 2);
-    if (argc >= 2 && !strcmp(argv[1], "run")) return cmd_run(argc - 2, argv + 2);
-    if (argc >= 2 && !strcmp(argv[1], "render")) return cmd_render(argc - 2, argv + 2);
-    if (argc >= 2 && (!strcmp(argv[1], "-h") || !strcmp(argv[1], "--help"))) {
-        usage(stdout);
-        return 0;
-    }
-    usage(stderr);
-    return 2;
+    static const qsim_cli_cmd cmds[] = {
+        {"run", cmd_run}, {"render", cmd_render}, {"demo", cmd_demo}, {"--candump", cmd_candump}};
+    return qsim_cli_dispatch(argc, argv, "qshade-sim", usage, cmds, sizeof cmds / sizeof cmds[0], NULL);
 }

@@ -34,8 +34,9 @@ is_png "$tmp/sb.png" && ok || bad "sb.png is not a PNG"
 expect_rc 0 "specular lut" -- "$sim" render --scene sphere-bench --method phong --frames 1 --specular lut --metrics
 expect_out "covered: max [0-6] " "phong with a 256-entry LUT: within the exact-power bound of test_render (6/255)"
 expect_rc 0 "specular schlick" -- "$sim" render --scene sphere-bench --method gouraud-incr --frames 1 --specular schlick
-expect_rc 1 "specular unknown" -- "$sim" render --scene sphere-bench --specular nope
-expect_err "specular 'nope'" "specular unknown message"
+expect_rc 2 "specular unknown" -- "$sim" render --scene sphere-bench --specular nope
+expect_err "^qshade-sim render: --specular 'nope': unknown specular term; want one of: exact lut .*schlick" "specular unknown lists the names"
+[ ! -s "$tmp/out" ] && ok || bad "specular unknown: rendered before refusing the name"
 
 # --metrics: same model within a few 8-bit steps on covered pixels, coverage nearly equal
 for m in gouraud-incr phong; do
@@ -88,40 +89,52 @@ expect_rc 1 "NUL in a PLY face line" -- "$sim" render --mesh "$tmp/nul.ply" -o "
 expect_err "nul.ply: cannot be read \(the importer" "NUL in a PLY face line message"
 [ "$(wc -l <"$tmp/err")" = 1 ] && ok || bad "NUL in a PLY face line: stderr is not one line"
 
-# errors: bad values exit 1 with a message
+# runtime errors (a mesh that cannot be loaded or generated, an unwritable file) exit 1
 head -c 3000 /dev/urandom >"$tmp/garbage.obj"
 expect_rc 1 "garbage mesh" -- "$sim" render --mesh "$tmp/garbage.obj"
 expect_err "." "garbage mesh message"
 expect_rc 1 "missing mesh" -- "$sim" render --mesh "$tmp/nope.obj"
 expect_err "nope.obj" "missing mesh message"
 expect_rc 1 "bad sphere spec" -- "$sim" render --mesh sphere:2:2
-expect_rc 1 "unknown scene" -- "$sim" render --scene teapot-bench
-expect_err "unknown scene 'teapot-bench'" "unknown scene message"
-expect_rc 1 "bad method" -- "$sim" render --mesh cube --method nope
-expect_err "--method 'nope' is unknown" "bad method message"
-expect_rc 1 "bad format" -- "$sim" render --mesh cube --format rgb444
-expect_err "--format 'rgb444'" "bad format message"
+expect_rc 1 "unwritable output" -- "$sim" render --mesh cube -o /nonexistent/dir/x.png
+
+# bad option values exit 2, naming the option, the value and what is wanted, before any work
+expect_rc 2 "unknown scene" -- "$sim" render --scene teapot-bench
+expect_err "--scene 'teapot-bench': unknown scene; want one of: sphere-bench$" "unknown scene message"
+expect_rc 2 "bad method" -- "$sim" render --mesh cube --method nope
+expect_err "--method 'nope': unknown method; want one of: flat gouraud gouraud-incr phong" "bad method message"
+expect_rc 2 "bad format" -- "$sim" render --mesh cube --format rgb444
+expect_err "--format 'rgb444': unknown format; want one of: rgb888 rgb565" "bad format message"
 for s in 0x10 10x0 2049x10 abc 10x 10x10x 320*240; do
-  expect_rc 1 "bad size $s" -- "$sim" render --mesh cube --size "$s"
+  expect_rc 2 "bad size $s" -- "$sim" render --mesh cube --size "$s"
   expect_err "--size '" "bad size $s message"
 done
-expect_rc 1 "scene size" -- "$sim" render --scene sphere-bench --size 640x480
-expect_rc 1 "band 0" -- "$sim" render --mesh cube --band 0
-expect_rc 1 "band > height" -- "$sim" render --mesh cube --size 64x48 --band 49
-expect_rc 1 "frames 0" -- "$sim" render --mesh cube --frames 0
-expect_rc 1 "frames junk" -- "$sim" render --mesh cube --frames 3x
-expect_rc 1 "shininess 0" -- "$sim" render --mesh cube --shininess 0
-expect_rc 1 "shininess 1001" -- "$sim" render --mesh cube --shininess 1001
-expect_rc 1 "spin junk" -- "$sim" render --mesh cube --spin fast
-expect_rc 1 "unwritable output" -- "$sim" render --mesh cube -o /nonexistent/dir/x.png
-expect_rc 1 "bad extension" -- "$sim" render --mesh cube -o "$tmp/x.gif"
+expect_rc 2 "scene size" -- "$sim" render --scene sphere-bench --size 640x480
+expect_rc 2 "band 0" -- "$sim" render --mesh cube --band 0
+expect_rc 2 "band > height" -- "$sim" render --mesh cube --size 64x48 --band 49
+expect_err "--band '49': want rows in 1\.\.48" "band message"
+expect_rc 2 "frames 0" -- "$sim" render --mesh cube --frames 0
+expect_rc 2 "frames junk" -- "$sim" render --mesh cube --frames 3x
+expect_err "--frames '3x': want an integer in 1\.\.1000000" "frames message"
+expect_rc 2 "shininess 0" -- "$sim" render --mesh cube --shininess 0
+expect_rc 2 "shininess 1001" -- "$sim" render --mesh cube --shininess 1001
+expect_rc 2 "spin junk" -- "$sim" render --mesh cube --spin fast
+# the output's extension is checked before the mesh is even loaded
+expect_rc 2 "bad extension" -- "$sim" render --mesh "$tmp/nope.obj" -o "$tmp/x.jpg"
+expect_err "^qshade-sim render: -o '.*x.jpg': want an image file name ending in .png or .ppm$" "bad extension message"
+[ ! -s "$tmp/out" ] && [ ! -e "$tmp/x.jpg" ] && ok || bad "bad extension: work done before refusing it"
 
 # usage errors exit 2
 expect_rc 2 "no mesh" -- "$sim" render
 expect_err "exactly one of --mesh and --scene" "no mesh message"
 expect_rc 2 "mesh and scene" -- "$sim" render --mesh cube --scene sphere-bench
 expect_rc 2 "unknown option" -- "$sim" render --mesh cube --colour red
+expect_err "^qshade-sim render: unknown option '--colour' \(see qshade-sim render --help\)$" "unknown option named"
+[ "$(wc -l <"$tmp/err")" = 1 ] && ok || bad "unknown option: more than one line on stderr"
 expect_rc 2 "missing value" -- "$sim" render --mesh cube --size
+expect_err "option '--size' needs a value" "missing value named"
+expect_rc 0 "--opt=value" -- "$sim" render --mesh=cube --size=64x48 --frames=2 --method=flat -o "$tmp/eq.png"
+expect_out "^render: cube, .* 64x48 rgb888, flat, band 48 rows, 2 frames" "--opt=value taken"
 expect_rc 2 "scene with spin" -- "$sim" render --scene sphere-bench --spin 3
 expect_rc 2 "no subcommand" -- "$sim"
 

@@ -14,7 +14,7 @@ expect_rc() { # expect_rc RC DESC -- cmd...
   if [ "$rc" = "$want" ]; then ok; else bad "$desc: exit $rc, wanted $want"; cat "$tmp/err"; fi
 }
 expect_err() { # expect_err PATTERN DESC
-  if grep -qE "$1" "$tmp/err"; then ok; else bad "$2: stderr lacks /$1/:"; cat "$tmp/err"; fi
+  if grep -qE -e "$1" "$tmp/err"; then ok; else bad "$2: stderr lacks /$1/:"; cat "$tmp/err"; fi
 }
 
 expect_rc 0 "basic png" -- "$sim" run sim/scenes/basic.qss -o "$tmp/a.png"
@@ -58,6 +58,18 @@ expect_rc 1 "missing file" -- "$sim" run "$tmp/nope.qss"
 expect_rc 2 "unknown method" -- "$sim" run sim/scenes/basic.qss --method nope
 expect_rc 2 "no script" -- "$sim" run
 expect_rc 1 "unwritable output" -- "$sim" run sim/scenes/basic.qss -o /nonexistent/dir/x.png
+# output names are checked before the script is read: a usage error (2), not the missing file (1)
+expect_rc 2 "bad -o extension" -- "$sim" run "$tmp/nope.qss" -o "$tmp/x.gif"
+expect_err "-o '.*x.gif': want an image file name ending in .png or .ppm" "bad -o extension named"
+expect_rc 2 "bad --writes extension" -- "$sim" run sim/scenes/basic.qss --writes "$tmp/w.ppm"
+expect_err "--writes '.*w.ppm': want an image file name ending in .pgm or .png" "bad --writes extension named"
+expect_rc 2 "unknown specular" -- "$sim" run sim/scenes/basic.qss --specular foo
+expect_err "--specular 'foo': unknown specular term; want one of: exact lut" "unknown specular lists the names"
+expect_rc 2 "segments 9" -- "$sim" run sim/scenes/basic.qss --segments 9
+expect_err "--segments '9': want 0 \(adaptive\) \.\. 5" "segments named"
+expect_rc 0 "--opt=value" -- "$sim" run sim/scenes/basic.qss --method=flat -o "$tmp/flat.png"
+expect_rc 0 "--method flat" -- "$sim" run sim/scenes/basic.qss --method flat -o "$tmp/flat2.png"
+cmp -s "$tmp/flat.png" "$tmp/flat2.png" && ok || bad "--method=flat and --method flat differ"
 # --version: the library's version and the protocol's
 v=$("$sim" --version) && [[ "$v" =~ ^qshade-sim\ qshade\ [0-9]+\.[0-9]+\.[0-9]+\ \(CAN\ protocol\ [0-9]+\)$ ]] && ok || bad "--version: '$v'"
 
