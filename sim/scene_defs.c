@@ -48,6 +48,9 @@ static int common(qsim_scene *s, int w, int h, double near, double far, double e
         set_err(err, errlen, "light refused");
         return -1;
     }
+    s->fovy = qsim_deg_to_bangle(FOVY_DEG);
+    memcpy(s->light_dir, l_dir, sizeof l_dir);
+    memcpy(s->view_dir, v_dir, sizeof v_dir);
     if (shininess < 1 || shininess > QS_SHININESS_MAX ||
         qs_material_set(&s->mat, 13107, 52429, 32768, shininess, rgb) != QS_OK) {
         set_err(err, errlen, "shininess outside 1..1000");

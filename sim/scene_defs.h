@@ -21,7 +21,9 @@
 typedef struct {
     char name[32];
     qs_camera cam;
+    qs_bangle_t fovy;     /* the camera's vertical field of view (qs_camera_perspective's input) */
     qs_light light;       /* eye space */
+    int32_t light_dir[3], view_dir[3]; /* qs_light_set's inputs for light (Q16.16 directions) */
     qs_material mat;      /* colour used where the mesh has no rgb */
     qs_cull cull;
     bool zbuf;

@@ -1,17 +1,21 @@
 /* SPDX-License-Identifier: MIT */
 /* qshade-can: the client side of the CAN draw-command protocol (docs/protocol.md).
  *
- *   qshade-can send   --can IF --node N SCRIPT.qss   text script -> messages, one ACK awaited
- *                                                    per message; errors with the script line
- *   qshade-can upload --can IF --node N MESH.bin [--slot S]   a mesh blob in MESH_DATA chunks
+ *   qshade-can send   (--can IF | --sim) --node N SCRIPT.qss   text script -> messages, one
+ *                                          ACK awaited per message; errors with the script line
+ *   qshade-can upload (--can IF | --sim) --node N MESH.qsm [--slot S]   a mesh blob in
+ *                                          MESH_DATA chunks
+ *   qshade-can draw   (--can IF | --sim) --node N MESH.qsm [--slot S]   the blob uploaded, then
+ *                                          one frame drawing it with MESH_DRAW (the camera,
+ *                                          light and transform of qshade-sim render --mesh)
  *   qshade-can dump   --can IF [--node N] [--count N] | --log FILE.log   protocol-aware dump
  * Transports: the library's ISO-TP on a raw socket (default), the kernel's CAN_ISOTP socket
  * (--isotp-kernel), or --sim: an in-process simulated node on a virtual bus (no kernel CAN;
  * the frames can be recorded with --log FILE.log, a candump -L log qshade-sim --candump
  * replays). Common options: --fd [--brs], --bs N --stmin CODE (the client's FC for replies),
- * --msg-bytes N (largest message, 8..4095), --timeout MS, --retries N, --log FILE.log.
+ * --msg-bytes N (largest message, 44..4095), --timeout MS, --retries N, --log FILE.log.
  * Exit 0: every message acknowledged; 1: a refusal, timeout or transport failure (one line
- * each, "FILE:LINE: ..." for a script record); 2: bad arguments. */
+ * each, "FILE:LINE: ..." for a script record); 2: a usage error (sim/cli.h). */
 #define _GNU_SOURCE
 #include <errno.h>
 #include <poll.h>
@@ -24,31 +28,88 @@
 #include "cli.h"
 #include "candump.h"
 #include "image.h"
+#include "mesh.h"
 #include "qshade/mesh.h"
 #include "qshade/proto.h"
 #include "qshade_linux.h"
+#include "scene_defs.h"
 #include "script.h"
 
 static volatile sig_atomic_t stop;
 static void on_signal(int sig) { (void)sig, stop = 1; }
 
+static void usage_link(FILE *f)
+{
+    fprintf(f, "  link: (--can IF | --sim) --node N (1..127; requests on 0x600+N, replies on 0x680+N)\n"
+               "        [--fd [--brs]] [--isotp-kernel] [--bs N] [--stmin CODE] [--msg-bytes 44..4095]\n"
+               "        [--timeout MS] [--retries N] [--log FILE.log] [--verbose]\n"
+               "  --sim: a simulated node in this process on a virtual 500 kbit/s bus; --log records every\n"
+               "  frame (candump -L, which qshade-sim --candump replays); --isotp-kernel: the kernel's\n"
+               "  CAN_ISOTP socket; --stmin 0..0x7F ms or 0xF1..0xF9 (100..900 us); defaults: --msg-bytes\n"
+               "  4095, --timeout 1000, --retries 2\n");
+}
+static void usage_send(FILE *f)
+{
+    fprintf(f, "usage: qshade-can send   (--can IF | --sim) --node N SCRIPT.qss [--keep] [--no-present]\n"
+               "                         [--stats] [--sim-out OUT.png|OUT.ppm] [link options]\n"
+               "  the script (sim/script.h) as messages of at most --msg-bytes, opened with RESET\n"
+               "  (executor defaults, as a local run; --keep: RESET 0, only the sequence) and FRAME, ended\n"
+               "  with PRESENT (--no-present: not); prints ack latency (median, p99); --sim-out writes\n"
+               "  the simulated node's frame; --stats asks the node for its counters at the end (frames\n"
+               "  presented, triangles, messages applied including the last one, refused, transport\n"
+               "  errors, replies dropped, render us: the last message before it, max, total)\n");
+}
+static void usage_upload(FILE *f)
+{
+    fprintf(f, "usage: qshade-can upload (--can IF | --sim) --node N MESH.qsm [--slot S] [link options]\n"
+               "  a mesh blob (qshade-mesh --blob) into slot S (default 0): MESH_BEGIN, MESH_DATA chunks,\n"
+               "  MESH_COMMIT; draws nothing (qshade-can draw uploads and draws)\n");
+}
+static void usage_draw(FILE *f)
+{
+    fprintf(f, "usage: qshade-can draw   (--can IF | --sim) --node N MESH.qsm [--slot S] [--no-upload]\n"
+               "                         [--size WxH] [--format rgb888|rgb565|rgb565be|gray8] [--method M]\n"
+               "                         [--frame K] [--spin DEG] [--tilt DEG] [--shininess N] [--stats]\n"
+               "                         [--sim-out OUT.png|OUT.ppm] [link options]\n"
+               "  uploads the blob to slot S (default 0) then draws one frame: VIEWPORT, FORMAT, CLEAR,\n"
+               "  METHOD, LIGHT, VIEW, MATERIAL, COLOR, MESH_DRAW, PRESENT, with the camera, light,\n"
+               "  material and transform of qshade-sim render --mesh MESH.qsm at its frame K:\n"
+               "  mv = T(0, 0, -d) Rx(tilt) Ry(K spin); defaults 320x240 rgb888 gouraud-incr, frame 0,\n"
+               "  spin 0.703125, tilt 20, shininess 32. The upload is always sent (the protocol cannot\n"
+               "  ask a node what a slot holds, and a slot holding another blob would draw the wrong\n"
+               "  mesh); --no-upload skips it when you know the slot holds this blob\n");
+}
+static void usage_dump(FILE *f)
+{
+    fprintf(f, "usage: qshade-can dump   --can IF [--node N] [--count N] [--fd] | --log FILE.log [--node N]\n"
+               "  prints every frame (candump -L) and decodes the protocol: requests, records, replies;\n"
+               "  --log reads a recorded log (candump -L or candump's plain output) instead of a bus\n");
+}
+static void usage_send_all(FILE *f)
+{
+    usage_send(f), usage_link(f);
+    qsim_cli_exit_help(f, "a refusal, timeout or transport failure (SCRIPT.qss:LINE: for a script record)");
+}
+static void usage_upload_all(FILE *f)
+{
+    usage_upload(f), usage_link(f);
+    qsim_cli_exit_help(f, "bad blob, a refusal, timeout or transport failure");
+}
+static void usage_draw_all(FILE *f)
+{
+    usage_draw(f), usage_link(f);
+    qsim_cli_exit_help(f, "bad blob, a refusal, timeout or transport failure");
+}
+static void usage_dump_all(FILE *f)
+{
+    usage_dump(f);
+    qsim_cli_exit_help(f, "unreadable or malformed log (FILE.log:LINE: why), a CAN socket failure");
+}
 static void usage(FILE *f)
 {
-    fprintf(f,
-            "usage: qshade-can send   (--can IF | --sim) --node N SCRIPT.qss [--keep] [--no-present] [--stats]\n"
-            "       qshade-can upload (--can IF | --sim) --node N MESH.bin [--slot S]\n"
-            "       qshade-can dump   --can IF [--node N] [--count N] [--fd] | --log FILE.log [--node N]\n"
-            "  options: [--fd [--brs]] [--isotp-kernel] [--bs N] [--stmin CODE] [--msg-bytes 44..4095]\n"
-            "           [--timeout MS] [--retries N] [--log FILE.log] [--sim-out OUT.png] [--verbose]\n"
-            "  send: the script as protocol messages of at most --msg-bytes (4095), opened with RESET\n"
-            "  (executor defaults, as a local run; --keep: RESET 0, only the sequence), ended with\n"
-            "  PRESENT; prints ack latency (median, p99). --sim: a simulated node in this process,\n"
-            "  --sim-out writes its frame; --log records every frame (candump -L format).\n");
-}
-
-static bool parse_long(const char *s, long lo, long hi, long *out)
-{
-    return qsim_parse_long(s, 0, lo, hi, out);
+    usage_send(f), usage_upload(f), usage_draw(f), usage_dump(f), usage_link(f);
+    fprintf(f, "  qshade-can COMMAND --help: that command's usage\n");
+    qsim_cli_exit_help(f, "a refusal, timeout or transport failure, bad file");
 }
 
 static uint64_t mono_us(void) { return qsim_mono_us(); }
@@ -64,6 +125,13 @@ typedef struct {
     const char *ifname, *log, *sim_out, *file;
     long node, bs, stmin, msg_bytes, timeout_ms, retries, slot, count;
     bool fd, brs, kernel, sim, keep, no_present, stats, verbose;
+    /* draw */
+    bool no_upload;
+    int w, h;
+    qs_format fmt;
+    qs_method method;
+    long frame, shininess;
+    double spin_deg, tilt_deg;
 } opts;
 
 /* ---- transport ----------------------------------------------------------------------------- */
@@ -376,6 +444,7 @@ typedef struct {
     message *cur;
     size_t cap;
     uint8_t seq;
+    size_t frame_msg; /* the message (1-based) holding the frame's FRAME record, 0: none yet */
 } packer;
 
 static int pk_finish(packer *p)
@@ -396,10 +465,11 @@ static int pk_begin(packer *p)
     return 0;
 }
 
-typedef enum { REC_CMD, REC_RESET, REC_PRESENT, REC_STATS, REC_BEGIN, REC_DATA, REC_COMMIT, REC_FRAME } rec_kind;
+typedef enum { REC_CMD, REC_RESET, REC_PRESENT, REC_STATS, REC_BEGIN, REC_DATA, REC_COMMIT, REC_FRAME, REC_DRAW } rec_kind;
 typedef struct {
     rec_kind k;
     const qs_cmd *cmd;
+    const qs_proto_draw *draw;
     uint8_t u8;
     uint32_t a, b;
     const uint8_t *data;
@@ -416,6 +486,7 @@ static qs_err put_one(qs_proto_writer *w, const rec_arg *r)
     case REC_STATS: return qs_proto_put_stats(w, r->u8);
     case REC_BEGIN: return qs_proto_put_mesh_begin(w, r->u8, r->a, r->b);
     case REC_DATA: return qs_proto_put_mesh_data(w, r->u8, r->a, r->data, r->n);
+    case REC_DRAW: return qs_proto_put_mesh_draw(w, r->draw);
     default: return qs_proto_put_mesh_commit(w, r->u8);
     }
 }
@@ -425,14 +496,16 @@ static int pk_put(packer *p, const rec_arg *r, long src, char *err, size_t errle
 {
     if (!p->cur && pk_begin(p) != 0) { snprintf(err, errlen, "out of memory"); return -1; }
     rec_arg q = *r;
-    if (q.k == REC_PRESENT) q.a = (uint32_t)p->l->n; /* the frame's messages: it opens in the first */
+    /* PRESENT counts the frame's messages: FRAME's to this one */
+    if (q.k == REC_PRESENT) q.a = (uint32_t)(p->l->n - (p->frame_msg ? p->frame_msg - 1u : 0u));
     qs_err e = put_one(&p->w, &q);
     if (e == QS_ENOSPC && p->w.n_records) {
         pk_finish(p);
         if (pk_begin(p) != 0) { snprintf(err, errlen, "out of memory"); return -1; }
-        if (q.k == REC_PRESENT) q.a = (uint32_t)p->l->n;
+        if (q.k == REC_PRESENT) q.a = (uint32_t)(p->l->n - (p->frame_msg ? p->frame_msg - 1u : 0u));
         e = put_one(&p->w, &q);
     }
+    if (e == QS_OK && q.k == REC_FRAME) p->frame_msg = p->l->n;
     if (e != QS_OK) {
         snprintf(err, errlen, "%s", e == QS_ENOSPC ? "record larger than --msg-bytes" : qs_err_name(e));
         return -1;
@@ -603,10 +676,13 @@ static void print_summary(const client *c, const msg_list *l, run_result *res, u
                (unsigned long long)res->lat[res->n_lat - 1], res->n_lat);
     }
     if (res->have_stats) {
+        /* The node reads its counters for STATS while it applies the message carrying it and
+         * counts that message as applied only after it: here, after the message's ACK, it is
+         * applied, so it is counted (frames and triangles already include its records). */
         const qs_proto_stats *s = &res->node_stats;
         printf("qshade-can: node stats: frames %u, triangles %u, applied %u, refused %u, transport errors %u, "
                "replies dropped %u, render us last %u max %u total %u\n",
-               (unsigned)s->frames, (unsigned)s->tris, (unsigned)s->msgs_ok, (unsigned)s->msgs_bad,
+               (unsigned)s->frames, (unsigned)s->tris, (unsigned)s->msgs_ok + 1u, (unsigned)s->msgs_bad,
                (unsigned)s->transport_errors, (unsigned)s->replies_dropped, (unsigned)s->render_us_last,
                (unsigned)s->render_us_max, (unsigned)s->render_us_total);
     }
@@ -699,7 +775,7 @@ out:
     return rc;
 }
 
-/* ---- upload -------------------------------------------------------------------------------- */
+/* ---- upload ------------------------------------------------------------------------------- */
 static const char *blob_src(void *user, long src, char *buf, size_t cap)
 {
     snprintf(buf, cap, "%s", (const char *)user);
@@ -707,11 +783,12 @@ static const char *blob_src(void *user, long src, char *buf, size_t cap)
     return buf;
 }
 
-static int cmd_upload(const opts *o)
+/* The blob file whole (at most 64 MiB) into *blob (malloc'ed), checked by qs_mesh_from_blob
+ * into *m (pointing into *blob). 0, or 1 after a message. */
+static int read_blob(const char *path, uint8_t **blob_out, size_t *n_out, qs_mesh *m)
 {
-    char err[600];
-    FILE *f = fopen(o->file, "rb");
-    if (!f) { fprintf(stderr, "qshade-can: %s: cannot open\n", o->file); return 1; }
+    FILE *f = fopen(path, "rb");
+    if (!f) { fprintf(stderr, "qshade-can: %s: cannot open\n", path); return 1; }
     size_t cap = 1u << 20, n = 0;
     uint8_t *blob = malloc(cap);
     while (blob) {
@@ -723,14 +800,45 @@ static int cmd_upload(const opts *o)
         blob = nb, cap *= 2;
     }
     fclose(f);
-    if (!blob) { fprintf(stderr, "qshade-can: %s: too large or out of memory\n", o->file); return 1; }
-    qs_mesh m;
-    qs_err me = qs_mesh_from_blob(&m, blob, n);
+    if (!blob) { fprintf(stderr, "qshade-can: %s: too large or out of memory\n", path); return 1; }
+    qs_err me = qs_mesh_from_blob(m, blob, n);
     if (me != QS_OK) {
-        fprintf(stderr, "qshade-can: %s: not a mesh blob (%s)\n", o->file, qs_err_name(me));
+        fprintf(stderr, "qshade-can: %s: not a mesh blob (%s)\n", path, qs_err_name(me));
         free(blob);
         return 1;
     }
+    *blob_out = blob, *n_out = n;
+    return 0;
+}
+
+/* MESH_BEGIN, the MESH_DATA chunks, and MESH_COMMIT in a later message than the data. A chunk
+ * is QS_PROTO_DATA_MAX bytes, or less where a message of --msg-bytes cannot hold that many
+ * (44 bytes: 31 per chunk). */
+static int pack_upload(packer *p, uint8_t slot, const uint8_t *blob, size_t n, char *err, size_t errlen)
+{
+    /* a message holding one chunk: version byte, record header, slot and offset, CRC */
+    const size_t around = 1u + QS_PROTO_REC_HDR + 5u + QS_PROTO_CRC_BYTES;
+    const size_t chunk = p->cap - around < QS_PROTO_DATA_MAX ? p->cap - around : QS_PROTO_DATA_MAX;
+    rec_arg r;
+    memset(&r, 0, sizeof r);
+    r.k = REC_BEGIN, r.u8 = slot, r.a = (uint32_t)n, r.b = qs_crc32(blob, n);
+    if (pk_put(p, &r, -4, err, errlen) != 0) return -1;
+    for (size_t off = 0; off < n; off += chunk) {
+        r.k = REC_DATA, r.a = (uint32_t)off, r.data = blob + off, r.n = n - off < chunk ? n - off : chunk;
+        if (pk_put(p, &r, -4, err, errlen) != 0) return -1;
+    }
+    pk_finish(p); /* COMMIT must come in a later message than the data */
+    r.k = REC_COMMIT;
+    return pk_put(p, &r, -4, err, errlen);
+}
+
+static int cmd_upload(const opts *o)
+{
+    char err[600];
+    uint8_t *blob;
+    size_t n;
+    qs_mesh m;
+    if (read_blob(o->file, &blob, &n, &m) != 0) return 1;
     msg_list l;
     memset(&l, 0, sizeof l);
     packer p;
@@ -740,16 +848,8 @@ static int cmd_upload(const opts *o)
     rec_arg r;
     memset(&r, 0, sizeof r);
     r.k = REC_RESET, r.u8 = 0; /* sequence only: the node's state stays */
-    if (pk_put(&p, &r, -1, err, sizeof err) != 0) goto done;
-    r.k = REC_BEGIN, r.u8 = (uint8_t)o->slot, r.a = (uint32_t)n, r.b = qs_crc32(blob, n);
-    if (pk_put(&p, &r, -4, err, sizeof err) != 0) goto done;
-    for (size_t off = 0; off < n; off += QS_PROTO_DATA_MAX) {
-        r.k = REC_DATA, r.a = (uint32_t)off, r.data = blob + off, r.n = n - off < QS_PROTO_DATA_MAX ? n - off : QS_PROTO_DATA_MAX;
-        if (pk_put(&p, &r, -4, err, sizeof err) != 0) goto done;
-    }
-    pk_finish(&p); /* COMMIT must come in a later message than the data */
-    r.k = REC_COMMIT;
-    if (pk_put(&p, &r, -4, err, sizeof err) != 0) goto done;
+    if (pk_put(&p, &r, -1, err, sizeof err) != 0 || pack_upload(&p, (uint8_t)o->slot, blob, n, err, sizeof err) != 0)
+        goto done;
     pk_finish(&p);
     client c;
     if (cl_open(&c, o, err, sizeof err) != 0) {
@@ -771,6 +871,112 @@ static int cmd_upload(const opts *o)
     goto out;
 done:
     fprintf(stderr, "qshade-can: %s\n", err);
+out:
+    ml_free(&l);
+    free(blob);
+    return rc;
+}
+
+/* ---- draw ---------------------------------------------------------------------------------- */
+static const char *draw_src(void *user, long src, char *buf, size_t cap)
+{
+    const char *what = src == -1 ? "RESET" : src == -2 ? "PRESENT" : src == -3 ? "STATS" : src == -4 ? "upload"
+                     : src == -5 ? "FRAME" : src == -7 ? "MESH_DRAW" : "draw state";
+    snprintf(buf, cap, "%s: (%s record)", (const char *)user, what);
+    return buf;
+}
+
+/* The blob uploaded (unless --no-upload), then one frame drawing it: the scene qshade-sim
+ * render --mesh builds for the same mesh (qsim_scene_for_mesh: camera, light, material, back
+ * faces culled, depth test) at frame K, sent as the executor's state records and MESH_DRAW,
+ * so the node's frame equals render's last frame for --frames K+1. */
+static int cmd_draw(const opts *o)
+{
+    char err[600];
+    uint8_t *blob;
+    size_t n;
+    qs_mesh m;
+    if (read_blob(o->file, &blob, &n, &m) != 0) return 1;
+    qsim_mesh qm; /* the radius render's camera takes, from the same file */
+    qsim_scene sc;
+    qs_xform mv;
+    memset(&qm, 0, sizeof qm);
+    if (qsim_mesh_from_spec(o->file, &qm, err, sizeof err) != 0 ||
+        qsim_scene_for_mesh(&sc, o->w, o->h, qm.radius, o->spin_deg, o->tilt_deg, (unsigned)o->shininess, err,
+                            sizeof err) != 0 ||
+        qsim_scene_xform(&sc, (uint32_t)o->frame, &mv) != 0) {
+        fprintf(stderr, "qshade-can: %s: %s\n", o->file, err[0] ? err : "transform refused");
+        qsim_mesh_free(&qm);
+        free(blob);
+        return 1;
+    }
+    qsim_mesh_free(&qm);
+    msg_list l;
+    memset(&l, 0, sizeof l);
+    packer p;
+    memset(&p, 0, sizeof p);
+    p.l = &l, p.cap = (size_t)o->msg_bytes;
+    int rc = 1;
+    rec_arg r;
+    memset(&r, 0, sizeof r);
+    /* RESET: the executor's defaults (a frame as a local render starts it), the sequence */
+    r.k = REC_RESET, r.u8 = QS_PROTO_RESET_EXEC;
+    if (pk_put(&p, &r, -1, err, sizeof err) != 0) goto done;
+    if (!o->no_upload && pack_upload(&p, (uint8_t)o->slot, blob, n, err, sizeof err) != 0) goto done;
+    const uint16_t frame_id = (uint16_t)(qs_crc32(blob, n) ^ (uint32_t)o->frame); /* deterministic */
+    r.k = REC_FRAME, r.b = frame_id;
+    if (pk_put(&p, &r, -5, err, sizeof err) != 0) goto done;
+    qs_cmd st[8];
+    memset(st, 0, sizeof st);
+    st[0].type = QS_CMD_VIEWPORT, st[0].u.viewport.w = (uint16_t)o->w, st[0].u.viewport.h = (uint16_t)o->h;
+    st[1].type = QS_CMD_FORMAT, st[1].u.format = o->fmt;
+    st[2].type = QS_CMD_CLEAR; /* black */
+    st[3].type = QS_CMD_METHOD, st[3].u.method = o->method;
+    st[4].type = QS_CMD_LIGHT, memcpy(st[4].u.dir, sc.light_dir, sizeof st[4].u.dir);
+    st[5].type = QS_CMD_VIEW, memcpy(st[5].u.dir, sc.view_dir, sizeof st[5].u.dir);
+    st[6].type = QS_CMD_MATERIAL, st[6].u.material.ka = sc.mat.ka, st[6].u.material.kd = sc.mat.kd;
+    st[6].u.material.ks = sc.mat.ks, st[6].u.material.n = sc.mat.n;
+    st[7].type = QS_CMD_COLOR, memcpy(st[7].u.rgb, sc.mat.rgb, 3);
+    for (int i = 0; i < 8; i++) {
+        r.k = REC_CMD, r.cmd = &st[i];
+        if (pk_put(&p, &r, -6, err, sizeof err) != 0) goto done;
+    }
+    qs_proto_draw d;
+    memset(&d, 0, sizeof d);
+    d.slot = (uint8_t)o->slot, d.cull = (uint8_t)sc.cull;
+    d.flags = sc.zbuf ? (uint8_t)(QS_EXEC_MESH_ZTEST | QS_EXEC_MESH_ZCLEAR) : 0u;
+    d.mv = mv, d.fovy = sc.fovy, d.near_q16 = sc.cam.near_q16, d.far_q16 = sc.cam.far_q16;
+    r.k = REC_DRAW, r.draw = &d;
+    if (pk_put(&p, &r, -7, err, sizeof err) != 0) goto done;
+    r.k = REC_PRESENT, r.b = frame_id;
+    if (pk_put(&p, &r, -2, err, sizeof err) != 0) goto done;
+    if (o->stats) {
+        r.k = REC_STATS, r.u8 = 0;
+        if (pk_put(&p, &r, -3, err, sizeof err) != 0) goto done;
+    }
+    pk_finish(&p);
+    client c;
+    if (cl_open(&c, o, err, sizeof err) != 0) {
+        fprintf(stderr, "qshade-can: %s\n", err);
+        cl_close(&c);
+        goto out;
+    }
+    uint64_t t0 = cl_now(&c);
+    run_result res;
+    memset(&res, 0, sizeof res);
+    rc = run_messages(&c, &l, draw_src, (void *)o->file, &res, true);
+    if (rc == 0) {
+        print_summary(&c, &l, &res, t0, 0);
+        printf("qshade-can: %s: a mesh of %u triangles in slot %ld%s, drawn %dx%d with %s at frame %ld, presented\n",
+               o->file, (unsigned)m.n_tri, o->slot, o->no_upload ? "" : " (uploaded)", o->w, o->h,
+               qs_method_name(o->method), o->frame);
+        rc = sim_out(&c);
+    }
+    free(res.lat);
+    cl_close(&c);
+    goto out;
+done:
+    fprintf(stderr, "qshade-can: %s: %s\n", o->file, err);
 out:
     ml_free(&l);
     free(blob);
@@ -864,67 +1070,152 @@ static int cmd_dump(const opts *o)
     return rc;
 }
 
-int main(int argc, char **argv)
+/* ---- command lines ------------------------------------------------------------------------ */
+enum {
+    O_CAN = QSIM_OPT_LONG, O_SIM, O_NODE, O_FD, O_BRS, O_KERNEL, O_BS, O_STMIN, O_MSG_BYTES, O_TIMEOUT, O_RETRIES,
+    O_LOG, O_SIM_OUT, O_VERBOSE, O_KEEP, O_NO_PRESENT, O_STATS, O_SLOT, O_COUNT, O_NO_UPLOAD, O_SIZE, O_FORMAT,
+    O_METHOD, O_FRAME, O_SPIN, O_TILT, O_SHININESS
+};
+#define LINK_OPTIONS                                                                                         \
+    {"can", required_argument, NULL, O_CAN}, {"sim", no_argument, NULL, O_SIM},                               \
+        {"node", required_argument, NULL, O_NODE}, {"fd", no_argument, NULL, O_FD},                           \
+        {"brs", no_argument, NULL, O_BRS}, {"isotp-kernel", no_argument, NULL, O_KERNEL},                     \
+        {"bs", required_argument, NULL, O_BS}, {"stmin", required_argument, NULL, O_STMIN},                   \
+        {"msg-bytes", required_argument, NULL, O_MSG_BYTES}, {"timeout", required_argument, NULL, O_TIMEOUT}, \
+        {"retries", required_argument, NULL, O_RETRIES}, {"log", required_argument, NULL, O_LOG},             \
+        {"verbose", no_argument, NULL, O_VERBOSE}
+#define OPT_END QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}
+
+/* Every option of every command (each command's table says which it takes) into *o; the one
+ * operand into o->file. true, or false to exit with c->status (--help, --version, an error). */
+static bool parse_opts(qsim_cli *c, int argc, char **argv, opts *o)
 {
-    if (qsim_cli_version(argc, argv, "qshade-can")) return 0;
-    if (argc < 2 || !strcmp(argv[1], "-h") || !strcmp(argv[1], "--help")) {
-        usage(argc < 2 ? stderr : stdout);
-        return argc < 2 ? 2 : 0;
-    }
-    const char *cmd = argv[1];
-    opts o;
-    memset(&o, 0, sizeof o);
-    o.msg_bytes = QS_ISOTP_FF_DL_MAX_12BIT, o.timeout_ms = 1000, o.retries = 2;
-    for (int i = 2; i < argc; i++) {
-        const char *a = argv[i];
-        bool *flag = !strcmp(a, "--fd") ? &o.fd : !strcmp(a, "--brs") ? &o.brs : !strcmp(a, "--isotp-kernel") ? &o.kernel
-                   : !strcmp(a, "--sim") ? &o.sim : !strcmp(a, "--keep") ? &o.keep : !strcmp(a, "--no-present") ? &o.no_present
-                   : !strcmp(a, "--stats") ? &o.stats : !strcmp(a, "--verbose") ? &o.verbose : NULL;
-        if (flag) { *flag = true; continue; }
-        if (a[0] != '-') {
-            if (o.file) { fprintf(stderr, "qshade-can: unexpected argument '%s'\n", a); return 2; }
-            o.file = a;
-            continue;
+    memset(o, 0, sizeof *o);
+    o->msg_bytes = QS_ISOTP_FF_DL_MAX_12BIT, o->timeout_ms = 1000, o->retries = 2;
+    o->w = 320, o->h = 240, o->fmt = QS_FMT_RGB888, o->method = QS_METHOD_GOURAUD_INCR;
+    o->spin_deg = 360.0 / 512.0, o->tilt_deg = 20.0, o->shininess = 32;
+    for (int k; (k = qsim_cli_next(c, argc, argv)) != QSIM_CLI_END;) {
+        bool ok = true;
+        switch (k) {
+        case QSIM_CLI_STOP: return false;
+        case O_CAN: o->ifname = c->arg; break;
+        case O_SIM: o->sim = true; break;
+        case O_NODE: ok = qsim_cli_long(c, 0, 1, 127, &o->node); break;
+        case O_FD: o->fd = true; break;
+        case O_BRS: o->brs = true; break;
+        case O_KERNEL: o->kernel = true; break;
+        case O_BS: ok = qsim_cli_long(c, 0, 0, 255, &o->bs); break;
+        case O_STMIN:
+            ok = qsim_cli_long(c, 0, 0, 255, &o->stmin);
+            if (ok && o->stmin > 0x7F && (o->stmin < 0xF1 || o->stmin > 0xF9))
+                return qsim_cli_bad_value(c, "a reserved code; want 0..0x7F (ms) or 0xF1..0xF9 (100..900 us)"), false;
+            break;
+        case O_MSG_BYTES: ok = qsim_cli_long(c, 0, 44, QS_ISOTP_FF_DL_MAX_12BIT, &o->msg_bytes); break;
+        case O_TIMEOUT: ok = qsim_cli_long(c, 0, 1, 600000, &o->timeout_ms); break;
+        case O_RETRIES: ok = qsim_cli_long(c, 0, 0, 100, &o->retries); break;
+        case O_LOG: o->log = c->arg; break;
+        case O_SIM_OUT: ok = qsim_cli_image_out(c, c->name, c->arg, false), o->sim_out = c->arg; break;
+        case O_VERBOSE: o->verbose = true; break;
+        case O_KEEP: o->keep = true; break;
+        case O_NO_PRESENT: o->no_present = true; break;
+        case O_STATS: o->stats = true; break;
+        case O_SLOT: ok = qsim_cli_long(c, 0, 0, QS_CFG_PROTO_MAX_SLOTS - 1, &o->slot); break;
+        case O_COUNT: ok = qsim_cli_long(c, 0, 1, 1000000000, &o->count); break;
+        case O_NO_UPLOAD: o->no_upload = true; break;
+        case O_SIZE: ok = qsim_cli_size(c, 1, QS_FB_MAX_DIM, &o->w, &o->h); break;
+        case O_FORMAT: ok = qsim_cli_format(c, 0xFu, &o->fmt); break;
+        case O_METHOD: ok = qsim_cli_method(c, &o->method); break;
+        case O_FRAME: ok = qsim_cli_long(c, 10, 0, 0x7FFFFFFF, &o->frame); break;
+        case O_SPIN: ok = qsim_cli_double(c, &o->spin_deg); break;
+        case O_TILT: ok = qsim_cli_double(c, &o->tilt_deg); break;
+        case O_SHININESS: ok = qsim_cli_long(c, 10, 1, QS_SHININESS_MAX, &o->shininess); break;
+        default: return qsim_cli_usage_error(c, "option '%s' not handled", c->name), false;
         }
-        if (i + 1 >= argc) { fprintf(stderr, "qshade-can: %s needs a value (or is unknown)\n", a); usage(stderr); return 2; }
-        const char *v = argv[++i];
-        struct { const char *name; long *slot; long lo, hi; } nums[] = {
-            {"--node", &o.node, 1, 127}, {"--bs", &o.bs, 0, 255}, {"--stmin", &o.stmin, 0, 255},
-            {"--msg-bytes", &o.msg_bytes, 44, QS_ISOTP_FF_DL_MAX_12BIT}, {"--timeout", &o.timeout_ms, 1, 600000},
-            {"--retries", &o.retries, 0, 100}, {"--slot", &o.slot, 0, QS_CFG_PROTO_MAX_SLOTS - 1},
-            {"--count", &o.count, 1, 1000000000}};
-        bool done = false;
-        for (size_t k = 0; k < sizeof nums / sizeof *nums && !done; k++)
-            if (!strcmp(a, nums[k].name)) {
-                if (!parse_long(v, nums[k].lo, nums[k].hi, nums[k].slot)) {
-                    fprintf(stderr, "qshade-can: %s '%s': want an integer in %ld..%ld\n", a, v, nums[k].lo, nums[k].hi);
-                    return 2;
-                }
-                done = true;
-            }
-        if (done) continue;
-        if (!strcmp(a, "--can")) o.ifname = v;
-        else if (!strcmp(a, "--log")) o.log = v;
-        else if (!strcmp(a, "--sim-out")) o.sim_out = v;
-        else { fprintf(stderr, "qshade-can: unexpected argument '%s'\n", a); usage(stderr); return 2; }
+        if (!ok) return false;
     }
-    if (o.stmin > 0x7F && (o.stmin < 0xF1 || o.stmin > 0xF9)) { fprintf(stderr, "qshade-can: --stmin 0x%lx is a reserved code\n", o.stmin); return 2; }
-    if (o.brs && !o.fd) { fprintf(stderr, "qshade-can: --brs needs --fd\n"); return 2; }
-    if (!strcmp(cmd, "dump")) {
-        if (!o.ifname == !o.log) { fprintf(stderr, "qshade-can dump: give --can IF or --log FILE\n"); return 2; }
-        return cmd_dump(&o);
-    }
-    if (strcmp(cmd, "send") && strcmp(cmd, "upload")) { fprintf(stderr, "qshade-can: unknown command '%s'\n", cmd); usage(stderr); return 2; }
-    if (!o.file || !o.node || (!o.ifname == !o.sim)) {
-        fprintf(stderr, "qshade-can %s: needs (--can IF | --sim), --node N and a file\n", cmd);
-        return 2;
-    }
-    if (o.sim && o.kernel) { fprintf(stderr, "qshade-can: --sim and --isotp-kernel exclude each other\n"); return 2; }
-    if (o.sim_out && !o.sim) { fprintf(stderr, "qshade-can: --sim-out needs --sim\n"); return 2; }
-    if (o.log && o.kernel) { fprintf(stderr, "qshade-can: --log records raw frames: not with --isotp-kernel (use candump -L)\n"); return 2; }
+    if (optind < argc) o->file = argv[optind++];
+    if (optind < argc) return qsim_cli_usage_error(c, "unexpected argument '%s' (one file)", argv[optind]), false;
+    if (o->brs && !o->fd) return qsim_cli_usage_error(c, "--brs needs --fd"), false;
+    return true;
+}
+
+/* send, upload, draw: the link's checks, then the command; frames: the command draws a frame
+ * (--sim-out has something to write) */
+static int link_cmd(qsim_cli *c, int argc, char **argv, const char *file_kind, bool frames, int (*run)(const opts *))
+{
+    opts o;
+    if (!parse_opts(c, argc, argv, &o)) return c->status;
+    if (o.sim_out && !frames)
+        /* the simulated node's frame after an upload is the blank one its RESET left: an image
+         * of it would be black whatever the mesh, so none is written */
+        return qsim_cli_usage_error(c, "--sim-out: an upload draws nothing, so there is no frame to write "
+                                       "(qshade-can draw --sim ... --sim-out OUT.png uploads and draws the mesh)");
+    if (!o.ifname == !o.sim) return qsim_cli_usage_error(c, "give one of --can IF and --sim");
+    if (!o.node) return qsim_cli_usage_error(c, "missing --node N (1..127)");
+    if (!o.file) return qsim_cli_usage_error(c, "missing the %s", file_kind);
+    if (o.sim && o.kernel) return qsim_cli_usage_error(c, "--sim and --isotp-kernel exclude each other");
+    if (o.sim_out && !o.sim) return qsim_cli_usage_error(c, "--sim-out needs --sim");
+    if (o.log && o.kernel)
+        return qsim_cli_usage_error(c, "--log records raw frames: not with --isotp-kernel (use candump -L)");
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, NULL), sigaction(SIGTERM, &sa, NULL);
-    return !strcmp(cmd, "send") ? cmd_send(&o) : cmd_upload(&o);
+    return run(&o);
+}
+
+static int can_send(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        LINK_OPTIONS, {"sim-out", required_argument, NULL, O_SIM_OUT}, {"keep", no_argument, NULL, O_KEEP},
+        {"no-present", no_argument, NULL, O_NO_PRESENT}, {"stats", no_argument, NULL, O_STATS}, OPT_END};
+    qsim_cli c;
+    qsim_cli_init(&c, "qshade-can", "send", usage_send_all, "", longopts);
+    return link_cmd(&c, argc, argv, "script (SCRIPT.qss)", true, cmd_send);
+}
+
+static int can_upload(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        LINK_OPTIONS, {"slot", required_argument, NULL, O_SLOT}, {"sim-out", required_argument, NULL, O_SIM_OUT},
+        OPT_END};
+    qsim_cli c;
+    qsim_cli_init(&c, "qshade-can", "upload", usage_upload_all, "", longopts);
+    return link_cmd(&c, argc, argv, "mesh blob (MESH.qsm)", false, cmd_upload);
+}
+
+static int can_draw(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        LINK_OPTIONS, {"slot", required_argument, NULL, O_SLOT}, {"sim-out", required_argument, NULL, O_SIM_OUT},
+        {"stats", no_argument, NULL, O_STATS}, {"no-upload", no_argument, NULL, O_NO_UPLOAD},
+        {"size", required_argument, NULL, O_SIZE}, {"format", required_argument, NULL, O_FORMAT},
+        {"method", required_argument, NULL, O_METHOD}, {"frame", required_argument, NULL, O_FRAME},
+        {"spin", required_argument, NULL, O_SPIN}, {"tilt", required_argument, NULL, O_TILT},
+        {"shininess", required_argument, NULL, O_SHININESS}, OPT_END};
+    qsim_cli c;
+    qsim_cli_init(&c, "qshade-can", "draw", usage_draw_all, "", longopts);
+    return link_cmd(&c, argc, argv, "mesh blob (MESH.qsm)", true, cmd_draw);
+}
+
+static int can_dump(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        {"can", required_argument, NULL, O_CAN}, {"log", required_argument, NULL, O_LOG},
+        {"node", required_argument, NULL, O_NODE}, {"count", required_argument, NULL, O_COUNT},
+        {"fd", no_argument, NULL, O_FD}, OPT_END};
+    qsim_cli c;
+    qsim_cli_init(&c, "qshade-can", "dump", usage_dump_all, "", longopts);
+    opts o;
+    if (!parse_opts(&c, argc, argv, &o)) return c.status;
+    if (o.file) return qsim_cli_usage_error(&c, "unexpected argument '%s'", o.file);
+    if (!o.ifname == !o.log) return qsim_cli_usage_error(&c, "give one of --can IF and --log FILE.log");
+    return cmd_dump(&o);
+}
+
+int main(int argc, char **argv)
+{
+    static const qsim_cli_cmd cmds[] = {
+        {"send", can_send}, {"upload", can_upload}, {"draw", can_draw}, {"dump", can_dump}};
+    return qsim_cli_dispatch(argc, argv, "qshade-can", usage, cmds, sizeof cmds / sizeof cmds[0], NULL);
 }

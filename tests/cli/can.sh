@@ -3,7 +3,8 @@
 # End-to-end checks of the CAN tools without kernel CAN: `qshade-can --sim` (the client's
 # library ISO-TP against the simulated node on a virtual bus), its candump -L recording and
 # the same frames as candump prints them without -L, `qshade-sim --candump` replaying them,
-# `qshade-can dump --log`, and the Linux error paths a host without SocketCAN can show.
+# `qshade-can dump --log`, `qshade-can draw` against `qshade-sim render`, and the Linux error
+# paths a host without SocketCAN can show.
 #   QS_CAN=build/san/qshade-can QS_SIM=build/san/qshade-sim QS_NODE=build/san/qshade-node
 #   QS_MESH=build/qshade-mesh bash tests/cli/can.sh
 set -uo pipefail
@@ -37,6 +38,9 @@ for s in sim/scenes/*.qss; do
       --log "$tmp/$b.$mode.log" --stats
     expect_out "all acknowledged" "$b send $mode"
     expect_out "node stats: frames 1, .*refused 0, transport errors 0" "$b $mode node stats"
+    # every message counted as applied, the one carrying STATS too
+    nm=$(sed -nE 's/^qshade-can: ([0-9]+) messages.*/\1/p' "$tmp/out")
+    expect_out "node stats: .*, applied $nm, refused 0" "$b $mode: applied = the $nm messages sent"
     same "$tmp/$b.local.png" "$tmp/$b.$mode.png" "$b $mode: sent != local"
     expect_rc 0 "$b replay $mode" -- "$sim" --candump "$tmp/$b.$mode.log" -o "$tmp/$b.$mode.replay.png"
     expect_out "to node 5" "$b replay $mode node"
@@ -201,9 +205,52 @@ if [ -x "$meshtool" ]; then
   expect_rc 0 "upload" -- "$can" upload --sim --node 5 "$tmp/s.qsm" --slot 1
   expect_out "in slot 1, committed" "upload committed"
   expect_rc 0 "upload fd" -- "$can" upload --sim --node 5 "$tmp/s.qsm" --fd
+  expect_rc 0 "upload small messages" -- "$can" upload --sim --node 5 "$tmp/s.qsm" --msg-bytes 44
+  expect_out "in slot 0, committed" "upload in 44-byte messages (31-byte chunks)"
   head -c 100 "$tmp/s.qsm" >"$tmp/cut.qsm"
   expect_rc 1 "upload cut blob" -- "$can" upload --sim --node 5 "$tmp/cut.qsm"
   expect_err "not a mesh blob" "a cut blob is refused before sending"
+  # an upload draws no frame: --sim-out is refused (the image would be the blank frame)
+  expect_rc 2 "upload --sim-out" -- "$can" upload --sim --node 5 "$tmp/s.qsm" --sim-out "$tmp/upl.png"
+  expect_err "^qshade-can upload: --sim-out: an upload draws nothing" "upload --sim-out refused with a reason"
+  [ ! -e "$tmp/upl.png" ] && ok || bad "upload --sim-out wrote an image"
+
+  # 5b. draw: the blob uploaded, then one frame with MESH_DRAW; the node's frame equals what
+  #     qshade-sim render draws for the same mesh, camera and transform (frame K of render =
+  #     its last of --frames K+1), over every link mode; its recording replays to it too
+  expect_rc 0 "render s.qsm" -- "$sim" render --mesh "$tmp/s.qsm" -o "$tmp/r0.png"
+  expect_rc 0 "draw s.qsm" -- "$can" draw --sim --node 5 "$tmp/s.qsm" --sim-out "$tmp/d0.png" --log "$tmp/d0.log" --stats
+  expect_out "a mesh of 480 triangles in slot 0 \(uploaded\), drawn 320x240 with gouraud-incr at frame 0, presented" "draw summary"
+  nm=$(sed -nE 's/^qshade-can: ([0-9]+) messages.*/\1/p' "$tmp/out")
+  expect_out "node stats: frames 1, .*applied $nm, refused 0" "draw stats: the upload's and the frame's $nm messages"
+  same "$tmp/r0.png" "$tmp/d0.png" "draw != render"
+  expect_rc 0 "replay draw" -- "$sim" --candump "$tmp/d0.log" -o "$tmp/d0.replay.png"
+  same "$tmp/r0.png" "$tmp/d0.replay.png" "draw replayed != render"
+  expect_rc 0 "torus blob" -- "$meshtool" torus:24:12:rgb --blob "$tmp/t.qsm"
+  for mode in classic fd small; do
+    extra=(); [ $mode = fd ] && extra=(--fd --brs); [ $mode = small ] && extra=(--msg-bytes 80)
+    expect_rc 0 "render torus $mode" -- "$sim" render --mesh "$tmp/t.qsm" --method phong --size 200x150 \
+      --format rgb565 --spin 10 --tilt 35 --shininess 80 --frames 4 -o "$tmp/rt.$mode.png"
+    expect_rc 0 "draw torus $mode" -- "$can" draw --sim --node 9 "$tmp/t.qsm" --slot 3 --method phong --size 200x150 \
+      --format rgb565 --spin 10 --tilt 35 --shininess 80 --frame 3 "${extra[@]}" --sim-out "$tmp/dt.$mode.png"
+    same "$tmp/rt.$mode.png" "$tmp/dt.$mode.png" "draw torus $mode != render"
+  done
+  # not black where the mesh is: the centre pixel of the sphere is lit
+  "$sim" render --mesh "$tmp/s.qsm" --size 64x48 -o "$tmp/c.ppm" >/dev/null
+  expect_rc 0 "draw small" -- "$can" draw --sim --node 5 "$tmp/s.qsm" --size 64x48 --sim-out "$tmp/dc.ppm"
+  same "$tmp/c.ppm" "$tmp/dc.ppm" "draw 64x48 != render"
+  [ "$(tail -c $((64 * 48 * 3)) "$tmp/dc.ppm" | od -An -v -tu1 -j $(((24 * 64 + 32) * 3)) -N3 | tr -s ' ' | sed 's/^ //')" != "0 0 0" ] \
+    && ok || bad "draw: the centre of the sphere is black"
+  # --no-upload on a node without the blob: the draw is refused (slot not committed)
+  expect_rc 1 "draw --no-upload" -- "$can" draw --sim --node 5 "$tmp/s.qsm" --no-upload --sim-out "$tmp/nu.png"
+  expect_err "s.qsm: \(MESH_DRAW record\): MESH_DRAW refused by the node: SLOT_STATE" "draw --no-upload refusal named"
+  [ ! -e "$tmp/nu.png" ] && ok || bad "a refused draw wrote an image"
+  expect_rc 1 "draw cut blob" -- "$can" draw --sim --node 5 "$tmp/cut.qsm"
+  expect_err "not a mesh blob" "draw: a cut blob is refused before sending"
+  expect_rc 2 "draw --sim-out extension" -- "$can" draw --sim --node 5 "$tmp/s.qsm" --sim-out "$tmp/d.jpg"
+  expect_err "--sim-out '.*d.jpg': want an image file name ending in .png or .ppm" "draw --sim-out extension named"
+  expect_rc 2 "draw --method" -- "$can" draw --sim --node 5 "$tmp/s.qsm" --method nope
+  expect_err "--method 'nope': unknown method; want one of:" "draw --method named"
 fi
 
 # 6. Linux paths on a host without SocketCAN (or without the interface): one clear line, exit 1
@@ -219,6 +266,13 @@ expect_rc 2 "node bad node" -- "$node" --can vcan0 --node 200 --sim x.png
 expect_rc 2 "send args" -- "$can" send --node 5 sim/scenes/basic.qss
 expect_rc 2 "send stmin" -- "$can" send --sim --node 5 --stmin 0x80 sim/scenes/basic.qss
 expect_rc 2 "unknown command" -- "$can" frob --sim
+expect_err "^qshade-can: unknown command 'frob' \(one of: send upload draw dump; see qshade-can --help\)$" "unknown command named"
+expect_rc 2 "unknown option" -- "$can" send --sim --node 5 --colour red sim/scenes/basic.qss
+expect_err "^qshade-can send: unknown option '--colour' \(see qshade-can send --help\)$" "unknown option named"
+expect_rc 2 "send without a script" -- "$can" send --sim --node 5
+expect_err "missing the script" "missing script named"
+expect_rc 2 "dump without a source" -- "$can" dump --node 5
+expect_err "give one of --can IF and --log FILE.log" "dump source named"
 
 echo "can-cli: $pass passed, $fail failed"
 [ "$fail" = 0 ]

@@ -40,9 +40,9 @@ run_pair small-msgs "" "--msg-bytes 100" /tmp/s.qss /tmp/s.ppm "$clean" || rc=1
 
 # sustained stream: 3000 triangles, one per message (3004 messages with RESET/methods/PRESENT)
 kt_can gen-script 3000 /tmp/big.qss 11 && kt_can render /tmp/big.qss /tmp/big.ppm
-run_pair stream "" "--msg-bytes 44" /tmp/big.qss /tmp/big.ppm "^qshade-can: 3004 messages.*applied 3003, refused 0, transport errors 0|applied 3003, $clean" || rc=1
-run_pair stream-kernel "--isotp-kernel" "--isotp-kernel --msg-bytes 44" /tmp/big.qss /tmp/big.ppm "applied 3003, $clean" || rc=1
-run_pair stream-fd "--fd --brs" "--fd --brs --msg-bytes 44" /tmp/big.qss /tmp/big.ppm "applied 3003, $clean" || rc=1
+run_pair stream "" "--msg-bytes 44" /tmp/big.qss /tmp/big.ppm "^qshade-can: 3004 messages.*applied 3004, refused 0, transport errors 0|applied 3004, $clean" || rc=1
+run_pair stream-kernel "--isotp-kernel" "--isotp-kernel --msg-bytes 44" /tmp/big.qss /tmp/big.ppm "applied 3004, $clean" || rc=1
+run_pair stream-fd "--fd --brs" "--fd --brs --msg-bytes 44" /tmp/big.qss /tmp/big.ppm "applied 3004, $clean" || rc=1
 
 # the node presenting to a panel: the simulated glass (no protocol error), and the real
 # driver path through spidev (qshade_vspi) and gpio-sim: a PRESENT streams the whole frame
