@@ -9,7 +9,9 @@
  * qsim_mesh_check_symbol (a C identifier of at most 48 characters, no keyword, no reserved
  * name, none of qshade's prefixes; checked even without -o); it defaults to the base name of
  * OUT.h (else of OUT.qsm) made a C identifier, prefixed "mesh_" where that name would break a
- * rule. Prints one summary line; on any error one message on stderr and exit status 1. */
+ * rule. Prints one summary line; on any error one message on stderr: exit status 1 for a mesh
+ * that cannot be read or written, 2 for a usage error (sim/cli.h: an unknown option, a missing
+ * input or output, a bad --symbol). */
 #include <ctype.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,12 +20,16 @@
 #include "mesh.h"
 #include "cli.h"
 
-static int usage(void)
+static void usage(FILE *f)
 {
-    fprintf(stderr, "usage: qshade-mesh IN [-o OUT.h] [--blob OUT.qsm] [--symbol NAME]\n"
-                    "  IN: mesh file, blob (.qsm) or sphere[:ST:SL] | torus[:R:S[:MINOR]] | cube"
-                    " [:rgb]\n");
-    return 1;
+    fprintf(f, "usage: qshade-mesh IN [-o OUT.h] [--blob OUT.qsm] [--symbol NAME]   (at least one output)\n"
+               "  IN: a mesh file assimp reads (OBJ, PLY, STL, OFF, Collada, glTF, ...), a blob (.qsm) or a\n"
+               "      generator: sphere[:STACKS:SLICES] | torus[:RINGS:SIDES[:MINOR]] | cube, each [:rgb]\n"
+               "  -o OUT.h        a C header defining the mesh (const qs_mesh NAME)\n"
+               "  --blob OUT.qsm  the mesh blob (docs/mesh-blob.md) qshade-can upload and draw send\n"
+               "  --symbol NAME   the header's C name (default: OUT.h's base name, else OUT.qsm's, made an\n"
+               "                  identifier, prefixed mesh_ where that breaks a rule)\n");
+    qsim_cli_exit_help(f, "the mesh cannot be read, converted or written");
 }
 
 /* base name of path without extension, non-identifier characters -> '_', "mesh" if empty;
@@ -48,36 +54,32 @@ static void symbol_from(const char *path, char *dst, size_t n)
 
 int main(int argc, char **argv)
 {
-    if (qsim_cli_version(argc, argv, "qshade-mesh")) return 0;
+    enum { O_BLOB = QSIM_OPT_LONG, O_SYMBOL };
+    static const struct option longopts[] = {{"blob", required_argument, NULL, O_BLOB},
+                                             {"symbol", required_argument, NULL, O_SYMBOL}, QSIM_CLI_STD_OPTIONS,
+                                             {NULL, 0, NULL, 0}};
+    qsim_cli c;
+    qsim_cli_init(&c, "qshade-mesh", NULL, usage, "o:", longopts);
     const char *in = NULL, *hdr = NULL, *blob = NULL, *sym = NULL;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "-o") == 0 && i + 1 < argc)
-            hdr = argv[++i];
-        else if (strcmp(argv[i], "--blob") == 0 && i + 1 < argc)
-            blob = argv[++i];
-        else if (strcmp(argv[i], "--symbol") == 0 && i + 1 < argc)
-            sym = argv[++i];
-        else if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
-            usage();
-            return 0;
-        } else if (argv[i][0] == '-' && argv[i][1] != 0) {
-            fprintf(stderr, "qshade-mesh: unknown or incomplete option '%s'\n", argv[i]);
-            return usage();
-        } else if (!in)
-            in = argv[i];
-        else {
-            fprintf(stderr, "qshade-mesh: more than one input ('%s')\n", argv[i]);
-            return usage();
+    char err[512], symbuf[64];
+    for (int o; (o = qsim_cli_next(&c, argc, argv)) != QSIM_CLI_END;) {
+        switch (o) {
+        case QSIM_CLI_STOP: return c.status;
+        case 'o': hdr = c.arg; break;
+        case O_BLOB: blob = c.arg; break;
+        case O_SYMBOL:
+            if (qsim_mesh_check_symbol(c.arg, err, sizeof err) != 0)
+                return qsim_cli_bad_value(&c, "want a C name the header can use: %s",
+                                          strncmp(err, "mesh: ", 6) ? err : err + 6);
+            sym = c.arg;
+            break;
+        default: return qsim_cli_usage_error(&c, "option '%s' not handled", c.name);
         }
     }
-    if (!in || (!hdr && !blob))
-        return usage();
-
-    char err[512], symbuf[64];
-    if (sym && qsim_mesh_check_symbol(sym, err, sizeof err) != 0) {
-        fprintf(stderr, "qshade-mesh: --symbol: %s\n", err);
-        return 1;
-    }
+    if (optind < argc) in = argv[optind++];
+    if (optind < argc) return qsim_cli_usage_error(&c, "more than one input ('%s')", argv[optind]);
+    if (!in) return qsim_cli_usage_error(&c, "missing the input mesh (IN)");
+    if (!hdr && !blob) return qsim_cli_usage_error(&c, "no output for %s: give -o OUT.h, --blob OUT.qsm or both", in);
     if (!sym) {
         symbol_from(hdr ? hdr : blob, symbuf, sizeof symbuf);
         sym = symbuf;

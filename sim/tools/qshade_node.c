@@ -14,7 +14,7 @@
  * Transport: the library's ISO-TP (firmware/proto qs_node) on a SocketCAN raw socket, or with
  * --isotp-kernel the kernel's CAN_ISOTP socket and only the message layer (qs_proto_node).
  * SIGINT/SIGTERM end it cleanly (stats printed). Exit 0 on a clean
- * stop, 1 on a setup failure (one line: what and why), 2 for bad arguments. */
+ * stop, 1 on a setup failure (one line: what and why), 2 for a usage error (sim/cli.h). */
 #define _GNU_SOURCE
 #include <errno.h>
 #include <poll.h>
@@ -48,15 +48,28 @@ static void usage(FILE *f)
             "                   [--hz HZ] [--spi-mode 0..3] [--band ROWS]\n"
             "                   [--fd [--brs]] [--bs N] [--stmin CODE] [--isotp-kernel]\n"
             "                   [--slots N] [--slot-kb K] [--max-msgs N] [--present-log FILE] [--quiet]\n"
-            "  requests on 0x600+N, replies on 0x680+N; --sim without --panel writes the frame at every\n"
-            "  PRESENT (only presented frames: none presented, no file); --present-log appends a line per\n"
+            "  requests on 0x600+N, replies on 0x680+N (N 1..127); --sim OUT.png|OUT.ppm without --panel\n"
+            "  writes the frame at every PRESENT (only presented frames: none presented, no file); with\n"
+            "  --panel the simulated glass, written at the end; --present-log appends a line per\n"
             "  presented frame (its id, messages and the CRC-32 of its RGB8 pixels, as qshade-sim --crc);\n"
-            "  --isotp-kernel uses the kernel's CAN_ISOTP socket\n");
+            "  --isotp-kernel uses the kernel's CAN_ISOTP socket; SIGINT/SIGTERM stop it (stats printed)\n"
+            "  panels:");
+    for (int i = 0; i < QS_PANEL_MODULE_COUNT; i++)
+        if (qs_panel_modules[i].m.drv) fprintf(f, " %s", qs_panel_modules[i].name);
+    fprintf(f, "\n  defaults: slots 4 of 1024 KiB, rotate 0, hz 40000000, band 16 rows\n");
+    qsim_cli_exit_help(f, "setup or runtime failure (CAN interface, panel, SPI, GPIO, output file)");
 }
 
-static bool parse_long(const char *s, long lo, long hi, long *out)
+/* --panel NAME: a known module, else "unknown panel; want one of: ..." */
+static bool parse_panel(qsim_cli *c, const qs_panel_module **pm)
 {
-    return qsim_parse_long(s, 0, lo, hi, out);
+    const char *names[QS_PANEL_MODULE_COUNT];
+    size_t n = 0;
+    for (int i = 0; i < QS_PANEL_MODULE_COUNT; i++)
+        if (qs_panel_modules[i].m.drv) names[n++] = qs_panel_modules[i].name;
+    *pm = qs_panel_module_find(c->arg);
+    int k;
+    return *pm || qsim_cli_pick(c, "panel", names, n, &k);
 }
 
 static uint64_t now_us(void) { return qsim_mono_us(); }
@@ -147,75 +160,90 @@ static void glass_of(const qs_panel_module *m, qsim_glass *g)
 
 int main(int argc, char **argv)
 {
-    if (qsim_cli_version(argc, argv, "qshade-node")) return 0;
-    const char *ifname = NULL, *sim_out = NULL, *log_path = NULL, *panel_s = NULL, *spi_dev = NULL, *chip = NULL, *mirror_s = NULL;
+    enum {
+        O_CAN = QSIM_OPT_LONG, O_NODE, O_SIM, O_PANEL, O_SPI, O_GPIOCHIP, O_DC, O_RESET, O_BACKLIGHT, O_CS, O_ROTATE,
+        O_MIRROR, O_BGR, O_INVERT, O_HZ, O_SPI_MODE, O_BAND, O_FD, O_BRS, O_BS, O_STMIN, O_KERNEL, O_SLOTS,
+        O_SLOT_KB, O_MAX_MSGS, O_PRESENT_LOG, O_QUIET
+    };
+    static const struct option longopts[] = {
+        {"can", required_argument, NULL, O_CAN}, {"node", required_argument, NULL, O_NODE},
+        {"sim", required_argument, NULL, O_SIM}, {"panel", required_argument, NULL, O_PANEL},
+        {"spi", required_argument, NULL, O_SPI}, {"gpiochip", required_argument, NULL, O_GPIOCHIP},
+        {"dc", required_argument, NULL, O_DC}, {"reset", required_argument, NULL, O_RESET},
+        {"backlight", required_argument, NULL, O_BACKLIGHT}, {"cs", required_argument, NULL, O_CS},
+        {"rotate", required_argument, NULL, O_ROTATE}, {"mirror", required_argument, NULL, O_MIRROR},
+        {"bgr", required_argument, NULL, O_BGR}, {"invert", required_argument, NULL, O_INVERT},
+        {"hz", required_argument, NULL, O_HZ}, {"spi-mode", required_argument, NULL, O_SPI_MODE},
+        {"band", required_argument, NULL, O_BAND}, {"fd", no_argument, NULL, O_FD}, {"brs", no_argument, NULL, O_BRS},
+        {"bs", required_argument, NULL, O_BS}, {"stmin", required_argument, NULL, O_STMIN},
+        {"isotp-kernel", no_argument, NULL, O_KERNEL}, {"slots", required_argument, NULL, O_SLOTS},
+        {"slot-kb", required_argument, NULL, O_SLOT_KB}, {"max-msgs", required_argument, NULL, O_MAX_MSGS},
+        {"present-log", required_argument, NULL, O_PRESENT_LOG}, {"quiet", no_argument, NULL, O_QUIET},
+        QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-node", NULL, usage, "", longopts);
+    const char *ifname = NULL, *sim_out = NULL, *log_path = NULL, *panel_s = NULL, *spi_dev = NULL, *chip = NULL;
     long node_l = 0, bs = 0, stmin = 0, slots = 4, slot_kb = 1024, max_msgs = 0;
     long lines_l[QS_GPIO_COUNT] = {-1, -1, -1, -1, -1};
     long rotate = 0, hz = 40000000, spi_mode = -1, band = 16, bgr = -1, invert = -1;
     bool fd = false, brs = false, kernel = false, quiet = false;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) { usage(stdout); return 0; }
-        if (!strcmp(a, "--fd")) { fd = true; continue; }
-        if (!strcmp(a, "--brs")) { brs = true; continue; }
-        if (!strcmp(a, "--isotp-kernel")) { kernel = true; continue; }
-        if (!strcmp(a, "--quiet")) { quiet = true; continue; }
-        if (i + 1 >= argc) {
-            fprintf(stderr, "qshade-node: %s needs a value (or is unknown)\n", a);
-            usage(stderr);
-            return 2;
-        }
-        const char *v = argv[++i];
-        struct { const char *name; long *slot; long lo, hi; } nums[] = {
-            {"--node", &node_l, 1, 127}, {"--bs", &bs, 0, 255}, {"--stmin", &stmin, 0, 255},
-            {"--slots", &slots, 0, QS_CFG_PROTO_MAX_SLOTS}, {"--slot-kb", &slot_kb, 1, 1344},
-            {"--max-msgs", &max_msgs, 1, 1000000000},
-            {"--dc", &lines_l[QS_GPIO_DC], 0, 65535}, {"--reset", &lines_l[QS_GPIO_RESET], 0, 65535},
-            {"--backlight", &lines_l[QS_GPIO_BACKLIGHT], 0, 65535}, {"--cs", &lines_l[QS_GPIO_CS], 0, 65535},
-            {"--rotate", &rotate, 0, 270}, {"--hz", &hz, 1, 200000000}, {"--spi-mode", &spi_mode, 0, 3},
-            {"--band", &band, 1, 2048}, {"--bgr", &bgr, 0, 1}, {"--invert", &invert, 0, 1}};
-        bool done = false;
-        for (size_t k = 0; k < sizeof nums / sizeof *nums && !done; k++)
-            if (!strcmp(a, nums[k].name)) {
-                if (!parse_long(v, nums[k].lo, nums[k].hi, nums[k].slot)) {
-                    fprintf(stderr, "qshade-node: %s '%s': want an integer in %ld..%ld\n", a, v, nums[k].lo, nums[k].hi);
-                    return 2;
-                }
-                done = true;
-            }
-        if (done) continue;
-        const char **slot = !strcmp(a, "--can") ? &ifname : !strcmp(a, "--sim") ? &sim_out
-                          : !strcmp(a, "--panel") ? &panel_s : !strcmp(a, "--spi") ? &spi_dev
-                          : !strcmp(a, "--gpiochip") ? &chip : !strcmp(a, "--mirror") ? &mirror_s
-                          : !strcmp(a, "--present-log") ? &log_path : NULL;
-        if (!slot) {
-            fprintf(stderr, "qshade-node: unexpected argument '%s'\n", a);
-            usage(stderr);
-            return 2;
-        }
-        *slot = v;
-    }
-    if (!ifname || !node_l) { fprintf(stderr, "qshade-node: --can IF and --node 1..127 are required\n"); usage(stderr); return 2; }
-    if (!sim_out && !panel_s) { fprintf(stderr, "qshade-node: give --sim OUT.png or --panel (a real or simulated panel)\n"); return 2; }
-    if (panel_s && !sim_out && (!spi_dev || !chip || lines_l[QS_GPIO_DC] < 0)) {
-        fprintf(stderr, "qshade-node: a real panel needs --spi, --gpiochip and --dc (or --sim OUT.png)\n");
-        return 2;
-    }
-    if (stmin > 0x7F && (stmin < 0xF1 || stmin > 0xF9)) { fprintf(stderr, "qshade-node: --stmin 0x%lx is a reserved code\n", stmin); return 2; }
-    if (brs && !fd) { fprintf(stderr, "qshade-node: --brs needs --fd\n"); return 2; }
-    if (rotate % 90) { fprintf(stderr, "qshade-node: --rotate %ld: want 0, 90, 180 or 270\n", rotate); return 2; }
+    int mirror = 0;
+    static const char *const mirrors[] = {"none", "x", "y", "xy"};
     const qs_panel_module *pm = NULL;
-    qs_panel_module mod;
-    if (panel_s) {
-        pm = qs_panel_module_find(panel_s);
-        if (!pm) { fprintf(stderr, "qshade-node: unknown panel '%s' (see qshade-panel --help)\n", panel_s); return 2; }
-        mod = *pm;
-        if (mirror_s) {
-            if (!strcmp(mirror_s, "x")) mod.mirror_x = !mod.mirror_x;
-            else if (!strcmp(mirror_s, "y")) mod.mirror_y = !mod.mirror_y;
-            else if (!strcmp(mirror_s, "xy")) mod.mirror_x = !mod.mirror_x, mod.mirror_y = !mod.mirror_y;
-            else if (strcmp(mirror_s, "none")) { fprintf(stderr, "qshade-node: --mirror '%s': want none, x, y or xy\n", mirror_s); return 2; }
+    for (int o; (o = qsim_cli_next(&cl, argc, argv)) != QSIM_CLI_END;) {
+        bool ok = true;
+        switch (o) {
+        case QSIM_CLI_STOP: return cl.status;
+        case O_CAN: ifname = cl.arg; break;
+        case O_NODE: ok = qsim_cli_long(&cl, 0, 1, 127, &node_l); break;
+        case O_SIM: ok = qsim_cli_image_out(&cl, cl.name, cl.arg, false), sim_out = cl.arg; break;
+        case O_PANEL: ok = parse_panel(&cl, &pm), panel_s = cl.arg; break;
+        case O_SPI: spi_dev = cl.arg; break;
+        case O_GPIOCHIP: chip = cl.arg; break;
+        case O_DC: ok = qsim_cli_long(&cl, 0, 0, 65535, &lines_l[QS_GPIO_DC]); break;
+        case O_RESET: ok = qsim_cli_long(&cl, 0, 0, 65535, &lines_l[QS_GPIO_RESET]); break;
+        case O_BACKLIGHT: ok = qsim_cli_long(&cl, 0, 0, 65535, &lines_l[QS_GPIO_BACKLIGHT]); break;
+        case O_CS: ok = qsim_cli_long(&cl, 0, 0, 65535, &lines_l[QS_GPIO_CS]); break;
+        case O_ROTATE:
+            ok = qsim_cli_long(&cl, 0, 0, 270, &rotate);
+            if (ok && rotate % 90) return qsim_cli_bad_value(&cl, "want 0, 90, 180 or 270");
+            break;
+        case O_MIRROR: ok = qsim_cli_pick(&cl, "mirroring", mirrors, 4, &mirror); break;
+        case O_BGR: ok = qsim_cli_long(&cl, 0, 0, 1, &bgr); break;
+        case O_INVERT: ok = qsim_cli_long(&cl, 0, 0, 1, &invert); break;
+        case O_HZ: ok = qsim_cli_long(&cl, 0, 1, 200000000, &hz); break;
+        case O_SPI_MODE: ok = qsim_cli_long(&cl, 0, 0, 3, &spi_mode); break;
+        case O_BAND: ok = qsim_cli_long(&cl, 0, 1, 2048, &band); break;
+        case O_FD: fd = true; break;
+        case O_BRS: brs = true; break;
+        case O_BS: ok = qsim_cli_long(&cl, 0, 0, 255, &bs); break;
+        case O_STMIN:
+            ok = qsim_cli_long(&cl, 0, 0, 255, &stmin);
+            if (ok && stmin > 0x7F && (stmin < 0xF1 || stmin > 0xF9))
+                return qsim_cli_bad_value(&cl, "a reserved code; want 0..0x7F (ms) or 0xF1..0xF9 (100..900 us)");
+            break;
+        case O_KERNEL: kernel = true; break;
+        case O_SLOTS: ok = qsim_cli_long(&cl, 0, 0, QS_CFG_PROTO_MAX_SLOTS, &slots); break;
+        case O_SLOT_KB: ok = qsim_cli_long(&cl, 0, 1, 1344, &slot_kb); break;
+        case O_MAX_MSGS: ok = qsim_cli_long(&cl, 0, 1, 1000000000, &max_msgs); break;
+        case O_PRESENT_LOG: log_path = cl.arg; break;
+        case O_QUIET: quiet = true; break;
+        default: return qsim_cli_usage_error(&cl, "option '%s' not handled", cl.name);
         }
+        if (!ok) return cl.status;
+    }
+    if (optind < argc) return qsim_cli_usage_error(&cl, "unexpected argument '%s'", argv[optind]);
+    if (!ifname || !node_l) return qsim_cli_usage_error(&cl, "--can IF and --node N (1..127) are required");
+    if (!sim_out && !panel_s) return qsim_cli_usage_error(&cl, "give --sim OUT.png or --panel (a real or simulated panel)");
+    if (panel_s && !sim_out && (!spi_dev || !chip || lines_l[QS_GPIO_DC] < 0))
+        return qsim_cli_usage_error(&cl, "a real panel needs --spi, --gpiochip and --dc (or --sim OUT.png)");
+    if (brs && !fd) return qsim_cli_usage_error(&cl, "--brs needs --fd");
+    qs_panel_module mod;
+    memset(&mod, 0, sizeof mod);
+    if (pm) {
+        mod = *pm;
+        if (mirror & 1) mod.mirror_x = !mod.mirror_x;
+        if (mirror & 2) mod.mirror_y = !mod.mirror_y;
         if (bgr >= 0) mod.bgr = bgr != 0;
         if (invert >= 0) mod.invert = invert != 0;
         if (spi_mode >= 0) mod.spi_mode = (uint8_t)spi_mode;

@@ -9,7 +9,7 @@
  *
  * Order on real hardware: SPI, then GPIO, then panel init; a failure at any step releases
  * what was opened before (lines go back to their pull state, the fd is closed) and exits 1
- * with one line saying what and why. */
+ * with one line saying what and why; a usage error exits 2 (sim/cli.h). */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <signal.h>
@@ -51,13 +51,22 @@ static void usage(FILE *f)
     for (int i = 0; i < QS_PANEL_MODULE_COUNT; i++)
         if (qs_panel_modules[i].m.drv) fprintf(f, " %s", qs_panel_modules[i].name);
     fprintf(f, "\n  defaults: rotate 0, hz 40000000, band 16 rows, 2 buffers, 1 frame (--fps: 100),\n"
-               "  method gouraud-incr; --check compares the simulated glass with a full-frame render;\n"
-               "  --dump records the HAL stream (DC level, bytes, GPIO, times), --mosi only the bytes\n");
+               "  method gouraud-incr; --sim OUT.png|OUT.ppm: the simulated glass; --check compares it with\n"
+               "  a full-frame render; --dump records the HAL stream (DC level, bytes, GPIO, times) as a\n"
+               "  QSPD file --decode replays, --mosi only the bytes\n");
+    qsim_cli_exit_help(f, "setup or runtime failure (SPI, GPIO, panel, mesh, output), --check differs, glass errors");
 }
 
-static bool parse_long(const char *s, long lo, long hi, long *out)
+/* --panel NAME: a known module, else "unknown panel; want one of: ..." */
+static bool parse_panel(qsim_cli *c, const qs_panel_module **pm)
 {
-    return qsim_parse_long(s, 0, lo, hi, out);
+    const char *names[QS_PANEL_MODULE_COUNT];
+    size_t n = 0;
+    for (int i = 0; i < QS_PANEL_MODULE_COUNT; i++)
+        if (qs_panel_modules[i].m.drv) names[n++] = qs_panel_modules[i].name;
+    *pm = qs_panel_module_find(c->arg);
+    int k;
+    return *pm || qsim_cli_pick(c, "panel", names, n, &k);
 }
 
 typedef struct {
@@ -108,76 +117,84 @@ static void glass_of(const qs_panel_module *m, qsim_glass *g)
 
 int main(int argc, char **argv)
 {
-    if (qsim_cli_version(argc, argv, "qshade-panel")) return 0;
-    const char *spi_dev = NULL, *chip = NULL, *panel_s = NULL, *mesh_s = NULL, *method_s = "gouraud-incr";
-    const char *sim_out = NULL, *dump_s = NULL, *mosi_s = NULL, *decode_s = NULL, *mirror_s = NULL;
+    enum {
+        O_SPI = QSIM_OPT_LONG, O_GPIOCHIP, O_PANEL, O_MESH, O_METHOD, O_SIM, O_DUMP, O_MOSI, O_DECODE, O_MIRROR,
+        O_DC, O_RESET, O_BACKLIGHT, O_CS, O_ROTATE, O_HZ, O_SPI_MODE, O_BAND, O_BUFFERS, O_FRAMES, O_BGR, O_INVERT,
+        O_PATTERN, O_FPS, O_CHECK
+    };
+    static const struct option longopts[] = {
+        {"spi", required_argument, NULL, O_SPI}, {"gpiochip", required_argument, NULL, O_GPIOCHIP},
+        {"panel", required_argument, NULL, O_PANEL}, {"mesh", required_argument, NULL, O_MESH},
+        {"method", required_argument, NULL, O_METHOD}, {"sim", required_argument, NULL, O_SIM},
+        {"dump", required_argument, NULL, O_DUMP}, {"mosi", required_argument, NULL, O_MOSI},
+        {"decode", required_argument, NULL, O_DECODE}, {"mirror", required_argument, NULL, O_MIRROR},
+        {"dc", required_argument, NULL, O_DC}, {"reset", required_argument, NULL, O_RESET},
+        {"backlight", required_argument, NULL, O_BACKLIGHT}, {"cs", required_argument, NULL, O_CS},
+        {"rotate", required_argument, NULL, O_ROTATE}, {"hz", required_argument, NULL, O_HZ},
+        {"spi-mode", required_argument, NULL, O_SPI_MODE}, {"band", required_argument, NULL, O_BAND},
+        {"buffers", required_argument, NULL, O_BUFFERS}, {"frames", required_argument, NULL, O_FRAMES},
+        {"bgr", required_argument, NULL, O_BGR}, {"invert", required_argument, NULL, O_INVERT},
+        {"pattern", no_argument, NULL, O_PATTERN}, {"fps", no_argument, NULL, O_FPS},
+        {"check", no_argument, NULL, O_CHECK}, QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-panel", NULL, usage, "", longopts);
+    const char *spi_dev = NULL, *chip = NULL, *panel_s = NULL, *mesh_s = NULL;
+    const char *sim_out = NULL, *dump_s = NULL, *mosi_s = NULL, *decode_s = NULL;
     long lines_l[QS_GPIO_COUNT] = {-1, -1, -1, -1, -1};
     long rotate = 0, hz = 40000000, spi_mode = -1, band = 16, buffers = 2, frames = 0, bgr = -1, invert = -1;
     bool pattern = false, fps = false, check = false;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) { usage(stdout); return 0; }
-        if (!strcmp(a, "--pattern")) { pattern = true; continue; }
-        if (!strcmp(a, "--fps")) { fps = true; continue; }
-        if (!strcmp(a, "--check")) { check = true; continue; }
-        if (i + 1 >= argc) {
-            fprintf(stderr, "qshade-panel: %s needs a value (or is unknown)\n", a);
-            usage(stderr);
-            return 2;
+    int mirror = 0;
+    static const char *const mirrors[] = {"none", "x", "y", "xy"};
+    const qs_panel_module *pm = NULL;
+    qs_method method = QS_METHOD_GOURAUD_INCR;
+    for (int o; (o = qsim_cli_next(&cl, argc, argv)) != QSIM_CLI_END;) {
+        bool ok = true;
+        switch (o) {
+        case QSIM_CLI_STOP: return cl.status;
+        case O_SPI: spi_dev = cl.arg; break;
+        case O_GPIOCHIP: chip = cl.arg; break;
+        case O_PANEL: ok = parse_panel(&cl, &pm), panel_s = cl.arg; break;
+        case O_MESH: mesh_s = cl.arg; break;
+        case O_METHOD: ok = qsim_cli_method(&cl, &method); break;
+        case O_SIM: ok = qsim_cli_image_out(&cl, cl.name, cl.arg, false), sim_out = cl.arg; break;
+        case O_DUMP: dump_s = cl.arg; break;
+        case O_MOSI: mosi_s = cl.arg; break;
+        case O_DECODE: decode_s = cl.arg; break;
+        case O_MIRROR: ok = qsim_cli_pick(&cl, "mirroring", mirrors, 4, &mirror); break;
+        case O_DC: ok = qsim_cli_long(&cl, 0, 0, 65535, &lines_l[QS_GPIO_DC]); break;
+        case O_RESET: ok = qsim_cli_long(&cl, 0, 0, 65535, &lines_l[QS_GPIO_RESET]); break;
+        case O_BACKLIGHT: ok = qsim_cli_long(&cl, 0, 0, 65535, &lines_l[QS_GPIO_BACKLIGHT]); break;
+        case O_CS: ok = qsim_cli_long(&cl, 0, 0, 65535, &lines_l[QS_GPIO_CS]); break;
+        case O_ROTATE:
+            ok = qsim_cli_long(&cl, 0, 0, 270, &rotate);
+            if (ok && rotate % 90) return qsim_cli_bad_value(&cl, "want 0, 90, 180 or 270");
+            break;
+        case O_HZ: ok = qsim_cli_long(&cl, 0, 1, 200000000, &hz); break;
+        case O_SPI_MODE: ok = qsim_cli_long(&cl, 0, 0, 3, &spi_mode); break;
+        case O_BAND: ok = qsim_cli_long(&cl, 0, 1, 2048, &band); break;
+        case O_BUFFERS: ok = qsim_cli_long(&cl, 0, 1, 2, &buffers); break;
+        case O_FRAMES: ok = qsim_cli_long(&cl, 0, 1, 1000000, &frames); break;
+        case O_BGR: ok = qsim_cli_long(&cl, 0, 0, 1, &bgr); break;
+        case O_INVERT: ok = qsim_cli_long(&cl, 0, 0, 1, &invert); break;
+        case O_PATTERN: pattern = true; break;
+        case O_FPS: fps = true; break;
+        case O_CHECK: check = true; break;
+        default: return qsim_cli_usage_error(&cl, "option '%s' not handled", cl.name);
         }
-        const char *v = argv[++i];
-        struct { const char *name; long *slot; long lo, hi; } nums[] = {
-            {"--dc", &lines_l[QS_GPIO_DC], 0, 65535}, {"--reset", &lines_l[QS_GPIO_RESET], 0, 65535},
-            {"--backlight", &lines_l[QS_GPIO_BACKLIGHT], 0, 65535}, {"--cs", &lines_l[QS_GPIO_CS], 0, 65535},
-            {"--rotate", &rotate, 0, 270}, {"--hz", &hz, 1, 200000000}, {"--spi-mode", &spi_mode, 0, 3},
-            {"--band", &band, 1, 2048}, {"--buffers", &buffers, 1, 2}, {"--frames", &frames, 1, 1000000},
-            {"--bgr", &bgr, 0, 1}, {"--invert", &invert, 0, 1}};
-        bool done = false;
-        for (size_t k = 0; k < sizeof nums / sizeof *nums && !done; k++)
-            if (!strcmp(a, nums[k].name)) {
-                if (!parse_long(v, nums[k].lo, nums[k].hi, nums[k].slot)) {
-                    fprintf(stderr, "qshade-panel: %s '%s': want an integer in %ld..%ld\n", a, v, nums[k].lo, nums[k].hi);
-                    return 2;
-                }
-                done = true;
-            }
-        if (done) continue;
-        const char **slot = !strcmp(a, "--spi") ? &spi_dev : !strcmp(a, "--gpiochip") ? &chip
-                          : !strcmp(a, "--panel") ? &panel_s : !strcmp(a, "--mesh") ? &mesh_s
-                          : !strcmp(a, "--method") ? &method_s : !strcmp(a, "--sim") ? &sim_out
-                          : !strcmp(a, "--dump") ? &dump_s : !strcmp(a, "--mosi") ? &mosi_s
-                          : !strcmp(a, "--decode") ? &decode_s : !strcmp(a, "--mirror") ? &mirror_s : NULL;
-        if (!slot) {
-            fprintf(stderr, "qshade-panel: unexpected argument '%s'\n", a);
-            usage(stderr);
-            return 2;
-        }
-        *slot = v;
+        if (!ok) return cl.status;
     }
     /* ---- validate -------------------------------------------------------------------------- */
-    if (!panel_s) { fprintf(stderr, "qshade-panel: --panel is required\n"); usage(stderr); return 2; }
-    const qs_panel_module *pm = qs_panel_module_find(panel_s);
-    if (!pm) {
-        fprintf(stderr, "qshade-panel: unknown panel '%s' (known:", panel_s);
-        for (int i = 0; i < QS_PANEL_MODULE_COUNT; i++)
-            if (qs_panel_modules[i].m.drv) fprintf(stderr, " %s", qs_panel_modules[i].name);
-        fprintf(stderr, ")\n");
-        return 2;
-    }
-    if (rotate % 90) { fprintf(stderr, "qshade-panel: --rotate %ld: want 0, 90, 180 or 270\n", rotate); return 2; }
+    if (optind < argc) return qsim_cli_usage_error(&cl, "unexpected argument '%s'", argv[optind]);
+    if (!panel_s) return qsim_cli_usage_error(&cl, "--panel CTRL:WxH is required");
     qs_panel_module mod = *pm;
-    if (mirror_s) {
-        if (!strcmp(mirror_s, "x")) mod.mirror_x = !mod.mirror_x;
-        else if (!strcmp(mirror_s, "y")) mod.mirror_y = !mod.mirror_y;
-        else if (!strcmp(mirror_s, "xy")) mod.mirror_x = !mod.mirror_x, mod.mirror_y = !mod.mirror_y;
-        else if (strcmp(mirror_s, "none")) { fprintf(stderr, "qshade-panel: --mirror '%s': want none, x, y or xy\n", mirror_s); return 2; }
-    }
+    if (mirror & 1) mod.mirror_x = !mod.mirror_x;
+    if (mirror & 2) mod.mirror_y = !mod.mirror_y;
     if (bgr >= 0) mod.bgr = bgr != 0;
     if (invert >= 0) mod.invert = invert != 0;
     if (spi_mode >= 0) mod.spi_mode = (uint8_t)spi_mode;
     bool sim = sim_out != NULL;
     if (decode_s) {
-        if (!sim) { fprintf(stderr, "qshade-panel: --decode needs --sim OUT.png\n"); return 2; }
+        if (!sim) return qsim_cli_usage_error(&cl, "--decode needs --sim OUT.png");
         qsim_glass g;
         glass_of(&mod, &g);
         qsim_panel sp;
@@ -200,20 +217,10 @@ int main(int argc, char **argv)
         qsim_panel_free(&sp);
         return rc == 0 && clean ? 0 : 1;
     }
-    if (!pattern == !mesh_s) { fprintf(stderr, "qshade-panel: give exactly one of --mesh and --pattern\n"); return 2; }
-    if (!sim && (!spi_dev || !chip || lines_l[QS_GPIO_DC] < 0)) {
-        fprintf(stderr, "qshade-panel: a real panel needs --spi, --gpiochip and --dc (or use --sim OUT.png)\n");
-        return 2;
-    }
-    if (check && !sim) { fprintf(stderr, "qshade-panel: --check needs --sim\n"); return 2; }
-    qs_method method = QS_METHOD_GOURAUD_INCR;
-    if (mesh_s) {
-        qs_err me = qs_method_parse(method_s, &method);
-        if (me != QS_OK) {
-            fprintf(stderr, "qshade-panel: --method '%s' is %s\n", method_s, me == QS_ENOTSUP ? "not compiled in" : "unknown");
-            return 2;
-        }
-    }
+    if (!pattern == !mesh_s) return qsim_cli_usage_error(&cl, "give exactly one of --mesh and --pattern");
+    if (!sim && (!spi_dev || !chip || lines_l[QS_GPIO_DC] < 0))
+        return qsim_cli_usage_error(&cl, "a real panel needs --spi, --gpiochip and --dc (or use --sim OUT.png)");
+    if (check && !sim) return qsim_cli_usage_error(&cl, "--check needs --sim");
     if (!frames) frames = fps ? 100 : 1;
 
     /* ---- resources (released in reverse at `out`) ---------------------------------------------- */

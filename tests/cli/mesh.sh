@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: MIT
 # End-to-end checks of `qshade-mesh`: damaged files on which assimp crashes or loops in
 # process exit 1 with one line on stderr (the import runs in a child, sim/mesh.h), and
-# --symbol names a generated header cannot use exit 1 naming the rule.
+# --symbol names a generated header cannot use exit 2 (a bad option value) naming the rule.
 #   QS_MESH=build/qshade-mesh bash tests/cli/mesh.sh
 set -uo pipefail
 cd "$(dirname "$0")/../.."
@@ -40,13 +40,24 @@ one_line "end_headerX"
 
 # --symbol
 for s in int _Bool _Foo __x _x qs_ball QS_BALL qsim_x QSM_DECLARE_ONLY size_t int16_t q1_14_t main 1ball a-b ''; do
-  expect_rc 1 "--symbol '$s'" -- "$meshtool" cube -o "$tmp/s.h" --symbol "$s"
+  expect_rc 2 "--symbol '$s'" -- "$meshtool" cube -o "$tmp/s.h" --symbol "$s"
   expect_err "symbol" "--symbol '$s' message"
   one_line "--symbol '$s'"
   [ ! -e "$tmp/s.h" ] && ok || { bad "--symbol '$s' wrote a header"; rm -f "$tmp/s.h"; }
 done
-expect_rc 1 "--symbol int without -o" -- "$meshtool" cube --blob "$tmp/s.qsm" --symbol int
-expect_err "'int' is a C11 keyword" "keyword message"
+expect_rc 2 "--symbol int without -o" -- "$meshtool" cube --blob "$tmp/s.qsm" --symbol int
+expect_err "^qshade-mesh: --symbol 'int': want a C name the header can use: symbol 'int' is a C11 keyword" "keyword message"
+
+# usage: what is missing is said in one line (exit 2), not the whole usage
+expect_rc 2 "no output" -- "$meshtool" "$tmp/cube.ply"
+expect_err "^qshade-mesh: no output for .*cube.ply: give -o OUT.h, --blob OUT.qsm or both \(see qshade-mesh --help\)$" "no output named"
+one_line "no output"
+expect_rc 2 "no input" -- "$meshtool" --blob "$tmp/s.qsm"
+expect_err "missing the input mesh" "no input named"
+expect_rc 2 "two inputs" -- "$meshtool" cube torus --blob "$tmp/s.qsm"
+expect_err "more than one input \('torus'\)" "second input named"
+expect_rc 0 "--blob=OUT" -- "$meshtool" cube --blob="$tmp/eq.qsm"
+[ -s "$tmp/eq.qsm" ] && ok || bad "--blob=OUT wrote nothing"
 expect_rc 0 "--symbol ball" -- "$meshtool" cube -o "$tmp/ball.h" --symbol ball
 grep -q "^extern const qs_mesh ball;" "$tmp/ball.h" && ok || bad "ball.h lacks the declaration"
 # default names from the file name that break a rule get "mesh_"

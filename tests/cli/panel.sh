@@ -54,7 +54,12 @@ expect_err "not a QSPD dump" "decode raw message"
 # usage and value errors
 expect_rc 2 "no panel" -- "$bin" --pattern --sim "$tmp/x.png"
 expect_rc 2 "unknown panel" -- "$bin" --panel st7789:100x100 --pattern --sim "$tmp/x.png"
-expect_err "unknown panel 'st7789:100x100' \(known: st7789:240x320" "unknown panel message"
+expect_err "--panel 'st7789:100x100': unknown panel; want one of: st7789:240x320" "unknown panel message"
+expect_rc 2 "bad --sim extension" -- "$bin" --panel st7789:240x320 --pattern --sim "$tmp/x.jpg"
+expect_err "--sim '.*x.jpg': want an image file name ending in .png or .ppm" "bad --sim extension named"
+[ ! -s "$tmp/out" ] && ok || bad "bad --sim extension: the panel ran before refusing it"
+expect_rc 2 "bad mirror" -- "$bin" --panel st7789:240x320 --pattern --sim "$tmp/x.png" --mirror z
+expect_err "--mirror 'z': unknown mirroring; want one of: none x y xy" "bad mirror named"
 expect_rc 2 "bad rotate" -- "$bin" --panel st7789:240x320 --rotate 45 --pattern --sim "$tmp/x.png"
 expect_rc 2 "bad method" -- "$bin" --panel st7789:240x320 --mesh torus --method nope --sim "$tmp/x.png"
 expect_rc 2 "mesh and pattern" -- "$bin" --panel st7789:240x320 --mesh torus --pattern --sim "$tmp/x.png"
