@@ -19,13 +19,6 @@ void qsim_cli_print_version(const char *tool)
     printf("%s qshade %s (CAN protocol %u)\n", tool, QS_VERSION_STRING, (unsigned)QS_PROTO_VERSION);
 }
 
-bool qsim_cli_version(int argc, char **argv, const char *tool)
-{
-    if (argc < 2 || strcmp(argv[1], "--version") != 0) return false;
-    qsim_cli_print_version(tool);
-    return true;
-}
-
 void qsim_cli_exit_help(FILE *f, const char *fail)
 {
     fprintf(f, "exit status:\n"

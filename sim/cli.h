@@ -94,8 +94,6 @@ const char *qsim_cli_specular_names(char *buf, size_t cap);
 
 /* "TOOL qshade X.Y.Z (CAN protocol N)" on stdout. */
 void qsim_cli_print_version(const char *tool);
-/* `TOOL --version` (argv[1] only): qsim_cli_print_version and true (the caller exits 0). */
-bool qsim_cli_version(int argc, char **argv, const char *tool);
 /* The exit-status line every usage text ends with; fail: what status 1 means for the tool. */
 void qsim_cli_exit_help(FILE *f, const char *fail);
 

@@ -213,48 +213,77 @@ BENCH_NOINLINE long count_frame(const bench_scene *sc, uint8_t *counts, long *ov
     return covered;
 }
 
-static int usage(void)
+static void usage_hf(FILE *f)
 {
-    fprintf(stderr,
-            "usage: qshade-bench --method M --format rgb888|rgb565 --frames N [--grid GXxGY] [--png FILE]\n"
-            "         (height field, callgrind: sim/bench/callgrind_foundation.sh)\n"
-            "       qshade-bench sphere --method M --format F --frames N   (sphere-bench, callgrind:\n"
-            "         sim/bench/callgrind_gouraud.sh) [--sphere STACKSxSLICES] [--size WxH]\n"
-            "         (another tessellation / viewport, same camera: sim/bench/cost_curve.sh)\n"
-            "       qshade-bench walltime [--frames N] [--format F]   (interleaved, ratio to gouraud-incr)\n"
-            "       qshade-bench paths [--frames N] [MESH...]          (adaptive / highlight / lanes per triangle)\n"
-            "       qshade-bench quality [--png DIR]                   (G4, G5 error vs per-pixel Phong)\n");
-    return 2;
+    fprintf(f, "usage: qshade-bench [--method M] [--format rgb888|rgb565] [--frames N] [--grid GXxGY] [--png FILE]\n"
+               "         the height field (callgrind: sim/bench/callgrind_foundation.sh); defaults gouraud-incr,\n"
+               "         rgb888, 3 frames (1..1000), grid 40x25 (up to 80x80); --png FILE.png|.ppm: the last frame\n");
 }
+static void usage_sphere(FILE *f)
+{
+    fprintf(f, "usage: qshade-bench sphere [--method M] [--format rgb888|rgb565|rgb565be] [--frames N]\n"
+               "         [--sphere STACKSxSLICES] [--size WxH]   sphere-bench (callgrind: sim/bench/callgrind_gouraud.sh),\n"
+               "         or another tessellation (3..255 each) / viewport of it (sim/bench/cost_curve.sh)\n");
+}
+static void usage_walltime(FILE *f)
+{
+    fprintf(f, "usage: qshade-bench walltime [--frames N] [--format F]   every method interleaved frame by frame,\n"
+               "         median ms per frame and the ratio to gouraud-incr (default 200 frames, 1..100000)\n");
+}
+static void usage_paths(FILE *f)
+{
+    fprintf(f, "usage: qshade-bench paths [--frames N] [MESH...]   adaptive / highlight / lanes per triangle\n"
+               "         (default 200 frames, 1..512; up to 16 meshes or sphere-bench)\n");
+}
+static void usage_quality(FILE *f)
+{
+    fprintf(f, "usage: qshade-bench quality [--png DIR]   G4, G5 error vs per-pixel Phong; DIR: PNG strips\n");
+}
+#define BENCH_EXIT "a setup or draw failed, a mesh could not be loaded"
+static void usage(FILE *f)
+{
+    usage_hf(f), usage_sphere(f), usage_walltime(f), usage_paths(f), usage_quality(f);
+    fprintf(f, "  qshade-bench COMMAND --help: that command's usage\n");
+    qsim_cli_exit_help(f, BENCH_EXIT);
+}
+static void usage_hf_all(FILE *f) { usage_hf(f), qsim_cli_exit_help(f, BENCH_EXIT); }
+static void usage_sphere_all(FILE *f) { usage_sphere(f), qsim_cli_exit_help(f, BENCH_EXIT); }
+static void usage_walltime_all(FILE *f) { usage_walltime(f), qsim_cli_exit_help(f, BENCH_EXIT); }
+static void usage_paths_all(FILE *f) { usage_paths(f), qsim_cli_exit_help(f, BENCH_EXIT); }
+static void usage_quality_all(FILE *f) { usage_quality(f), qsim_cli_exit_help(f, BENCH_EXIT); }
+
+enum { O_METHOD = QSIM_OPT_LONG, O_FORMAT, O_FRAMES, O_GRID, O_PNG, O_SPHERE, O_SIZE };
+#define F_RGB888 (1u << QS_FMT_RGB888)
+#define F_RGB565 (1u << QS_FMT_RGB565_LE)
+#define F_RGB565BE (1u << QS_FMT_RGB565_BE)
 
 static int height_field_main(int argc, char **argv)
 {
-    const char *mname = "gouraud-incr", *fname = "rgb888", *png = NULL;
+    static const struct option longopts[] = {
+        {"method", required_argument, NULL, O_METHOD}, {"format", required_argument, NULL, O_FORMAT},
+        {"frames", required_argument, NULL, O_FRAMES}, {"grid", required_argument, NULL, O_GRID},
+        {"png", required_argument, NULL, O_PNG}, QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-bench", NULL, usage_hf_all, "", longopts);
+    const char *fname = "rgb888", *png = NULL;
     long frames = 3;
-    for (int i = 1; i < argc; i++) {
-        if (i + 1 < argc && !strcmp(argv[i], "--grid")) {
-            char x, extra;
-            if (sscanf(argv[++i], "%d%c%d%c", &GRID_X, &x, &GRID_Y, &extra) != 3 || x != 'x' || GRID_X < 1 ||
-                GRID_Y < 1 || GRID_X > GRID_MAX || GRID_Y > GRID_MAX)
-                return usage();
-        } else if (i + 1 < argc && !strcmp(argv[i], "--method")) mname = argv[++i];
-        else if (i + 1 < argc && !strcmp(argv[i], "--format")) fname = argv[++i];
-        else if (i + 1 < argc && !strcmp(argv[i], "--png")) png = argv[++i];
-        else if (i + 1 < argc && !strcmp(argv[i], "--frames")) {
-            char *end;
-            frames = strtol(argv[++i], &end, 10);
-            if (*end || frames < 1 || frames > 1000) return usage();
-        } else return usage();
+    qs_method m = QS_METHOD_GOURAUD_INCR;
+    qs_format fmt = QS_FMT_RGB888;
+    for (int o; (o = qsim_cli_next(&cl, argc, argv)) != QSIM_CLI_END;) {
+        bool ok = true;
+        switch (o) {
+        case QSIM_CLI_STOP: return cl.status;
+        case O_GRID: ok = qsim_cli_size(&cl, 1, GRID_MAX, &GRID_X, &GRID_Y); break;
+        case O_METHOD: ok = qsim_cli_method(&cl, &m); break;
+        case O_FORMAT: ok = qsim_cli_format(&cl, F_RGB888 | F_RGB565, &fmt), fname = cl.arg; break;
+        case O_PNG: ok = qsim_cli_image_out(&cl, cl.name, cl.arg, false), png = cl.arg; break;
+        case O_FRAMES: ok = qsim_cli_long(&cl, 10, 1, 1000, &frames); break;
+        default: return qsim_cli_usage_error(&cl, "option '%s' not handled", cl.name);
+        }
+        if (!ok) return cl.status;
     }
-    qs_method m;
-    if (qs_method_parse(mname, &m) != QS_OK) {
-        fprintf(stderr, "qshade-bench: unknown or compiled-out method '%s'\n", mname);
-        return 2;
-    }
-    qs_format fmt;
-    if (!strcmp(fname, "rgb888")) fmt = QS_FMT_RGB888;
-    else if (!strcmp(fname, "rgb565")) fmt = QS_FMT_RGB565_LE;
-    else return usage();
+    if (optind < argc)
+        return qsim_cli_usage_error(&cl, "unknown command '%s' (commands: sphere walltime paths quality)", argv[optind]);
 
     static uint8_t pixels[FB_W * FB_H * 3];
     static uint8_t counts[FB_W * FB_H];
@@ -402,22 +431,6 @@ static long covered_px(const pipe3d *p, qs_method m, uint32_t k, long *drawn)
     return n;
 }
 
-static bool parse_fmt(const char *s, qs_format *f)
-{
-    if (!strcmp(s, "rgb888")) *f = QS_FMT_RGB888;
-    else if (!strcmp(s, "rgb565")) *f = QS_FMT_RGB565_LE;
-    else if (!strcmp(s, "rgb565be")) *f = QS_FMT_RGB565_BE;
-    else return false;
-    return true;
-}
-
-/* "AxB" with A, B in lo..hi; false otherwise */
-static bool parse_dims(const char *s, int lo, int hi, int *a, int *b)
-{
-    char x, extra;
-    return sscanf(s, "%d%c%d%c", a, &x, b, &extra) == 3 && x == 'x' && *a >= lo && *a <= hi && *b >= lo && *b <= hi;
-}
-
 /* sphere-bench with another tessellation (stacks x slices) and viewport: the same light,
  * material, tilt, spin and cull, and the camera qsim_scene_for_mesh gives a radius-1 mesh (eye
  * distance 1.05 / sin(half the smaller field of view): 2.1 at 4:3, so at 320x240 this is the
@@ -464,30 +477,33 @@ static bool same_scene(const qsim_scene *a, const qsim_scene *b)
  * (sim/bench/cost_curve.sh); without them sphere-bench itself (32x32, 320x240). */
 static int sphere_main(int argc, char **argv)
 {
-    const char *mname = "gouraud-incr", *fname = "rgb888";
+    static const struct option longopts[] = {
+        {"method", required_argument, NULL, O_METHOD}, {"format", required_argument, NULL, O_FORMAT},
+        {"frames", required_argument, NULL, O_FRAMES}, {"sphere", required_argument, NULL, O_SPHERE},
+        {"size", required_argument, NULL, O_SIZE}, QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-bench", "sphere", usage_sphere_all, "", longopts);
+    const char *fname = "rgb888";
     long frames = 3;
     int stacks = 32, slices = 32, w = QSIM_SPHERE_BENCH_W, h = QSIM_SPHERE_BENCH_H;
     bool custom = false;
-    for (int i = 0; i < argc; i++) {
-        if (i + 1 < argc && !strcmp(argv[i], "--method")) mname = argv[++i];
-        else if (i + 1 < argc && !strcmp(argv[i], "--format")) fname = argv[++i];
-        else if (i + 1 < argc && !strcmp(argv[i], "--frames")) frames = strtol(argv[++i], NULL, 10);
-        else if (i + 1 < argc && !strcmp(argv[i], "--sphere")) {
-            if (!parse_dims(argv[++i], 3, 255, &stacks, &slices)) return usage();
-            custom = true;
-        } else if (i + 1 < argc && !strcmp(argv[i], "--size")) {
-            if (!parse_dims(argv[++i], 1, QS_FB_MAX_DIM, &w, &h)) return usage();
-            custom = true;
-        } else return usage();
+    qs_method m = QS_METHOD_GOURAUD_INCR;
+    qs_format fmt = QS_FMT_RGB888;
+    for (int o; (o = qsim_cli_next(&cl, argc, argv)) != QSIM_CLI_END;) {
+        bool ok = true;
+        switch (o) {
+        case QSIM_CLI_STOP: return cl.status;
+        case O_METHOD: ok = qsim_cli_method(&cl, &m); break;
+        case O_FORMAT: ok = qsim_cli_format(&cl, F_RGB888 | F_RGB565 | F_RGB565BE, &fmt), fname = cl.arg; break;
+        case O_FRAMES: ok = qsim_cli_long(&cl, 10, 1, 1000, &frames); break;
+        case O_SPHERE: ok = qsim_cli_size(&cl, 3, 255, &stacks, &slices), custom = true; break;
+        case O_SIZE: ok = qsim_cli_size(&cl, 1, QS_FB_MAX_DIM, &w, &h), custom = true; break;
+        default: return qsim_cli_usage_error(&cl, "option '%s' not handled", cl.name);
+        }
+        if (!ok) return cl.status;
     }
-    qs_method m;
-    qs_format fmt;
+    if (optind < argc) return qsim_cli_usage_error(&cl, "unexpected argument '%s'", argv[optind]);
     pipe3d p;
-    if (qs_method_parse(mname, &m) != QS_OK) {
-        fprintf(stderr, "qshade-bench: unknown or compiled-out method '%s'\n", mname);
-        return 2;
-    }
-    if (!parse_fmt(fname, &fmt) || frames < 1 || frames > 1000) return usage();
     if (custom) {
         if (pipe_open_sphere(&p, stacks, slices, w, h, fmt) != 0) return 1;
         qsim_scene ref;
@@ -539,16 +555,26 @@ static const qs_method bench_methods[] = {
 /* walltime: frame k of every method, then frame k + 1 ...: median per method */
 static int walltime_main(int argc, char **argv)
 {
+    static const struct option longopts[] = {
+        {"frames", required_argument, NULL, O_FRAMES}, {"format", required_argument, NULL, O_FORMAT},
+        QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-bench", "walltime", usage_walltime_all, "", longopts);
     long frames = 200;
+    qs_format fmt = QS_FMT_RGB888;
     const char *fname = "rgb888";
-    for (int i = 0; i < argc; i++) {
-        if (i + 1 < argc && !strcmp(argv[i], "--frames")) frames = strtol(argv[++i], NULL, 10);
-        else if (i + 1 < argc && !strcmp(argv[i], "--format")) fname = argv[++i];
-        else return usage();
+    for (int o; (o = qsim_cli_next(&cl, argc, argv)) != QSIM_CLI_END;) {
+        bool ok = true;
+        switch (o) {
+        case QSIM_CLI_STOP: return cl.status;
+        case O_FRAMES: ok = qsim_cli_long(&cl, 10, 1, 100000, &frames); break;
+        case O_FORMAT: ok = qsim_cli_format(&cl, F_RGB888 | F_RGB565 | F_RGB565BE, &fmt), fname = cl.arg; break;
+        default: return qsim_cli_usage_error(&cl, "option '%s' not handled", cl.name);
+        }
+        if (!ok) return cl.status;
     }
-    qs_format fmt;
+    if (optind < argc) return qsim_cli_usage_error(&cl, "unexpected argument '%s'", argv[optind]);
     pipe3d p;
-    if (frames < 1 || frames > 100000 || !parse_fmt(fname, &fmt)) return usage();
     if (pipe_open(&p, "sphere-bench", 0, 0, fmt) != 0) return 1;
     double *t = calloc(N_BENCH_METHODS * (size_t)frames, sizeof *t);
     if (!t) return 1;
@@ -627,16 +653,28 @@ static void count_paths(void *user, const qs_vtx v[3], const qs_light *light, co
 
 static int paths_main(int argc, char **argv)
 {
+    static const struct option longopts[] = {{"frames", required_argument, NULL, O_FRAMES}, QSIM_CLI_STD_OPTIONS,
+                                             {NULL, 0, NULL, 0}};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-bench", "paths", usage_paths_all, "", longopts);
     long frames = 200;
     const char *specs[16] = {"sphere-bench", "/usr/share/assimp/models/OBJ/spider.obj",
                              "/usr/share/assimp/models/BLEND/Suzanne_248.blend", "torus", "sphere:8:6"};
     int n_specs = 5, given = 0;
-    for (int i = 0; i < argc; i++) {
-        if (i + 1 < argc && !strcmp(argv[i], "--frames")) frames = strtol(argv[++i], NULL, 10);
-        else if (given < 16) specs[given++] = argv[i];
+    for (int o; (o = qsim_cli_next(&cl, argc, argv)) != QSIM_CLI_END;) {
+        switch (o) {
+        case QSIM_CLI_STOP: return cl.status;
+        case O_FRAMES:
+            if (!qsim_cli_long(&cl, 10, 1, 512, &frames)) return cl.status;
+            break;
+        default: return qsim_cli_usage_error(&cl, "option '%s' not handled", cl.name);
+        }
+    }
+    for (; optind < argc; optind++) {
+        if (given == 16) return qsim_cli_usage_error(&cl, "more than 16 meshes ('%s')", argv[optind]);
+        specs[given++] = argv[optind];
     }
     if (given) n_specs = given;
-    if (frames < 1 || frames > 512) return usage();
     printf("| scene | n | triangles drawn (all frames) | adaptive: diffuse-only | adaptive: specular | highlight: "
            "0 / 1 / 2 / 3 splits | sierpinski: split |\n|---|---:|---:|---:|---:|---|---:|\n");
     for (int s = 0; s < n_specs; s++) {
@@ -800,11 +838,19 @@ static int quality2d(const char *dir)
 
 static int quality_main(int argc, char **argv)
 {
+    static const struct option longopts[] = {{"png", required_argument, NULL, O_PNG}, QSIM_CLI_STD_OPTIONS,
+                                             {NULL, 0, NULL, 0}};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-bench", "quality", usage_quality_all, "", longopts);
     const char *dir = NULL;
-    for (int i = 0; i < argc; i++) {
-        if (i + 1 < argc && !strcmp(argv[i], "--png")) dir = argv[++i];
-        else return usage();
+    for (int o; (o = qsim_cli_next(&cl, argc, argv)) != QSIM_CLI_END;) {
+        switch (o) {
+        case QSIM_CLI_STOP: return cl.status;
+        case O_PNG: dir = cl.arg; break;
+        default: return qsim_cli_usage_error(&cl, "option '%s' not handled", cl.name);
+        }
     }
+    if (optind < argc) return qsim_cli_usage_error(&cl, "unexpected argument '%s'", argv[optind]);
     /* coarse spheres: the highlight falls inside big triangles and across their edges as the
      * mesh turns; sphere-bench's 32x32 and a torus for the usual case */
     static const char *const specs[] = {"sphere:6:6", "sphere:10:10", "sphere-bench", "torus:24:12"};
@@ -889,10 +935,7 @@ static int quality_main(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
-    if (qsim_cli_version(argc, argv, "qshade-bench")) return 0;
-    if (argc >= 2 && !strcmp(argv[1], "sphere")) return sphere_main(argc - 2, argv + 2);
-    if (argc >= 2 && !strcmp(argv[1], "walltime")) return walltime_main(argc - 2, argv + 2);
-    if (argc >= 2 && !strcmp(argv[1], "paths")) return paths_main(argc - 2, argv + 2);
-    if (argc >= 2 && !strcmp(argv[1], "quality")) return quality_main(argc - 2, argv + 2);
-    return height_field_main(argc, argv);
+    static const qsim_cli_cmd cmds[] = {
+        {"sphere", sphere_main}, {"walltime", walltime_main}, {"paths", paths_main}, {"quality", quality_main}};
+    return qsim_cli_dispatch(argc, argv, "qshade-bench", usage, cmds, sizeof cmds / sizeof cmds[0], height_field_main);
 }

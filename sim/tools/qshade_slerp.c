@@ -48,14 +48,34 @@
 
 static const double PI = 3.14159265358979323846;
 
-static int usage(void)
+#define SLERP_EXIT "a file could not be written, a mesh could not be loaded, a render failed"
+static void usage_curve(FILE *f)
 {
-    fprintf(stderr, "usage: qshade-slerp curve [--trials N] [--dat FILE]\n"
-                    "       qshade-slerp scene --mesh SPEC|--scene sphere-bench [--method M] [--size WxH]\n"
-                    "                    [--shininess N] [--restart R] [--specular NAME] [--frames N]\n"
-                    "                    [--format rgb888|rgb565] [--metrics]\n");
-    return 2;
+    fprintf(f, "usage: qshade-slerp curve [--trials N] [--dat FILE]\n"
+               "  error versus span of the slerp recurrence in four formats (N random great circles per\n"
+               "  theta and span, 1..100000, default 40); --dat writes \"theta L err...\" rows for gnuplot\n");
 }
+static void usage_scene(FILE *f)
+{
+    fprintf(f, "usage: qshade-slerp scene --mesh SPEC | --scene sphere-bench [--method M] [--size WxH]\n"
+               "                    [--shininess N] [--restart R] [--specular NAME] [--frames N]\n"
+               "                    [--format rgb888|rgb565] [--metrics]\n"
+               "  N frames (1..1000, default 1) in render_frames (callgrind --toggle-collect=render_frames),\n"
+               "  then the covered pixels and with --metrics the error against the double reference;\n"
+               "  defaults phong-slerp, 320x240, shininess 32 (1..1000), restart 0 (0..65535: the default)\n");
+}
+static void usage(FILE *f)
+{
+    usage_curve(f), usage_scene(f);
+    fprintf(f, "  qshade-slerp COMMAND --help: that command's usage\n");
+    qsim_cli_exit_help(f, SLERP_EXIT);
+}
+static void usage_curve_all(FILE *f) { usage_curve(f), qsim_cli_exit_help(f, SLERP_EXIT); }
+static void usage_scene_all(FILE *f) { usage_scene(f), qsim_cli_exit_help(f, SLERP_EXIT); }
+enum {
+    O_TRIALS = QSIM_OPT_LONG, O_DAT, O_MESH, O_SCENE, O_METHOD, O_SPECULAR, O_FORMAT, O_SHININESS, O_FRAMES,
+    O_RESTART, O_SIZE, O_METRICS
+};
 
 /* ---- curve ------------------------------------------------------------------------------------ */
 
@@ -102,14 +122,24 @@ static double plain_err(int frac, double a_dot, double b_dot, double th, int len
 
 static int curve_main(int argc, char **argv)
 {
+    static const struct option longopts[] = {{"trials", required_argument, NULL, O_TRIALS},
+                                             {"dat", required_argument, NULL, O_DAT}, QSIM_CLI_STD_OPTIONS,
+                                             {NULL, 0, NULL, 0}};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-slerp", "curve", usage_curve_all, "", longopts);
     long trials = 40;
     const char *dat = NULL;
-    for (int i = 0; i < argc; i++) {
-        if (i + 1 < argc && !strcmp(argv[i], "--trials")) trials = strtol(argv[++i], NULL, 10);
-        else if (i + 1 < argc && !strcmp(argv[i], "--dat")) dat = argv[++i];
-        else return usage();
+    for (int o; (o = qsim_cli_next(&cl, argc, argv)) != QSIM_CLI_END;) {
+        switch (o) {
+        case QSIM_CLI_STOP: return cl.status;
+        case O_TRIALS:
+            if (!qsim_cli_long(&cl, 10, 1, 100000, &trials)) return cl.status;
+            break;
+        case O_DAT: dat = cl.arg; break;
+        default: return qsim_cli_usage_error(&cl, "option '%s' not handled", cl.name);
+        }
     }
-    if (trials < 1 || trials > 100000) return usage();
+    if (optind < argc) return qsim_cli_usage_error(&cl, "unexpected argument '%s'", argv[optind]);
     FILE *df = dat ? fopen(dat, "w") : NULL;
     if (dat && !df) {
         perror(dat);
@@ -280,34 +310,49 @@ static void both_stats(const uint8_t *a, const uint8_t *b, const uint8_t *wc, co
 
 static int scene_main(int argc, char **argv)
 {
-    const char *mesh_s = NULL, *mname = "phong-slerp", *spec_s = NULL, *fname = "rgb888";
-    int w = 320, h = 240;
+    static const struct option longopts[] = {
+        {"mesh", required_argument, NULL, O_MESH}, {"scene", required_argument, NULL, O_SCENE},
+        {"method", required_argument, NULL, O_METHOD}, {"specular", required_argument, NULL, O_SPECULAR},
+        {"format", required_argument, NULL, O_FORMAT}, {"shininess", required_argument, NULL, O_SHININESS},
+        {"frames", required_argument, NULL, O_FRAMES}, {"restart", required_argument, NULL, O_RESTART},
+        {"size", required_argument, NULL, O_SIZE}, {"metrics", no_argument, NULL, O_METRICS}, QSIM_CLI_STD_OPTIONS,
+        {NULL, 0, NULL, 0}};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-slerp", "scene", usage_scene_all, "", longopts);
+    static const char *const scenes[] = {"sphere-bench"};
+    const char *mesh_s = NULL, *spec_s = NULL;
+    int w = 320, h = 240, scene_k;
     long shin = 32, frames = 1, restart = 0;
     bool metrics = false, bench = false;
-    for (int i = 0; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--metrics")) metrics = true;
-        else if (i + 1 < argc && !strcmp(a, "--mesh")) mesh_s = argv[++i];
-        else if (i + 1 < argc && !strcmp(a, "--scene") && !strcmp(argv[i + 1], "sphere-bench")) bench = true, i++;
-        else if (i + 1 < argc && !strcmp(a, "--method")) mname = argv[++i];
-        else if (i + 1 < argc && !strcmp(a, "--specular")) spec_s = argv[++i];
-        else if (i + 1 < argc && !strcmp(a, "--format")) fname = argv[++i];
-        else if (i + 1 < argc && !strcmp(a, "--shininess")) shin = strtol(argv[++i], NULL, 10);
-        else if (i + 1 < argc && !strcmp(a, "--frames")) frames = strtol(argv[++i], NULL, 10);
-        else if (i + 1 < argc && !strcmp(a, "--restart")) restart = strtol(argv[++i], NULL, 10);
-        else if (i + 1 < argc && !strcmp(a, "--size")) {
-            if (sscanf(argv[++i], "%dx%d", &w, &h) != 2 || w < 1 || h < 1 || w > 2048 || h > 2048) return usage();
-        } else return usage();
-    }
-    qs_method m;
-    if ((!mesh_s && !bench) || qs_method_parse(mname, &m) != QS_OK || shin < 1 || shin > 1000 || frames < 1 ||
-        frames > 1000 || restart < 0 || restart > 65535)
-        return usage();
+    qs_method m = QS_METHOD_PHONG_SLERP;
+    qs_spec_method sm_parsed;
     scene_run r;
     memset(&r, 0, sizeof r);
-    if (!strcmp(fname, "rgb888")) r.fmt = QS_FMT_RGB888;
-    else if (!strcmp(fname, "rgb565")) r.fmt = QS_FMT_RGB565_LE;
-    else return usage();
+    r.fmt = QS_FMT_RGB888;
+    for (int o; (o = qsim_cli_next(&cl, argc, argv)) != QSIM_CLI_END;) {
+        bool ok = true;
+        switch (o) {
+        case QSIM_CLI_STOP: return cl.status;
+        case O_METRICS: metrics = true; break;
+        case O_MESH: mesh_s = cl.arg; break;
+        case O_SCENE: ok = qsim_cli_pick(&cl, "scene", scenes, 1, &scene_k), bench = true; break;
+        case O_METHOD: ok = qsim_cli_method(&cl, &m); break;
+        case O_SPECULAR: ok = qsim_cli_specular(&cl, &sm_parsed), spec_s = cl.arg; break;
+        case O_FORMAT: ok = qsim_cli_format(&cl, 1u << QS_FMT_RGB888 | 1u << QS_FMT_RGB565_LE, &r.fmt); break;
+        case O_SHININESS: ok = qsim_cli_long(&cl, 10, 1, 1000, &shin); break;
+        case O_FRAMES: ok = qsim_cli_long(&cl, 10, 1, 1000, &frames); break;
+        case O_RESTART: ok = qsim_cli_long(&cl, 10, 0, 65535, &restart); break;
+        case O_SIZE: ok = qsim_cli_size(&cl, 1, 2048, &w, &h); break;
+        default: return qsim_cli_usage_error(&cl, "option '%s' not handled", cl.name);
+        }
+        if (!ok) return cl.status;
+    }
+    if (optind < argc) return qsim_cli_usage_error(&cl, "unexpected argument '%s'", argv[optind]);
+    if (!mesh_s == !bench) return qsim_cli_usage_error(&cl, "give exactly one of --mesh and --scene");
+    if (!qs_method_available(m)) {
+        fprintf(stderr, "qshade-slerp scene: %s is not compiled in\n", qs_method_name(m));
+        return 1;
+    }
     r.opts.slerp_restart_px = (uint16_t)restart;
     char err[256] = "";
     if (bench) {
@@ -402,8 +447,6 @@ done:
 
 int main(int argc, char **argv)
 {
-    if (qsim_cli_version(argc, argv, "qshade-slerp")) return 0;
-    if (argc >= 2 && !strcmp(argv[1], "curve")) return curve_main(argc - 2, argv + 2);
-    if (argc >= 2 && !strcmp(argv[1], "scene")) return scene_main(argc - 2, argv + 2);
-    return usage();
+    static const qsim_cli_cmd cmds[] = {{"curve", curve_main}, {"scene", scene_main}};
+    return qsim_cli_dispatch(argc, argv, "qshade-slerp", usage, cmds, sizeof cmds / sizeof cmds[0], NULL);
 }

@@ -1295,27 +1295,89 @@ static void print_summary(const results *R, int quick, const uint32_t *ns, int n
     free(s.p);
 }
 
+/* ---- command lines (sim/cli.h) ------------------------------------------------------------- */
+#define SPEC_EXIT "a file could not be written, a measurement or callgrind run failed"
+static void usage_fit(FILE *f)
+{
+    fprintf(f, "usage: qshade-spec fit OUT.h\n"
+               "  fit the per-n constants of schlick-mod, poly2-fit and poly3-fit on the double models;\n"
+               "  write OUT.h (firmware/src/specular/spec_fit.h) if it changed\n");
+}
+static void usage_report(FILE *f)
+{
+    fprintf(f, "usage: qshade-spec report [--jobs J] [--table OUT.h] [--docs DOC.md] [--plots DIR] [--quick]\n"
+               "  measure every method for every n in 1..1000 (J processes, 1..256, default 2) and print the\n"
+               "  tables; --table writes spec_table.h, --docs rewrites DOC.md's generated sections, --plots\n"
+               "  writes PNGs with gnuplot; --quick: 8 n only, no cost runs, no outputs\n");
+}
+static void usage(FILE *f)
+{
+    usage_fit(f), usage_report(f);
+    fprintf(f, "  (qshade-spec cost-driver ROW: internal, run under callgrind by report)\n"
+               "  qshade-spec COMMAND --help: that command's usage\n");
+    qsim_cli_exit_help(f, SPEC_EXIT);
+}
+static void usage_fit_all(FILE *f) { usage_fit(f), qsim_cli_exit_help(f, SPEC_EXIT); }
+static void usage_report_all(FILE *f) { usage_report(f), qsim_cli_exit_help(f, SPEC_EXIT); }
+static void usage_driver_all(FILE *f)
+{
+    fprintf(f, "usage: qshade-spec cost-driver ROW   (internal: the loops report counts under callgrind)\n");
+    qsim_cli_exit_help(f, SPEC_EXIT);
+}
+enum { O_JOBS = QSIM_OPT_LONG, O_TABLE, O_DOCS, O_PLOTS, O_QUICK };
+
+static int spec_fit(int argc, char **argv)
+{
+    static const struct option longopts[] = {QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-spec", "fit", usage_fit_all, "", longopts);
+    for (int o; (o = qsim_cli_next(&cl, argc, argv)) != QSIM_CLI_END;)
+        if (o == QSIM_CLI_STOP) return cl.status;
+    if (optind >= argc) return qsim_cli_usage_error(&cl, "missing the output header (OUT.h)");
+    if (optind + 1 < argc) return qsim_cli_usage_error(&cl, "unexpected argument '%s'", argv[optind + 1]);
+    return cmd_fit(argv[optind]);
+}
+
+static int spec_cost_driver(int argc, char **argv)
+{
+    static const struct option longopts[] = {QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-spec", "cost-driver", usage_driver_all, "", longopts);
+    for (int o; (o = qsim_cli_next(&cl, argc, argv)) != QSIM_CLI_END;)
+        if (o == QSIM_CLI_STOP) return cl.status;
+    long row;
+    if (optind + 1 != argc) return qsim_cli_usage_error(&cl, "want one operand, ROW");
+    if (!qsim_parse_long(argv[optind], 10, 0, NCROW - 1, &row))
+        return qsim_cli_bad(&cl, "ROW", argv[optind], "want an integer in 0..%d", NCROW - 1);
+    return cmd_cost_driver((int)row);
+}
+
 static int cmd_report(int argc, char **argv)
 {
+    static const struct option longopts[] = {
+        {"jobs", required_argument, NULL, O_JOBS}, {"table", required_argument, NULL, O_TABLE},
+        {"docs", required_argument, NULL, O_DOCS}, {"plots", required_argument, NULL, O_PLOTS},
+        {"quick", no_argument, NULL, O_QUICK}, QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-spec", "report", usage_report_all, "", longopts);
     int jobs = 2, quick = 0;
+    long jobs_l;
     const char *table = NULL, *docs = NULL, *plots = NULL;
-    for (int i = 0; i < argc; i++) {
-        if (strcmp(argv[i], "--jobs") == 0 && i + 1 < argc)
-            jobs = atoi(argv[++i]);
-        else if (strcmp(argv[i], "--table") == 0 && i + 1 < argc)
-            table = argv[++i];
-        else if (strcmp(argv[i], "--docs") == 0 && i + 1 < argc)
-            docs = argv[++i];
-        else if (strcmp(argv[i], "--plots") == 0 && i + 1 < argc)
-            plots = argv[++i];
-        else if (strcmp(argv[i], "--quick") == 0)
-            quick = 1;
-        else {
-            fprintf(stderr, "qshade-spec report: unknown option '%s'\n", argv[i]);
-            return 2;
+    for (int o; (o = qsim_cli_next(&cl, argc, argv)) != QSIM_CLI_END;) {
+        switch (o) {
+        case QSIM_CLI_STOP: return cl.status;
+        case O_JOBS:
+            if (!qsim_cli_long(&cl, 10, 1, 256, &jobs_l)) return cl.status;
+            jobs = (int)jobs_l;
+            break;
+        case O_TABLE: table = cl.arg; break;
+        case O_DOCS: docs = cl.arg; break;
+        case O_PLOTS: plots = cl.arg; break;
+        case O_QUICK: quick = 1; break;
+        default: return qsim_cli_usage_error(&cl, "option '%s' not handled", cl.name);
         }
     }
-    if (jobs < 1) jobs = 1;
+    if (optind < argc) return qsim_cli_usage_error(&cl, "unexpected argument '%s'", argv[optind]);
     make_buckets();
     results *R = mmap(NULL, sizeof(results), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
     if (R == MAP_FAILED) {
@@ -1353,11 +1415,6 @@ static int cmd_report(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
-    if (qsim_cli_version(argc, argv, "qshade-spec")) return 0;
-    if (argc >= 3 && strcmp(argv[1], "fit") == 0) return cmd_fit(argv[2]);
-    if (argc >= 2 && strcmp(argv[1], "report") == 0) return cmd_report(argc - 2, argv + 2);
-    if (argc >= 3 && strcmp(argv[1], "cost-driver") == 0) return cmd_cost_driver(atoi(argv[2]));
-    fprintf(stderr, "usage: qshade-spec fit OUT.h\n"
-                    "       qshade-spec report [--jobs J] [--table OUT.h] [--docs DOC.md] [--plots DIR] [--quick]\n");
-    return 2;
+    static const qsim_cli_cmd cmds[] = {{"fit", spec_fit}, {"report", cmd_report}, {"cost-driver", spec_cost_driver}};
+    return qsim_cli_dispatch(argc, argv, "qshade-spec", usage, cmds, sizeof cmds / sizeof cmds[0], NULL);
 }

@@ -21,7 +21,7 @@
  *       auto's decision alone on the same triangles: probe_decide (callgrind toggle)
  *   qshade-trade autotable --costs FILE --out auto_table.h [--samples N]
  *       measure every method's error on random triangles, bin it (qshade/introspect.h), write the table
- *   qshade-trade report --dir DIR --docs FILE --plots DIR [--arm FILE] [--mem FILE] [--quick]
+ *   qshade-trade report --dir DIR --docs FILE --plots DIR [--arm FILE] [--quick]
  *       docs/tradeoffs.md and its plots (gnuplot) from the files above
  *       (--curve FILE: the "Cost curve" section from sim/bench/cost_curve.sh's curve.tsv)
  * Progress goes to stderr ("scene, method, percent"). */
@@ -261,14 +261,6 @@ static int cmp_d(const void *a, const void *b)
 
 static const char *fmt_name(qs_format f) { return f == QS_FMT_RGB888 ? "rgb888" : "rgb565"; }
 
-static bool parse_fmt(const char *s, qs_format *f)
-{
-    if (!strcmp(s, "rgb888")) *f = QS_FMT_RGB888;
-    else if (!strcmp(s, "rgb565")) *f = QS_FMT_RGB565_LE;
-    else return false;
-    return true;
-}
-
 static int scene_index(const char *name)
 {
     for (int s = 0; s < N_SCENES; s++)
@@ -312,16 +304,92 @@ static void count_choices_2d(const scene_t *s, uint32_t e_q8, long *cnt)
     }
 }
 
+/* ---- command lines (sim/cli.h) ------------------------------------------------------------- */
+enum {
+    O_OUT = QSIM_OPT_LONG, O_QUICK, O_SCENE, O_FORMAT, O_FRAMES, O_IMG, O_METHOD, O_DECIDE, O_COSTS, O_SAMPLES,
+    O_DIR, O_DOCS, O_PLOTS, O_ARM, O_CURVE
+};
+#define F_RGB (1u << QS_FMT_RGB888 | 1u << QS_FMT_RGB565_LE)
+#define OPT_END QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}
+#define TRADE_EXIT "a file could not be read or written, a render failed"
+static void usage_measure(FILE *f)
+{
+    fprintf(f, "usage: qshade-trade measure --out DIR [--quick]\n"
+               "  accuracy, wall time and auto's choices of every method row on every scene: DIR/acc.tsv,\n"
+               "  DIR/wall.tsv, DIR/choice.tsv, DIR/crops/SCENE.png\n");
+}
+static void usage_frame(FILE *f)
+{
+    fprintf(f, "usage: qshade-trade frame --scene S [--format rgb888|rgb565] [--frames N]\n"
+               "  every row once per frame in trade_row (callgrind --toggle-collect=trade_row), N 1..100\n");
+}
+static void usage_tris(FILE *f)
+{
+    fprintf(f, "usage: qshade-trade tris [--frames N] [--img DIR] [-o FILE]\n"
+               "  sphere-bench frames 0..N-1 (N 1..8, default 2) after the vertex pass as text for the peer\n"
+               "  renderer (sim/bench/peer_osmesa.c); --img DIR: qshade's images of them\n");
+}
+static void usage_scenes(FILE *f) { fprintf(f, "usage: qshade-trade scenes [--quick]   the scene names, one per line\n"); }
+static void usage_rows(FILE *f) { fprintf(f, "usage: qshade-trade rows   the method rows, one per line\n"); }
+static void usage_autocost(FILE *f)
+{
+    fprintf(f, "usage: qshade-trade autocost (--method M | --decide) [--format rgb888|rgb565]\n"
+               "  auto's cost probe (probe_small / probe_big; --decide: probe_decide), for callgrind\n");
+}
+static void usage_autotable(FILE *f)
+{
+    fprintf(f, "usage: qshade-trade autotable --costs FILE --out auto_table.h [--samples N]\n"
+               "  every method's error on N (>= 10, default 3000) random triangles, binned: auto's table\n");
+}
+static void usage_report(FILE *f)
+{
+    fprintf(f, "usage: qshade-trade report --dir DIR --docs FILE.md --plots DIR [--arm FILE] [--curve FILE]\n"
+               "                          [--quick]\n"
+               "  docs/tradeoffs.md and its plots (gnuplot) from measure's files; --curve: the cost curve\n"
+               "  (sim/bench/cost_curve.sh's curve.tsv)\n");
+}
+static void usage(FILE *f)
+{
+    usage_measure(f), usage_frame(f), usage_tris(f), usage_scenes(f), usage_rows(f), usage_autocost(f);
+    usage_autotable(f), usage_report(f);
+    fprintf(f, "  qshade-trade COMMAND --help: that command's usage; progress goes to stderr\n");
+    qsim_cli_exit_help(f, TRADE_EXIT);
+}
+#define USAGE_ALL(name) \
+    static void usage_##name##_all(FILE *f) { usage_##name(f), qsim_cli_exit_help(f, TRADE_EXIT); }
+USAGE_ALL(measure)
+USAGE_ALL(frame)
+USAGE_ALL(tris)
+USAGE_ALL(scenes)
+USAGE_ALL(rows)
+USAGE_ALL(autocost)
+USAGE_ALL(autotable)
+USAGE_ALL(report)
+
+/* the loop of every command: its options into the caller's variables by `handle`; false to exit
+ * with cl->status (--help, --version, an error); operands are refused */
+#define PARSE_LOOP(cl, argc, argv, ...)                                                          \
+    for (int o_; (o_ = qsim_cli_next(&(cl), (argc), (argv))) != QSIM_CLI_END;) {                 \
+        bool ok_ = true;                                                                          \
+        switch (o_) {                                                                             \
+        case QSIM_CLI_STOP: return (cl).status;                                                   \
+            __VA_ARGS__                                                                           \
+        default: return qsim_cli_usage_error(&(cl), "option '%s' not handled", (cl).name);       \
+        }                                                                                         \
+        if (!ok_) return (cl).status;                                                             \
+    }                                                                                             \
+    if (optind < (argc)) return qsim_cli_usage_error(&(cl), "unexpected argument '%s'", (argv)[optind])
+
 static int measure_main(int argc, char **argv)
 {
+    static const struct option longopts[] = {{"out", required_argument, NULL, O_OUT},
+                                             {"quick", no_argument, NULL, O_QUICK}, OPT_END};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-trade", "measure", usage_measure_all, "", longopts);
     const char *out = NULL;
     bool quick = false;
-    for (int i = 0; i < argc; i++) {
-        if (i + 1 < argc && !strcmp(argv[i], "--out")) out = argv[++i];
-        else if (!strcmp(argv[i], "--quick")) quick = true;
-        else return 2;
-    }
-    if (!out) return 2;
+    PARSE_LOOP(cl, argc, argv, case O_OUT: out = cl.arg; break; case O_QUICK: quick = true; break;);
+    if (!out) return qsim_cli_usage_error(&cl, "missing --out DIR");
     char path[1024];
     ensure_dir(out);
     snprintf(path, sizeof path, "%s/crops", out);
@@ -497,17 +565,20 @@ NOINL int trade_row(const scene_t *s, int r, uint32_t k)
 
 static int frame_main(int argc, char **argv)
 {
-    const char *sname = NULL, *fname = "rgb888";
+    static const struct option longopts[] = {{"scene", required_argument, NULL, O_SCENE},
+                                             {"format", required_argument, NULL, O_FORMAT},
+                                             {"frames", required_argument, NULL, O_FRAMES}, OPT_END};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-trade", "frame", usage_frame_all, "", longopts);
+    const char *names[N_SCENES];
+    for (int k = 0; k < N_SCENES; k++) names[k] = scene_defs[k].name;
     long frames = 1;
-    for (int i = 0; i < argc; i++) {
-        if (i + 1 < argc && !strcmp(argv[i], "--scene")) sname = argv[++i];
-        else if (i + 1 < argc && !strcmp(argv[i], "--format")) fname = argv[++i];
-        else if (i + 1 < argc && !strcmp(argv[i], "--frames")) frames = strtol(argv[++i], NULL, 10);
-        else return 2;
-    }
-    qs_format fmt;
-    int si = sname ? scene_index(sname) : -1;
-    if (si < 0 || !parse_fmt(fname, &fmt) || frames < 1 || frames > 100) return 2;
+    qs_format fmt = QS_FMT_RGB888;
+    int si = -1;
+    PARSE_LOOP(cl, argc, argv, case O_SCENE: ok_ = qsim_cli_pick(&cl, "scene", names, N_SCENES, &si); break;
+               case O_FORMAT: ok_ = qsim_cli_format(&cl, F_RGB, &fmt); break;
+               case O_FRAMES: ok_ = qsim_cli_long(&cl, 10, 1, 100, &frames); break;);
+    if (si < 0) return qsim_cli_usage_error(&cl, "missing --scene S (qshade-trade scenes lists them)");
     scene_t sc;
     if (scene_open(&sc, &scene_defs[si], fmt) != 0) return 1;
     long nf = scene_defs[si].two_d ? 1 : frames;
@@ -557,16 +628,19 @@ static void tris_piece(void *user, const qsim_ref_piece_vtx v[3])
 
 static int tris_main(int argc, char **argv)
 {
+    static const struct option longopts[] = {{"img", required_argument, NULL, O_IMG},
+                                             {"frames", required_argument, NULL, O_FRAMES}, OPT_END};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-trade", "tris", usage_tris_all, "o:", longopts);
     const char *out = NULL, *img = NULL;
     long frames = 2;
-    for (int i = 0; i < argc; i++) {
-        if (i + 1 < argc && !strcmp(argv[i], "-o")) out = argv[++i];
-        else if (i + 1 < argc && !strcmp(argv[i], "--img")) img = argv[++i];
-        else if (i + 1 < argc && !strcmp(argv[i], "--frames")) frames = strtol(argv[++i], NULL, 10);
-        else return 2;
-    }
+    PARSE_LOOP(cl, argc, argv, case 'o': out = cl.arg; break; case O_IMG: img = cl.arg; break;
+               case O_FRAMES: ok_ = qsim_cli_long(&cl, 10, 1, 8, &frames); break;);
     int gi = row_of("gouraud-incr"), pi = row_of("phong");
-    if (frames < 1 || frames > 8 || gi < 0 || pi < 0) return 2;
+    if (gi < 0 || pi < 0) {
+        fprintf(stderr, "qshade-trade tris: needs the rows gouraud-incr and phong (compiled out)\n");
+        return 1;
+    }
     scene_t sc;
     if (scene_open(&sc, &scene_defs[scene_index("sphere-bench")], QS_FMT_RGB888) != 0) return 1;
     FILE *o = out ? fopen(out, "w") : stdout;
@@ -781,17 +855,28 @@ static long probe_px(const qs_target *tg, qs_method m, const qs_light *l, const 
 
 static int autocost_main(int argc, char **argv)
 {
-    const char *mname = NULL, *fname = "rgb888";
-    bool decide = false;
-    for (int i = 0; i < argc; i++) {
-        if (i + 1 < argc && !strcmp(argv[i], "--method")) mname = argv[++i];
-        else if (i + 1 < argc && !strcmp(argv[i], "--format")) fname = argv[++i];
-        else if (!strcmp(argv[i], "--decide")) decide = true, mname = "auto";
-        else return 2;
+    static const struct option longopts[] = {{"method", required_argument, NULL, O_METHOD},
+                                             {"format", required_argument, NULL, O_FORMAT},
+                                             {"decide", no_argument, NULL, O_DECIDE}, OPT_END};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-trade", "autocost", usage_autocost_all, "", longopts);
+    const char *fname = "rgb888";
+    bool decide = false, have_m = false;
+    qs_method m = QS_METHOD_AUTO;
+    qs_format fmt = QS_FMT_RGB888;
+    PARSE_LOOP(cl, argc, argv, case O_METHOD: ok_ = qsim_cli_method(&cl, &m), have_m = true; break;
+               case O_FORMAT: ok_ = qsim_cli_format(&cl, F_RGB, &fmt), fname = cl.arg; break;
+               case O_DECIDE: decide = true; break;);
+    if (decide && have_m) return qsim_cli_usage_error(&cl, "give one of --method M and --decide");
+    if (decide) {
+        qs_err e = qs_method_parse("auto", &m);
+        if (e != QS_OK) {
+            fprintf(stderr, "qshade-trade autocost: --decide needs the method auto (%s)\n", qs_err_name(e));
+            return 1;
+        }
+    } else if (!have_m) {
+        return qsim_cli_usage_error(&cl, "missing --method M (or --decide)");
     }
-    qs_method m;
-    qs_format fmt;
-    if (!mname || qs_method_parse(mname, &m) != QS_OK || !parse_fmt(fname, &fmt)) return 2;
     qs_light l;
     double h[3];
     probe_light(&l, h);
@@ -927,15 +1012,16 @@ typedef struct { int m; double t[2], a[2]; bool have; } cost_t;
 
 static int autotable_main(int argc, char **argv)
 {
+    static const struct option longopts[] = {{"costs", required_argument, NULL, O_COSTS},
+                                             {"out", required_argument, NULL, O_OUT},
+                                             {"samples", required_argument, NULL, O_SAMPLES}, OPT_END};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-trade", "autotable", usage_autotable_all, "", longopts);
     const char *costs = NULL, *outp = NULL;
     long samples = 3000;
-    for (int i = 0; i < argc; i++) {
-        if (i + 1 < argc && !strcmp(argv[i], "--costs")) costs = argv[++i];
-        else if (i + 1 < argc && !strcmp(argv[i], "--out")) outp = argv[++i];
-        else if (i + 1 < argc && !strcmp(argv[i], "--samples")) samples = strtol(argv[++i], NULL, 10);
-        else return 2;
-    }
-    if (!costs || !outp || samples < 10) return 2;
+    PARSE_LOOP(cl, argc, argv, case O_COSTS: costs = cl.arg; break; case O_OUT: outp = cl.arg; break;
+               case O_SAMPLES: ok_ = qsim_cli_long(&cl, 10, 10, 100000000, &samples); break;);
+    if (!costs || !outp) return qsim_cli_usage_error(&cl, "missing --costs FILE or --out FILE");
     cost_t cost[QS_METHOD_COUNT];
     memset(cost, 0, sizeof cost);
     FILE *f = fopen(costs, "r");
@@ -1653,16 +1739,16 @@ static int report_main(int argc, char **argv)
     const char *dir = NULL, *docs = NULL, *plots = NULL, *arm = NULL;
     const char *curve = NULL; /* --curve: cost_curve.sh's curve.tsv */
     bool quick = false;
-    for (int i = 0; i < argc; i++) {
-        if (i + 1 < argc && !strcmp(argv[i], "--dir")) dir = argv[++i];
-        else if (i + 1 < argc && !strcmp(argv[i], "--docs")) docs = argv[++i];
-        else if (i + 1 < argc && !strcmp(argv[i], "--plots")) plots = argv[++i];
-        else if (i + 1 < argc && !strcmp(argv[i], "--arm")) arm = argv[++i];
-        else if (i + 1 < argc && !strcmp(argv[i], "--curve")) curve = argv[++i];
-        else if (!strcmp(argv[i], "--quick")) quick = true;
-        else return 2;
-    }
-    if (!dir || !docs || !plots) return 2;
+    static const struct option longopts[] = {
+        {"dir", required_argument, NULL, O_DIR}, {"docs", required_argument, NULL, O_DOCS},
+        {"plots", required_argument, NULL, O_PLOTS}, {"arm", required_argument, NULL, O_ARM},
+        {"curve", required_argument, NULL, O_CURVE}, {"quick", no_argument, NULL, O_QUICK}, OPT_END};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-trade", "report", usage_report_all, "", longopts);
+    PARSE_LOOP(cl, argc, argv, case O_DIR: dir = cl.arg; break; case O_DOCS: docs = cl.arg; break;
+               case O_PLOTS: plots = cl.arg; break; case O_ARM: arm = cl.arg; break;
+               case O_CURVE: curve = cl.arg; break; case O_QUICK: quick = true; break;);
+    if (!dir || !docs || !plots) return qsim_cli_usage_error(&cl, "missing --dir DIR, --docs FILE.md or --plots DIR");
     char sc[64], fm[16], rw[64];
     FILE *f = open_in(dir, "acc.tsv");
     if (!f) { fprintf(stderr, "qshade-trade: no %s/acc.tsv\n", dir); return 1; }
@@ -1979,38 +2065,33 @@ static int report_main(int argc, char **argv)
     return 0;
 }
 
-static int usage(void)
+static int scenes_main(int argc, char **argv)
 {
-    fprintf(stderr, "usage: qshade-trade measure --out DIR [--quick] | frame --scene S --format F [--frames N] |\n"
-                    "       tris [--frames N] [--img DIR] [-o FILE] |\n"
-                    "       scenes [--quick] | autocost --method M | --decide --format F |\n"
-                    "       autotable --costs FILE --out FILE [--samples N] |\n"
-                    "       report --dir DIR --docs FILE --plots DIR [--arm FILE] [--mem FILE] [--quick]\n"
-                    "              [--curve FILE]   (the cost curve: sim/bench/cost_curve.sh's curve.tsv)\n");
-    return 2;
+    static const struct option longopts[] = {{"quick", no_argument, NULL, O_QUICK}, OPT_END};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-trade", "scenes", usage_scenes_all, "", longopts);
+    bool quick = false;
+    PARSE_LOOP(cl, argc, argv, case O_QUICK: quick = true; break;);
+    for (int s = 0; s < N_SCENES; s++)
+        if (!quick || scene_quick(s)) printf("%s\n", scene_defs[s].name);
+    return 0;
+}
+
+static int rows_main(int argc, char **argv)
+{
+    static const struct option longopts[] = {OPT_END};
+    qsim_cli cl;
+    qsim_cli_init(&cl, "qshade-trade", "rows", usage_rows_all, "", longopts);
+    PARSE_LOOP(cl, argc, argv, );
+    for (int r = 0; r < n_rows; r++) printf("%s\n", rows[r].name);
+    return 0;
 }
 
 int main(int argc, char **argv)
 {
-    if (qsim_cli_version(argc, argv, "qshade-trade")) return 0;
     rows_init();
-    if (argc < 2) return usage();
-    const char *mode = argv[1];
-    int rc = 2;
-    if (!strcmp(mode, "measure")) rc = measure_main(argc - 2, argv + 2);
-    else if (!strcmp(mode, "frame")) rc = frame_main(argc - 2, argv + 2);
-    else if (!strcmp(mode, "tris")) rc = tris_main(argc - 2, argv + 2);
-    else if (!strcmp(mode, "autocost")) rc = autocost_main(argc - 2, argv + 2);
-    else if (!strcmp(mode, "autotable")) rc = autotable_main(argc - 2, argv + 2);
-    else if (!strcmp(mode, "report")) rc = report_main(argc - 2, argv + 2);
-    else if (!strcmp(mode, "scenes")) {
-        bool quick = argc > 2 && !strcmp(argv[2], "--quick");
-        for (int s = 0; s < N_SCENES; s++)
-            if (!quick || scene_quick(s)) printf("%s\n", scene_defs[s].name);
-        rc = 0;
-    } else if (!strcmp(mode, "rows")) {
-        for (int r = 0; r < n_rows; r++) printf("%s\n", rows[r].name);
-        rc = 0;
-    }
-    return rc == 2 ? usage() : rc;
+    static const qsim_cli_cmd cmds[] = {
+        {"measure", measure_main}, {"frame", frame_main}, {"tris", tris_main}, {"scenes", scenes_main},
+        {"rows", rows_main}, {"autocost", autocost_main}, {"autotable", autotable_main}, {"report", report_main}};
+    return qsim_cli_dispatch(argc, argv, "qshade-trade", usage, cmds, sizeof cmds / sizeof cmds[0], NULL);
 }
