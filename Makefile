@@ -135,6 +135,7 @@ test: deps
 	  QS_CAN=$(B)/san/qshade-can QS_SIM=$(B)/san/qshade-sim QS_NODE=$(B)/san/qshade-node \
 	  QS_MESH=$(B)/qshade-mesh bash tests/cli/can.sh
 	@$(MAKE) --no-print-directory $(B)/san/qshade-mesh && QS_MESH=$(B)/san/qshade-mesh bash tests/cli/mesh.sh
+	@$(MAKE) --no-print-directory -j$(JOBS) $(subst $(B)/,$(B)/san/,$(TOOLS)) && QS_BIN=$(B)/san bash tests/cli/conventions.sh
 	@$(MAKE) --no-print-directory cxx-link
 	@bash tests/consumer/check.sh
 	@bash tests/license/check.sh
