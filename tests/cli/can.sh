@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # End-to-end checks of the CAN tools without kernel CAN: `qshade-can --sim` (the client's
-# library ISO-TP against the simulated node on a virtual bus), its candump -L recording,
-# `qshade-sim --candump` replaying that recording, `qshade-can dump --log`, and the Linux
-# error paths a host without SocketCAN can show.
+# library ISO-TP against the simulated node on a virtual bus), its candump -L recording and
+# the same frames as candump prints them without -L, `qshade-sim --candump` replaying them,
+# `qshade-can dump --log`, `qshade-can draw` against `qshade-sim render`, and the Linux error
+# paths a host without SocketCAN can show.
 #   QS_CAN=build/san/qshade-can QS_SIM=build/san/qshade-sim QS_NODE=build/san/qshade-node
 #   QS_MESH=build/qshade-mesh bash tests/cli/can.sh
 set -uo pipefail
@@ -37,6 +38,9 @@ for s in sim/scenes/*.qss; do
       --log "$tmp/$b.$mode.log" --stats
     expect_out "all acknowledged" "$b send $mode"
     expect_out "node stats: frames 1, .*refused 0, transport errors 0" "$b $mode node stats"
+    # every message counted as applied, the one carrying STATS too
+    nm=$(sed -nE 's/^qshade-can: ([0-9]+) messages.*/\1/p' "$tmp/out")
+    expect_out "node stats: .*, applied $nm, refused 0" "$b $mode: applied = the $nm messages sent"
     same "$tmp/$b.local.png" "$tmp/$b.$mode.png" "$b $mode: sent != local"
     expect_rc 0 "$b replay $mode" -- "$sim" --candump "$tmp/$b.$mode.log" -o "$tmp/$b.$mode.replay.png"
     expect_out "to node 5" "$b replay $mode node"
@@ -109,16 +113,51 @@ expect_err "cut.log:$((n - 6)): node 5 dropped the request it was receiving: iso
 { head -3 "$tmp/basic.classic.log"; echo "(1700000000.5) vcan0 605#2Z"; } >"$tmp/mal.log"
 expect_rc 1 "replay malformed" -- "$sim" --candump "$tmp/mal.log"
 expect_err "mal.log:4: bad hex digit" "malformed line named"
-# candump's default output (not -L): no request frame parses, the first line that does not is named
-printf '# candump vcan0\n  vcan0  605   [8]  10 30 01 01 10 04 40 01\n  vcan0  685   [3]  30 00 00\n' >"$tmp/dflt.log"
+# candump's plain output (without -L; can-utils lib.c: "%03X  " then " [%d] " classic,
+# "[%02d] " CAN FD, " %02X" per byte; -x adds "RX|TX B|- E|-"), made from the -L recordings:
+# the same frames, so the same replay and the same decoded dump
+plain() { # plain [-x] [--no-ts] < LOG.L
+  awk -v x="$([ "${1:-}" = -x ] && echo 1)" -v nots="$([ "${2:-}" = --no-ts ] && echo 1)" '{
+    fr = $3; i = index(fr, "#"); id = substr(fr, 1, i - 1); d = substr(fr, i + 1)
+    fd = substr(d, 1, 1) == "#"; brs = fd && substr(d, 2, 1) ~ /[13579BbDdFf]/
+    if (fd) d = substr(d, 3)
+    n = length(d) / 2; b = ""
+    for (k = 0; k < n; k++) b = b " " substr(d, 2 * k + 1, 2)
+    printf "%s  %s  ", nots ? "" : $1, $2
+    if (x) printf "%s %s -  ", NR % 2 ? "TX" : "RX", brs ? "B" : "-"
+    if (fd) printf "%s  [%02d] %s\n", id, n, b; else printf "%s   [%d] %s\n", id, n, b
+  }'
+}
+for m in classic fd small; do
+  plain <"$tmp/basic.$m.log" >"$tmp/basic.$m.plain.log"
+  expect_rc 0 "replay plain $m" -- "$sim" --candump "$tmp/basic.$m.plain.log" -o "$tmp/basic.$m.plain.png"
+  expect_out " 0 refused, 0 transport errors, 1 presents" "plain $m counters"
+  same "$tmp/basic.local.png" "$tmp/basic.$m.plain.png" "plain $m: replayed != local"
+done
+grep -q '^(.*)  vcan0  605  \[64\]  ' "$tmp/basic.fd.plain.log" && ok || bad "the plain FD log has no [64] frames"
+plain -x <"$tmp/lit.fd.log" >"$tmp/lit.fd.x.log"
+expect_rc 0 "replay plain -x fd" -- "$sim" --candump "$tmp/lit.fd.x.log" --node 5 -o "$tmp/lit.fd.x.png"
+same "$tmp/lit.local.png" "$tmp/lit.fd.x.png" "plain -x fd: replayed != local"
+plain "" --no-ts <"$tmp/demo.classic.log" >"$tmp/demo.nots.log"
+expect_rc 0 "replay plain without timestamps" -- "$sim" --candump "$tmp/demo.nots.log" -o "$tmp/demo.nots.png"
+same "$tmp/demo.local.png" "$tmp/demo.nots.png" "plain without timestamps: replayed != local"
+# qshade-can dump decodes a plain log as the -L log it came from (classic: the same lines)
+expect_rc 0 "dump -L" -- "$can" dump --log "$tmp/basic.classic.log"
+cp "$tmp/out" "$tmp/dump.L.txt"
+expect_rc 0 "dump plain" -- "$can" dump --log "$tmp/basic.classic.plain.log"
+same "$tmp/dump.L.txt" "$tmp/out" "dump of the plain log != dump of the -L log"
+# a malformed line stops the replay with FILE:LINE, in plain and -L logs, with --node or without
+{ head -3 "$tmp/basic.classic.plain.log"; echo "  vcan0  605   [8]  21 00 00"; } >"$tmp/malp.log"
 { echo "# recorded on the bench"; echo "(1699999999.0) vcan0 123#0"; cat "$tmp/basic.classic.log"; } >"$tmp/mal0.log"
-for a in "" "--node 5"; do
-  expect_rc 1 "replay default format ($a)" -- "$sim" --candump "$tmp/dflt.log" $a -o "$tmp/dflt.png"
-  expect_err "^qshade-sim: .*dflt.log:2: too many fields \(want \(TIME\) IFACE FRAME\)$" "default format named ($a)"
+for a in "" "--node 5" "--node 9"; do
+  expect_rc 1 "replay malformed plain ($a)" -- "$sim" --candump "$tmp/malp.log" $a -o "$tmp/malp.png"
+  expect_err "^qshade-sim: .*malp.log:4: fewer data bytes than the length field says$" "malformed plain line named ($a)"
   expect_rc 1 "replay malformed first ($a)" -- "$sim" --candump "$tmp/mal0.log" $a -o "$tmp/mal0.png"
   expect_err "^qshade-sim: .*mal0.log:2: odd number of hex digits in the data$" "malformed line before the first request ($a)"
 done
-[ ! -e "$tmp/mal0.png" ] && [ ! -e "$tmp/dflt.png" ] && ok || bad "a malformed log wrote an image"
+expect_rc 1 "dump malformed plain" -- "$can" dump --log "$tmp/malp.log"
+expect_err "malp.log:4: fewer data bytes" "dump names the malformed line"
+[ ! -e "$tmp/mal0.png" ] && [ ! -e "$tmp/malp.png" ] && ok || bad "a malformed log wrote an image"
 # a log without a frame for the node given: exit 1, naming the node the log has
 expect_rc 1 "replay other node" -- "$sim" --candump "$tmp/basic.classic.log" --node 9 -o "$tmp/n9.png"
 expect_err "basic.classic.log: no frame for node 9 \(request ID 609\) in the log; requests in it go to node 5$" "--node 9 named"
@@ -166,9 +205,52 @@ if [ -x "$meshtool" ]; then
   expect_rc 0 "upload" -- "$can" upload --sim --node 5 "$tmp/s.qsm" --slot 1
   expect_out "in slot 1, committed" "upload committed"
   expect_rc 0 "upload fd" -- "$can" upload --sim --node 5 "$tmp/s.qsm" --fd
+  expect_rc 0 "upload small messages" -- "$can" upload --sim --node 5 "$tmp/s.qsm" --msg-bytes 44
+  expect_out "in slot 0, committed" "upload in 44-byte messages (31-byte chunks)"
   head -c 100 "$tmp/s.qsm" >"$tmp/cut.qsm"
   expect_rc 1 "upload cut blob" -- "$can" upload --sim --node 5 "$tmp/cut.qsm"
   expect_err "not a mesh blob" "a cut blob is refused before sending"
+  # an upload draws no frame: --sim-out is refused (the image would be the blank frame)
+  expect_rc 2 "upload --sim-out" -- "$can" upload --sim --node 5 "$tmp/s.qsm" --sim-out "$tmp/upl.png"
+  expect_err "^qshade-can upload: --sim-out: an upload draws nothing" "upload --sim-out refused with a reason"
+  [ ! -e "$tmp/upl.png" ] && ok || bad "upload --sim-out wrote an image"
+
+  # 5b. draw: the blob uploaded, then one frame with MESH_DRAW; the node's frame equals what
+  #     qshade-sim render draws for the same mesh, camera and transform (frame K of render =
+  #     its last of --frames K+1), over every link mode; its recording replays to it too
+  expect_rc 0 "render s.qsm" -- "$sim" render --mesh "$tmp/s.qsm" -o "$tmp/r0.png"
+  expect_rc 0 "draw s.qsm" -- "$can" draw --sim --node 5 "$tmp/s.qsm" --sim-out "$tmp/d0.png" --log "$tmp/d0.log" --stats
+  expect_out "a mesh of 480 triangles in slot 0 \(uploaded\), drawn 320x240 with gouraud-incr at frame 0, presented" "draw summary"
+  nm=$(sed -nE 's/^qshade-can: ([0-9]+) messages.*/\1/p' "$tmp/out")
+  expect_out "node stats: frames 1, .*applied $nm, refused 0" "draw stats: the upload's and the frame's $nm messages"
+  same "$tmp/r0.png" "$tmp/d0.png" "draw != render"
+  expect_rc 0 "replay draw" -- "$sim" --candump "$tmp/d0.log" -o "$tmp/d0.replay.png"
+  same "$tmp/r0.png" "$tmp/d0.replay.png" "draw replayed != render"
+  expect_rc 0 "torus blob" -- "$meshtool" torus:24:12:rgb --blob "$tmp/t.qsm"
+  for mode in classic fd small; do
+    extra=(); [ $mode = fd ] && extra=(--fd --brs); [ $mode = small ] && extra=(--msg-bytes 80)
+    expect_rc 0 "render torus $mode" -- "$sim" render --mesh "$tmp/t.qsm" --method phong --size 200x150 \
+      --format rgb565 --spin 10 --tilt 35 --shininess 80 --frames 4 -o "$tmp/rt.$mode.png"
+    expect_rc 0 "draw torus $mode" -- "$can" draw --sim --node 9 "$tmp/t.qsm" --slot 3 --method phong --size 200x150 \
+      --format rgb565 --spin 10 --tilt 35 --shininess 80 --frame 3 "${extra[@]}" --sim-out "$tmp/dt.$mode.png"
+    same "$tmp/rt.$mode.png" "$tmp/dt.$mode.png" "draw torus $mode != render"
+  done
+  # not black where the mesh is: the centre pixel of the sphere is lit
+  "$sim" render --mesh "$tmp/s.qsm" --size 64x48 -o "$tmp/c.ppm" >/dev/null
+  expect_rc 0 "draw small" -- "$can" draw --sim --node 5 "$tmp/s.qsm" --size 64x48 --sim-out "$tmp/dc.ppm"
+  same "$tmp/c.ppm" "$tmp/dc.ppm" "draw 64x48 != render"
+  [ "$(tail -c $((64 * 48 * 3)) "$tmp/dc.ppm" | od -An -v -tu1 -j $(((24 * 64 + 32) * 3)) -N3 | tr -s ' ' | sed 's/^ //')" != "0 0 0" ] \
+    && ok || bad "draw: the centre of the sphere is black"
+  # --no-upload on a node without the blob: the draw is refused (slot not committed)
+  expect_rc 1 "draw --no-upload" -- "$can" draw --sim --node 5 "$tmp/s.qsm" --no-upload --sim-out "$tmp/nu.png"
+  expect_err "s.qsm: \(MESH_DRAW record\): MESH_DRAW refused by the node: SLOT_STATE" "draw --no-upload refusal named"
+  [ ! -e "$tmp/nu.png" ] && ok || bad "a refused draw wrote an image"
+  expect_rc 1 "draw cut blob" -- "$can" draw --sim --node 5 "$tmp/cut.qsm"
+  expect_err "not a mesh blob" "draw: a cut blob is refused before sending"
+  expect_rc 2 "draw --sim-out extension" -- "$can" draw --sim --node 5 "$tmp/s.qsm" --sim-out "$tmp/d.jpg"
+  expect_err "--sim-out '.*d.jpg': want an image file name ending in .png or .ppm" "draw --sim-out extension named"
+  expect_rc 2 "draw --method" -- "$can" draw --sim --node 5 "$tmp/s.qsm" --method nope
+  expect_err "--method 'nope': unknown method; want one of:" "draw --method named"
 fi
 
 # 6. Linux paths on a host without SocketCAN (or without the interface): one clear line, exit 1
@@ -184,6 +266,13 @@ expect_rc 2 "node bad node" -- "$node" --can vcan0 --node 200 --sim x.png
 expect_rc 2 "send args" -- "$can" send --node 5 sim/scenes/basic.qss
 expect_rc 2 "send stmin" -- "$can" send --sim --node 5 --stmin 0x80 sim/scenes/basic.qss
 expect_rc 2 "unknown command" -- "$can" frob --sim
+expect_err "^qshade-can: unknown command 'frob' \(one of: send upload draw dump; see qshade-can --help\)$" "unknown command named"
+expect_rc 2 "unknown option" -- "$can" send --sim --node 5 --colour red sim/scenes/basic.qss
+expect_err "^qshade-can send: unknown option '--colour' \(see qshade-can send --help\)$" "unknown option named"
+expect_rc 2 "send without a script" -- "$can" send --sim --node 5
+expect_err "missing the script" "missing script named"
+expect_rc 2 "dump without a source" -- "$can" dump --node 5
+expect_err "give one of --can IF and --log FILE.log" "dump source named"
 
 echo "can-cli: $pass passed, $fail failed"
 [ "$fail" = 0 ]
