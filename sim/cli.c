@@ -281,7 +281,11 @@ bool qsim_cli_pick(qsim_cli *c, const char *what, const char *const *names, size
 bool qsim_cli_image_out(qsim_cli *c, const char *name, const char *path, bool gray)
 {
     if (qsim_image_path_ok(path, gray)) return true;
-    qsim_cli_bad(c, name, path, "want an image file name ending in %s", gray ? ".pgm or .png" : ".png or .ppm");
+    if (qsim_image_have_png())
+        qsim_cli_bad(c, name, path, "want an image file name ending in %s", gray ? ".pgm or .png" : ".png or .ppm");
+    else
+        qsim_cli_bad(c, name, path, "want an image file name ending in %s (.png needs libpng, which this build lacks)",
+                     gray ? ".pgm" : ".ppm");
     return false;
 }
 

@@ -176,10 +176,12 @@ static int write_image(const char *path, const uint8_t *data, int w, int h, int 
     return rc;
 }
 
+bool qsim_image_have_png(void) { return QSIM_WITH_PNG; }
+
 bool qsim_image_path_ok(const char *path, bool gray)
 {
     img_ext e = path ? path_ext(path) : EXT_OTHER;
-    return e == EXT_PNG || e == (gray ? EXT_PGM : EXT_PPM);
+    return (e == EXT_PNG && QSIM_WITH_PNG) || e == (gray ? EXT_PGM : EXT_PPM);
 }
 
 int qsim_image_write_rgb8(const char *path, const uint8_t *rgb, int w, int h, char *err,

@@ -20,9 +20,13 @@ int qsim_image_write_rgb8(const char *path, const uint8_t *rgb, int w, int h, ch
                           size_t errlen);
 
 /* Whether path has an extension the writer takes: gray = false: qsim_image_write_rgb8's
- * (.png, .ppm), true: qsim_image_write_gray8's (.pgm, .png); case-insensitive. Lets a tool
+ * (.png, .ppm), true: qsim_image_write_gray8's (.pgm, .png); case-insensitive; .png only in
+ * a build with libpng. Lets a tool
  * refuse an output name before any work. Cannot fail (NULL: false). */
 bool qsim_image_path_ok(const char *path, bool gray);
+
+/* Whether this build writes and reads PNG (built with libpng); without it only PNM. */
+bool qsim_image_have_png(void);
 
 /* Write an 8-bit grey image: ".pgm" (P5) or ".png" (grey PNG). */
 int qsim_image_write_gray8(const char *path, const uint8_t *g, int w, int h, char *err,

@@ -71,9 +71,9 @@ cc -std=c11 -I"$root/sim" -I"$root/firmware/include" -o "$tmp/mkblob" "$tmp/mkbl
   && "$tmp/mkblob" "$tmp/ball.qsm" && ok || bad "a blob from libqshade_host.a"
 run 0 "blob mesh" -- "$panel" --panel gc9a01:240x240 --mesh "$tmp/ball.qsm" --method gouraud-incr --sim "$tmp/s.ppm" --check
 has_out "^check: glass equals" "blob mesh check"
-# what this build lacks, said by name
-run 1 "png output" -- "$panel" --panel st7789:240x320 --pattern --sim "$tmp/x.png"
-has_err "x\.png: PNG needs libpng, which this build lacks" "png refusal"
+# what this build lacks, said by name (an output name is checked with the arguments: exit 2)
+run 2 "png output" -- "$panel" --panel st7789:240x320 --pattern --sim "$tmp/x.png"
+has_err "x\.png'.*\.png needs libpng, which this build lacks" "png refusal"
 [ ! -e "$tmp/x.png" ] && ok || bad "a refused .png was still created"
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' >"$tmp/tri.obj"
 run 1 "model file" -- "$panel" --panel st7789:240x320 --mesh "$tmp/tri.obj" --sim "$tmp/x.ppm"
