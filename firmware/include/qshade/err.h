@@ -18,7 +18,8 @@ typedef enum {
     QS_EPROTO = 4,  /* protocol or command-sequence violation */
     QS_EIO = 5,     /* a HAL transfer failed */
     QS_ENOTSUP = 6, /* feature or method compiled out by qshade_config.h */
-    QS_EDEGEN = 7   /* degenerate input refused where the API says so (e.g. zero normal) */
+    QS_EDEGEN = 7,  /* degenerate input refused where the API says so (e.g. zero normal) */
+    QS_EAUTH = 8    /* authentication failed: a message's tag does not match (qshade/cmac.h) */
 } qs_err;
 
 /* Short constant name for an error code ("QS_ERANGE"); never NULL. Cannot fail. */

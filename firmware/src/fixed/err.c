@@ -21,6 +21,8 @@ const char *qs_err_name(qs_err e)
         return "QS_ENOTSUP";
     case QS_EDEGEN:
         return "QS_EDEGEN";
+    case QS_EAUTH:
+        return "QS_EAUTH";
     default:
         return "QS_E?"; /* out-of-range value: still never NULL */
     }

@@ -506,6 +506,7 @@ static void test_err_name(void **state)
     assert_string_equal(qs_err_name(QS_EIO), "QS_EIO");
     assert_string_equal(qs_err_name(QS_ENOTSUP), "QS_ENOTSUP");
     assert_string_equal(qs_err_name(QS_EDEGEN), "QS_EDEGEN");
+    assert_string_equal(qs_err_name(QS_EAUTH), "QS_EAUTH");
     assert_non_null(qs_err_name((qs_err)99));
 }
 
