@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Every public header compiles as C++ and links against the C library (extern "C"): a C++
 // program (Arduino, ESP-IDF, any C++ firmware) draws a triangle and reads it back.
+#include "qshade/cmac.h"
 #include "qshade/config.h"
 #include "qshade/crc.h"
 #include "qshade/err.h"
