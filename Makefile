@@ -12,6 +12,8 @@ JOBS ?= 2
 DEB_PKGS := build-essential libcmocka-dev libpng-dev pkg-config gcc-arm-none-eabi \
             binutils-arm-none-eabi libnewlib-arm-none-eabi valgrind libassimp-dev assimp-testmodels \
             gnuplot-nox
+# OpenSSL 3 (libcrypto): only tests/unit/cmac/test_cmac.c links it, as the reference CMAC
+DEB_PKGS += libssl-dev
 # firmware targets (tests/firmware/firmware.mk): cross compilers and QEMU
 DEB_PKGS += gcc-riscv64-unknown-elf binutils-riscv64-unknown-elf qemu-system-arm qemu-system-misc
 # real-kernel tests (tests/kernel/kernel.mk): QEMU and what goes into the guest
@@ -115,9 +117,11 @@ cxx-link: $(B)/cxx-link
 $(B)/cxx-link: tests/cxx/cxx_link.cpp $(FW_HDR) $(B)/libqshade.a
 	$(CXX) -std=c++17 -Wall -Wextra -Wpedantic -Werror $(FW_INC) $< $(B)/libqshade.a -o $@
 
+# libraries one test needs beyond cmocka and the sim's: TEST_LIBS_<path under tests/unit>
+TEST_LIBS_cmac/test_cmac := -lcrypto
 $(B)/san/tests/%: $(B)/san/obj/tests/unit/%.o $(B)/san/libqshade_sim.a $(B)/san/libqshade.a
 	@mkdir -p $(dir $@)
-	$(CC) $(SAN_FLAGS) -o $@ $^ -lcmocka $(SIM_LIBS)
+	$(CC) $(SAN_FLAGS) -o $@ $^ -lcmocka $(SIM_LIBS) $(TEST_LIBS_$*)
 
 unit-tests: $(TEST_BIN) $(B)/san/qshade-sim
 	@fail=0; for t in $(TEST_BIN); do \

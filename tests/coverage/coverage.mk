@@ -21,7 +21,7 @@ $(B)/$(1)/libqshade.a: $(patsubst %.c,$(B)/$(1)/obj/%.o,$(FW_SRC))
 	@rm -f $$@; ar rcs $$@ $$^
 $(B)/$(1)/tests/%: $(B)/$(1)/obj/tests/unit/%.o $(B)/libqshade_sim.a $(B)/$(1)/libqshade.a
 	@mkdir -p $$(dir $$@)
-	$(CC) --coverage -o $$@ $$^ -lcmocka $(SIM_LIBS)
+	$(CC) --coverage -o $$@ $$^ -lcmocka $(SIM_LIBS) $$(TEST_LIBS_$$*)
 endef
 $(foreach k,$(COV_KINDS),$(eval $(call cov_rules,$(k))))
 
