@@ -144,6 +144,7 @@ test: deps
 	@bash tests/license/check.sh
 	@$(MAKE) --no-print-directory check-freestanding
 	@bash tests/freestanding/plant_test.sh
+	@bash tests/ct/check.sh
 	@$(MAKE) --no-print-directory fuzz-short
 	@$(MAKE) --no-print-directory firmware-test
 	@$(MAKE) --no-print-directory test-kernel   # skips (says why) unless root or the packages are there
@@ -164,6 +165,13 @@ check-registry:
 # the config's range checks at their limits (tests/config/check.sh)
 check-config:
 	@bash tests/config/check.sh
+
+# ---- constant time -----------------------------------------------------------------------
+# AES-128 / AES-CMAC under valgrind's memcheck with key, message and tag marked secret: no
+# branch and no address may depend on them (tests/ct/check.sh, with a planted leak it catches)
+.PHONY: check-ct
+check-ct:
+	@bash tests/ct/check.sh
 
 # ---- freestanding proof ------------------------------------------------------------------
 check-freestanding: deps
