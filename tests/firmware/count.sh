@@ -20,8 +20,10 @@
 #   frame          prepare + clears + draws at 320x240 in 15 bands of 16 rows (fits 128 KB
 #                  of RAM) and in one band (needs 300 KB), per covered px, and the time at
 #                  168 MHz if every instruction took one cycle (a lower bound on Cortex-M4)
-# Writes OUT_DIR/count-table.md, OUT_DIR/count-raw.md (every size and band split) and
-# OUT_DIR/NAME.count (the note / count pairs).
+#   cmac           AES-128 and AES-CMAC calls (qshade/cmac.h) one by one: instructions per call,
+#                  per 16-byte block, and the CMAC's cost per further block (256 vs 64 bytes)
+# Writes OUT_DIR/count-table.md, OUT_DIR/cmac-table.md, OUT_DIR/count-raw.md (every size and
+# band split) and OUT_DIR/NAME.count (the note / count pairs).
 set -euo pipefail
 out=$1 plugin=$2
 shift 2
@@ -30,6 +32,8 @@ table="$out/count-table.md"
 printf '%s\n%s\n' \
   "| target | method | prepare /vtx | clear /px | a /px | b /span | t /tri | v /tri /band | fit err | 15 bands: insns | /px | ms @168 MHz | 1 band: insns | /px | ms @168 MHz |" \
   "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|" | tee "$table"
+printf '%s\n%s\n' "| target | call | bytes | insns | /16 B block | per further block |" \
+  "|---|---|---:|---:|---:|---:|" >"$out/cmac-table.md"
 printf '%s\n%s\n' "| target | method | size | bands | prepare | clear | draw | spans | px | tris drawn |" \
   "|---|---|---|---:|---:|---:|---:|---:|---:|---:|" >"$out/count-raw.md"
 for spec in "$@"; do
@@ -62,9 +66,11 @@ for spec in "$@"; do
   nc=$(grep -vc '^total' "$out/$name.plugin" || true)
   [ "$nr" = "$nc" ] && [ "$nr" -gt 1 ] || { echo "count: $name: $nr notes but $nc counts"; exit 1; }
   paste -d' ' <(grep '^R ' "$out/$name.notes") <(grep -v '^total' "$out/$name.plugin") >"$out/$name.count"
-  awk -v name="$name" -v table="$table" -v raw="$out/count-raw.md" '
+  awk -v name="$name" -v table="$table" -v raw="$out/count-raw.md" -v cmac="$out/cmac-table.md" '
     # fields: R method SIZE part band px tris | insns h_span... h_vtx
     $2 == "empty" { empty = $3; next }
+    # fields: R cmac OP BYTES | insns h...
+    $2 == "cmac" { nc++; cop[nc] = $3; cby[nc] = $4; cin[nc] = $5 - empty; if ($3 == "mac") mac[$4] = cin[nc]; next }
     {
       k = $2 " " $3; n = $8 - empty
       if (!(k in seen)) { seen[k] = 1; order[++nk] = k }
@@ -86,6 +92,14 @@ for spec in "$@"; do
       for (i = 3; i >= 1; i--) { t = b[i]; for (k = i + 1; k <= 3; k++) t -= A[i,k] * x[k]; x[i] = t / A[i,i] }
     }
     END {
+      for (i = 1; i <= nc; i++) {
+        # blocks of a CMAC: max(1, ceil(bytes / 16)); the inits have none
+        blocks = cby[i] > 16 ? int((cby[i] + 15) / 16) : 1
+        per = cop[i] ~ /init/ ? "" : sprintf("%.0f", cin[i] / blocks)
+        further = (cop[i] == "mac" && cby[i] == 256 && (64 in mac)) ? sprintf("%.0f", (mac[256] - mac[64]) / 12) : ""
+        line = sprintf("| %s | %s | %d | %d | %s | %s |", name, cop[i], cby[i], cin[i], per, further)
+        print line; print line >> cmac; fflush()
+      }
       for (i = 1; i <= nk; i++) { split(order[i], q, " "); m = q[1]; if (!(m in mseen)) { mseen[m] = 1; ms[++nm] = m } }
       for (j = 1; j <= nm; j++) {
         m = ms[j]

@@ -5,11 +5,15 @@
  * watches. After every measured region the image prints a note over semihosting, in the
  * order the plugin writes its counts:
  *   R empty                                   (calibration: an empty region)
+ *   R cmac OP BYTES                           AES-128 / AES-CMAC (qshade/cmac.h): OP is
+ *                                             aes-init, aes-block, key-init, mac, verify
+ *                                             or update (BYTES in 8-byte pieces + final)
  *   R METHOD SIZE PART BAND PX TRIS           PART prepare | clear | draw; SIZE WxH for the
  *                                             size sweep, WxHbROWS for the band sweep
  *   S METHOD SIZE CRC PX TRIS                 (frame summary)
  * tests/firmware/count.sh pairs them line by line. Exit status 0, or 1 on a render error. */
 #include "fwt.h"
+#include "qshade/cmac.h"
 #include "semihost.h"
 
 #define BANDS 15
@@ -83,6 +87,80 @@ static int frame(const qs_mesh *m, qs_method me, uint16_t band_rows)
     return e == QS_OK ? 0 : 1;
 }
 
+/* AES-128 and AES-CMAC under RFC 4493's key; the message is RFC 4493's 64 bytes and then a
+ * byte pattern. Each call is measured alone; the tags of 0, 16 and 64 bytes are then checked
+ * against the RFC's examples 1, 2 and 4 (a wrong one fails the image). */
+static qs_cmac_key cmac_key;
+static qs_aes128_key aes_key;
+static uint8_t cmac_msg[256];
+
+static void cmac_note(const char *op, uint32_t bytes)
+{
+    fwt_line l;
+    fwt_line_start(&l, "R cmac ");
+    fwt_line_str(&l, op);
+    fwt_line_str(&l, " ");
+    fwt_line_dec(&l, bytes);
+    fwt_line_emit(&l);
+}
+
+static int count_cmac(void)
+{
+    static const uint8_t key[16] = {0x2b, 0x7e, 0x15, 0x16, 0x28, 0xae, 0xd2, 0xa6,
+                                    0xab, 0xf7, 0x15, 0x88, 0x09, 0xcf, 0x4f, 0x3c};
+    static const uint8_t rfc_msg[64] = {
+        0x6b, 0xc1, 0xbe, 0xe2, 0x2e, 0x40, 0x9f, 0x96, 0xe9, 0x3d, 0x7e, 0x11, 0x73, 0x93, 0x17, 0x2a,
+        0xae, 0x2d, 0x8a, 0x57, 0x1e, 0x03, 0xac, 0x9c, 0x9e, 0xb7, 0x6f, 0xac, 0x45, 0xaf, 0x8e, 0x51,
+        0x30, 0xc8, 0x1c, 0x46, 0xa3, 0x5c, 0xe4, 0x11, 0xe5, 0xfb, 0xc1, 0x19, 0x1a, 0x0a, 0x52, 0xef,
+        0xf6, 0x9f, 0x24, 0x45, 0xdf, 0x4f, 0x9b, 0x17, 0xad, 0x2b, 0x41, 0x7b, 0xe6, 0x6c, 0x37, 0x10};
+    static const uint8_t rfc_tag[3][4] = {{0xbb, 0x1d, 0x69, 0x29}, /* first bytes, 0 bytes */
+                                          {0x07, 0x0a, 0x16, 0xb4}, /* 16 */
+                                          {0x51, 0xf0, 0xbe, 0xbf}}; /* 64 */
+    static const uint32_t lens[] = {0, 8, 16, 64, 256};
+    uint8_t blk[16] = {0}, tag[16];
+    int rc = 0;
+    for (unsigned i = 0; i < sizeof cmac_msg; i++)
+        cmac_msg[i] = i < 64u ? rfc_msg[i] : (uint8_t)(i * 7u + 1u);
+
+    fwt_mark_begin();
+    qs_err e = qs_aes128_init(&aes_key, key);
+    fwt_mark_end();
+    cmac_note("aes-init", 16);
+    fwt_mark_begin();
+    e |= qs_aes128_encrypt(&aes_key, blk, blk);
+    fwt_mark_end();
+    cmac_note("aes-block", 16);
+    fwt_mark_begin();
+    e |= qs_cmac_key_init(&cmac_key, key);
+    fwt_mark_end();
+    cmac_note("key-init", 16);
+    for (unsigned i = 0; i < sizeof lens / sizeof lens[0]; i++) {
+        fwt_mark_begin();
+        e |= qs_cmac_aes128(&cmac_key, cmac_msg, lens[i], tag);
+        fwt_mark_end();
+        cmac_note("mac", lens[i]);
+        int k = lens[i] == 0u ? 0 : lens[i] == 16u ? 1 : lens[i] == 64u ? 2 : -1;
+        for (unsigned j = 0; k >= 0 && j < 4u; j++)
+            rc |= tag[j] != rfc_tag[k][j];
+    }
+    fwt_mark_begin();
+    qs_err v = qs_cmac_verify(&cmac_key, cmac_msg, 64, rfc_tag[2], 4);
+    fwt_mark_end();
+    cmac_note("verify", 64);
+    fwt_mark_begin();
+    qs_cmac_ctx c;
+    e |= qs_cmac_init(&c, &cmac_key);
+    for (unsigned at = 0; at < 64u; at += 8u)
+        e |= qs_cmac_update(&c, cmac_msg + at, 8);
+    e |= qs_cmac_final(&c, tag);
+    fwt_mark_end();
+    cmac_note("update", 64);
+    for (unsigned j = 0; j < 4u; j++)
+        rc |= tag[j] != rfc_tag[2][j];
+    fwt_out(rc == 0 && e == QS_OK && v == QS_OK ? "S cmac rfc4493 ok" : "E cmac rfc4493 tags wrong");
+    return rc != 0 || e != QS_OK || v != QS_OK;
+}
+
 int main(void)
 {
     static const uint16_t sizes[][2] = {{160, 120}, {240, 180}, {320, 240},
@@ -93,7 +171,7 @@ int main(void)
     fwt_mark_begin();
     fwt_mark_end();
     fwt_out("R empty");
-    int rc = 0;
+    int rc = count_cmac();
     for (int mi = 0; mi < QS_METHOD_COUNT; mi++) {
         qs_method me = (qs_method)mi;
         if (!qs_method_available(me)) continue;
