@@ -6,7 +6,7 @@
 # symbols need it) and says so the same way.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-command -v git >/dev/null && [ -d .git ] || { echo "spdx: skipped: not a git checkout"; exit 0; }
+command -v git >/dev/null && git rev-parse --git-dir >/dev/null 2>&1 || { echo "spdx: skipped: not a git checkout"; exit 0; } # .git is a file in a worktree
 bad=0 n=0
 while IFS= read -r f; do
     [ -f "$f" ] || continue
