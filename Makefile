@@ -12,6 +12,8 @@ JOBS ?= 2
 DEB_PKGS := build-essential libcmocka-dev libpng-dev pkg-config gcc-arm-none-eabi \
             binutils-arm-none-eabi libnewlib-arm-none-eabi valgrind libassimp-dev assimp-testmodels \
             gnuplot-nox
+# OpenSSL 3 (libcrypto): only tests/unit/cmac/test_cmac.c links it, as the reference CMAC
+DEB_PKGS += libssl-dev
 # firmware targets (tests/firmware/firmware.mk): cross compilers and QEMU
 DEB_PKGS += gcc-riscv64-unknown-elf binutils-riscv64-unknown-elf qemu-system-arm qemu-system-misc
 # real-kernel tests (tests/kernel/kernel.mk): QEMU and what goes into the guest
@@ -209,9 +211,11 @@ cxx-link: $(B)/cxx-link
 $(B)/cxx-link: tests/cxx/cxx_link.cpp firmware/include/qshade.h $(FW_HDR) $(B)/libqshade.a
 	$(CXX) -std=c++17 -Wall -Wextra -Wpedantic -Werror $(FW_INC) $< $(B)/libqshade.a -o $@
 
+# libraries one test needs beyond cmocka and the sim's: TEST_LIBS_<path under tests/unit>
+TEST_LIBS_cmac/test_cmac := -lcrypto
 $(B)/san/tests/%: $(B)/san/obj/tests/unit/%.o $(B)/san/libqshade_sim.a $(B)/san/libqshade.a
 	@mkdir -p $(dir $@)
-	$(CC) $(SAN_FLAGS) -o $@ $^ -lcmocka $(SIM_LIBS)
+	$(CC) $(SAN_FLAGS) -o $@ $^ -lcmocka $(SIM_LIBS) $(TEST_LIBS_$*)
 
 unit-tests: $(TEST_BIN) $(B)/san/qshade-sim
 	@fail=0; for t in $(TEST_BIN); do \
@@ -238,6 +242,7 @@ test: deps
 	@bash tests/docs/protocol_tables.sh && bash tests/docs/plant_test.sh
 	@$(MAKE) --no-print-directory check-freestanding
 	@bash tests/freestanding/plant_test.sh
+	@bash tests/ct/check.sh
 	@$(MAKE) --no-print-directory fuzz-short
 	@$(MAKE) --no-print-directory firmware-test
 	@$(MAKE) --no-print-directory test-kernel   # skips (says why) unless root or the packages are there
@@ -258,6 +263,13 @@ check-registry:
 # the config's range checks at their limits (tests/config/check.sh)
 check-config:
 	@bash tests/config/check.sh
+
+# ---- constant time -----------------------------------------------------------------------
+# AES-128 / AES-CMAC under valgrind's memcheck with key, message and tag marked secret: no
+# branch and no address may depend on them (tests/ct/check.sh, with a planted leak it catches)
+.PHONY: check-ct
+check-ct:
+	@bash tests/ct/check.sh
 
 # ---- freestanding proof ------------------------------------------------------------------
 check-freestanding: deps

@@ -11,6 +11,7 @@
 #include "qshade/err.h"
 #include "qshade/fixed.h"
 #include "qshade/crc.h"
+#include "qshade/cmac.h"
 #include "qshade/fb.h"
 #include "qshade/raster.h"
 #include "qshade/specular.h"

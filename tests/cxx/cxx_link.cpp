@@ -4,6 +4,7 @@
 // header first, then each header on its own (a second include of each must be harmless).
 #include "qshade.h"
 
+#include "qshade/cmac.h"
 #include "qshade/config.h"
 #include "qshade/crc.h"
 #include "qshade/err.h"
