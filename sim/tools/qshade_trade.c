@@ -58,6 +58,10 @@
 
 typedef struct { qs_method m; uint32_t e_q8; char name[32]; } row_t;
 #define MAX_ROWS 32
+/* The highlight crops: tiles of CROP_W x CROP_H px, CROP_COLS per row, CROP_GAP px apart (measure
+ * writes them, the report labels them). */
+enum { CROP_W = 160, CROP_H = 120, CROP_COLS = 5, CROP_GAP = 4 };
+
 static row_t rows[MAX_ROWS];
 static int n_rows;
 
@@ -473,7 +477,7 @@ static int measure_main(int argc, char **argv)
                         int v = ref[3 * i] + ref[3 * i + 1] + ref[3 * i + 2];
                         if (cov[i] && v > bv) bv = v, best = i;
                     }
-                    const int cw = 160, ch = 120, cols = 5, gap = 4, zm = 1;
+                    const int cw = CROP_W, ch = CROP_H, cols = CROP_COLS, gap = CROP_GAP, zm = 1;
                     int cx = (int)(best % (size_t)sc.w) - cw / 2, cy = (int)(best / (size_t)sc.w) - ch / 2;
                     cx = cx < 0 ? 0 : cx + cw > sc.w ? sc.w - cw : cx;
                     cy = cy < 0 ? 0 : cy + ch > sc.h ? sc.h - ch : cy;
@@ -1312,6 +1316,34 @@ static void run_gnuplot(const char *script)
     if (system(cmd) != 0) fprintf(stderr, "qshade-trade: gnuplot failed on %s\n", script);
 }
 
+/* plots/crops-SCENE.png: measure's tiles (dir/crops/SCENE.png) with each tile's row name (the
+ * last tile: the reference), through gnuplot; without gnuplot the unlabelled copy stays. */
+static void crops_labelled(const char *dir, const char *plots, const char *scene)
+{
+    char in[1024], gp[1024];
+    snprintf(in, sizeof in, "%s/crops/%s.png", dir, scene);
+    snprintf(gp, sizeof gp, "%s/crops-%s.gp", plots, scene);
+    FILE *probe = fopen(in, "rb");
+    if (!probe) return;
+    fclose(probe);
+    const int tiles = n_rows + 1, trows = (tiles + CROP_COLS - 1) / CROP_COLS;
+    const int w = CROP_COLS * (CROP_W + CROP_GAP), h = trows * (CROP_H + CROP_GAP);
+    FILE *g = fopen(gp, "w");
+    if (!g) return;
+    fprintf(g, "# SPDX-License-Identifier: MIT\nset terminal pngcairo size %d,%d font ',8'\nset output '%s/crops-%s.png'\n"
+               "set lmargin at screen 0; set rmargin at screen 1; set tmargin at screen 1; set bmargin at screen 0\n"
+               "unset border; unset tics; unset key\nset xrange [0:%d]; set yrange [%d:0]\n"
+               "set style textbox opaque fillcolor rgb '#000000' noborder\n"
+               "plot '%s' binary filetype=png flipy with rgbimage, '-' using 1:2:3 with labels left boxed textcolor rgb 'white'\n",
+            w, h, plots, scene, w, h, in);
+    for (int t = 0; t < tiles; t++)
+        fprintf(g, "%d %d %s\n", (t % CROP_COLS) * (CROP_W + CROP_GAP) + 3, (t / CROP_COLS) * (CROP_H + CROP_GAP) + 10,
+                t < n_rows ? rows[t].name : "reference");
+    fprintf(g, "e\n");
+    fclose(g);
+    run_gnuplot(gp);
+}
+
 static const char *verdict(double measured, double claim_hold, double claim_partly, bool higher_better)
 {
     if (isnan(measured)) return "not measured";
@@ -1734,6 +1766,60 @@ static void peers_section(FILE *o, const char *dir)
     }
 }
 
+/* ---- report: Pareto plot labels -----------------------------------------------------------
+ * Every row's name beside its point, moved up or down (with a leader line) until it overlaps no
+ * other label and no marker, so that rows of nearly equal cost and error stay readable. The
+ * plot's margins and ranges are fixed here, so data coordinates map to pixels exactly. */
+enum { PARETO_W = 1000, PARETO_H = 640 };
+#define PARETO_L 0.08
+#define PARETO_R 0.97
+#define PARETO_B 0.09
+#define PARETO_T 0.93
+typedef struct { double x, y, lx, ly; const char *name; int front; } pareto_pt;
+
+static int pareto_cmp(const void *a, const void *b)
+{
+    const pareto_pt *p = a, *q = b;
+    return p->x < q->x ? -1 : p->x > q->x ? 1 : p->y > q->y ? -1 : p->y < q->y;
+}
+
+static void pareto_place(pareto_pt *pt, int n, double xr[2], double yr[2])
+{
+    double x0 = 1e30, x1 = 0, y1 = 1;
+    for (int i = 0; i < n; i++) {
+        if (pt[i].x < x0) x0 = pt[i].x;
+        if (pt[i].x > x1) x1 = pt[i].x;
+        if (pt[i].y > y1) y1 = pt[i].y;
+    }
+    if (n == 0) x0 = 10, x1 = 1000;
+    xr[0] = pow(10, floor(log10(x0))), xr[1] = pow(10, ceil(log10(x1 * 1.6))); /* room for labels */
+    yr[0] = 0.4, yr[1] = pow(10, ceil(log10(y1 * 1.3)));
+    const double aw = (PARETO_R - PARETO_L) * PARETO_W, ah = (PARETO_T - PARETO_B) * PARETO_H;
+    const double lx0 = log10(xr[0]), lxs = aw / (log10(xr[1]) - lx0), ly0 = log10(yr[0]), lys = ah / (log10(yr[1]) - ly0);
+    qsort(pt, (size_t)n, sizeof *pt, pareto_cmp);
+    enum { LINE_PX = 11, CHAR_PX = 5, MAX_BOX = 2 * MAX_ROWS };
+    double box[MAX_BOX][4]; /* x0 y0 x1 y1 in pixels, y up */
+    int nb = 0;
+    for (int i = 0; i < n && nb < MAX_BOX; i++) { /* the markers */
+        double px = (log10(pt[i].x) - lx0) * lxs, py = (log10(pt[i].y) - ly0) * lys;
+        box[nb][0] = px - 4, box[nb][1] = py - 4, box[nb][2] = px + 4, box[nb][3] = py + 4, nb++;
+    }
+    for (int i = 0; i < n; i++) {
+        double px = (log10(pt[i].x) - lx0) * lxs, py = (log10(pt[i].y) - ly0) * lys;
+        double wpx = (double)strlen(pt[i].name) * CHAR_PX + 4, best = py + 6;
+        for (int k = 0; k < 40; k++) { /* 0, +1, -1, +2, -2 ... lines from the point */
+            double dy = (k % 2 ? 1 : -1) * (double)((k + 1) / 2) * LINE_PX, y = py + 6 + dy;
+            bool clear = y >= 0 && y + LINE_PX <= ah;
+            for (int b = 0; b < nb && clear; b++)
+                if (px + 6 < box[b][2] && px + 6 + wpx > box[b][0] && y < box[b][3] && y + LINE_PX > box[b][1]) clear = false;
+            if (clear) { best = y; break; }
+        }
+        if (nb < MAX_BOX) box[nb][0] = px + 6, box[nb][1] = best, box[nb][2] = px + 6 + wpx, box[nb][3] = best + LINE_PX, nb++;
+        pt[i].lx = pow(10, lx0 + (px + 6) / lxs);
+        pt[i].ly = pow(10, ly0 + (best + LINE_PX / 2.0) / lys);
+    }
+}
+
 static int report_main(int argc, char **argv)
 {
     const char *dir = NULL, *docs = NULL, *plots = NULL, *arm = NULL;
@@ -1859,21 +1945,31 @@ static int report_main(int argc, char **argv)
         snprintf(gp, sizeof gp, "%s/pareto-%s.gp", plots, scn);
         FILE *d = fopen(dat, "w"), *g = fopen(gp, "w");
         if (!d || !g) return 1;
-        fprintf(d, "# instr/px whole frame, max error (1/255), row, on the front\n");
+        pareto_pt pts[MAX_ROWS];
+        int np = 0;
         for (int r = 0; r < n_rows; r++) {
             const rec_t *x = rec_get(scn, "rgb888", rows[r].name, false);
-            if (x && !isnan(ipp(x)) && x->have_acc)
-                fprintf(d, "%.2f %d %s %d\n", ipp(x), x->max, rows[r].name,
-                        strncmp(rows[r].name, "auto", 4) && on_front(scn, "rgb888", x));
+            if (x && !isnan(ipp(x)) && x->have_acc) {
+                pts[np].x = ipp(x), pts[np].y = x->max < 0.5 ? 0.5 : x->max, pts[np].name = rows[r].name;
+                pts[np].front = strncmp(rows[r].name, "auto", 4) && on_front(scn, "rgb888", x);
+                np++;
+            }
         }
+        double xr[2], yr[2];
+        pareto_place(pts, np, xr, yr);
+        fprintf(d, "# instr/px whole frame, max error (1/255; 0 drawn at 0.5), row, on the front, label x, label y\n");
+        for (int k = 0; k < np; k++)
+            fprintf(d, "%.2f %g %s %d %.4g %.4g\n", pts[k].x, pts[k].y, pts[k].name, pts[k].front, pts[k].lx, pts[k].ly);
         fclose(d);
-        fprintf(g, "# SPDX-License-Identifier: MIT\nset terminal pngcairo size 1000,640 font ',9'\nset output '%s/pareto-%s.png'\n"
+        fprintf(g, "# SPDX-License-Identifier: MIT\nset terminal pngcairo size %d,%d font ',9'\nset output '%s/pareto-%s.png'\n"
                    "set title '%s, RGB888: cost against max error (Pareto front of the fixed methods in red)'\n"
                    "set xlabel 'x86 instructions per covered pixel, whole frame (log)'\nset ylabel 'max abs error (1/255, log; 0 drawn at 0.5)'\n"
-                   "set logscale xy\nset grid\nset key off\nset yrange [0.4:*]\n"
-                   "plot '< grep -v \"^#\" %s | awk \"\\$4==1\" | sort -g' u 1:($2<0.5?0.5:$2) w lp lc rgb 'red' lw 2 pt 7, "
-                   "'%s' u 1:($2<0.5?0.5:$2) w p pt 6 lc rgb 'blue', '' u 1:($2<0.5?0.5:$2):3 w labels rotate by 40 left offset 0.4,0.4 font ',7'\n",
-                plots, scn, scn, dat, dat);
+                   "set logscale xy\nset grid\nset key off\nset xrange [%g:%g]\nset yrange [%g:%g]\n"
+                   "set lmargin at screen %g; set rmargin at screen %g; set bmargin at screen %g; set tmargin at screen %g\n"
+                   "plot '< grep -v \"^#\" %s | awk \"\\$4==1\" | sort -g' u 1:2 w lp lc rgb 'red' lw 2 pt 7, "
+                   "'%s' u 1:2 w p pt 6 lc rgb 'blue', '' u 1:2:($5-$1):($6-$2) w vectors nohead lc rgb '#b0b0b0', "
+                   "'' u 5:6:3 w labels left offset 0.2,0 font ',7'\n",
+                PARETO_W, PARETO_H, plots, scn, scn, xr[0], xr[1], yr[0], yr[1], PARETO_L, PARETO_R, PARETO_B, PARETO_T, dat, dat);
         fclose(g);
         run_gnuplot(gp);
         fprintf(o, "\n![%s: cost against max error](%s/pareto-%s.png)\n", scn, pl, scn);
@@ -2059,6 +2155,7 @@ static int report_main(int argc, char **argv)
     for (int s = 0; s < N_SCENES; s++) {
         if (quick && !scene_quick(s)) continue;
         if (!scene_defs[s].two_d && strcmp(scene_defs[s].name, "sphere-n100")) continue;
+        crops_labelled(dir, plots, scene_defs[s].name);
         fprintf(o, "### %s\n\n![%s crops](%s/crops-%s.png)\n\n", scene_defs[s].name, scene_defs[s].name, pl, scene_defs[s].name);
     }
     fclose(o);
