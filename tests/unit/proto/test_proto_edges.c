@@ -126,8 +126,9 @@ static void test_isotp_calls(void **state)
     /* bad lengths: 0, a classic frame of 9, an FD frame of a length CAN FD does not have */
     const uint8_t lens[3] = {0, 9, 65};
     const uint8_t fl[3] = {0, 0, QS_CAN_FLAG_FD};
+    uint8_t sf64[64] = {0x03, 9, 9, 9};
     for (int i = 0; i < 3; i++) {
-        f = frame_of(0x701, fl[i], lens[i], sf);
+        f = frame_of(0x701, fl[i], lens[i], sf64);
         ev = qs_isotp_on_frame(&l, &f, 0);
         assert_int_equal(ev.flags, QS_ISOTP_EV_IGNORED);
         assert_int_equal(ev.ignored, QS_ISOTP_R_DLC);
