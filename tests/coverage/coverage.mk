@@ -6,6 +6,9 @@
 #  - build/cov: -O1 as shipped, every always_inline copy of a span kernel counted on its own;
 #  - build/cov-src: -O0 with no inlining at all (always_inline turned into noinline by a
 #    macro on the attribute's name), so each source branch is counted once, as it is written.
+# report.py writes both totals and the per-file table into docs/coverage.md and fails when a
+# line uncovered in build/cov-src has no reason in tests/coverage/uncovered.txt, or a reason
+# there matches no uncovered line.
 # About 3 minutes on 2 cores.
 COV_CFLAGS = -std=c11 $(COV_OPT_$(1)) -g --coverage $(WARN) $(FW_INC)
 COV_OPT_cov := -O1
@@ -42,6 +45,6 @@ coverage:
 	    --json-summary-pretty --json-summary $(B)/$$k/summary.json --json $(B)/$$k/cov.json \
 	    $$([ $$k = cov ] && echo --html-details $(B)/cov/index.html) --txt $(B)/$$k/summary.txt --print-summary || exit 1; \
 	done
-	@python3 tests/coverage/report.py $(B)/cov/summary.json $(B)/cov-src/summary.json $(B)/cov/cov.json \
+	@python3 tests/coverage/report.py $(B)/cov/summary.json $(B)/cov-src/summary.json $(B)/cov-src/cov.json \
 	  tests/coverage/uncovered.txt >docs/coverage.md
 	@echo "coverage: docs/coverage.md, build/cov/index.html"

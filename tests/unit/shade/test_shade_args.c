@@ -293,6 +293,16 @@ static void test_auto_edges(void **state)
             }
         }
         assert_true(picked > 0);
+        /* without specular (ks = 0) the approximation changes nothing: same choice, same bound */
+        qs_material m0 = mat, m0s = ms;
+        m0.ks = m0s.ks = 0;
+        uint32_t b0, b0s;
+        feats(&l, &m0, v, &f, c);
+        const int c0 = qs_auto_choose(&m0, (const uint32_t(*)[3])c, &f, 1024, false, false, &b0);
+        feats(&l, &m0s, v, &f, c);
+        assert_int_equal(qs_auto_choose(&m0s, (const uint32_t(*)[3])c, &f, 1024, false, false, &b0s), c0);
+        assert_int_equal(b0s, b0);
+        assert_int_not_equal(c0, safe);
     }
     /* a table smaller than any measured: no bound for it, the safe method */
     uint16_t lut[8];
