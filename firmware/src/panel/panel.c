@@ -210,8 +210,11 @@ static qs_err dcs_set_window(qs_panel *p, uint16_t x0, uint16_t y0, uint16_t x1,
 
 static qs_err dcs_set_rotation(qs_panel *p, qs_panel_rotation r)
 {
+    const qs_panel_rotation r0 = p->rotation;
     geometry(p, r);
-    return cmd1(p, QS_DCS_MADCTL, p->madctl);
+    qs_err e = cmd1(p, QS_DCS_MADCTL, p->madctl);
+    if (e != QS_OK) geometry(p, r0); /* the controller kept (or lost) the old MADCTL: keep ours */
+    return e;
 }
 
 static qs_err dcs_display(qs_panel *p, bool on)

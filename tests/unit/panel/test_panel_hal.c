@@ -562,6 +562,9 @@ static void test_op_fault_sweep(void **state)
                         assert_int_equal(p.asleep, before.asleep);
                     }
                     assert_int_equal(p.inverted, before.inverted);
+                    assert_int_equal(p.rotation, before.rotation); /* a failed MADCTL: the old geometry */
+                    assert_int_equal(p.width_px, before.width_px);
+                    assert_int_equal(p.madctl, before.madctl);
                     assert_true(p.ready);
                     if (o == OP_SHUTDOWN && f.failed_kind == K_SET) {
                         /* the backlight: DISPOFF and SLPIN still go out, the error after them */
