@@ -7,5 +7,7 @@ set ylabel 'max abs error (1/255, log; 0 drawn at 0.5)'
 set logscale xy
 set grid
 set key off
-set yrange [0.4:*]
-plot '< grep -v "^#" docs/tradeoffs/pareto-sphere-bench.dat | awk "\$4==1" | sort -g' u 1:($2<0.5?0.5:$2) w lp lc rgb 'red' lw 2 pt 7, 'docs/tradeoffs/pareto-sphere-bench.dat' u 1:($2<0.5?0.5:$2) w p pt 6 lc rgb 'blue', '' u 1:($2<0.5?0.5:$2):3 w labels rotate by 40 left offset 0.4,0.4 font ',7'
+set xrange [10:1000]
+set yrange [0.4:100]
+set lmargin at screen 0.08; set rmargin at screen 0.97; set bmargin at screen 0.09; set tmargin at screen 0.93
+plot '< grep -v "^#" docs/tradeoffs/pareto-sphere-bench.dat | awk "\$4==1" | sort -g' u 1:2 w lp lc rgb 'red' lw 2 pt 7, 'docs/tradeoffs/pareto-sphere-bench.dat' u 1:2 w p pt 6 lc rgb 'blue', '' u 1:2:($5-$1):($6-$2) w vectors nohead lc rgb '#b0b0b0', '' u 5:6:3 w labels left offset 0.2,0 font ',7'
