@@ -33,7 +33,7 @@ H=firmware/include/qshade
 # NAME~FILE~OLD~NEW~words the first problem line must contain (NEW: printf %b escapes)
 plants=(
   "err code changed in err.h~$H/err.h~QS_ERANGE = 2,~QS_ERANGE = 9,~QS_ERANGE"
-  "err code added to err.h~$H/err.h~QS_EDEGEN = 7 ~QS_EDEGEN = 7, QS_ENEW = 8 ~QS_ENEW"
+  "err code added to err.h~$H/err.h~QS_EAUTH = 8 ~QS_EAUTH = 8, QS_ENEW = 9 ~QS_ENEW"
   "reason code changed in proto.h~$H/proto.h~QS_PROTO_R_FRAME_COUNT = 25,~QS_PROTO_R_FRAME_COUNT = 26,~FRAME_COUNT"
   "transport reason added to isotp.h~$H/isotp.h~    QS_ISOTP_R_COUNT~    QS_ISOTP_R_NEW = 19,\n    QS_ISOTP_R_COUNT~transport"
   "METHOD codes swapped in methods.def~$H/methods.def~PHONG_BISECT,       10,~PHONG_BISECT,       11,~phong-bisect"
