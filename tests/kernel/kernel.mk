@@ -30,8 +30,10 @@ KT_SOAK_FRAMES ?= 30
 # The guest programs are static, built without sanitizers (they run under TCG).
 KT_HAL_SRC := $(sort $(wildcard hal/linux/*.c hal/sim/*.c))
 KT_SIM_SRC := $(filter-out sim/tools/%,$(SIM_SRC))
+# static: libpng and zlib have static archives in Debian, assimp has none (no model import in
+# the guest: the cases send scripts and .qsm blobs)
 KT_CFLAGS := -std=c11 -O2 -g $(WARN) -Wno-missing-prototypes $(FW_INC) \
-             -Ihal/linux -Ihal/sim -Isim -Itests/kernel/progs
+             -Ihal/linux -Ihal/sim -Isim -Itests/kernel/progs -DQSIM_WITH_PNG=1 -DQSIM_WITH_ASSIMP=0
 KT_LDLIBS := -lgpiod -lpng16 -lz -lm
 KT_OBJ := $(KT_DIR)/obj
 KT_LIBS := $(KT_DIR)/libkt_hal.a $(KT_DIR)/libkt_sim.a $(KT_DIR)/libkt_fw.a
