@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /* tests/ct/ct_cmac.c - constant-time check of qshade/cmac.h under valgrind's memcheck (the
  * ctgrind method): the key, the messages and the tags are marked undefined ("secret"), so
- * memcheck reports every conditional jump and every memory address computed from them. Run by
+ * memcheck reports every conditional jump and every memory address computed from them (verify
+ * one-shot and, as qshade/auth.h uses it, after incremental updates). Run by
  * tests/ct/check.sh on the host build at -O2 and -Os; a clean run means no branch and no
  * address in the machine code depends on a secret byte, for every length exercised. Only the
  * lengths (public) steer the code. With -DCT_PLANT a table lookup indexed by a key byte is
@@ -61,6 +62,13 @@ int main(void)
             e = qs_cmac_verify(&k, msg, len, guess, tl);
             PUBLIC(&e, sizeof e);
             bad += e != QS_EAUTH && e != QS_OK;
+            /* the same after incremental updates (a header, then the message) */
+            bad += qs_cmac_init(&c, &k) != QS_OK;
+            bad += qs_cmac_update(&c, msg, len < 10 ? len : 10) != QS_OK;
+            bad += qs_cmac_update(&c, msg + (len < 10 ? len : 10), len < 10 ? 0 : len - 10) != QS_OK;
+            e = qs_cmac_final_verify(&c, tl & 4u ? tag : guess, tl); /* right tag at 4, 12 */
+            PUBLIC(&e, sizeof e);
+            bad += tl & 4u ? e != QS_OK : e != QS_EAUTH && e != QS_OK;
         }
     }
     qs_cmac_key_wipe(&k);

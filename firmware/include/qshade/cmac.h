@@ -10,9 +10,9 @@
  * on the lengths passed (public), never on the key, the message or the tag. The S-box is a
  * boolean circuit on bitsliced state (Boyar-Peralta, 128 gates), so no table is indexed by
  * secret data; every shift and rotation is by a constant and nothing multiplies; the subkey
- * doubling uses a mask, not a branch; qs_cmac_verify compares every tag byte (OR of XORs, no
- * early exit). Checked on generated code: tests/ct/check.sh runs the x86-64 build (-O2, -Os)
- * under valgrind with key, message and tag marked secret. Out of scope: power and
+ * doubling uses a mask, not a branch; qs_cmac_verify and qs_cmac_final_verify compare every
+ * tag byte (OR of XORs, no early exit). Checked on generated code: tests/ct/check.sh runs the
+ * x86-64 build (-O2, -Os) under valgrind with key, message and tag marked secret. Out of scope: power and
  * electromagnetic side channels, fault injection.
  * Wiping (best effort, volatile stores the compiler must keep): the key expansion's buffers,
  * the block of qs_aes128_encrypt, L = E_K(0), the full tag in qs_cmac_verify and a finished
@@ -22,7 +22,7 @@
  * Cost (instructions counted under QEMU, -O2; docs/cmac.md has -Os and the method): one AES
  * block 4 700 on Cortex-M4, 7 300 on Cortex-M0+; a CMAC of n bytes is max(1, ceil(n / 16))
  * blocks plus about 350 (16 bytes: 5 000 / 7 700); qs_cmac_key_init 12 400 / 17 500. Flash
- * about 2.2 KB at -Os. Memory on a 32-bit target: qs_aes128_key 352 B, qs_cmac_key 384 B,
+ * about 2.3 KB at -Os. Memory on a 32-bit target: qs_aes128_key 352 B, qs_cmac_key 384 B,
  * qs_cmac_ctx 56 B; stack at most about 420 B per call (Cortex-M0+), most of it the S-box
  * circuit's spilled temporaries.
  */
@@ -117,6 +117,14 @@ qs_err qs_cmac_aes128(const qs_cmac_key *k, const uint8_t *msg, size_t len,
  * bytes matched. Time: as qs_cmac_aes128. */
 qs_err qs_cmac_verify(const qs_cmac_key *k, const uint8_t *msg, size_t len, const uint8_t *tag,
                       size_t tag_len);
+
+/* The same check for a CMAC fed piece by piece (init, update...): compare tag[0..tag_len-1]
+ * with the first tag_len bytes of the CMAC of everything fed, then wipe *ctx as final does
+ * (start it again before reuse). QS_OK if equal, QS_EAUTH if not; QS_EINVAL for NULL ctx or
+ * tag, a finished ctx, or tag_len outside 4..16 (ctx unchanged). Constant time as
+ * qs_cmac_verify (every tag byte compared); one AES block. For MAC inputs that are not one
+ * contiguous buffer (a header and a message: qshade/auth.h). */
+qs_err qs_cmac_final_verify(qs_cmac_ctx *ctx, const uint8_t *tag, size_t tag_len);
 
 #ifdef __cplusplus
 }

@@ -135,6 +135,18 @@ qs_err qs_cmac_aes128(const qs_cmac_key *k, const uint8_t *msg, size_t len,
     return qs_cmac_final(&ctx, tag); /* wipes ctx */
 }
 
+/* QS_OK if full[0..tag_len-1] == tag[0..tag_len-1], else QS_EAUTH; then full is wiped. Every
+ * byte is compared and the differences ORed: the time does not depend on where (or whether)
+ * the tags differ, only on tag_len. */
+static qs_err tag_compare(uint8_t full[QS_CMAC_TAG_BYTES], const uint8_t *tag, size_t tag_len)
+{
+    uint32_t diff = 0u;
+    for (size_t i = 0; i < tag_len; i++)
+        diff |= (uint32_t)(full[i] ^ tag[i]);
+    qs_aes128_wipe8(full, QS_CMAC_TAG_BYTES);
+    return diff == 0u ? QS_OK : QS_EAUTH;
+}
+
 qs_err qs_cmac_verify(const qs_cmac_key *k, const uint8_t *msg, size_t len, const uint8_t *tag,
                       size_t tag_len)
 {
@@ -143,11 +155,15 @@ qs_err qs_cmac_verify(const qs_cmac_key *k, const uint8_t *msg, size_t len, cons
         return QS_EINVAL;
     uint8_t full[QS_CMAC_TAG_BYTES];
     (void)qs_cmac_aes128(k, msg, len, full);
-    /* every byte compared, the differences ORed: the time does not depend on where (or
-     * whether) the tags differ, only on tag_len */
-    uint32_t diff = 0u;
-    for (size_t i = 0; i < tag_len; i++)
-        diff |= (uint32_t)(full[i] ^ tag[i]);
-    qs_aes128_wipe8(full, sizeof full);
-    return diff == 0u ? QS_OK : QS_EAUTH;
+    return tag_compare(full, tag, tag_len);
+}
+
+qs_err qs_cmac_final_verify(qs_cmac_ctx *ctx, const uint8_t *tag, size_t tag_len)
+{
+    if (!ctx || !tag || !ctx->key || ctx->n > 16u || tag_len < QS_CMAC_TAG_MIN_BYTES ||
+        tag_len > QS_CMAC_TAG_BYTES)
+        return QS_EINVAL;
+    uint8_t full[QS_CMAC_TAG_BYTES];
+    (void)qs_cmac_final(ctx, full); /* cannot fail: ctx checked; wipes ctx */
+    return tag_compare(full, tag, tag_len);
 }

@@ -3,7 +3,8 @@
  * and the Appendix A.1 key expansion), the S-box circuit against GF(2^8) inversion and the
  * affine map for all 256 inputs, AES-CMAC against the four examples of RFC 4493 (subkeys too),
  * the incremental API against the one-shot one at every split, truncated verification (every
- * tag length 4..16, every single-bit flip of tag and message, wrong lengths), argument errors,
+ * tag length 4..16, every single-bit flip of tag and message, wrong lengths; one-shot and
+ * after incremental updates), argument errors,
  * and OpenSSL 3's CMAC and AES-128-ECB on 2000 random keys and messages of 0..300 bytes
  * (fixed seed). OpenSSL is linked into this test only (Makefile: TEST_LIBS_cmac/test_cmac). */
 #include <stdarg.h>
@@ -376,6 +377,56 @@ static void test_verify(void **state)
     printf("verify: %u altered tags, messages and lengths refused\n", rejected);
 }
 
+/* qs_cmac_final_verify: the verdict of qs_cmac_verify for a CMAC fed in pieces, at every tag
+ * length and split; a flipped tag bit refused; the context wiped and finished either way */
+static void test_final_verify(void **state)
+{
+    (void)state;
+    rfc_setup();
+    unsigned checked = 0;
+    for (size_t len = 0; len <= 64; len += len < 20 ? 1 : 11) {
+        uint8_t tag[16];
+        assert_int_equal(qs_cmac_aes128(&g_rfc_key, g_rfc_msg, len, tag), QS_OK);
+        for (size_t cut = 0; cut <= len; cut += 3) {
+            for (size_t tl = QS_CMAC_TAG_MIN_BYTES; tl <= QS_CMAC_TAG_BYTES; tl++) {
+                for (int flip = 0; flip < 2; flip++) {
+                    uint8_t t[16];
+                    memcpy(t, tag, 16);
+                    if (flip)
+                        t[(cut + tl) % tl] ^= (uint8_t)(1u << (len % 8));
+                    qs_cmac_ctx c;
+                    assert_int_equal(qs_cmac_init(&c, &g_rfc_key), QS_OK);
+                    assert_int_equal(qs_cmac_update(&c, g_rfc_msg, cut), QS_OK);
+                    assert_int_equal(qs_cmac_update(&c, g_rfc_msg + cut, len - cut), QS_OK);
+                    assert_int_equal(qs_cmac_final_verify(&c, t, tl), flip ? QS_EAUTH : QS_OK);
+                    assert_int_equal(qs_cmac_verify(&g_rfc_key, g_rfc_msg, len, t, tl),
+                                     flip ? QS_EAUTH : QS_OK);
+                    for (unsigned b = 0; b < 8; b++)
+                        assert_int_equal(c.x[b], 0);
+                    assert_null(c.key); /* finished */
+                    assert_int_equal(qs_cmac_final_verify(&c, tag, tl), QS_EINVAL);
+                    checked++;
+                }
+            }
+        }
+    }
+    /* argument errors leave the context as it was */
+    qs_cmac_ctx c;
+    uint8_t tag[16] = {0};
+    assert_int_equal(qs_cmac_init(&c, &g_rfc_key), QS_OK);
+    assert_int_equal(qs_cmac_update(&c, g_rfc_msg, 7), QS_OK);
+    qs_cmac_ctx before = c;
+    static const size_t bad_tl[] = {0, 3, 17, (size_t)-1};
+    for (size_t i = 0; i < sizeof bad_tl / sizeof bad_tl[0]; i++)
+        assert_int_equal(qs_cmac_final_verify(&c, tag, bad_tl[i]), QS_EINVAL);
+    assert_int_equal(qs_cmac_final_verify(&c, NULL, 16), QS_EINVAL);
+    assert_int_equal(qs_cmac_final_verify(NULL, tag, 16), QS_EINVAL);
+    assert_memory_equal(&c, &before, sizeof c);
+    assert_int_equal(qs_cmac_aes128(&g_rfc_key, g_rfc_msg, 7, tag), QS_OK);
+    assert_int_equal(qs_cmac_final_verify(&c, tag, 16), QS_OK);
+    printf("final_verify: %u incremental verdicts equal qs_cmac_verify's\n", checked);
+}
+
 /* ---- argument errors ----------------------------------------------------------------------- */
 
 static void test_bad_args(void **state)
@@ -531,7 +582,8 @@ int main(void)
         cmocka_unit_test(test_fips197_block), cmocka_unit_test(test_fips197_schedule),
         cmocka_unit_test(test_sbox_circuit),  cmocka_unit_test(test_slice_layout),
         cmocka_unit_test(test_rfc4493),       cmocka_unit_test(test_incremental),
-        cmocka_unit_test(test_verify),        cmocka_unit_test(test_bad_args),
+        cmocka_unit_test(test_verify),        cmocka_unit_test(test_final_verify),
+        cmocka_unit_test(test_bad_args),
         cmocka_unit_test(test_openssl),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
