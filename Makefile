@@ -12,7 +12,8 @@ JOBS ?= 2
 DEB_PKGS := build-essential libcmocka-dev libpng-dev pkg-config gcc-arm-none-eabi \
             binutils-arm-none-eabi libnewlib-arm-none-eabi valgrind libassimp-dev assimp-testmodels \
             gnuplot-nox
-# OpenSSL 3 (libcrypto): only tests/unit/cmac/test_cmac.c links it, as the reference CMAC
+# OpenSSL 3 (libcrypto): only tests/unit/cmac/test_cmac.c and tests/unit/auth/test_auth.c link
+# it, as the reference CMAC
 DEB_PKGS += libssl-dev
 # firmware targets (tests/firmware/firmware.mk): cross compilers and QEMU
 DEB_PKGS += gcc-riscv64-unknown-elf binutils-riscv64-unknown-elf qemu-system-arm qemu-system-misc
@@ -213,6 +214,9 @@ $(B)/cxx-link: tests/cxx/cxx_link.cpp firmware/include/qshade.h $(FW_HDR) $(B)/l
 
 # libraries one test needs beyond cmocka and the sim's: TEST_LIBS_<path under tests/unit>
 TEST_LIBS_cmac/test_cmac := -lcrypto
+# test_auth: OpenSSL's CMAC as the reference, and the AES block function wrapped to count the
+# blocks each call spends (cmac.c's calls into aes128.c go through __wrap_, the test's counter)
+TEST_LIBS_auth/test_auth := -lcrypto -Wl,--wrap=qs_aes128_encrypt_slices
 $(B)/san/tests/%: $(B)/san/obj/tests/unit/%.o $(B)/san/libqshade_sim.a $(B)/san/libqshade.a
 	@mkdir -p $(dir $@)
 	$(CC) $(SAN_FLAGS) -o $@ $^ -lcmocka $(SIM_LIBS) $(TEST_LIBS_$*)

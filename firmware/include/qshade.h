@@ -12,6 +12,7 @@
 #include "qshade/fixed.h"
 #include "qshade/crc.h"
 #include "qshade/cmac.h"
+#include "qshade/auth.h"
 #include "qshade/fb.h"
 #include "qshade/raster.h"
 #include "qshade/specular.h"
