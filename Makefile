@@ -292,6 +292,10 @@ demo: deps-demo
 bench-foundation: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) $(B)/qshade-bench
 	@bash sim/bench/callgrind_foundation.sh $(B)/qshade-bench
+# x86-64 instructions per call of qshade/auth.h (callgrind; docs/protocol-auth.md, "Cost")
+.PHONY: bench-auth
+bench-auth: $(B)/libqshade.a
+	@bash sim/bench/callgrind_auth.sh $(B)/libqshade.a
 
 # specular implementations: fit, measure every n = 1..1000 (errors + callgrind costs);
 # spec-table regenerates firmware/src/specular/spec_{fit,table}.h, spec-report also docs/specular.md

@@ -21,7 +21,9 @@
 #                  of RAM) and in one band (needs 300 KB), per covered px, and the time at
 #                  168 MHz if every instruction took one cycle (a lower bound on Cortex-M4)
 #   cmac           AES-128 and AES-CMAC calls (qshade/cmac.h) one by one: instructions per call,
-#                  per 16-byte block, and the CMAC's cost per further block (256 vs 64 bytes)
+#                  per 16-byte block, and the CMAC's cost per further block (256 vs 64 bytes);
+#                  the auth-* rows are qshade/auth.h calls, bytes = their records (the MAC
+#                  input is 15 bytes more; auth-crc is refused before any block)
 # Writes OUT_DIR/count-table.md, OUT_DIR/cmac-table.md, OUT_DIR/count-raw.md (every size and
 # band split) and OUT_DIR/NAME.count (the note / count pairs).
 set -euo pipefail
@@ -93,9 +95,11 @@ for spec in "$@"; do
     }
     END {
       for (i = 1; i <= nc; i++) {
-        # blocks of a CMAC: max(1, ceil(bytes / 16)); the inits have none
-        blocks = cby[i] > 16 ? int((cby[i] + 15) / 16) : 1
-        per = cop[i] ~ /init/ ? "" : sprintf("%.0f", cin[i] / blocks)
+        # blocks of a CMAC: max(1, ceil(bytes / 16)); the inits and auth-crc have none; an
+        # auth call MACs node, dir, freshness, version and fresh_lo (15 bytes) with the records
+        mb = cop[i] ~ /^auth-/ ? cby[i] + 15 : cby[i]
+        blocks = mb > 16 ? int((mb + 15) / 16) : 1
+        per = cop[i] ~ /init|auth-crc/ ? "" : sprintf("%.0f", cin[i] / blocks)
         further = (cop[i] == "mac" && cby[i] == 256 && (64 in mac)) ? sprintf("%.0f", (mac[256] - mac[64]) / 12) : ""
         line = sprintf("| %s | %s | %d | %d | %s | %s |", name, cop[i], cby[i], cin[i], per, further)
         print line; print line >> cmac; fflush()

@@ -7,13 +7,19 @@
  *   R empty                                   (calibration: an empty region)
  *   R cmac OP BYTES                           AES-128 / AES-CMAC (qshade/cmac.h): OP is
  *                                             aes-init, aes-block, key-init, mac, verify
- *                                             or update (BYTES in 8-byte pieces + final)
+ *                                             or update (BYTES in 8-byte pieces + final);
+ *                                             authenticated messages (qshade/auth.h): OP
+ *                                             auth-seal, auth-open (valid), auth-forged
+ *                                             (tag changed, CRC fixed) or auth-crc (CRC
+ *                                             wrong), BYTES the records (8-byte tag)
  *   R METHOD SIZE PART BAND PX TRIS           PART prepare | clear | draw; SIZE WxH for the
  *                                             size sweep, WxHbROWS for the band sweep
  *   S METHOD SIZE CRC PX TRIS                 (frame summary)
  * tests/firmware/count.sh pairs them line by line. Exit status 0, or 1 on a render error. */
 #include "fwt.h"
+#include "qshade/auth.h"
 #include "qshade/cmac.h"
+#include "qshade/crc.h"
 #include "semihost.h"
 
 #define BANDS 15
@@ -161,6 +167,81 @@ static int count_cmac(void)
     return rc != 0 || e != QS_OK || v != QS_OK;
 }
 
+/* Authenticated messages under the same key (count_cmac expanded it): the doc's worked
+ * example sealed and checked byte for byte (docs/protocol-auth.md; a wrong byte fails the
+ * image), then seal and open of 16, 64 and 256 bytes of records, and the refusals of a forged
+ * and of a corrupted 64-byte one, each measured alone. */
+static uint8_t auth_rec[256], auth_msg[256 + 32];
+
+static qs_err auth_store(void *user, uint64_t value)
+{
+    (void)user, (void)value;
+    return QS_OK;
+}
+
+static int count_auth(void)
+{
+    static const uint8_t ex_rec[6] = {0x03, 0x00, 0x03, 0x10, 0x20, 0x30};
+    static const uint8_t ex_msg[23] = {0x82, 0x07, 0x00, 0x00, 0x00, 0x03, 0x00, 0x03,
+                                       0x10, 0x20, 0x30, 0x3e, 0x86, 0xab, 0x3e, 0x1e,
+                                       0x33, 0x04, 0xa8, 0xbe, 0x01, 0x27, 0x2d};
+    static const uint32_t lens[] = {16, 47, 64, 256}; /* 47: a 64-byte message */
+    qs_auth_cfg cfg;
+    cfg.key = &cmac_key;
+    cfg.node_id = 5;
+    cfg.tag_len = QS_AUTH_TAG_DEFAULT;
+    cfg.reserve = QS_AUTH_RESERVE_DEFAULT;
+    cfg.store = auth_store;
+    cfg.user = 0;
+    qs_auth_rx rx;
+    const uint8_t *rp;
+    size_t n = 0, rl;
+    int rc = 0;
+    qs_err e = qs_auth_seal(&cfg, QS_AUTH_REQUEST, UINT64_C(0x0000000200000007), auth_msg, sizeof auth_msg,
+                            ex_rec, sizeof ex_rec, &n);
+    rc |= e != QS_OK || n != sizeof ex_msg;
+    for (unsigned i = 0; i < sizeof ex_msg; i++)
+        rc |= auth_msg[i] != ex_msg[i];
+    for (unsigned i = 0; i < sizeof auth_rec; i++)
+        auth_rec[i] = (uint8_t)(i * 7u + 1u);
+    for (unsigned i = 0; i < sizeof lens / sizeof lens[0]; i++) {
+        rc |= qs_auth_rx_init(&rx, &cfg, 0) != QS_OK;
+        fwt_mark_begin();
+        e = qs_auth_seal(&cfg, QS_AUTH_REQUEST, 1, auth_msg, sizeof auth_msg, auth_rec, lens[i], &n);
+        fwt_mark_end();
+        cmac_note("auth-seal", lens[i]);
+        rc |= e != QS_OK;
+        fwt_mark_begin();
+        e = qs_auth_open(&rx, QS_AUTH_REQUEST, auth_msg, n, &rp, &rl, 0, 0);
+        fwt_mark_end();
+        cmac_note("auth-open", lens[i]);
+        rc |= e != QS_OK || rl != lens[i];
+    }
+    /* forgeries: the last tag byte changed and a CRC that matches again; 0 bytes of records is
+     * the most AES work per byte on the bus (a flood's worst case) */
+    rc |= qs_auth_rx_init(&rx, &cfg, 0) != QS_OK;
+    for (uint32_t len = 0; len <= 64u; len += 64u) {
+        rc |= qs_auth_seal(&cfg, QS_AUTH_REQUEST, 1, auth_msg, sizeof auth_msg, auth_rec, len, &n) != QS_OK;
+        auth_msg[n - 5] ^= 1u;
+        uint32_t c = qs_crc32(auth_msg, n - 4);
+        for (unsigned i = 0; i < 4u; i++)
+            auth_msg[n - 4 + i] = (uint8_t)(c >> (8u * i));
+        fwt_mark_begin();
+        e = qs_auth_open(&rx, QS_AUTH_REQUEST, auth_msg, n, &rp, &rl, 0, 0);
+        fwt_mark_end();
+        cmac_note("auth-forged", len);
+        rc |= e != QS_EAUTH;
+    }
+    auth_msg[7] ^= 1u; /* a record byte: the CRC refuses it */
+    fwt_mark_begin();
+    e = qs_auth_open(&rx, QS_AUTH_REQUEST, auth_msg, n, &rp, &rl, 0, 0);
+    fwt_mark_end();
+    cmac_note("auth-crc", 64);
+    rc |= e != QS_EPROTO || rx.accepted != 0u || rx.bad_tag != 2u || rx.crc != 1u;
+    fwt_out(rc == 0 ? "S auth example ok" : "E auth example or verdicts wrong");
+    return rc;
+}
+
 int main(void)
 {
     static const uint16_t sizes[][2] = {{160, 120}, {240, 180}, {320, 240},
@@ -172,6 +253,7 @@ int main(void)
     fwt_mark_end();
     fwt_out("R empty");
     int rc = count_cmac();
+    rc |= count_auth();
     for (int mi = 0; mi < QS_METHOD_COUNT; mi++) {
         qs_method me = (qs_method)mi;
         if (!qs_method_available(me)) continue;
