@@ -708,6 +708,33 @@ static const char *script_src(void *user, long src, char *buf, size_t cap)
     return buf;
 }
 
+/* Open the client, send the messages of l in order (run_messages; frame: a refused frame is sent
+ * again from its first message), print the summary and then what (when not NULL) and write the
+ * simulated node's frame (--sim-out). 0 when every message was acknowledged. */
+static int send_list(const opts *o, const msg_list *l, src_name_fn name, void *user, bool frame, uint32_t tris,
+                     const char *what)
+{
+    char err[600];
+    client c;
+    if (cl_open(&c, o, err, sizeof err) != 0) {
+        fprintf(stderr, "qshade-can: %s\n", err);
+        cl_close(&c);
+        return 1;
+    }
+    uint64_t t0 = cl_now(&c);
+    run_result res;
+    memset(&res, 0, sizeof res);
+    int rc = run_messages(&c, l, name, user, &res, frame);
+    if (rc == 0) {
+        print_summary(&c, l, &res, t0, tris);
+        if (what) printf("qshade-can: %s\n", what);
+        rc = sim_out(&c);
+    }
+    free(res.lat);
+    cl_close(&c);
+    return rc;
+}
+
 static int cmd_send(const opts *o)
 {
     char err[600];
@@ -750,22 +777,7 @@ static int cmd_send(const opts *o)
         if (pk_put(&p, &r, -3, err, sizeof err) != 0) goto bad;
     }
     pk_finish(&p);
-    client c;
-    if (cl_open(&c, o, err, sizeof err) != 0) {
-        fprintf(stderr, "qshade-can: %s\n", err);
-        cl_close(&c);
-        goto out;
-    }
-    uint64_t t0 = cl_now(&c);
-    run_result res;
-    memset(&res, 0, sizeof res);
-    rc = run_messages(&c, &l, script_src, &s, &res, true);
-    if (rc == 0) {
-        print_summary(&c, &l, &res, t0, tris);
-        rc = sim_out(&c);
-    }
-    free(res.lat);
-    cl_close(&c);
+    rc = send_list(o, &l, script_src, &s, true, tris, NULL);
     goto out;
 bad:
     fprintf(stderr, "qshade-can: %s\n", err);
@@ -851,23 +863,10 @@ static int cmd_upload(const opts *o)
     if (pk_put(&p, &r, -1, err, sizeof err) != 0 || pack_upload(&p, (uint8_t)o->slot, blob, n, err, sizeof err) != 0)
         goto done;
     pk_finish(&p);
-    client c;
-    if (cl_open(&c, o, err, sizeof err) != 0) {
-        fprintf(stderr, "qshade-can: %s\n", err);
-        cl_close(&c);
-        goto out;
-    }
-    uint64_t t0 = cl_now(&c);
-    run_result res;
-    memset(&res, 0, sizeof res);
-    rc = run_messages(&c, &l, blob_src, (void *)o->file, &res, false);
-    if (rc == 0) {
-        print_summary(&c, &l, &res, t0, 0);
-        printf("qshade-can: %s: %zu bytes (%u vertices, %u triangles) in slot %ld, committed\n", o->file, n,
-               (unsigned)m.n_vert, (unsigned)m.n_tri, o->slot);
-    }
-    free(res.lat);
-    cl_close(&c);
+    char what[1400];
+    snprintf(what, sizeof what, "%s: %zu bytes (%u vertices, %u triangles) in slot %ld, committed", o->file, n,
+             (unsigned)m.n_vert, (unsigned)m.n_tri, o->slot);
+    rc = send_list(o, &l, blob_src, (void *)o->file, false, 0, what);
     goto out;
 done:
     fprintf(stderr, "qshade-can: %s\n", err);
@@ -955,25 +954,11 @@ static int cmd_draw(const opts *o)
         if (pk_put(&p, &r, -3, err, sizeof err) != 0) goto done;
     }
     pk_finish(&p);
-    client c;
-    if (cl_open(&c, o, err, sizeof err) != 0) {
-        fprintf(stderr, "qshade-can: %s\n", err);
-        cl_close(&c);
-        goto out;
-    }
-    uint64_t t0 = cl_now(&c);
-    run_result res;
-    memset(&res, 0, sizeof res);
-    rc = run_messages(&c, &l, draw_src, (void *)o->file, &res, true);
-    if (rc == 0) {
-        print_summary(&c, &l, &res, t0, 0);
-        printf("qshade-can: %s: a mesh of %u triangles in slot %ld%s, drawn %dx%d with %s at frame %ld, presented\n",
-               o->file, (unsigned)m.n_tri, o->slot, o->no_upload ? "" : " (uploaded)", o->w, o->h,
-               qs_method_name(o->method), o->frame);
-        rc = sim_out(&c);
-    }
-    free(res.lat);
-    cl_close(&c);
+    char what[1400];
+    snprintf(what, sizeof what, "%s: a mesh of %u triangles in slot %ld%s, drawn %dx%d with %s at frame %ld, presented",
+             o->file, (unsigned)m.n_tri, o->slot, o->no_upload ? "" : " (uploaded)", o->w, o->h, qs_method_name(o->method),
+             o->frame);
+    rc = send_list(o, &l, draw_src, (void *)o->file, true, 0, what);
     goto out;
 done:
     fprintf(stderr, "qshade-can: %s: %s\n", o->file, err);
