@@ -38,6 +38,7 @@
 
 #define TEST_RNG_SEED 0xa07c0002u
 #include "test_rng.h"
+#include "test_bytes.h"
 
 /* ---- the AES block counter (link-time wrap of the function every CMAC block goes through) -- */
 
@@ -52,28 +53,6 @@ void __wrap_qs_aes128_encrypt_slices(const qs_aes128_key *ks, uint32_t s[8])
 
 /* ---- helpers ----------------------------------------------------------------------------- */
 
-static size_t hex(uint8_t *out, size_t cap, const char *s)
-{
-    size_t n = 0;
-    while (*s) {
-        if (*s == ' ') {
-            s++;
-            continue;
-        }
-        unsigned v;
-        assert_int_equal(sscanf(s, "%2x", &v), 1);
-        assert_true(n < cap);
-        out[n++] = (uint8_t)v;
-        s += 2;
-    }
-    return n;
-}
-
-static void fill_rand(uint8_t *p, size_t n)
-{
-    for (size_t i = 0; i < n; i++)
-        p[i] = (uint8_t)rnd();
-}
 
 static size_t ceil16(size_t n) { return (n + 15u) / 16u; }
 

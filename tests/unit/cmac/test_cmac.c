@@ -30,32 +30,10 @@
 
 #define TEST_RNG_SEED 0xc3ac0001u
 #include "test_rng.h"
+#include "test_bytes.h"
 
 /* ---- helpers ----------------------------------------------------------------------------- */
 
-/* "2b7e 1516 .." -> bytes; returns the count (spaces ignored) */
-static size_t hex(uint8_t *out, size_t cap, const char *s)
-{
-    size_t n = 0;
-    while (*s) {
-        if (*s == ' ') {
-            s++;
-            continue;
-        }
-        unsigned v;
-        assert_int_equal(sscanf(s, "%2x", &v), 1);
-        assert_true(n < cap);
-        out[n++] = (uint8_t)v;
-        s += 2;
-    }
-    return n;
-}
-
-static void fill_rand(uint8_t *p, size_t n)
-{
-    for (size_t i = 0; i < n; i++)
-        p[i] = (uint8_t)rnd();
-}
 
 static const char *const RFC_KEY = "2b7e1516 28aed2a6 abf71588 09cf4f3c";
 /* RFC 4493 section 4: the 64-byte message; examples 1..4 use its first 0, 16, 40, 64 bytes */
