@@ -11,6 +11,7 @@
 #include <time.h>
 
 #include "image.h"
+#include "qshade/panel.h"
 #include "qshade/proto.h"
 #include "qshade/version.h"
 
@@ -348,4 +349,21 @@ uint64_t qsim_mono_us(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
+}
+
+bool qsim_cli_panel(qsim_cli *c, const qs_panel_module **pm)
+{
+    const char *names[QS_PANEL_MODULE_COUNT];
+    size_t n = 0;
+    for (int i = 0; i < QS_PANEL_MODULE_COUNT; i++)
+        if (qs_panel_modules[i].m.drv) names[n++] = qs_panel_modules[i].name;
+    *pm = qs_panel_module_find(c->arg);
+    int k;
+    return *pm || qsim_cli_pick(c, "panel", names, n, &k);
+}
+
+void qsim_cli_print_panels(FILE *f)
+{
+    for (int i = 0; i < QS_PANEL_MODULE_COUNT; i++)
+        if (qs_panel_modules[i].m.drv) fprintf(f, " %s", qs_panel_modules[i].name);
 }

@@ -17,6 +17,7 @@
 #include <stdio.h>
 
 #include "qshade/fb.h"
+#include "qshade/panel.h"
 #include "qshade/shade.h"
 #include "qshade/specular.h"
 
@@ -117,5 +118,12 @@ bool qsim_parse_long(const char *s, int base, long lo, long hi, long *out);
 
 /* CLOCK_MONOTONIC in microseconds. */
 uint64_t qsim_mono_us(void);
+
+/* --panel NAME (c->arg): *pm = the module (qs_panel_module_find), else false with "unknown
+ * panel; want one of: ..." (the compiled-in modules) reported as for qsim_cli_pick. */
+bool qsim_cli_panel(qsim_cli *c, const qs_panel_module **pm);
+
+/* The compiled-in panel modules' names, each after a space (for a usage text). */
+void qsim_cli_print_panels(FILE *f);
 
 #endif

@@ -54,22 +54,9 @@ static void usage(FILE *f)
             "  presented frame (its id, messages and the CRC-32 of its RGB8 pixels, as qshade-sim --crc);\n"
             "  --isotp-kernel uses the kernel's CAN_ISOTP socket; SIGINT/SIGTERM stop it (stats printed)\n"
             "  panels:");
-    for (int i = 0; i < QS_PANEL_MODULE_COUNT; i++)
-        if (qs_panel_modules[i].m.drv) fprintf(f, " %s", qs_panel_modules[i].name);
+    qsim_cli_print_panels(f);
     fprintf(f, "\n  defaults: slots 4 of 1024 KiB, rotate 0, hz 40000000, band 16 rows\n");
     qsim_cli_exit_help(f, "setup or runtime failure (CAN interface, panel, SPI, GPIO, output file)");
-}
-
-/* --panel NAME: a known module, else "unknown panel; want one of: ..." */
-static bool parse_panel(qsim_cli *c, const qs_panel_module **pm)
-{
-    const char *names[QS_PANEL_MODULE_COUNT];
-    size_t n = 0;
-    for (int i = 0; i < QS_PANEL_MODULE_COUNT; i++)
-        if (qs_panel_modules[i].m.drv) names[n++] = qs_panel_modules[i].name;
-    *pm = qs_panel_module_find(c->arg);
-    int k;
-    return *pm || qsim_cli_pick(c, "panel", names, n, &k);
 }
 
 static uint64_t now_us(void) { return qsim_mono_us(); }
@@ -197,7 +184,7 @@ int main(int argc, char **argv)
         case O_CAN: ifname = cl.arg; break;
         case O_NODE: ok = qsim_cli_long(&cl, 0, 1, 127, &node_l); break;
         case O_SIM: ok = qsim_cli_image_out(&cl, cl.name, cl.arg, false), sim_out = cl.arg; break;
-        case O_PANEL: ok = parse_panel(&cl, &pm), panel_s = cl.arg; break;
+        case O_PANEL: ok = qsim_cli_panel(&cl, &pm), panel_s = cl.arg; break;
         case O_SPI: spi_dev = cl.arg; break;
         case O_GPIOCHIP: chip = cl.arg; break;
         case O_DC: ok = qsim_cli_long(&cl, 0, 0, 65535, &lines_l[QS_GPIO_DC]); break;

@@ -48,25 +48,12 @@ static void usage(FILE *f)
             "         [--dump FILE.qspd] [--mosi FILE.bin]\n"
             "       qshade-panel --decode FILE.qspd --panel CTRL:WxH [--rotate R] [--mirror M] --sim OUT.png\n"
             "  panels:");
-    for (int i = 0; i < QS_PANEL_MODULE_COUNT; i++)
-        if (qs_panel_modules[i].m.drv) fprintf(f, " %s", qs_panel_modules[i].name);
+    qsim_cli_print_panels(f);
     fprintf(f, "\n  defaults: rotate 0, hz 40000000, band 16 rows, 2 buffers, 1 frame (--fps: 100),\n"
                "  method gouraud-incr; --sim OUT.png|OUT.ppm: the simulated glass; --check compares it with\n"
                "  a full-frame render; --dump records the HAL stream (DC level, bytes, GPIO, times) as a\n"
                "  QSPD file --decode replays, --mosi only the bytes\n");
     qsim_cli_exit_help(f, "setup or runtime failure (SPI, GPIO, panel, mesh, output), --check differs, glass errors");
-}
-
-/* --panel NAME: a known module, else "unknown panel; want one of: ..." */
-static bool parse_panel(qsim_cli *c, const qs_panel_module **pm)
-{
-    const char *names[QS_PANEL_MODULE_COUNT];
-    size_t n = 0;
-    for (int i = 0; i < QS_PANEL_MODULE_COUNT; i++)
-        if (qs_panel_modules[i].m.drv) names[n++] = qs_panel_modules[i].name;
-    *pm = qs_panel_module_find(c->arg);
-    int k;
-    return *pm || qsim_cli_pick(c, "panel", names, n, &k);
 }
 
 typedef struct {
@@ -153,7 +140,7 @@ int main(int argc, char **argv)
         case QSIM_CLI_STOP: return cl.status;
         case O_SPI: spi_dev = cl.arg; break;
         case O_GPIOCHIP: chip = cl.arg; break;
-        case O_PANEL: ok = parse_panel(&cl, &pm), panel_s = cl.arg; break;
+        case O_PANEL: ok = qsim_cli_panel(&cl, &pm), panel_s = cl.arg; break;
         case O_MESH: mesh_s = cl.arg; break;
         case O_METHOD: ok = qsim_cli_method(&cl, &method); break;
         case O_SIM: ok = qsim_cli_image_out(&cl, cl.name, cl.arg, false), sim_out = cl.arg; break;
