@@ -8,7 +8,7 @@ cd "$(dirname "$0")/../.." || exit 1
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$tmp/clean/docs" "$tmp/clean/firmware/src" "$tmp/clean/tests" &&
   cp docs/protocol.md "$tmp/clean/docs/" && cp -r firmware/include firmware/config "$tmp/clean/firmware/" &&
-  cp -r firmware/src/proto "$tmp/clean/firmware/src/" && cp -r tests/docs "$tmp/clean/tests/"
+  cp -r firmware/src/proto "$tmp/clean/firmware/src/" && cp -r tests/docs tests/lib "$tmp/clean/tests/"
 check() { bash "$1/tests/docs/protocol_tables.sh" "$1"; }
 
 fail=0

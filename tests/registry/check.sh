@@ -12,8 +12,9 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "${1:-$here/../..}" && pwd)
-exec python3 - "$root" <<'PY'
+PYTHONPATH="$here/../lib${PYTHONPATH:+:$PYTHONPATH}" exec python3 - "$root" <<'PY'
 import os, re, sys, traceback
+from csource import split_args, strip_c_comments  # tests/lib
 
 root = sys.argv[1]
 DEF, CFG, SHADE = "firmware/include/qshade/methods.def", "firmware/include/qshade/config.h", "firmware/src/shade"
@@ -36,44 +37,6 @@ def read(rel):
     except OSError as e:
         say(f"{rel}: cannot read ({e.strerror})")
         raise Missing() from e
-
-
-def strip_c_comments(s):
-    # keeps string literals and line breaks (line numbers stay right)
-    out, i, n = [], 0, len(s)
-    while i < n:
-        if s.startswith("/*", i):
-            j = s.find("*/", i + 2)
-            j = n if j < 0 else j + 2
-            out.append("\n" * s.count("\n", i, j)); i = j
-        elif s.startswith("//", i):
-            j = s.find("\n", i)
-            i = n if j < 0 else j
-        elif s[i] == '"':
-            j = i + 1
-            while j < n and s[j] != '"' and s[j] != "\n":
-                j += 2 if s[j] == "\\" else 1
-            out.append(s[i:j + 1]); i = j + 1
-        else:
-            out.append(s[i]); i += 1
-    return "".join(out)
-
-
-def split_args(s):
-    # top-level commas of a macro call's argument text
-    args, depth, cur, q = [], 0, [], False
-    for ch in s:
-        if q:
-            cur.append(ch); q = ch != '"'
-            continue
-        if ch == '"': q = True
-        elif ch == "(": depth += 1
-        elif ch == ")": depth -= 1
-        elif ch == "," and depth == 0:
-            args.append("".join(cur).strip()); cur = []; continue
-        cur.append(ch)
-    args.append("".join(cur).strip())
-    return args
 
 
 def name_re(name):

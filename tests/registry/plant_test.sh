@@ -5,7 +5,7 @@
 set -uo pipefail
 cd "$(dirname "$0")/../.." || exit 1
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-mkdir -p "$tmp/clean/tests" && cp -r README.md docs firmware "$tmp/clean/" && cp -r tests/registry "$tmp/clean/tests/"
+mkdir -p "$tmp/clean/tests" && cp -r README.md docs firmware "$tmp/clean/" && cp -r tests/registry tests/lib "$tmp/clean/tests/"
 
 fail=0  # a failing clean tree still runs the plants: each must be named among the problems
 if bash "$tmp/clean/tests/registry/check.sh" "$tmp/clean" >"$tmp/clean.log" 2>&1; then
