@@ -18,10 +18,7 @@
 #define STEPS 16384.0      /* position and normal steps per unit (Q1.14 / scale 4 in Q16.16) */
 #define SCALE_Q16 4        /* 1/16384 model units per position step, in Q16.16 */
 
-#if defined(__GNUC__)
-__attribute__((format(printf, 3, 4)))
-#endif
-static void msg(char *err, size_t errlen, const char *fmt, ...)
+void qsim_mesh_msg(char *err, size_t errlen, const char *fmt, ...)
 {
     if (!err || !errlen)
         return;
@@ -295,20 +292,20 @@ int qsim_mesh_encode_blob(const qs_mesh *m, uint8_t **blob, size_t *len, char *e
                           size_t errlen)
 {
     if (!m || !blob || !len) {
-        msg(err, errlen, "mesh: NULL argument");
+        qsim_mesh_msg(err, errlen, "mesh: NULL argument");
         return -1;
     }
     *blob = NULL, *len = 0;
     qs_err e = qs_mesh_check(m);
     if (e != QS_OK) {
-        msg(err, errlen, "mesh: invalid mesh: %s", qs_err_name(e));
+        qsim_mesh_msg(err, errlen, "mesh: invalid mesh: %s", qs_err_name(e));
         return -1;
     }
     bool rgb = m->rgb != NULL;
     size_t n = qs_mesh_blob_bytes(m->n_vert, m->n_tri, rgb);
     uint8_t *b = calloc(n, 1); /* malloc alignment >= 2: qs_mesh_from_blob can use it */
     if (!b) {
-        msg(err, errlen, "mesh: out of memory");
+        qsim_mesh_msg(err, errlen, "mesh: out of memory");
         return -1;
     }
     memcpy(b, "QSM1", 4);
@@ -339,7 +336,7 @@ int qsim_mesh_encode_blob(const qs_mesh *m, uint8_t **blob, size_t *len, char *e
 int qsim_mesh_write_blob(const qsim_mesh *m, const char *path, char *err, size_t errlen)
 {
     if (!m || !path) {
-        msg(err, errlen, "mesh: NULL argument");
+        qsim_mesh_msg(err, errlen, "mesh: NULL argument");
         return -1;
     }
     uint8_t *b;
@@ -348,7 +345,7 @@ int qsim_mesh_write_blob(const qsim_mesh *m, const char *path, char *err, size_t
         return -1;
     FILE *f = fopen(path, "wb");
     if (!f) {
-        msg(err, errlen, "%s: cannot open for writing: %s", path, strerror(errno));
+        qsim_mesh_msg(err, errlen, "%s: cannot open for writing: %s", path, strerror(errno));
         free(b);
         return -1;
     }
@@ -356,7 +353,7 @@ int qsim_mesh_write_blob(const qsim_mesh *m, const char *path, char *err, size_t
     ok = (fclose(f) == 0) && ok;
     free(b);
     if (!ok) {
-        msg(err, errlen, "%s: write error: %s", path, strerror(errno));
+        qsim_mesh_msg(err, errlen, "%s: write error: %s", path, strerror(errno));
         remove(path);
         return -1;
     }
@@ -366,7 +363,7 @@ int qsim_mesh_write_blob(const qsim_mesh *m, const char *path, char *err, size_t
 int qsim_mesh_read_blob(const char *path, qsim_mesh *out, char *err, size_t errlen)
 {
     if (!out || !path) {
-        msg(err, errlen, "mesh: NULL argument");
+        qsim_mesh_msg(err, errlen, "mesh: NULL argument");
         if (out)
             memset(out, 0, sizeof *out);
         return -1;
@@ -374,14 +371,14 @@ int qsim_mesh_read_blob(const char *path, qsim_mesh *out, char *err, size_t errl
     memset(out, 0, sizeof *out);
     FILE *f = fopen(path, "rb");
     if (!f) {
-        msg(err, errlen, "%s: %s", path, strerror(errno));
+        qsim_mesh_msg(err, errlen, "%s: %s", path, strerror(errno));
         return -1;
     }
     size_t cap = qs_mesh_blob_bytes(65535, 65535, true) + 1, n = 0;
     uint8_t *b = malloc(cap);
     if (!b) {
         fclose(f);
-        msg(err, errlen, "%s: out of memory", path);
+        qsim_mesh_msg(err, errlen, "%s: out of memory", path);
         return -1;
     }
     n = fread(b, 1, cap, f);
@@ -390,13 +387,13 @@ int qsim_mesh_read_blob(const char *path, qsim_mesh *out, char *err, size_t errl
     qs_mesh m;
     qs_err e = rerr ? QS_EIO : qs_mesh_from_blob(&m, b, n);
     if (e != QS_OK) {
-        msg(err, errlen, "%s: not a valid mesh blob (%s)", path, rerr ? "read error" : qs_err_name(e));
+        qsim_mesh_msg(err, errlen, "%s: not a valid mesh blob (%s)", path, rerr ? "read error" : qs_err_name(e));
         free(b);
         return -1;
     }
     if (qsim_mesh_own_copy(&m, out) != 0) {
         free(b);
-        msg(err, errlen, "%s: out of memory", path);
+        qsim_mesh_msg(err, errlen, "%s: out of memory", path);
         return -1;
     }
     free(b);
@@ -456,52 +453,52 @@ int qsim_mesh_check_symbol(const char *symbol, char *err, size_t errlen)
         "false", "PTRDIFF_MIN", "PTRDIFF_MAX", "SIG_ATOMIC_MIN", "SIG_ATOMIC_MAX", "SIZE_MAX",
         "WCHAR_MIN", "WCHAR_MAX", "WINT_MIN", "WINT_MAX"};
     if (!symbol || !*symbol) {
-        msg(err, errlen, "mesh: empty symbol (a C identifier is needed)");
+        qsim_mesh_msg(err, errlen, "mesh: empty symbol (a C identifier is needed)");
         return -1;
     }
     size_t n = 0;
     for (const char *c = symbol; *c; c++, n++)
         if (!(ascii_alpha(*c) || *c == '_' || (n > 0 && ascii_digit(*c)))) {
-            msg(err, errlen, "mesh: symbol '%.64s' is not a C identifier (ASCII letters, digits "
+            qsim_mesh_msg(err, errlen, "mesh: symbol '%.64s' is not a C identifier (ASCII letters, digits "
                 "and '_', not starting with a digit)", symbol);
             return -1;
         }
     if (n > SYMBOL_MAX) {
-        msg(err, errlen, "mesh: symbol '%.48s...' is longer than %d characters", symbol,
+        qsim_mesh_msg(err, errlen, "mesh: symbol '%.48s...' is longer than %d characters", symbol,
             SYMBOL_MAX);
         return -1;
     }
     for (size_t i = 0; i < sizeof KEYWORDS / sizeof *KEYWORDS; i++)
         if (strcmp(symbol, KEYWORDS[i]) == 0) {
-            msg(err, errlen, "mesh: symbol '%s' is a C11 keyword", symbol);
+            qsim_mesh_msg(err, errlen, "mesh: symbol '%s' is a C11 keyword", symbol);
             return -1;
         }
     if (symbol[0] == '_' && (symbol[1] == '_' || (symbol[1] >= 'A' && symbol[1] <= 'Z'))) {
-        msg(err, errlen, "mesh: symbol '%s' is reserved (C11 7.1.3: an underscore followed by "
+        qsim_mesh_msg(err, errlen, "mesh: symbol '%s' is reserved (C11 7.1.3: an underscore followed by "
             "an uppercase letter or another underscore)", symbol);
         return -1;
     }
     if (symbol[0] == '_') {
-        msg(err, errlen, "mesh: symbol '%s' is reserved at file scope, where the header "
+        qsim_mesh_msg(err, errlen, "mesh: symbol '%s' is reserved at file scope, where the header "
             "defines it (C11 7.1.3: a leading underscore)", symbol);
         return -1;
     }
     for (size_t i = 0; i < sizeof PREFIXES / sizeof *PREFIXES; i++)
         if (starts_with(symbol, PREFIXES[i])) {
-            msg(err, errlen, "mesh: symbol '%s' uses the prefix '%s' of qshade's own names",
+            qsim_mesh_msg(err, errlen, "mesh: symbol '%s' uses the prefix '%s' of qshade's own names",
                 symbol, PREFIXES[i]);
             return -1;
         }
     for (size_t i = 0; i < sizeof DECLARED / sizeof *DECLARED; i++)
         if (strcmp(symbol, DECLARED[i]) == 0) {
-            msg(err, errlen, "mesh: symbol '%s' is declared by a standard header the generated "
+            qsim_mesh_msg(err, errlen, "mesh: symbol '%s' is declared by a standard header the generated "
                 "header includes (stddef.h, stdbool.h, stdint.h)", symbol);
             return -1;
         }
     if (((starts_with(symbol, "int") || starts_with(symbol, "uint")) && ends_with(symbol, "_t")) ||
         ((starts_with(symbol, "INT") || starts_with(symbol, "UINT")) &&
          (ends_with(symbol, "_MAX") || ends_with(symbol, "_MIN") || ends_with(symbol, "_C")))) {
-        msg(err, errlen, "mesh: symbol '%s' is reserved by <stdint.h>, which the header includes "
+        qsim_mesh_msg(err, errlen, "mesh: symbol '%s' is reserved by <stdint.h>, which the header includes "
             "(C11 7.31.10: int..._t, uint..._t, INT.../UINT..._MAX, _MIN, _C)", symbol);
         return -1;
     }
@@ -515,14 +512,14 @@ int qsim_mesh_check_symbol(const char *symbol, char *err, size_t errlen)
             while (ascii_digit(*c))
                 c++;
             if (strcmp(c, "_t") == 0) {
-                msg(err, errlen, "mesh: symbol '%s' has the form of qshade's fixed-point types "
+                qsim_mesh_msg(err, errlen, "mesh: symbol '%s' has the form of qshade's fixed-point types "
                     "(q1_14_t, q16_16_t, ...: qshade/fixed.h, which the header includes)", symbol);
                 return -1;
             }
         }
     }
     if (strcmp(symbol, "main") == 0) {
-        msg(err, errlen, "mesh: symbol 'main' is the program's entry point, not an object");
+        qsim_mesh_msg(err, errlen, "mesh: symbol 'main' is the program's entry point, not an object");
         return -1;
     }
     return 0;
@@ -538,20 +535,20 @@ int qsim_mesh_write_header(const qsim_mesh *m, const char *path, const char *sym
                            size_t errlen)
 {
     if (!m || !path || !symbol) {
-        msg(err, errlen, "mesh: NULL argument");
+        qsim_mesh_msg(err, errlen, "mesh: NULL argument");
         return -1;
     }
     if (qsim_mesh_check_symbol(symbol, err, errlen) != 0)
         return -1;
     qs_err e = qs_mesh_check(&m->m);
     if (e != QS_OK) {
-        msg(err, errlen, "mesh: invalid mesh: %s", qs_err_name(e));
+        qsim_mesh_msg(err, errlen, "mesh: invalid mesh: %s", qs_err_name(e));
         return -1;
     }
     const qs_mesh *q = &m->m;
     FILE *f = fopen(path, "w");
     if (!f) {
-        msg(err, errlen, "%s: cannot open for writing: %s", path, strerror(errno));
+        qsim_mesh_msg(err, errlen, "%s: cannot open for writing: %s", path, strerror(errno));
         return -1;
     }
     char safe[64], fname[64]; /* for the comment: no "*" + "/" from file names */
@@ -615,7 +612,7 @@ int qsim_mesh_write_header(const qsim_mesh *m, const char *path, const char *sym
     bool ok = !ferror(f);
     ok = (fclose(f) == 0) && ok;
     if (!ok) {
-        msg(err, errlen, "%s: write error: %s", path, strerror(errno));
+        qsim_mesh_msg(err, errlen, "%s: write error: %s", path, strerror(errno));
         remove(path);
         return -1;
     }
@@ -661,7 +658,7 @@ static int parse_ints(const char *s, long *v, int max, bool *rgb, double *r)
 int qsim_mesh_from_spec(const char *spec, qsim_mesh *out, char *err, size_t errlen)
 {
     if (!out || !spec) {
-        msg(err, errlen, "mesh: NULL argument");
+        qsim_mesh_msg(err, errlen, "mesh: NULL argument");
         if (out)
             memset(out, 0, sizeof *out);
         return -1;
@@ -678,7 +675,7 @@ int qsim_mesh_from_spec(const char *spec, qsim_mesh *out, char *err, size_t errl
             v[0] = v[1] = 32;
         if ((n != 0 && n != 2) || v[0] < 3 || v[0] > 255 || v[1] < 3 || v[1] > 255 ||
             qsim_mesh_sphere((int)v[0], (int)v[1], rgb, out) != 0) {
-            msg(err, errlen, "%s: bad sphere spec (sphere[:STACKS:SLICES][:rgb], 3..255, at "
+            qsim_mesh_msg(err, errlen, "%s: bad sphere spec (sphere[:STACKS:SLICES][:rgb], 3..255, at "
                 "most 65535 vertices/triangles)", spec);
             return -1;
         }
@@ -690,7 +687,7 @@ int qsim_mesh_from_spec(const char *spec, qsim_mesh *out, char *err, size_t errl
             v[0] = 48, v[1] = 24;
         if ((n != 0 && n != 2 && n != 3) || v[0] < 3 || v[0] > 255 || v[1] < 3 || v[1] > 255 ||
             qsim_mesh_torus((int)v[0], (int)v[1], r, rgb, out) != 0) {
-            msg(err, errlen, "%s: bad torus spec (torus[:RINGS:SIDES[:MINOR]][:rgb], 3..255, "
+            qsim_mesh_msg(err, errlen, "%s: bad torus spec (torus[:RINGS:SIDES[:MINOR]][:rgb], 3..255, "
                 "0 < MINOR < 1, at most 65535 vertices/triangles)", spec);
             return -1;
         }
@@ -698,7 +695,7 @@ int qsim_mesh_from_spec(const char *spec, qsim_mesh *out, char *err, size_t errl
     }
     if (!exists && strncmp(spec, "cube", 4) == 0 && (spec[4] == 0 || spec[4] == ':')) {
         if (parse_ints(spec + 4, v, 0, &rgb, NULL) != 0 || qsim_mesh_cube(rgb, out) != 0) {
-            msg(err, errlen, "%s: bad cube spec (cube[:rgb])", spec);
+            qsim_mesh_msg(err, errlen, "%s: bad cube spec (cube[:rgb])", spec);
             return -1;
         }
         return 0;

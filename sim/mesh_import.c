@@ -27,18 +27,6 @@
 #endif
 #endif
 
-#if defined(__GNUC__)
-__attribute__((format(printf, 3, 4)))
-#endif
-static void msg(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (!err || !errlen)
-        return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 #if QSIM_WITH_ASSIMP
 #include <ctype.h>
@@ -139,7 +127,7 @@ static int load_scene(const struct aiScene *sc, const char *path, qsim_mesh *out
     size_t bad_idx = 0, bad_val = 0, non_tri = 0, degen = 0;
 
     if (!sc->mMeshes || sc->mNumMeshes == 0) {
-        msg(err, errlen, "%s: no meshes in the file", path);
+        qsim_mesh_msg(err, errlen, "%s: no meshes in the file", path);
         return -1;
     }
     for (unsigned mi = 0; mi < sc->mNumMeshes; mi++) {
@@ -152,7 +140,7 @@ static int load_scene(const struct aiScene *sc, const char *path, qsim_mesh *out
             any_rgb = true;
     }
     if (s.nv == 0 || s.nf == 0) {
-        msg(err, errlen, "%s: no triangles in the file", path);
+        qsim_mesh_msg(err, errlen, "%s: no triangles in the file", path);
         return -1;
     }
     s.p = malloc(3 * s.nv * sizeof *s.p);
@@ -167,7 +155,7 @@ static int load_scene(const struct aiScene *sc, const char *path, qsim_mesh *out
     s.qc = any_rgb ? calloc(3 * s.nv, 1) : NULL;
     if (!s.p || !s.n || (any_rgb && !s.c) || !s.f || !s.map || !s.acc || !s.fpn || !s.q ||
         !s.qn || (any_rgb && !s.qc)) {
-        msg(err, errlen, "%s: out of memory", path);
+        qsim_mesh_msg(err, errlen, "%s: out of memory", path);
         goto done;
     }
 
@@ -234,7 +222,7 @@ static int load_scene(const struct aiScene *sc, const char *path, qsim_mesh *out
         base += am->mNumVertices;
     }
     if (nf == 0) {
-        msg(err, errlen,
+        qsim_mesh_msg(err, errlen,
             "%s: no usable triangles (%zu non-triangles, %zu with a bad index, %zu non-finite, "
             "%zu of zero area)", path, non_tri, bad_idx, bad_val, degen);
         goto done;
@@ -263,7 +251,7 @@ static int load_scene(const struct aiScene *sc, const char *path, qsim_mesh *out
     }
     double rad = sqrt(r2);
     if (!(rad > 0) || !isfinite(rad)) {
-        msg(err, errlen, "%s: degenerate geometry (bounding radius %g)", path, rad);
+        qsim_mesh_msg(err, errlen, "%s: degenerate geometry (bounding radius %g)", path, rad);
         goto done;
     }
 
@@ -297,11 +285,11 @@ static int load_scene(const struct aiScene *sc, const char *path, qsim_mesh *out
         nt++;
     }
     if (nt == 0) {
-        msg(err, errlen, "%s: every triangle has zero area after quantization", path);
+        qsim_mesh_msg(err, errlen, "%s: every triangle has zero area after quantization", path);
         goto done;
     }
     if (nt > 65535) {
-        msg(err, errlen, "%s: %zu triangles (at most 65535)", path, nt);
+        qsim_mesh_msg(err, errlen, "%s: %zu triangles (at most 65535)", path, nt);
         goto done;
     }
 
@@ -318,7 +306,7 @@ static int load_scene(const struct aiScene *sc, const char *path, qsim_mesh *out
     s.ht = calloc(hs, sizeof *s.ht);
     s.grp = malloc(s.nv * sizeof *s.grp);
     if (!s.ht || !s.grp) {
-        msg(err, errlen, "%s: out of memory", path);
+        qsim_mesh_msg(err, errlen, "%s: out of memory", path);
         goto done;
     }
     /* smooth normals where the file has none: face normals summed over every vertex at the same
@@ -378,11 +366,11 @@ static int load_scene(const struct aiScene *sc, const char *path, qsim_mesh *out
         }
     }
     if (nvo > 65535) {
-        msg(err, errlen, "%s: %zu vertices (at most 65535)", path, nvo);
+        qsim_mesh_msg(err, errlen, "%s: %zu vertices (at most 65535)", path, nvo);
         goto done;
     }
     if (qsim_mesh_alloc(out, nvo, nt, s.c != NULL) != 0) {
-        msg(err, errlen, "%s: out of memory", path);
+        qsim_mesh_msg(err, errlen, "%s: out of memory", path);
         goto done;
     }
     for (size_t i = 0; i < 3 * nt; i++)
@@ -402,7 +390,7 @@ static int load_scene(const struct aiScene *sc, const char *path, qsim_mesh *out
     qsim_mesh_finish_radius(out);
     if (qs_mesh_check(&out->m) != QS_OK) { /* cannot happen; keep the promise anyway */
         qsim_mesh_free(out);
-        msg(err, errlen, "%s: internal error: mesh check failed", path);
+        qsim_mesh_msg(err, errlen, "%s: internal error: mesh check failed", path);
         goto done;
     }
     rc = 0;
@@ -439,12 +427,12 @@ static int precheck_counts(const char *path, long long size, char *err, size_t e
 {
     char *buf = malloc(PRECHECK_BYTES + 1);
     if (!buf) {
-        msg(err, errlen, "%s: out of memory", path);
+        qsim_mesh_msg(err, errlen, "%s: out of memory", path);
         return -1;
     }
     FILE *f = fopen(path, "rb");
     if (!f) {
-        msg(err, errlen, "%s: %s", path, strerror(errno));
+        qsim_mesh_msg(err, errlen, "%s: %s", path, strerror(errno));
         free(buf);
         return -1;
     }
@@ -499,12 +487,12 @@ static int precheck_ply(const char *path, long long size, const char *buf, size_
                 k++;
             if (te != t + 10 || k != eol) {
                 show_bytes(buf + t, eol - t, shown, sizeof shown);
-                msg(err, errlen, "%s: PLY header line %u is \"%s\", not exactly end_header",
+                qsim_mesh_msg(err, errlen, "%s: PLY header line %u is \"%s\", not exactly end_header",
                     path, line, shown);
                 return -1;
             }
             if (eol == n) {
-                msg(err, errlen, "%s: PLY header: no newline after end_header (truncated?)",
+                qsim_mesh_msg(err, errlen, "%s: PLY header: no newline after end_header (truncated?)",
                     path);
                 return -1;
             }
@@ -513,7 +501,7 @@ static int precheck_ply(const char *path, long long size, const char *buf, size_
         for (size_t k = i; k < eol; k++) {
             unsigned char c = (unsigned char)buf[k];
             if ((c < 0x20 && c != '\t' && c != '\r') || c == 0x7f) {
-                msg(err, errlen, "%s: PLY header line %u has the control byte 0x%02x at offset "
+                qsim_mesh_msg(err, errlen, "%s: PLY header line %u has the control byte 0x%02x at offset "
                     "%zu (the header is text)", path, line, c, k);
                 return -1;
             }
@@ -533,14 +521,14 @@ static int precheck_ply(const char *path, long long size, const char *buf, size_
             errno = 0;
             unsigned long long c = strtoull(q, &end, 10);
             if (errno || c > (unsigned long long)size) {
-                msg(err, errlen, "%s: PLY header declares %s elements in a %lld-byte file",
+                qsim_mesh_msg(err, errlen, "%s: PLY header declares %s elements in a %lld-byte file",
                     path, errno ? "too many" : "more", size);
                 return -1;
             }
         }
         i = eol + 1;
     }
-    msg(err, errlen, "%s: PLY header without end_header (truncated, or longer than %d bytes?)",
+    qsim_mesh_msg(err, errlen, "%s: PLY header without end_header (truncated, or longer than %d bytes?)",
         path, PRECHECK_BYTES);
     return -1;
 }
@@ -589,7 +577,7 @@ static int precheck_counts_buf(const char *path, long long size, char *buf, size
             p = end;
         }
         if (cnt[0] > (unsigned long long)size || cnt[1] > (unsigned long long)size) {
-            msg(err, errlen, "%s: OFF header declares %llu vertices and %llu faces in a "
+            qsim_mesh_msg(err, errlen, "%s: OFF header declares %llu vertices and %llu faces in a "
                 "%lld-byte file", path, cnt[0], cnt[1], size);
             return -1;
         }
@@ -643,19 +631,19 @@ static int check_file(const char *path, char *err, size_t errlen)
 {
     struct stat st;
     if (stat(path, &st) != 0) {
-        msg(err, errlen, "%s: %s", path, strerror(errno));
+        qsim_mesh_msg(err, errlen, "%s: %s", path, strerror(errno));
         return -1;
     }
     if (!S_ISREG(st.st_mode)) {
-        msg(err, errlen, "%s: not a regular file", path);
+        qsim_mesh_msg(err, errlen, "%s: not a regular file", path);
         return -1;
     }
     if (st.st_size == 0) {
-        msg(err, errlen, "%s: empty file", path);
+        qsim_mesh_msg(err, errlen, "%s: empty file", path);
         return -1;
     }
     if (st.st_size > MAX_FILE_BYTES) {
-        msg(err, errlen, "%s: file too large (%lld bytes, at most %ld)", path,
+        qsim_mesh_msg(err, errlen, "%s: file too large (%lld bytes, at most %ld)", path,
             (long long)st.st_size, MAX_FILE_BYTES);
         return -1;
     }
@@ -667,7 +655,7 @@ static int import_in_process(const char *path, qsim_mesh *out, char *err, size_t
 {
     struct aiPropertyStore *props = aiCreatePropertyStore();
     if (!props) {
-        msg(err, errlen, "%s: out of memory", path);
+        qsim_mesh_msg(err, errlen, "%s: out of memory", path);
         return -1;
     }
     aiSetImportPropertyInteger(props, AI_CONFIG_PP_SBP_REMOVE,
@@ -688,13 +676,13 @@ static int import_in_process(const char *path, qsim_mesh *out, char *err, size_t
     aiDetachLogStream(&ls);
     aiReleasePropertyStore(props);
     if (sc && lc.damaged) {
-        msg(err, errlen, "%s: malformed: %s", path, lc.what);
+        qsim_mesh_msg(err, errlen, "%s: malformed: %s", path, lc.what);
         aiReleaseImport(sc);
         return -1;
     }
     if (!sc) {
         const char *e = aiGetErrorString();
-        msg(err, errlen, "%s: cannot import: %s", path, e && *e ? e : "unknown assimp error");
+        qsim_mesh_msg(err, errlen, "%s: cannot import: %s", path, e && *e ? e : "unknown assimp error");
         return -1;
     }
     int rc = load_scene(sc, path, out, err, errlen);
@@ -876,11 +864,11 @@ static int import_isolated(const char *path, const qsim_mesh_import_opts *o, qsi
     uint8_t *buf = malloc(cap + 1); /* + 1: a longer reply is noticed */
     int rp[2] = {-1, -1}, ep[2] = {-1, -1};
     if (!buf) {
-        msg(err, errlen, "%s: out of memory", path);
+        qsim_mesh_msg(err, errlen, "%s: out of memory", path);
         return -1;
     }
     if (pipe(rp) != 0 || pipe(ep) != 0) {
-        msg(err, errlen, "%s: cannot start the importer: pipe: %s", path, strerror(errno));
+        qsim_mesh_msg(err, errlen, "%s: cannot start the importer: pipe: %s", path, strerror(errno));
         close_pair(rp), close_pair(ep), free(buf);
         return -1;
     }
@@ -892,7 +880,7 @@ static int import_isolated(const char *path, const qsim_mesh_import_opts *o, qsi
     uint64_t deadline = now_ms() + o->wall_ms;
     pid_t pid = fork();
     if (pid < 0) {
-        msg(err, errlen, "%s: cannot start the importer: fork: %s", path, strerror(errno));
+        qsim_mesh_msg(err, errlen, "%s: cannot start the importer: fork: %s", path, strerror(errno));
         close_pair(rp), close_pair(ep), free(buf);
         return -1;
     }
@@ -972,7 +960,7 @@ static int import_isolated(const char *path, const qsim_mesh_import_opts *o, qsi
         qs_mesh m;
         if (qs_mesh_from_blob(&m, pl, len) == QS_OK) {
             if (qsim_mesh_own_copy(&m, out) != 0) {
-                msg(err, errlen, "%s: out of memory", path);
+                qsim_mesh_msg(err, errlen, "%s: out of memory", path);
             } else {
                 qsim_mesh_name_from_path(out, path);
                 qsim_mesh_finish_radius(out);
@@ -988,19 +976,19 @@ static int import_isolated(const char *path, const qsim_mesh_import_opts *o, qsi
         memcpy(m, pl, len);
         m[len] = 0;
         one_line(m);
-        msg(err, errlen, "%s", m);
+        qsim_mesh_msg(err, errlen, "%s", m);
     } else if (timed_out) {
-        msg(err, errlen, "%s: cannot be read (the importer ran out of time: no reply within %u ms)",
+        qsim_mesh_msg(err, errlen, "%s: cannot be read (the importer ran out of time: no reply within %u ms)",
             path, o->wall_ms);
     } else if (sig == SIGINT || sig == SIGTERM || sig == SIGHUP || sig == SIGQUIT) {
         /* from outside (Ctrl-C reaches the child too): not the file's fault */
-        msg(err, errlen, "%s: cannot be read (the importer was stopped by signal %d)", path, sig);
+        qsim_mesh_msg(err, errlen, "%s: cannot be read (the importer was stopped by signal %d)", path, sig);
     } else if (sig == SIGXCPU || (sig == SIGKILL && !too_long)) { /* the hard CPU limit */
-        msg(err, errlen, "%s: cannot be read (the importer ran out of time: more than %u s of CPU)",
+        qsim_mesh_msg(err, errlen, "%s: cannot be read (the importer ran out of time: more than %u s of CPU)",
             path, o->cpu_s);
     } else if (kind == REPLY_NOMEM || (strstr(ebuf, "Sanitizer") && (strstr(ebuf, "out of memory") ||
                                                                       strstr(ebuf, "failed to allocate")))) {
-        msg(err, errlen, "%s: cannot be read (the importer ran out of memory: more than %llu MiB)",
+        qsim_mesh_msg(err, errlen, "%s: cannot be read (the importer ran out of memory: more than %llu MiB)",
             path, (unsigned long long)(o->as_bytes >> 20));
     } else if (!sig && strstr(ebuf, "Sanitizer")) {
         /* only in a sanitized build: a fault in our own code in the child, not a crash of the
@@ -1011,10 +999,10 @@ static int import_isolated(const char *path, const qsim_mesh_import_opts *o, qsi
         if (nl)
             *nl = 0;
         one_line(l);
-        msg(err, errlen, "%s: cannot be read (the import process failed a sanitizer check: %.200s)",
+        qsim_mesh_msg(err, errlen, "%s: cannot be read (the import process failed a sanitizer check: %.200s)",
             path, l);
     } else {
-        msg(err, errlen, "%s: cannot be read (the importer crashed on it: malformed?)", path);
+        qsim_mesh_msg(err, errlen, "%s: cannot be read (the importer crashed on it: malformed?)", path);
     }
     free(buf);
     return -1;
@@ -1026,19 +1014,19 @@ int qsim_mesh_load_opts(const char *path, const qsim_mesh_import_opts *opts, qsi
     static const qsim_mesh_import_opts def = {QSIM_MESH_IMPORT_CPU_S, QSIM_MESH_IMPORT_WALL_MS,
                                               QSIM_MESH_IMPORT_AS_BYTES, false};
     if (!out) {
-        msg(err, errlen, "mesh: NULL argument");
+        qsim_mesh_msg(err, errlen, "mesh: NULL argument");
         return -1;
     }
     memset(out, 0, sizeof *out);
     if (!path) {
-        msg(err, errlen, "mesh: NULL argument");
+        qsim_mesh_msg(err, errlen, "mesh: NULL argument");
         return -1;
     }
     const qsim_mesh_import_opts *o = opts ? opts : &def;
     if (!o->in_process && (o->cpu_s < 1 || o->cpu_s > 3600 || o->wall_ms < 1 ||
                            o->wall_ms > 3600000u || o->as_bytes < (1ull << 20) ||
                            o->as_bytes > (1ull << 40))) {
-        msg(err, errlen, "mesh: import limits out of range (CPU 1..3600 s, wall 1..3600000 ms, "
+        qsim_mesh_msg(err, errlen, "mesh: import limits out of range (CPU 1..3600 s, wall 1..3600000 ms, "
             "address space 1 MiB..1 TiB)");
         return -1;
     }
@@ -1058,7 +1046,7 @@ int qsim_mesh_load_opts(const char *path, const qsim_mesh_import_opts *opts, qsi
 {
     (void)opts;
     if (!out || !path) {
-        msg(err, errlen, "mesh: NULL argument");
+        qsim_mesh_msg(err, errlen, "mesh: NULL argument");
         if (out)
             memset(out, 0, sizeof *out);
         return -1;
@@ -1066,10 +1054,10 @@ int qsim_mesh_load_opts(const char *path, const qsim_mesh_import_opts *opts, qsi
     memset(out, 0, sizeof *out);
     struct stat st;
     if (stat(path, &st) != 0) {
-        msg(err, errlen, "%s: %s", path, strerror(errno));
+        qsim_mesh_msg(err, errlen, "%s: %s", path, strerror(errno));
         return -1;
     }
-    msg(err, errlen, "%s: reading model files (OBJ, PLY, STL, ...) needs assimp, which this build "
+    qsim_mesh_msg(err, errlen, "%s: reading model files (OBJ, PLY, STL, ...) needs assimp, which this build "
         "lacks: install libassimp-dev and rebuild, or convert the file where assimp is installed "
         "(qshade-mesh FILE --blob FILE.qsm) and give the .qsm", path);
     return -1;

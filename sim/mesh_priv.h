@@ -9,6 +9,12 @@
 #include <stdint.h>
 #include "mesh.h"
 
+/* snprintf into err (when err is not NULL and errlen > 0): the one-line messages of sim/mesh*.c. */
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+void qsim_mesh_msg(char *err, size_t errlen, const char *fmt, ...);
+
 /* Position or normal component in model units to its step (lround(v * 16384), clamped to
  * +-32767). */
 int16_t qsim_mesh_quant(double v);
