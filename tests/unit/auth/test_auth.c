@@ -39,6 +39,7 @@
 #define TEST_RNG_SEED 0xa07c0002u
 #include "test_rng.h"
 #include "test_bytes.h"
+#include "test_ossl.h"
 
 /* ---- the AES block counter (link-time wrap of the function every CMAC block goes through) -- */
 
@@ -834,20 +835,6 @@ static uint32_t crc_table_impl(const uint8_t *p, size_t n)
     return c ^ 0xFFFFFFFFu;
 }
 
-static void ossl_cmac(EVP_MAC *mac, const uint8_t key[16], const uint8_t *m, size_t len, uint8_t tag[16])
-{
-    EVP_MAC_CTX *c = EVP_MAC_CTX_new(mac);
-    assert_non_null(c);
-    char cipher[] = "AES-128-CBC";
-    OSSL_PARAM params[] = {OSSL_PARAM_construct_utf8_string(OSSL_MAC_PARAM_CIPHER, cipher, 0),
-                           OSSL_PARAM_construct_end()};
-    size_t out = 0;
-    assert_int_equal(EVP_MAC_init(c, key, 16, params), 1);
-    assert_int_equal(EVP_MAC_update(c, m, len), 1);
-    assert_int_equal(EVP_MAC_final(c, tag, &out, 16), 1);
-    assert_int_equal(out, 16);
-    EVP_MAC_CTX_free(c);
-}
 
 #define N_OSSL 1500
 #define MAX_REC 300

@@ -31,6 +31,7 @@
 #define TEST_RNG_SEED 0xc3ac0001u
 #include "test_rng.h"
 #include "test_bytes.h"
+#include "test_ossl.h"
 
 /* ---- helpers ----------------------------------------------------------------------------- */
 
@@ -479,20 +480,6 @@ static void test_bad_args(void **state)
 
 /* ---- against OpenSSL 3 --------------------------------------------------------------------- */
 
-static void ossl_cmac(EVP_MAC *mac, const uint8_t key[16], const uint8_t *m, size_t len, uint8_t tag[16])
-{
-    EVP_MAC_CTX *c = EVP_MAC_CTX_new(mac);
-    assert_non_null(c);
-    char cipher[] = "AES-128-CBC";
-    OSSL_PARAM params[] = {OSSL_PARAM_construct_utf8_string(OSSL_MAC_PARAM_CIPHER, cipher, 0),
-                           OSSL_PARAM_construct_end()};
-    size_t out = 0;
-    assert_int_equal(EVP_MAC_init(c, key, 16, params), 1);
-    assert_int_equal(EVP_MAC_update(c, m, len), 1);
-    assert_int_equal(EVP_MAC_final(c, tag, &out, 16), 1);
-    assert_int_equal(out, 16);
-    EVP_MAC_CTX_free(c);
-}
 
 static void ossl_aes(const uint8_t key[16], const uint8_t in[16], uint8_t out[16])
 {
