@@ -313,7 +313,7 @@ spec-table spec-report: deps
 # coverage and sanitizers into build/fuzz/obj; each target links its harness against that.
 # Runs write new inputs into build/fuzz/corpus_NAME, never into tests/ (the committed seeds are
 # read as a second corpus directory).
-FUZZ_TARGETS := raster script isotp proto node candump blob bands
+FUZZ_TARGETS := raster script isotp proto node candump blob bands auth
 FUZZ_FLAGS := -std=c11 -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all $(FW_INC) -Isim
 FUZZ_CC := clang $(FUZZ_FLAGS) -fsanitize=fuzzer
 FUZZ_BIN := $(addprefix $(B)/fuzz/fuzz_,$(FUZZ_TARGETS))
@@ -351,12 +351,13 @@ fuzz:
 # counts keep each of node, candump, blob and bands to a few seconds on one core.
 FUZZ_SHORT_RUNS ?= 300000
 FUZZ_SHORT_SECONDS ?= 20
-FUZZ_SHORT := isotp proto node candump blob bands
+FUZZ_SHORT := isotp proto node candump blob bands auth
 FUZZ_SHORT_RUNS_isotp = $(FUZZ_SHORT_RUNS)
 FUZZ_SHORT_RUNS_proto = $(FUZZ_SHORT_RUNS)
 FUZZ_SHORT_RUNS_node ?= 40000
 FUZZ_SHORT_RUNS_candump ?= 4000
 FUZZ_SHORT_RUNS_blob ?= 100000
+FUZZ_SHORT_RUNS_auth ?= 20000
 FUZZ_SHORT_RUNS_bands ?= 8000
 fuzz-short:
 	@if ! command -v clang >/dev/null 2>&1; then \
