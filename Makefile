@@ -328,7 +328,7 @@ $(B)/fuzz/obj/%.o: %.c $(FW_HDR) $(SIM_HDR)
 	clang $(FUZZ_FLAGS) $(FUZZ_DEFS) -fsanitize=fuzzer-no-link -c $< -o $@
 $(B)/fuzz/libqshade_fuzz.a: $(patsubst %.c,$(B)/fuzz/obj/%.o,$(FW_SRC))
 	@rm -f $@; ar rcs $@ $^
-$(B)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $$(FUZZ_OBJ_$$*) $(B)/fuzz/libqshade_fuzz.a $(FW_HDR) $(SIM_HDR)
+$(B)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_util.h $$(FUZZ_OBJ_$$*) $(B)/fuzz/libqshade_fuzz.a $(FW_HDR) $(SIM_HDR)
 	$(FUZZ_CC) $(WARN) -o $@ $< $(FUZZ_OBJ_$*) $(B)/fuzz/libqshade_fuzz.a $(FUZZ_LIBS_$*)
 
 # build every target and run each for FUZZ_SECONDS

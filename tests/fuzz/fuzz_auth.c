@@ -25,13 +25,8 @@
 
 #include "qshade/auth.h"
 #include "qshade/cmac.h"
+#include "fuzz_util.h"
 
-static void fail(int line, const char *what)
-{
-    fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, line, what);
-    abort();
-}
-#define check(c) ((c) ? (void)0 : fail(__LINE__, #c))
 
 static qs_cmac_key key;
 static int key_ready;

@@ -22,26 +22,9 @@
 #include "qshade/scene.h"
 #include "qshade/shade.h"
 #include "qshade/specular.h"
+#include "fuzz_util.h"
 
-/* a failed check names itself (the crash report's first line) and aborts */
-static void fail(int line, const char *what)
-{
-    fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, line, what);
-    abort();
-}
-#define check(c) ((c) ? (void)0 : fail(__LINE__, #c))
 
-typedef struct {
-    const uint8_t *p;
-    size_t n;
-} rd;
-
-static uint32_t take(rd *r, unsigned bytes)
-{
-    uint32_t v = 0;
-    for (unsigned k = 0; k < bytes && r->n; k++, r->p++, r->n--) v |= (uint32_t)*r->p << (8 * k);
-    return v; /* missing bytes read as zero */
-}
 
 enum { W_MAX = 96, H_MAX = 80, TRI_MAX = 8, VERT_MAX = 16, MTRI_MAX = 16, BANDS_MAX = 16 };
 

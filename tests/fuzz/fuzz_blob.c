@@ -30,14 +30,8 @@
 
 #include "qshade/mesh.h"
 #include "qshade/scene.h"
+#include "fuzz_util.h"
 
-/* a failed check names itself (the crash report's first line) and aborts */
-static void fail(int line, const char *what)
-{
-    fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, line, what);
-    abort();
-}
-#define check(c) ((c) ? (void)0 : fail(__LINE__, #c))
 
 #define CTL_BYTES 24u
 enum { W = 64, H = 48, GUARD = 64 };

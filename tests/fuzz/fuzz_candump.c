@@ -28,14 +28,8 @@
 #include <unistd.h>
 
 #include "candump.h"
+#include "fuzz_util.h"
 
-/* a failed check names itself (the crash report's first line) and aborts */
-static void fail(int line, const char *what)
-{
-    fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, line, what);
-    abort();
-}
-#define check(c) ((c) ? (void)0 : fail(__LINE__, #c))
 
 #define MAX_LOG 16384u
 

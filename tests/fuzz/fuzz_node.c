@@ -54,14 +54,8 @@
 
 #include "qshade/mesh.h"
 #include "qshade/proto.h"
+#include "fuzz_util.h"
 
-/* a failed check names itself (the crash report's first line) and aborts */
-static void fail(int line, const char *what)
-{
-    fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, line, what);
-    abort();
-}
-#define check(c) ((c) ? (void)0 : fail(__LINE__, #c))
 
 #define BAND_ROWS 4
 #define FB_BYTES (320 * BAND_ROWS * 3)
@@ -71,17 +65,6 @@ static void fail(int line, const char *what)
 #define PUMP_MAX 6000
 #define CQ 64
 
-typedef struct {
-    const uint8_t *p;
-    size_t n;
-} rd;
-
-static uint32_t take(rd *r, unsigned bytes)
-{
-    uint32_t v = 0;
-    for (unsigned k = 0; k < bytes && r->n; k++, r->p++, r->n--) v |= (uint32_t)*r->p << (8 * k);
-    return v; /* missing bytes read as zero */
-}
 
 /* ---- the node and its memory --------------------------------------------------------------- */
 
