@@ -43,7 +43,7 @@ static qs_err store(void *user, uint64_t value)
 
 static uint32_t counters(const qs_auth_rx *rx)
 {
-    return rx->accepted + rx->malformed + rx->crc + rx->bad_tag + rx->exhausted + rx->store_failed;
+    return rx->accepted + rx->malformed + rx->crc + rx->bad_tag + rx->stale + rx->exhausted + rx->store_failed;
 }
 
 /* Open msg on rx and check the receiver's invariants; 1 when accepted. */

@@ -16,15 +16,23 @@
  * `persisted` >= last, the value the caller's store callback last wrote to non-volatile
  * memory. A message's freshness is rebuilt as the smallest value > last with the received low
  * 32 bits (so a sender stays within last + 1 .. last + 2^32); the tag must verify over that
- * value, so a replayed message (its value is <= last) is refused as AUTH. Before accepting a value above `persisted` the receiver stores
- * value + reserve; after a restart the caller starts it from the stored value.
+ * value. A tag that fails is tried once more over that value - 2^32, the value a replay of a
+ * message accepted before (or a sender behind the floor) was sealed with: if it verifies, the
+ * message is genuine but stale (STALE), else forged (AUTH). Before accepting a value above
+ * `persisted` the receiver stores value + reserve; after a restart the caller starts it from
+ * the stored value.
+ *
+ * A refusal (dir 2) is the node's authenticated answer to a message it refused: sealed with,
+ * as freshness, qs_auth_refusal_fresh of the refused message (its tag's first bytes), which
+ * only the sender of that message knows in advance, so a recorded refusal cannot answer a
+ * later message.
  *
  * This layer only seals and opens whole messages; which node sends and checks what is the
  * protocol's business. No heap; the caller's structs hold all state; the key must outlive the
  * configuration that points at it. Work per received message of len bytes: one CRC pass over
  * it and at most ceil((len + 6 - tag_len) / 16) AES blocks (the MAC input: 10 bytes of node
- * id, dir and freshness, then len - 4 - tag_len message bytes), none before the CRC and the
- * version byte passed. */
+ * id, dir and freshness, then len - 4 - tag_len message bytes), twice for a refused tag,
+ * none before the CRC and the version byte passed. */
 #ifndef QSHADE_AUTH_H
 #define QSHADE_AUTH_H
 
@@ -59,22 +67,25 @@ extern "C" {
  * and the other way round. */
 typedef enum {
     QS_AUTH_REQUEST = 0, /* client -> node */
-    QS_AUTH_REPLY = 1    /* node -> client, carrying the request's freshness */
+    QS_AUTH_REPLY = 1,   /* node -> client, carrying the request's freshness */
+    QS_AUTH_REFUSAL = 2  /* node -> client: a message refused, bound to its tag */
 } qs_auth_dir;
 
 /* Why qs_auth_open or qs_auth_check_reply refused a message. Checked in the order length,
- * CRC, version, EXHAUSTED, AUTH, STORE: the first that fails names the reason. */
+ * CRC, version, EXHAUSTED, AUTH or STALE, STORE: the first that fails names the reason. */
 typedef enum {
     QS_AUTH_R_NONE = 0,      /* accepted (or an argument error: QS_EINVAL) */
     QS_AUTH_R_MALFORMED = 1, /* shorter than QS_AUTH_MSG_MIN(tag_len), or the version byte is
                                 not 0x82 (checked after the CRC) */
     QS_AUTH_R_CRC = 2,       /* the CRC-32 is wrong: noise, checked before any AES work */
-    QS_AUTH_R_AUTH = 3,      /* the tag does not verify: forged, tampered, another key, node or
-                                direction, or a replay (rebuilt to a value it was not sealed
-                                for); for a reply, also one sealed for another request */
+    QS_AUTH_R_AUTH = 3,      /* the tag does not verify: forged, tampered, another key, node,
+                                direction or tag length; for a reply, also one sealed for
+                                another request */
     QS_AUTH_R_EXHAUSTED = 4, /* the freshness would reach QS_AUTH_FRESH_LIMIT: rekey (checked
                                 before the tag: nothing could be accepted anyway) */
     QS_AUTH_R_STORE = 5,     /* the store callback failed: nothing accepted */
+    QS_AUTH_R_STALE = 6,     /* genuine, but its freshness is at or below the floor: a replay,
+                                or a sender behind the floor (it resynchronises above it) */
     QS_AUTH_R_COUNT
 } qs_auth_reason;
 
@@ -100,7 +111,8 @@ typedef struct {
     uint32_t accepted;
     uint32_t malformed;    /* QS_AUTH_R_MALFORMED */
     uint32_t crc;          /* QS_AUTH_R_CRC */
-    uint32_t bad_tag;      /* QS_AUTH_R_AUTH: forgeries and replays alike */
+    uint32_t bad_tag;      /* QS_AUTH_R_AUTH: forgeries */
+    uint32_t stale;        /* QS_AUTH_R_STALE: replays, senders behind the floor */
     uint32_t exhausted;    /* QS_AUTH_R_EXHAUSTED */
     uint32_t store_failed; /* QS_AUTH_R_STORE */
 } qs_auth_rx;
@@ -114,11 +126,17 @@ qs_err qs_auth_rx_init(qs_auth_rx *rx, const qs_auth_cfg *cfg, uint64_t floor);
  * it). 0 for NULL. Cannot fail. */
 uint64_t qs_auth_floor(const qs_auth_rx *rx);
 
+/* The freshness a refusal of msg[0..len-1] is sealed with: the first min(8, tag_len) bytes of
+ * its tag field, LE, top bit cleared (below QS_AUTH_FRESH_LIMIT); 0 for a message too short to
+ * have one (or NULL). The node computes it from what it received, the sender from what it
+ * sent. O(1). */
+uint64_t qs_auth_refusal_fresh(const uint8_t *msg, size_t len, uint8_t tag_len);
+
 /* Write the authenticated message of records[0..rec_len-1] (any bytes, rec_len may be 0) with
  * `freshness` and `dir` into buf[0..cap-1]; *out_len = its length, rec_len + 9 + tag_len.
  * records may be NULL when rec_len is 0, and may be buf + QS_AUTH_HDR_BYTES (records built in
  * place); otherwise it must not overlap buf. QS_EINVAL for NULL cfg, key, buf or out_len,
- * NULL records with rec_len > 0, tag_len outside 4..16 or a bad dir; QS_ERANGE for freshness
+ * NULL records with rec_len > 0, tag_len outside 4..16 or a dir other than 0..2; QS_ERANGE for freshness
  * >= QS_AUTH_FRESH_LIMIT; QS_ENOSPC if cap is short (buf and *out_len untouched on error).
  * Time: a CRC of the message and ceil((rec_len + 15) / 16) AES blocks. */
 qs_err qs_auth_seal(const qs_auth_cfg *cfg, qs_auth_dir dir, uint64_t freshness, uint8_t *buf,
@@ -126,13 +144,14 @@ qs_err qs_auth_seal(const qs_auth_cfg *cfg, qs_auth_dir dir, uint64_t freshness,
 
 /* Check the message msg[0..len-1] sent in direction dir and apply the freshness rule: length,
  * CRC, version byte, freshness rebuilt above rx->last (EXHAUSTED at QS_AUTH_FRESH_LIMIT), tag
- * (constant-time compare), then, for a value above rx->persisted, store(value + reserve).
+ * (constant-time compare; a failed one retried over value - 2^32 to tell STALE from AUTH), then,
+ * for a value above rx->persisted, store(value + reserve).
  * Accepted: QS_OK, *records / *rec_len = the records inside msg, *freshness = the full value,
  * rx->last = it (rx->persisted = value + reserve if stored). Refused: *reason says why and the
- * err is QS_EPROTO (MALFORMED, CRC), QS_ERANGE (EXHAUSTED), QS_EAUTH (AUTH) or the store
+ * err is QS_EPROTO (MALFORMED, CRC), QS_ERANGE (EXHAUSTED), QS_EAUTH (AUTH, STALE) or the store
  * callback's own (STORE); only the reason's counter in *rx changes, the outputs but *reason
- * are untouched. QS_EINVAL for NULL rx, records or rec_len, NULL msg with len > 0, a bad dir
- * (nothing changes, *reason NONE). freshness and reason may be NULL. Time: see the top. */
+ * are untouched. QS_EINVAL for NULL rx, records or rec_len, NULL msg with len > 0, a dir other
+ * than REQUEST or REPLY (nothing changes, *reason NONE). freshness and reason may be NULL. Time: see the top. */
 qs_err qs_auth_open(qs_auth_rx *rx, qs_auth_dir dir, const uint8_t *msg, size_t len,
                     const uint8_t **records, size_t *rec_len, uint64_t *freshness,
                     qs_auth_reason *reason);
@@ -146,6 +165,15 @@ qs_err qs_auth_open(qs_auth_rx *rx, qs_auth_dir dir, const uint8_t *msg, size_t 
 qs_err qs_auth_check_reply(const qs_auth_cfg *cfg, uint64_t request_freshness, const uint8_t *msg,
                            size_t len, const uint8_t **records, size_t *rec_len,
                            qs_auth_reason *reason);
+
+/* Client side: check a refusal msg[0..len-1] of the message request[0..request_len-1] this
+ * client sent (dir QS_AUTH_REFUSAL, freshness qs_auth_refusal_fresh(request)): the errors and
+ * reasons of qs_auth_check_reply (a fresh_lo other than the binding's is AUTH without AES
+ * work). QS_EINVAL also for NULL request or a request shorter than QS_AUTH_MSG_MIN(tag_len).
+ * Time: as qs_auth_open. */
+qs_err qs_auth_check_refusal(const qs_auth_cfg *cfg, const uint8_t *request, size_t request_len,
+                             const uint8_t *msg, size_t len, const uint8_t **records,
+                             size_t *rec_len, qs_auth_reason *reason);
 
 #ifdef __cplusplus
 }

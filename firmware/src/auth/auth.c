@@ -4,8 +4,9 @@
  *
  * Order of the checks in open, cheapest first, so that noise and forgeries cost little: the
  * length and the CRC-32 (no AES work for a corrupted message), the version byte, the
- * freshness rebuilt from its low 32 bits (integer work only), then the one CMAC over
- * node id | dir | freshness | message (ceil((len + 6 - tag_len) / 16) AES blocks),
+ * freshness rebuilt from its low 32 bits (integer work only), then the CMAC over
+ * node id | dir | freshness | message (ceil((len + 6 - tag_len) / 16) AES blocks; once more
+ * over the value 2^32 below for a tag that failed, to tell a stale message from a forgery),
  * and only for a message whose tag verified the store callback. Nothing in the receiver's
  * state changes before the last check passed, except the counter of the refusal. The secret
  * (the key, and the CMAC computed for a received message, which would be its valid tag) goes
@@ -41,6 +42,7 @@ static bool cfg_ok(const qs_auth_cfg *cfg)
     return cfg && cfg->key && cfg->tag_len >= QS_AUTH_TAG_MIN && cfg->tag_len <= QS_AUTH_TAG_MAX;
 }
 
+/* Directions a receiver opens with freshness state; a refusal is only checked by its client. */
 static bool dir_ok(qs_auth_dir dir) { return dir == QS_AUTH_REQUEST || dir == QS_AUTH_REPLY; }
 
 /* Start the CMAC with node_id | dir | freshness (u64 LE): 10 bytes, buffered by the context
@@ -117,6 +119,7 @@ qs_err qs_auth_rx_init(qs_auth_rx *rx, const qs_auth_cfg *cfg, uint64_t floor)
     rx->malformed = 0u;
     rx->crc = 0u;
     rx->bad_tag = 0u;
+    rx->stale = 0u;
     rx->exhausted = 0u;
     rx->store_failed = 0u;
     return QS_OK;
@@ -124,10 +127,20 @@ qs_err qs_auth_rx_init(qs_auth_rx *rx, const qs_auth_cfg *cfg, uint64_t floor)
 
 uint64_t qs_auth_floor(const qs_auth_rx *rx) { return rx ? rx->last : 0u; }
 
+uint64_t qs_auth_refusal_fresh(const uint8_t *msg, size_t len, uint8_t tag_len)
+{
+    if (!msg || tag_len < QS_AUTH_TAG_MIN || tag_len > QS_AUTH_TAG_MAX || len < QS_AUTH_MSG_MIN(tag_len))
+        return 0u;
+    const uint8_t *t = msg + len - QS_AUTH_CRC_BYTES - tag_len;
+    uint32_t lo = get_u32le(t), hi = tag_len >= 8u ? get_u32le(t + 4) & 0x7FFFFFFFu : 0u;
+    return (uint64_t)hi << 32 | lo;
+}
+
 qs_err qs_auth_seal(const qs_auth_cfg *cfg, qs_auth_dir dir, uint64_t freshness, uint8_t *buf,
                     size_t cap, const uint8_t *records, size_t rec_len, size_t *out_len)
 {
-    if (!cfg_ok(cfg) || !dir_ok(dir) || !buf || !out_len || (!records && rec_len > 0u))
+    if (!cfg_ok(cfg) || (!dir_ok(dir) && dir != QS_AUTH_REFUSAL) || !buf || !out_len ||
+        (!records && rec_len > 0u))
         return QS_EINVAL;
     if (freshness >= QS_AUTH_FRESH_LIMIT)
         return QS_ERANGE;
@@ -170,8 +183,15 @@ qs_err qs_auth_open(qs_auth_rx *rx, qs_auth_dir dir, const uint8_t *msg, size_t 
         why = QS_AUTH_R_EXHAUSTED, e = QS_ERANGE;
         rx->exhausted++;
     } else if (tag_check(&rx->cfg, dir, f, msg, len) != QS_OK) {
-        why = QS_AUTH_R_AUTH, e = QS_EAUTH;
-        rx->bad_tag++;
+        /* f - 2^32 <= last: the value a replay, or a sender behind the floor, sealed it with */
+        e = QS_EAUTH;
+        if (f >> 32 != 0u && tag_check(&rx->cfg, dir, f - (UINT64_C(1) << 32), msg, len) == QS_OK) {
+            why = QS_AUTH_R_STALE;
+            rx->stale++;
+        } else {
+            why = QS_AUTH_R_AUTH;
+            rx->bad_tag++;
+        }
     } else if (f > rx->persisted && (e = rx->cfg.store(rx->cfg.user, f + rx->cfg.reserve)) != QS_OK) {
         /* f < 2^64 - 2^32 and reserve < 2^32: the sum does not wrap */
         why = QS_AUTH_R_STORE;
@@ -192,22 +212,18 @@ qs_err qs_auth_open(qs_auth_rx *rx, qs_auth_dir dir, const uint8_t *msg, size_t 
     return e;
 }
 
-qs_err qs_auth_check_reply(const qs_auth_cfg *cfg, uint64_t request_freshness, const uint8_t *msg,
-                           size_t len, const uint8_t **records, size_t *rec_len,
-                           qs_auth_reason *reason)
+/* A reply or refusal bound to freshness f (no state): frame, f's range, fresh_lo, tag. */
+static qs_err check_bound(const qs_auth_cfg *cfg, qs_auth_dir dir, uint64_t f, const uint8_t *msg,
+                          size_t len, const uint8_t **records, size_t *rec_len, qs_auth_reason *reason)
 {
-    if (reason)
-        *reason = QS_AUTH_R_NONE;
-    if (!cfg_ok(cfg) || !records || !rec_len || (!msg && len > 0u))
-        return QS_EINVAL;
     qs_auth_reason why = frame_check(msg, len, cfg->tag_len);
     qs_err e = QS_EPROTO;
     if (why != QS_AUTH_R_NONE) {
         /* e stays QS_EPROTO */
-    } else if (request_freshness >= QS_AUTH_FRESH_LIMIT) {
+    } else if (f >= QS_AUTH_FRESH_LIMIT) {
         why = QS_AUTH_R_EXHAUSTED, e = QS_ERANGE;
-    } else if (get_u32le(msg + 1) != (uint32_t)request_freshness || /* public: no AES work */
-               tag_check(cfg, QS_AUTH_REPLY, request_freshness, msg, len) != QS_OK) {
+    } else if (get_u32le(msg + 1) != (uint32_t)f || /* public: no AES work */
+               tag_check(cfg, dir, f, msg, len) != QS_OK) {
         why = QS_AUTH_R_AUTH, e = QS_EAUTH;
     } else {
         *records = msg + QS_AUTH_HDR_BYTES;
@@ -217,4 +233,28 @@ qs_err qs_auth_check_reply(const qs_auth_cfg *cfg, uint64_t request_freshness, c
     if (reason)
         *reason = why;
     return e;
+}
+
+qs_err qs_auth_check_reply(const qs_auth_cfg *cfg, uint64_t request_freshness, const uint8_t *msg,
+                           size_t len, const uint8_t **records, size_t *rec_len,
+                           qs_auth_reason *reason)
+{
+    if (reason)
+        *reason = QS_AUTH_R_NONE;
+    if (!cfg_ok(cfg) || !records || !rec_len || (!msg && len > 0u))
+        return QS_EINVAL;
+    return check_bound(cfg, QS_AUTH_REPLY, request_freshness, msg, len, records, rec_len, reason);
+}
+
+qs_err qs_auth_check_refusal(const qs_auth_cfg *cfg, const uint8_t *request, size_t request_len,
+                             const uint8_t *msg, size_t len, const uint8_t **records,
+                             size_t *rec_len, qs_auth_reason *reason)
+{
+    if (reason)
+        *reason = QS_AUTH_R_NONE;
+    if (!cfg_ok(cfg) || !request || request_len < QS_AUTH_MSG_MIN(cfg->tag_len) || !records ||
+        !rec_len || (!msg && len > 0u))
+        return QS_EINVAL;
+    uint64_t f = qs_auth_refusal_fresh(request, request_len, cfg->tag_len);
+    return check_bound(cfg, QS_AUTH_REFUSAL, f, msg, len, records, rec_len, reason);
 }

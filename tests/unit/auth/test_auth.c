@@ -127,7 +127,7 @@ static void open_refused(qs_auth_rx *rx, qs_auth_dir dir, const uint8_t *m, size
     qs_auth_reason why = QS_AUTH_R_COUNT;
     qs_err e = qs_auth_open(rx, dir, m, n, &rp, &rl, &f, &why);
     assert_int_equal(why, want);
-    qs_err want_e = want == QS_AUTH_R_AUTH ? QS_EAUTH : want == QS_AUTH_R_EXHAUSTED ? QS_ERANGE : QS_EPROTO;
+    qs_err want_e = want == QS_AUTH_R_AUTH || want == QS_AUTH_R_STALE ? QS_EAUTH : want == QS_AUTH_R_EXHAUSTED ? QS_ERANGE : QS_EPROTO;
     if (want != QS_AUTH_R_STORE)
         assert_int_equal(e, want_e);
     else
@@ -141,6 +141,7 @@ static void open_refused(qs_auth_rx *rx, qs_auth_dir dir, const uint8_t *m, size
     assert_int_equal(rx->malformed, before.malformed + (want == QS_AUTH_R_MALFORMED));
     assert_int_equal(rx->crc, before.crc + (want == QS_AUTH_R_CRC));
     assert_int_equal(rx->bad_tag, before.bad_tag + (want == QS_AUTH_R_AUTH));
+    assert_int_equal(rx->stale, before.stale + (want == QS_AUTH_R_STALE));
     assert_int_equal(rx->exhausted, before.exhausted + (want == QS_AUTH_R_EXHAUSTED));
     assert_int_equal(rx->store_failed, before.store_failed + (want == QS_AUTH_R_STORE));
 }
@@ -373,7 +374,7 @@ static void test_replay(void **state)
         n[i] = seal_ok(&c, QS_AUTH_REQUEST, 1u + i, m[i], sizeof m[i], rec, sizeof rec);
     /* the same message twice */
     open_accepted(&rx, QS_AUTH_REQUEST, m[0], n[0], 1);
-    open_refused(&rx, QS_AUTH_REQUEST, m[0], n[0], QS_AUTH_R_AUTH);
+    open_refused(&rx, QS_AUTH_REQUEST, m[0], n[0], QS_AUTH_R_STALE);
     /* newer ones (with gaps: 1 -> 5 -> 9 ..), then every older one */
     for (unsigned i = 4; i < 40; i += 4)
         open_accepted(&rx, QS_AUTH_REQUEST, m[i], n[i], 1u + i);
@@ -381,9 +382,10 @@ static void test_replay(void **state)
     open_accepted(&rx, QS_AUTH_REQUEST, m[39], n[39], 40);
     /* every older one, also those skipped (2, 3, .., 38, 39): refused */
     for (unsigned i = 0; i < 40; i++)
-        open_refused(&rx, QS_AUTH_REQUEST, m[i], n[i], QS_AUTH_R_AUTH);
+        open_refused(&rx, QS_AUTH_REQUEST, m[i], n[i], QS_AUTH_R_STALE);
     assert_true(qs_auth_floor(&rx) == 40);
-    assert_int_equal(rx.bad_tag, 41);
+    assert_int_equal(rx.stale, 41);
+    assert_int_equal(rx.bad_tag, 0);
 }
 
 static void test_replay_after_restart(void **state)
@@ -408,7 +410,7 @@ static void test_replay_after_restart(void **state)
         assert_int_equal(qs_auth_rx_init(&again, &c, nv.value), QS_OK);
         assert_true(nv.value >= 100u);
         for (unsigned i = 0; i < 100; i++)
-            open_refused(&again, QS_AUTH_REQUEST, m[i], n[i], QS_AUTH_R_AUTH);
+            open_refused(&again, QS_AUTH_REQUEST, m[i], n[i], QS_AUTH_R_STALE);
         /* the sender learns the floor (here: directly) and continues above it */
         uint64_t f = qs_auth_floor(&again) + 1u;
         uint8_t fresh[32];
@@ -450,17 +452,122 @@ static void test_replay_after_wrap(void **state)
     open_accepted(&rx, QS_AUTH_REQUEST, m[5], n[5], seq[5]);
     assert_int_equal(nv.calls, calls + 1); /* all within the reserve */
     /* every message recorded before the wrap (and the last accepted one) is refused: each is
-     * rebuilt into the next period, a value its tag was not computed over */
+     * rebuilt into the next period, where its tag fails, and verifies 2^32 lower: STALE */
     for (unsigned i = 0; i <= 5; i++)
-        open_refused(&rx, QS_AUTH_REQUEST, m[i], n[i], QS_AUTH_R_AUTH);
+        open_refused(&rx, QS_AUTH_REQUEST, m[i], n[i], QS_AUTH_R_STALE);
     /* life goes on */
     open_accepted(&rx, QS_AUTH_REQUEST, m[6], n[6], seq[6]);
     assert_true(qs_auth_floor(&rx) == UINT64_C(0x100000007));
     /* the same after a restart at the stored value, which lies past the wrap */
     qs_auth_rx again;
     assert_int_equal(qs_auth_rx_init(&again, &c, nv.value), QS_OK);
+    /* (5 lies more than 2^32 below the stored floor 2^32 + 1021: indistinguishable from a
+     * forgery, and refused as one) */
     for (unsigned i = 0; i < N; i++)
-        open_refused(&again, QS_AUTH_REQUEST, m[i], n[i], QS_AUTH_R_AUTH);
+        open_refused(&again, QS_AUTH_REQUEST, m[i], n[i], i == 0 ? QS_AUTH_R_AUTH : QS_AUTH_R_STALE);
+}
+
+/* ---- stale versus forged, and refusals ------------------------------------------------------ */
+
+static void test_stale_or_forged(void **state)
+{
+    (void)state;
+    nv_mem nv = {0, 0, QS_OK};
+    qs_auth_cfg c = make_cfg(&g_key, 5, 8, 1024, &nv);
+    const uint8_t rec[6] = {0x03, 0, 3, 1, 2, 3};
+    uint8_t m[32];
+    size_t n;
+    qs_auth_rx rx;
+    /* floor 2^33 + 10: values down to 2^32 - 1 below the floor are recognised as stale; one
+     * 2^32 below is rebuilt two periods up and is indistinguishable from a forgery */
+    const uint64_t fl = (UINT64_C(1) << 33) + 10u;
+    assert_int_equal(qs_auth_rx_init(&rx, &c, fl), QS_OK);
+    n = seal_ok(&c, QS_AUTH_REQUEST, fl, m, sizeof m, rec, sizeof rec); /* = the floor */
+    open_refused(&rx, QS_AUTH_REQUEST, m, n, QS_AUTH_R_STALE);
+    n = seal_ok(&c, QS_AUTH_REQUEST, fl - 0xFFFFFFFFu, m, sizeof m, rec, sizeof rec); /* 2^32 - 1 below */
+    open_refused(&rx, QS_AUTH_REQUEST, m, n, QS_AUTH_R_STALE);
+    n = seal_ok(&c, QS_AUTH_REQUEST, fl - (UINT64_C(1) << 32), m, sizeof m, rec, sizeof rec);
+    open_refused(&rx, QS_AUTH_REQUEST, m, n, QS_AUTH_R_AUTH); /* 2^32 below: two periods back */
+    n = seal_ok(&c, QS_AUTH_REQUEST, fl + (UINT64_C(1) << 32) + 1u, m, sizeof m, rec, sizeof rec);
+    open_refused(&rx, QS_AUTH_REQUEST, m, n, QS_AUTH_R_AUTH); /* too far ahead */
+    /* a forgery at every position of the tag: AUTH, never STALE, and two tag computations */
+    n = seal_ok(&c, QS_AUTH_REQUEST, fl - 3u, m, sizeof m, rec, sizeof rec);
+    for (size_t i = n - 4 - 8; i < n - 4; i++) {
+        m[i] ^= 0x10;
+        fix_crc(m, n);
+        unsigned long b0 = g_blocks;
+        open_refused(&rx, QS_AUTH_REQUEST, m, n, QS_AUTH_R_AUTH);
+        unsigned long per_mac = (unsigned long)((QS_AUTH_MAC_HDR_BYTES + n - 4 - 8 + 15) / 16);
+        assert_int_equal(g_blocks - b0, 2 * per_mac);
+        m[i] ^= 0x10;
+    }
+    fix_crc(m, n);
+    open_refused(&rx, QS_AUTH_REQUEST, m, n, QS_AUTH_R_STALE);
+    assert_int_equal(rx.stale, 3);
+    assert_int_equal(rx.bad_tag, 10);
+    /* a floor below 2^32: no second try is possible for a value rebuilt below 2^32 */
+    assert_int_equal(qs_auth_rx_init(&rx, &c, 100), QS_OK);
+    n = seal_ok(&c, QS_AUTH_REQUEST, 200, m, sizeof m, rec, sizeof rec);
+    m[n - 5] ^= 1;
+    fix_crc(m, n);
+    unsigned long b0 = g_blocks;
+    open_refused(&rx, QS_AUTH_REQUEST, m, n, QS_AUTH_R_AUTH);
+    assert_int_equal(g_blocks - b0, (QS_AUTH_MAC_HDR_BYTES + n - 4 - 8 + 15) / 16);
+}
+
+static void test_refusal(void **state)
+{
+    (void)state;
+    nv_mem nv = {0, 0, QS_OK};
+    const uint8_t tls[] = {4, 7, 8, 16};
+    for (unsigned ti = 0; ti < sizeof tls; ti++) {
+        qs_auth_cfg c = make_cfg(&g_key, 5, tls[ti], 16, &nv);
+        const uint8_t rec[6] = {0x03, 0, 3, 1, 2, 3}, err_rec[10] = {0x81, 0, 7, 0, 0xFF, 0xFF, 0, 8, 27, 0};
+        uint8_t req[64], req2[64], ref[64];
+        size_t rn = seal_ok(&c, QS_AUTH_REQUEST, 77, req, sizeof req, rec, sizeof rec);
+        size_t rn2 = seal_ok(&c, QS_AUTH_REQUEST, 78, req2, sizeof req2, rec, sizeof rec);
+        uint64_t b = qs_auth_refusal_fresh(req, rn, tls[ti]);
+        assert_true(b < QS_AUTH_FRESH_LIMIT);
+        assert_true(b != qs_auth_refusal_fresh(req2, rn2, tls[ti]));
+        /* the binding is the tag's first bytes */
+        uint64_t want = 0;
+        for (unsigned k = 0; k < (tls[ti] >= 8 ? 8u : 4u); k++)
+            want |= (uint64_t)req[rn - 4 - tls[ti] + k] << (8 * k);
+        assert_true(b == (want & UINT64_C(0x7FFFFFFFFFFFFFFF)));
+        size_t fn = seal_ok(&c, QS_AUTH_REFUSAL, b, ref, sizeof ref, err_rec, sizeof err_rec);
+        const uint8_t *rp;
+        size_t rl;
+        qs_auth_reason why;
+        assert_int_equal(qs_auth_check_refusal(&c, req, rn, ref, fn, &rp, &rl, &why), QS_OK);
+        assert_int_equal(rl, sizeof err_rec);
+        assert_memory_equal(rp, err_rec, sizeof err_rec);
+        /* not an answer to another message, nor a reply, nor openable as a request */
+        assert_int_equal(qs_auth_check_refusal(&c, req2, rn2, ref, fn, &rp, &rl, &why), QS_EAUTH);
+        assert_int_equal(why, QS_AUTH_R_AUTH);
+        assert_int_equal(qs_auth_check_reply(&c, b, ref, fn, &rp, &rl, &why), QS_EAUTH);
+        assert_int_equal(qs_auth_check_reply(&c, 77, ref, fn, &rp, &rl, &why), QS_EAUTH);
+        qs_auth_rx rx;
+        assert_int_equal(qs_auth_rx_init(&rx, &c, 0), QS_OK);
+        open_refused(&rx, QS_AUTH_REQUEST, ref, fn, QS_AUTH_R_AUTH);
+        open_refused(&rx, QS_AUTH_REPLY, ref, fn, QS_AUTH_R_AUTH);
+        /* open does not take the refusal direction; a request too short is EINVAL */
+        assert_int_equal(qs_auth_open(&rx, QS_AUTH_REFUSAL, ref, fn, &rp, &rl, NULL, &why), QS_EINVAL);
+        assert_int_equal(qs_auth_check_refusal(&c, req, QS_AUTH_MSG_MIN(tls[ti]) - 1u, ref, fn, &rp, &rl, &why),
+                         QS_EINVAL);
+        assert_int_equal(qs_auth_check_refusal(&c, NULL, rn, ref, fn, &rp, &rl, &why), QS_EINVAL);
+        /* a changed refusal */
+        ref[QS_AUTH_HDR_BYTES + 8] ^= 1;
+        fix_crc(ref, fn);
+        assert_int_equal(qs_auth_check_refusal(&c, req, rn, ref, fn, &rp, &rl, &why), QS_EAUTH);
+        ref[QS_AUTH_HDR_BYTES + 8] ^= 1;
+        assert_int_equal(qs_auth_check_refusal(&c, req, rn, ref, fn, &rp, &rl, &why), QS_EPROTO);
+        assert_int_equal(why, QS_AUTH_R_CRC);
+    }
+    assert_true(qs_auth_refusal_fresh(NULL, 40, 8) == 0);
+    uint8_t z[20] = {0};
+    assert_true(qs_auth_refusal_fresh(z, 16, 8) == 0); /* shorter than 5 + 8 + 4 */
+    assert_true(qs_auth_refusal_fresh(z, 20, 3) == 0);
+    assert_true(qs_auth_refusal_fresh(z, 20, 17) == 0);
 }
 
 /* ---- truncation -------------------------------------------------------------------------- */
@@ -730,7 +837,7 @@ static void test_bad_args(void **state)
         qs_auth_rx r;
         assert_int_equal(qs_auth_rx_init(&r, &bad, 0), want);
     }
-    assert_int_equal(qs_auth_seal(&c, (qs_auth_dir)2, 1, m, sizeof m, rec, 6, &n), QS_EINVAL);
+    assert_int_equal(qs_auth_seal(&c, (qs_auth_dir)3, 1, m, sizeof m, rec, 6, &n), QS_EINVAL);
     assert_int_equal(qs_auth_seal(&c, QS_AUTH_REQUEST, 1, NULL, sizeof m, rec, 6, &n), QS_EINVAL);
     assert_int_equal(qs_auth_seal(&c, QS_AUTH_REQUEST, 1, m, sizeof m, NULL, 6, &n), QS_EINVAL);
     assert_int_equal(qs_auth_seal(&c, QS_AUTH_REQUEST, 1, m, sizeof m, rec, 6, NULL), QS_EINVAL);
@@ -898,7 +1005,7 @@ static void test_openssl(void **state)
             if (f > 0)
                 open_accepted(&rx, dir, want, w, f);
             else
-                open_refused(&rx, dir, want, w, QS_AUTH_R_AUTH); /* rebuilt to 2^32 */
+                open_refused(&rx, dir, want, w, QS_AUTH_R_STALE); /* rebuilt to 2^32 */
         }
     }
     EVP_MAC_free(mac);
@@ -913,6 +1020,7 @@ int main(void)
         cmocka_unit_test(test_roundtrip),      cmocka_unit_test(test_bit_flips),
         cmocka_unit_test(test_wrong_key_node_dir), cmocka_unit_test(test_replay),
         cmocka_unit_test(test_replay_after_restart), cmocka_unit_test(test_replay_after_wrap),
+        cmocka_unit_test(test_stale_or_forged), cmocka_unit_test(test_refusal),
         cmocka_unit_test(test_truncated),      cmocka_unit_test(test_store),
         cmocka_unit_test(test_exhaustion),     cmocka_unit_test(test_reply_binding),
         cmocka_unit_test(test_bad_args),       cmocka_unit_test(test_openssl),
