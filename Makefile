@@ -217,6 +217,8 @@ TEST_LIBS_cmac/test_cmac := -lcrypto
 # test_auth: OpenSSL's CMAC as the reference, and the AES block function wrapped to count the
 # blocks each call spends (cmac.c's calls into aes128.c go through __wrap_, the test's counter)
 TEST_LIBS_auth/test_auth := -lcrypto -Wl,--wrap=qs_aes128_encrypt_slices
+# test_node_auth: the AES blocks each refused message costs (the same wrap)
+TEST_LIBS_proto/test_node_auth := -Wl,--wrap=qs_aes128_encrypt_slices
 $(B)/san/tests/%: $(B)/san/obj/tests/unit/%.o $(B)/san/libqshade_sim.a $(B)/san/libqshade.a
 	@mkdir -p $(dir $@)
 	$(CC) $(SAN_FLAGS) -o $@ $^ -lcmocka $(SIM_LIBS) $(TEST_LIBS_$*)

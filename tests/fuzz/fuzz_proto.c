@@ -79,7 +79,7 @@ static void setup(uint8_t band_y0)
     check(qs_exec_init(&ex, fb, sizeof fb, band_y0, BAND_ROWS) == QS_OK);
     check(qs_exec_set_scene_mem(&ex, scratch, sizeof scratch, zbuf, 320 * BAND_ROWS) == QS_OK);
     for (int i = 0; i < 2; i++) mem[i].buf = (uint8_t *)slot_buf[i], mem[i].cap = SLOT_BYTES;
-    qs_proto_node_cfg cfg = {&ex, mem, 2, present, 0, 0};
+    qs_proto_node_cfg cfg = {&ex, mem, 2, present, 0, 0, NULL, 0};
     check(qs_proto_node_init(&node, &cfg) == QS_OK);
     /* a frame open, as after FRAME 0, so that the seeds' drawing records reach the executor; the
      * inputs themselves open, close and abandon frames (FRAME, PRESENT records) */

@@ -207,6 +207,12 @@ extern "C" {
 #ifndef QS_CFG_PROTO_REPLY_MAX
 #define QS_CFG_PROTO_REPLY_MAX 192u
 #endif
+/* authenticated mode of the node (qshade/auth.h, docs/protocol-auth.md): 0 leaves out the
+ * receiver state (sizeof qs_auth_rx + 16 bytes of RAM per node) and the code that would pull
+ * AES and CMAC into an image; a node configured with a key then fails init (QS_ENOTSUP) */
+#ifndef QS_CFG_PROTO_AUTH
+#define QS_CFG_PROTO_AUTH 1
+#endif
 /* ISO-TP: frames queued per on_frame/poll call at most (the default of qs_isotp_cfg); 1..255 */
 #ifndef QS_CFG_PROTO_ISOTP_TX_BURST
 #define QS_CFG_PROTO_ISOTP_TX_BURST 16u
@@ -283,6 +289,9 @@ extern "C" {
 #endif
 #if QS_CFG_RANGE_(QS_CFG_PROTO_REPLY_MAX, 16, 4095)
 #error "qshade config: QS_CFG_PROTO_REPLY_MAX must be 16..4095"
+#endif
+#if QS_CFG_RANGE_(QS_CFG_PROTO_AUTH, 0, 1)
+#error "qshade config: QS_CFG_PROTO_AUTH must be 0 or 1"
 #endif
 #if QS_CFG_RANGE_(QS_CFG_PROTO_ISOTP_TX_BURST, 1, 255)
 #error "qshade config: QS_CFG_PROTO_ISOTP_TX_BURST must be 1..255"

@@ -26,6 +26,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+#include "qshade/auth.h"
 #include "qshade/config.h"
 #include "qshade/err.h"
 #include "qshade/exec.h"
@@ -76,7 +77,11 @@ typedef enum {
     /* replies (node -> client) */
     QS_PROTO_ACK = 0x80,         /* u8 first_seq, u16 n_records: the message was applied */
     QS_PROTO_ERROR = 0x81,       /* u8 seq, u16 index, u8 type, u8 err, u8 reason, u8 next_seq */
-    QS_PROTO_STATS_REPLY = 0x82  /* 9 x u32: qs_proto_stats in field order */
+    QS_PROTO_STATS_REPLY = 0x82, /* 9 x u32: qs_proto_stats in field order */
+    QS_PROTO_FLOOR = 0x83,       /* u32 lo, u32 hi: an authenticated node's freshness floor (the
+                                    last accepted value); a sender continues above it */
+    QS_PROTO_AUTH_STATS = 0x84   /* 7 x u32: qs_proto_auth_stats in field order (after a
+                                    STATS_REPLY, authenticated mode only) */
 } qs_proto_type;
 
 #define QS_PROTO_RESET_EXEC 1u   /* executor defaults (qs_exec RESET), buffer cleared */
@@ -113,6 +118,14 @@ typedef enum {
                                    FRAME was lost, or the node restarted: the frame is refused) */
     QS_PROTO_R_FRAME_ID = 24,   /* PRESENT names another frame than the open one */
     QS_PROTO_R_FRAME_COUNT = 25, /* PRESENT: n_msgs differs from the messages applied in the frame */
+    /* authenticated mode (docs/protocol-auth.md): the message is refused whole */
+    QS_PROTO_R_AUTH_REQUIRED = 26, /* a plain (version 2) message to a node that needs a tag */
+    QS_PROTO_R_AUTH = 27,       /* the tag does not verify: forged, tampered, another key, node or
+                                   tag length */
+    QS_PROTO_R_STALE = 28,      /* genuine but at or below the floor: a replay, or a sender behind
+                                   the floor (the refusal's FLOOR says where to continue) */
+    QS_PROTO_R_FRESH_EXHAUSTED = 29, /* the freshness reached its limit: the node needs a new key */
+    QS_PROTO_R_FRESH_STORE = 30, /* storing the floor in non-volatile memory failed (err: why) */
     QS_PROTO_R_COUNT,
     QS_PROTO_R_TRANSPORT = 0x40 /* + qs_isotp_reason */
 } qs_proto_reason;
@@ -163,6 +176,17 @@ typedef struct {
     uint32_t render_us_total;  /* wraps */
 } qs_proto_stats;
 
+/* An authenticated node's receiver counters (qs_auth_rx), mod 2^32. */
+typedef struct {
+    uint32_t accepted;     /* messages whose tag and freshness passed */
+    uint32_t malformed;    /* too short or a wrong version byte (plain messages among them) */
+    uint32_t crc;          /* CRC-32 wrong: noise */
+    uint32_t forged;       /* tag wrong */
+    uint32_t stale;        /* replays, senders behind the floor */
+    uint32_t exhausted;    /* freshness at its limit */
+    uint32_t store_failed; /* the floor could not be stored */
+} qs_proto_auth_stats;
+
 /* A decoded reply record. */
 typedef struct {
     uint8_t type, seq;
@@ -170,6 +194,8 @@ typedef struct {
         struct { uint8_t first_seq; uint16_t n_records; } ack;
         struct { uint8_t seq, type, err, reason, next_seq; uint16_t index; } error;
         qs_proto_stats stats;
+        uint64_t floor;           /* FLOOR */
+        qs_proto_auth_stats auth; /* AUTH_STATS */
     } u;
 } qs_proto_reply;
 
@@ -177,6 +203,10 @@ typedef struct {
  * QS_PROTO_VERSION (*reason VERSION), or the CRC-32 differs (CRC); QS_EINVAL for NULL.
  * reason may be NULL. O(len) (the CRC). */
 qs_err qs_proto_reader_init(qs_proto_reader *r, const uint8_t *msg, size_t len, uint8_t *reason);
+/* Start reading records[0..len-1] whose frame was checked elsewhere (an authenticated message:
+ * qs_auth_open, qs_auth_check_reply, qs_auth_check_refusal hand out its records). QS_EINVAL for
+ * NULL r, NULL records with len > 0. O(1). */
+qs_err qs_proto_reader_records(qs_proto_reader *r, const uint8_t *records, size_t len);
 /* Next record: *got = true and *rec filled, or *got = false at the end. QS_EPROTO (and
  * *got = false) for a record cut off by the end of the message. O(1). */
 qs_err qs_proto_read(qs_proto_reader *r, qs_proto_rec *rec, bool *got);
@@ -249,6 +279,11 @@ typedef struct {
     qs_proto_present_fn present;    /* optional: PRESENT is refused without it */
     void *present_user;
     const qs_hal_time *time;        /* optional: render time in the stats (0 without) */
+    /* optional: authenticated mode (qshade/auth.h; NULL: plain). Requests must then be sealed
+     * for auth->node_id with auth->key; replies are sealed too. Copied at init; the key and
+     * the store callback must outlive the node. */
+    const qs_auth_cfg *auth;
+    uint64_t auth_floor;            /* authenticated: the value the store last wrote (0: new key) */
 } qs_proto_node_cfg;
 
 typedef struct {
@@ -275,17 +310,30 @@ typedef struct {
     uint8_t next_seq, reply_seq;
     bool synced;                                   /* next_seq is known */
     qs_proto_stats stats;
-    uint8_t reply[QS_CFG_PROTO_REPLY_MAX];             /* pending reply records (+ room for the CRC) */
-    size_t reply_len;                              /* 0: nothing pending */
+    uint8_t reply[QS_CFG_PROTO_REPLY_MAX]; /* pending reply: header, records (+ room for the trailer) */
+    size_t reply_len;                      /* <= reply_hdr: nothing pending */
+    uint8_t reply_hdr;                     /* header bytes: 1, authenticated QS_AUTH_HDR_BYTES */
+#if QS_CFG_PROTO_AUTH
+    qs_auth_rx auth;                       /* authenticated mode's receiver (cfg.auth set) */
+    uint64_t reply_fresh;                  /* the pending reply's binding (see reply_dir) */
+    uint8_t reply_dir;                     /* QS_AUTH_REPLY: bound to the accepted request's
+                                              freshness; QS_AUTH_REFUSAL: to a refused one's tag */
+#endif
 } qs_proto_node;
 
 /* Start a node: every slot empty, counters 0, sequence unsynchronised (the first message sets
- * it). QS_EINVAL for NULL ex, n_slots > QS_CFG_PROTO_MAX_SLOTS, a slot NULL or not 2-byte
- * aligned. O(slots). Memory: sizeof(qs_proto_node), 1192 bytes on Cortex-M0+. */
+ * it); authenticated with cfg->auth from the floor cfg->auth_floor. QS_EINVAL for NULL ex,
+ * n_slots > QS_CFG_PROTO_MAX_SLOTS, a slot NULL or not 2-byte aligned, an auth config
+ * qs_auth_rx_init refuses; QS_ENOSPC if QS_CFG_PROTO_REPLY_MAX cannot hold a refusal with
+ * auth's tag (5 + 21 + tag_len + 4 bytes); QS_ENOTSUP for auth in a build with
+ * QS_CFG_PROTO_AUTH 0. O(slots). Memory: sizeof(qs_proto_node) (docs/protocol-auth.md). */
 qs_err qs_proto_node_init(qs_proto_node *n, const qs_proto_node_cfg *cfg);
 
 /* Check every record of one request message against a copy of the state, then apply them
- * all, or refuse it whole (nothing drawn, nothing changed). Drawing records (VIEWPORT ..
+ * all, or refuse it whole (nothing drawn, nothing changed). Authenticated: first
+ * qs_auth_open (tag and freshness); a message it refuses gets a refusal (an ERROR naming the
+ * reason, AUTH_REQUIRED .. FRESH_STORE, VERSION or CRC, and a FLOOR), sealed to its tag,
+ * unless an accepted message's reply is still pending (then it is only counted). Drawing records (VIEWPORT ..
  * PTRI, MESH_DRAW) and PRESENT need an open frame (NO_FRAME); PRESENT needs the frame's id
  * (FRAME_ID) and its message count (FRAME_COUNT). Replies go to the reply buffer:
  * ACK (first seq, count), preceded by a STATS reply per STATS record and an ERROR per failed
@@ -296,12 +344,13 @@ qs_err qs_proto_node_init(qs_proto_node *n, const qs_proto_node_cfg *cfg);
 qs_err qs_proto_node_handle(qs_proto_node *n, const uint8_t *msg, size_t len);
 
 /* Report a transport failure (an ignored frame, an aborted reception) as an ERROR reply with
- * reason QS_PROTO_R_TRANSPORT + r, and count it. O(1). */
+ * reason QS_PROTO_R_TRANSPORT + r, and count it; authenticated, only count it (a reply must be
+ * bound to a message, and a transport failure has none). O(1). */
 void qs_proto_node_transport_error(qs_proto_node *n, qs_isotp_reason r);
 
-/* Move the pending reply message, CRC appended, into out (cap >= QS_CFG_PROTO_REPLY_MAX is always
- * enough) and return its length; 0 if none is pending or it does not fit (then it stays).
- * O(reply). */
+/* Move the pending reply message, CRC appended (authenticated: sealed, qs_auth_seal), into out
+ * (cap >= QS_CFG_PROTO_REPLY_MAX is always enough) and return its length; 0 if none is pending
+ * or it does not fit (then it stays). O(reply) (+ its CMAC: ceil((len + 10) / 16) AES blocks). */
 size_t qs_proto_node_take_reply(qs_proto_node *n, uint8_t *out, size_t cap);
 
 /* ---- node on a CAN bus: qs_proto_node + ISO-TP --------------------------------------------- */

@@ -17,6 +17,13 @@ QS_NO_LIBC_IDIOMS void qs_wire_copy(void *d, const void *s, size_t n)
 
 /* ---- reader ------------------------------------------------------------------------------- */
 
+qs_err qs_proto_reader_records(qs_proto_reader *r, const uint8_t *records, size_t len)
+{
+    if (!r || (!records && len)) return QS_EINVAL;
+    r->msg = records, r->len = len, r->pos = 0u;
+    return QS_OK;
+}
+
 qs_err qs_proto_reader_init(qs_proto_reader *r, const uint8_t *msg, size_t len, uint8_t *reason)
 {
     if (reason) *reason = QS_PROTO_R_NONE;
@@ -263,6 +270,18 @@ qs_err qs_proto_decode_reply(const qs_proto_rec *rec, qs_proto_reply *out)
         s->render_us_total = qs_wire_u32(p + 32);
         return QS_OK;
     }
+    case QS_PROTO_FLOOR:
+        if (rec->len != 8u) return QS_EPROTO;
+        out->u.floor = (uint64_t)qs_wire_u32(p + 4) << 32 | qs_wire_u32(p);
+        return QS_OK;
+    case QS_PROTO_AUTH_STATS: {
+        if (rec->len != 28u) return QS_EPROTO;
+        qs_proto_auth_stats *a = &out->u.auth;
+        a->accepted = qs_wire_u32(p), a->malformed = qs_wire_u32(p + 4), a->crc = qs_wire_u32(p + 8);
+        a->forged = qs_wire_u32(p + 12), a->stale = qs_wire_u32(p + 16);
+        a->exhausted = qs_wire_u32(p + 20), a->store_failed = qs_wire_u32(p + 24);
+        return QS_OK;
+    }
     default: return QS_EINVAL;
     }
 }
@@ -504,6 +523,8 @@ const char *qs_proto_type_name(uint8_t type)
     case QS_PROTO_ACK: return "ACK";
     case QS_PROTO_ERROR: return "ERROR";
     case QS_PROTO_STATS_REPLY: return "STATS_REPLY";
+    case QS_PROTO_FLOOR: return "FLOOR";
+    case QS_PROTO_AUTH_STATS: return "AUTH_STATS";
     default: return "?";
     }
 }
@@ -514,7 +535,8 @@ const char *qs_proto_reason_name(uint8_t reason)
         "NONE", "VERSION", "CRC", "EMPTY", "TRUNCATED", "SEQ_GAP", "SEQ_DUP", "TYPE", "LENGTH", "NAN",
         "RANGE", "EXEC", "SLOT", "SLOT_STATE", "MESH_SIZE", "MESH_GAP", "MESH_INCOMPLETE",
         "MESH_CRC", "MESH_BLOB", "COMMIT_ORDER", "NO_PRESENT", "PRESENT_IO", "INTERNAL",
-        "NO_FRAME", "FRAME_ID", "FRAME_COUNT"};
+        "NO_FRAME", "FRAME_ID", "FRAME_COUNT", "AUTH_REQUIRED", "AUTH", "STALE", "FRESH_EXHAUSTED",
+        "FRESH_STORE"};
     static const char *const transport[QS_ISOTP_R_COUNT] = {
         "isotp:NONE", "isotp:DLC", "isotp:PCI", "isotp:SF_DL", "isotp:FF_DL", "isotp:OVERFLOW",
         "isotp:CF_UNEXP", "isotp:CF_DL", "isotp:FC_UNEXP", "isotp:FC_DL", "isotp:WRONG_SN",

@@ -63,6 +63,6 @@ void qs_node_poll(qs_node *n, uint64_t now_us)
 uint64_t qs_node_deadline(const qs_node *n)
 {
     if (!n) return UINT64_MAX;
-    if (n->proto.reply_len > 1u && qs_isotp_tx_idle(&n->link)) return 0u;
+    if (n->proto.reply_len > n->proto.reply_hdr && qs_isotp_tx_idle(&n->link)) return 0u;
     return qs_isotp_deadline(&n->link);
 }

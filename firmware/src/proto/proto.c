@@ -12,6 +12,16 @@ enum { SLOT_EMPTY = 0, SLOT_LOADING = 1, SLOT_READY = 2 };
 #define ACK_BYTES 3u
 #define ERROR_BYTES 7u
 #define STATS_BYTES 36u
+#define FLOOR_BYTES 8u
+#define AUTH_STATS_BYTES 28u
+
+#if QS_CFG_PROTO_AUTH
+#define AUTHED(n) ((n)->cfg.auth != 0)
+#define TAG_BYTES(n) ((n)->cfg.auth ? (size_t)(n)->auth.cfg.tag_len : 0u)
+#else
+#define AUTHED(n) false
+#define TAG_BYTES(n) 0u
+#endif
 
 /* ---- replies -------------------------------------------------------------------------------- */
 
@@ -25,9 +35,13 @@ enum { SLOT_EMPTY = 0, SLOT_LOADING = 1, SLOT_READY = 2 };
  * record ending a message's reply, which may use FINAL_RESERVE. */
 static uint8_t *reply_rec(qs_proto_node *n, uint8_t type, size_t len, bool final)
 {
-    if (n->reply_len == 0u) n->reply[0] = QS_PROTO_VERSION, n->reply_len = 1u;
+    if (n->reply_len < n->reply_hdr) {
+        n->reply[0] = AUTHED(n) ? QS_AUTH_VERSION_BYTE : QS_PROTO_VERSION; /* fresh_lo: at sealing */
+        n->reply_len = n->reply_hdr;
+    }
     const size_t keep = final ? 0u : FINAL_RESERVE;
-    if (QS_CFG_PROTO_REPLY_MAX - n->reply_len < QS_PROTO_REC_HDR + len + QS_PROTO_CRC_BYTES + keep) {
+    const size_t trailer = QS_PROTO_CRC_BYTES + TAG_BYTES(n);
+    if (QS_CFG_PROTO_REPLY_MAX - n->reply_len < QS_PROTO_REC_HDR + len + trailer + keep) {
         n->stats.replies_dropped++;
         return 0;
     }
@@ -62,7 +76,18 @@ static void reply_stats(qs_proto_node *n)
                            s->transport_errors, s->replies_dropped, s->render_us_last,
                            s->render_us_max, s->render_us_total};
     for (int i = 0; i < 9; i++) qs_wire_put_u32(p + 4 * i, v[i]);
+#if QS_CFG_PROTO_AUTH
+    if (!AUTHED(n)) return;
+    p = reply_rec(n, QS_PROTO_AUTH_STATS, AUTH_STATS_BYTES, false);
+    if (!p) return;
+    const qs_auth_rx *a = &n->auth;
+    const uint32_t w[7] = {a->accepted, a->malformed, a->crc, a->bad_tag, a->stale, a->exhausted,
+                           a->store_failed};
+    for (int i = 0; i < 7; i++) qs_wire_put_u32(p + 4 * i, w[i]);
+#endif
 }
+
+static void auth_stats_zero(qs_proto_node *n);
 
 static void stats_zero(qs_proto_node *n)
 {
@@ -70,12 +95,79 @@ static void stats_zero(qs_proto_node *n)
     s->frames = s->tris = s->msgs_ok = s->msgs_bad = s->transport_errors = 0u;
     s->replies_dropped = s->render_us_last = s->render_us_max = s->render_us_total = 0u;
     n->cfg.ex->tris_drawn = 0u;
+    auth_stats_zero(n);
 }
+
+/* ---- authenticated mode: reply binding, refusals --------------------------------------------- */
+
+#if QS_CFG_PROTO_AUTH
+static void auth_stats_zero(qs_proto_node *n)
+{
+    qs_auth_rx *a = &n->auth; /* the counters only: the floor never goes back */
+    a->accepted = a->malformed = a->crc = a->bad_tag = a->stale = a->exhausted = a->store_failed = 0u;
+}
+
+/* Bind the pending reply to (dir, fresh); records pending under another binding are dropped
+ * (counted): a reply can only be verified against the one message it is bound to. */
+static void reply_bind(qs_proto_node *n, uint8_t dir, uint64_t fresh)
+{
+    if (n->reply_len > n->reply_hdr && (n->reply_dir != dir || n->reply_fresh != fresh)) {
+        n->stats.replies_dropped++;
+        n->reply_len = 0u;
+    }
+    n->reply_dir = dir;
+    n->reply_fresh = fresh;
+}
+
+static uint8_t refusal_reason(qs_auth_reason r, const uint8_t *msg, size_t len)
+{
+    switch (r) {
+    case QS_AUTH_R_MALFORMED:
+        return len >= 1u && msg[0] == QS_PROTO_VERSION ? QS_PROTO_R_AUTH_REQUIRED : QS_PROTO_R_VERSION;
+    case QS_AUTH_R_CRC: return QS_PROTO_R_CRC;
+    case QS_AUTH_R_STALE: return QS_PROTO_R_STALE;
+    case QS_AUTH_R_EXHAUSTED: return QS_PROTO_R_FRESH_EXHAUSTED;
+    case QS_AUTH_R_STORE: return QS_PROTO_R_FRESH_STORE;
+    default: return QS_PROTO_R_AUTH;
+    }
+}
+
+/* A message qs_auth_open refused: the refusal (FLOOR, then the ERROR) sealed to its tag, unless
+ * an accepted message's reply is pending: that one goes first and this is only counted. Work:
+ * O(1) here; the seal, when the reply is taken, is one per reply sent, not per refusal. */
+static void refuse(qs_proto_node *n, const uint8_t *msg, size_t len, qs_err e, qs_auth_reason r)
+{
+    n->stats.msgs_bad++;
+    if (n->reply_len > n->reply_hdr && n->reply_dir == QS_AUTH_REPLY) return;
+    reply_bind(n, QS_AUTH_REFUSAL, qs_auth_refusal_fresh(msg, len, n->auth.cfg.tag_len));
+    uint8_t *p = reply_rec(n, QS_PROTO_FLOOR, FLOOR_BYTES, false);
+    if (p) {
+        uint64_t floor = qs_auth_floor(&n->auth);
+        qs_wire_put_u32(p, (uint32_t)floor);
+        qs_wire_put_u32(p + 4, (uint32_t)(floor >> 32));
+    }
+    reply_error(n, 0u, QS_PROTO_INDEX_NONE, 0u, e, refusal_reason(r, msg, len), true);
+}
+#else
+static void auth_stats_zero(qs_proto_node *n) { (void)n; }
+#endif
 
 size_t qs_proto_node_take_reply(qs_proto_node *n, uint8_t *out, size_t cap)
 {
-    if (!n || !out || n->reply_len <= 1u || cap < n->reply_len + QS_PROTO_CRC_BYTES) return 0u;
+    if (!n || !out || n->reply_len <= n->reply_hdr) return 0u;
     size_t len = n->reply_len;
+    if (cap < len + QS_PROTO_CRC_BYTES + TAG_BYTES(n)) return 0u;
+#if QS_CFG_PROTO_AUTH
+    if (AUTHED(n)) {
+        /* cannot fail: the config was checked at init, the binding is below the limit (an
+         * accepted freshness, or a refusal's 63-bit one) and cap was checked above */
+        if (qs_auth_seal(&n->auth.cfg, (qs_auth_dir)n->reply_dir, n->reply_fresh, out, cap,
+                         n->reply + QS_AUTH_HDR_BYTES, len - QS_AUTH_HDR_BYTES, &len) != QS_OK)
+            return 0u;
+        n->reply_len = 0u;
+        return len;
+    }
+#endif
     qs_wire_copy(out, n->reply, len);
     qs_wire_put_u32(out + len, qs_crc32(out, len));
     n->reply_len = 0u;
@@ -86,6 +178,7 @@ void qs_proto_node_transport_error(qs_proto_node *n, qs_isotp_reason r)
 {
     if (!n) return;
     n->stats.transport_errors++;
+    if (AUTHED(n)) return; /* a reply is bound to a message: a transport failure has none */
     reply_error(n, 0u, QS_PROTO_INDEX_NONE, 0u, QS_EPROTO, (uint8_t)(QS_PROTO_R_TRANSPORT + (unsigned)r), false);
 }
 
@@ -124,6 +217,26 @@ qs_err qs_proto_node_init(qs_proto_node *n, const qs_proto_node_cfg *cfg)
     n->cfg.present = cfg->present;
     n->cfg.present_user = cfg->present_user;
     n->cfg.time = cfg->time;
+    n->cfg.auth = 0;
+    n->cfg.auth_floor = 0u;
+    n->reply_hdr = 1u;
+    if (cfg->auth) {
+#if QS_CFG_PROTO_AUTH
+        qs_err e = qs_auth_rx_init(&n->auth, cfg->auth, cfg->auth_floor);
+        if (e != QS_OK) return e;
+        /* a refusal always fits: header, FLOOR, ERROR, tag, CRC */
+        if (QS_CFG_PROTO_REPLY_MAX < QS_AUTH_HDR_BYTES + 2u * QS_PROTO_REC_HDR + FLOOR_BYTES + ERROR_BYTES +
+                                         cfg->auth->tag_len + QS_PROTO_CRC_BYTES)
+            return QS_ENOSPC;
+        n->cfg.auth = cfg->auth;
+        n->cfg.auth_floor = cfg->auth_floor;
+        n->reply_hdr = QS_AUTH_HDR_BYTES;
+        n->reply_dir = QS_AUTH_REPLY;
+        n->reply_fresh = 0u;
+#else
+        return QS_ENOTSUP;
+#endif
+    }
     for (unsigned i = 0; i < QS_CFG_PROTO_MAX_SLOTS; i++) {
         n->slot[i].buf = i < cfg->n_slots ? cfg->slots[i].buf : 0;
         n->slot[i].cap = i < cfg->n_slots ? cfg->slots[i].cap : 0u;
@@ -331,16 +444,33 @@ qs_err qs_proto_node_handle(qs_proto_node *n, const uint8_t *msg, size_t len)
     if (!n || (!msg && len)) return QS_EINVAL;
     uint64_t t0 = now_us(n);
     qs_proto_reader rd;
-    uint8_t why;
-    if (qs_proto_reader_init(&rd, msg, len, &why) != QS_OK) {
-        n->stats.msgs_bad++;
-        reply_error(n, 0u, QS_PROTO_INDEX_NONE, 0u, QS_EPROTO, why, true);
-        return QS_EPROTO;
+#if QS_CFG_PROTO_AUTH
+    if (AUTHED(n)) {
+        const uint8_t *recs;
+        size_t rec_len;
+        uint64_t fresh;
+        qs_auth_reason ar;
+        qs_err ae = qs_auth_open(&n->auth, QS_AUTH_REQUEST, msg, len, &recs, &rec_len, &fresh, &ar);
+        if (ae != QS_OK) {
+            refuse(n, msg, len, ae, ar);
+            return ae;
+        }
+        reply_bind(n, QS_AUTH_REPLY, fresh);
+        rd.msg = msg, rd.pos = QS_AUTH_HDR_BYTES, rd.len = QS_AUTH_HDR_BYTES + rec_len;
+    } else
+#endif
+    {
+        uint8_t why;
+        if (qs_proto_reader_init(&rd, msg, len, &why) != QS_OK) {
+            n->stats.msgs_bad++;
+            reply_error(n, 0u, QS_PROTO_INDEX_NONE, 0u, QS_EPROTO, why, true);
+            return QS_EPROTO;
+        }
     }
     /* the sequence base: next_seq, or the first record's seq before sync and for a RESET */
     uint8_t base = n->next_seq;
-    bool has_rec = rd.len >= 1u + QS_PROTO_REC_HDR;
-    if (has_rec && (!n->synced || msg[1] == QS_PROTO_RESET)) base = msg[2];
+    bool has_rec = rd.len >= rd.pos + QS_PROTO_REC_HDR;
+    if (has_rec && (!n->synced || msg[rd.pos] == QS_PROTO_RESET)) base = msg[rd.pos + 1u];
 
     pass check, apply;
     check.ex = &n->staged;

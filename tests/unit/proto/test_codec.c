@@ -379,16 +379,29 @@ static void test_replies(void **state)
                              y.u.stats.transport_errors, y.u.stats.replies_dropped,
                              y.u.stats.render_us_last, y.u.stats.render_us_max, y.u.stats.render_us_total};
     for (int i = 0; i < 9; i++) assert_int_equal(got[i], 0x01010101u * (uint32_t)(i + 1));
+    r.type = QS_PROTO_FLOOR, r.len = 8;
+    put32(p, 0x89ABCDEFu), put32(p + 4, 0x01234567u);
+    assert_int_equal(qs_proto_decode_reply(&r, &y), QS_OK);
+    assert_true(y.u.floor == UINT64_C(0x0123456789ABCDEF));
+    r.type = QS_PROTO_AUTH_STATS, r.len = 28;
+    for (int i = 0; i < 7; i++) put32(p + 4 * i, 0x11u * (uint32_t)(i + 1));
+    assert_int_equal(qs_proto_decode_reply(&r, &y), QS_OK);
+    const uint32_t ag[7] = {y.u.auth.accepted, y.u.auth.malformed, y.u.auth.crc, y.u.auth.forged,
+                            y.u.auth.stale, y.u.auth.exhausted, y.u.auth.store_failed};
+    for (int i = 0; i < 7; i++) assert_int_equal(ag[i], 0x11u * (uint32_t)(i + 1));
     /* every other length of each reply */
-    const struct { uint8_t type, len; } rt[] = {{QS_PROTO_ACK, 3}, {QS_PROTO_ERROR, 7}, {QS_PROTO_STATS_REPLY, 36}};
-    for (size_t i = 0; i < 3; i++)
+    const struct { uint8_t type, len; } rt[] = {{QS_PROTO_ACK, 3}, {QS_PROTO_ERROR, 7}, {QS_PROTO_STATS_REPLY, 36},
+                                                {QS_PROTO_FLOOR, 8}, {QS_PROTO_AUTH_STATS, 28}};
+    for (size_t i = 0; i < 5; i++)
         for (int len = 0; len < 64; len++) {
             qs_proto_rec b = {rt[i].type, 0, (uint8_t)len, p};
             assert_int_equal(qs_proto_decode_reply(&b, &y), len == rt[i].len ? QS_OK : QS_EPROTO);
         }
     /* a request type or an unknown type is not a reply */
     for (int t = 0; t < 256; t++) {
-        if (t == QS_PROTO_ACK || t == QS_PROTO_ERROR || t == QS_PROTO_STATS_REPLY) continue;
+        if (t == QS_PROTO_ACK || t == QS_PROTO_ERROR || t == QS_PROTO_STATS_REPLY || t == QS_PROTO_FLOOR ||
+            t == QS_PROTO_AUTH_STATS)
+            continue;
         qs_proto_rec b = {(uint8_t)t, 0, 3, p};
         assert_int_equal(qs_proto_decode_reply(&b, &y), QS_EINVAL);
     }
@@ -605,7 +618,8 @@ static void test_names(void **state)
         {QS_PROTO_PRESENT, "PRESENT"},         {QS_PROTO_STATS, "STATS"},
         {QS_PROTO_RESET, "RESET"},             {QS_PROTO_FRAME, "FRAME"},
         {QS_PROTO_ACK, "ACK"},                 {QS_PROTO_ERROR, "ERROR"},
-        {QS_PROTO_STATS_REPLY, "STATS_REPLY"},
+        {QS_PROTO_STATS_REPLY, "STATS_REPLY"}, {QS_PROTO_FLOOR, "FLOOR"},
+        {QS_PROTO_AUTH_STATS, "AUTH_STATS"},
     };
     int named = 0;
     for (int t = 0; t < 256; t++) {
@@ -615,13 +629,14 @@ static void test_names(void **state)
         assert_string_equal(qs_proto_type_name((uint8_t)t), want);
         named += strcmp(want, "?") != 0;
     }
-    assert_int_equal(named, 21);
+    assert_int_equal(named, 23);
     /* reasons: every protocol reason and every transport reason has its own name */
     static const char *const reasons[QS_PROTO_R_COUNT] = {
         "NONE", "VERSION", "CRC", "EMPTY", "TRUNCATED", "SEQ_GAP", "SEQ_DUP", "TYPE", "LENGTH", "NAN",
         "RANGE", "EXEC", "SLOT", "SLOT_STATE", "MESH_SIZE", "MESH_GAP", "MESH_INCOMPLETE",
         "MESH_CRC", "MESH_BLOB", "COMMIT_ORDER", "NO_PRESENT", "PRESENT_IO", "INTERNAL",
-        "NO_FRAME", "FRAME_ID", "FRAME_COUNT"};
+        "NO_FRAME", "FRAME_ID", "FRAME_COUNT", "AUTH_REQUIRED", "AUTH", "STALE", "FRESH_EXHAUSTED",
+        "FRESH_STORE"};
     for (int r = 0; r < QS_PROTO_R_COUNT; r++) assert_string_equal(qs_proto_reason_name((uint8_t)r), reasons[r]);
     assert_string_equal(qs_proto_reason_name(QS_PROTO_R_TRANSPORT + QS_ISOTP_R_NONE), "isotp:NONE");
     assert_string_equal(qs_proto_reason_name(QS_PROTO_R_TRANSPORT + QS_ISOTP_R_OVERFLOW), "isotp:OVERFLOW");

@@ -50,7 +50,7 @@ static void rig(void)
 {
     exec_start();
     reply_seq = 0;
-    qs_proto_node_cfg c = {&ex, mem, 2, NULL, NULL, NULL};
+    qs_proto_node_cfg c = {&ex, mem, 2, NULL, NULL, NULL, NULL, 0};
     assert_int_equal(qs_proto_node_init(&pn, &c), QS_OK);
     pn.frame.open = true; /* as after a FRAME record: drawing allowed (test_frames: the rules) */
 }
@@ -300,7 +300,7 @@ static void test_init_errors(void **state)
     (void)state;
     exec_start();
     const qs_proto_slot_mem null_slot = {NULL, 4};
-    qs_proto_node_cfg c = {&ex, NULL, 1, NULL, NULL, NULL};
+    qs_proto_node_cfg c = {&ex, NULL, 1, NULL, NULL, NULL, NULL, 0};
     assert_int_equal(qs_proto_node_init(NULL, &c), QS_EINVAL);
     assert_int_equal(qs_proto_node_init(&pn, NULL), QS_EINVAL);
     assert_int_equal(qs_proto_node_init(&pn, &c), QS_EINVAL); /* 1 slot, no slot table */

@@ -90,7 +90,7 @@ static void rig_init(rig *r, bool with_present)
     for (int i = 0; i < 2; i++) r->mem[i].buf = (uint8_t *)r->slot_buf[i], r->mem[i].cap = SLOT_BYTES;
     r->time.ctx = r;
     r->time.now_us = clock_cb;
-    qs_proto_node_cfg cfg = {&r->ex, r->mem, 2, with_present ? present_cb : 0, r, &r->time};
+    qs_proto_node_cfg cfg = {&r->ex, r->mem, 2, with_present ? present_cb : 0, r, &r->time, NULL, 0};
     assert_int_equal(qs_proto_node_init(&r->node, &cfg), QS_OK);
     r->node.frame.open = true; /* as after FRAME 0: drawing allowed (test_frames: the rules) */
 }
@@ -1037,7 +1037,7 @@ static void test_present_stats_reset(void **state)
     assert_int_equal(r->node.stats.transport_errors, 40);
     /* init errors */
     qs_proto_node nn;
-    qs_proto_node_cfg cfg = {0, 0, 0, 0, 0, 0};
+    qs_proto_node_cfg cfg = {0, 0, 0, 0, 0, 0, NULL, 0};
     assert_int_equal(qs_proto_node_init(&nn, &cfg), QS_EINVAL);
     cfg.ex = &r->ex;
     cfg.n_slots = QS_CFG_PROTO_MAX_SLOTS + 1;
@@ -1064,7 +1064,7 @@ static void test_reset_exec(void **state)
     c.type = QS_CMD_METHOD, c.u.method = QS_METHOD_FLAT;
     qs_exec_apply(&ex, &c);
     qs_proto_node node;
-    qs_proto_node_cfg cfg = {&ex, 0, 0, 0, 0, 0};
+    qs_proto_node_cfg cfg = {&ex, 0, 0, 0, 0, 0, NULL, 0};
     qs_proto_node_init(&node, &cfg);
     uint8_t buf[64];
     qs_proto_writer w;
@@ -1352,7 +1352,7 @@ static void test_scripts_sent_equal_local(void **state)
             assert_int_equal(qs_exec_init(&nex, nfb, sizeof nfb, 0, 0), QS_OK);
             assert_int_equal(qs_exec_init(&rex, rfb, sizeof rfb, 0, 0), QS_OK);
             qs_proto_node node;
-            qs_proto_node_cfg cfg = {&nex, 0, 0, 0, 0, 0};
+            qs_proto_node_cfg cfg = {&nex, 0, 0, 0, 0, 0, NULL, 0};
             qs_proto_node_init(&node, &cfg);
             node.frame.open = true; /* as after FRAME 0 */
             static qs_exec save;

@@ -199,7 +199,7 @@ static void test_node_arguments(void **state)
     static uint8_t rx[256];
     qs_node_cfg cfg;
     memset(&cfg, 0, sizeof cfg);
-    cfg.proto = (qs_proto_node_cfg){&ex, mem, 1, NULL, NULL, NULL};
+    cfg.proto = (qs_proto_node_cfg){&ex, mem, 1, NULL, NULL, NULL, NULL, 0};
     cfg.can = &can;
     assert_int_equal(qs_proto_isotp_cfg(&cfg.isotp, 5, true), QS_OK);
     cfg.node_id = 5, cfg.rx_buf = rx, cfg.rx_bytes = sizeof rx;
@@ -277,7 +277,7 @@ static void test_node_handle_edges(void **state)
     exec_start();
     static qs_proto_node pn;
     qs_hal_time t = {NULL, NULL, NULL}; /* a clock without now_us: render time 0 */
-    qs_proto_node_cfg c = {&ex, mem, 1, NULL, NULL, &t};
+    qs_proto_node_cfg c = {&ex, mem, 1, NULL, NULL, &t, NULL, 0};
     assert_int_equal(qs_proto_node_init(&pn, &c), QS_OK);
     uint8_t m[300];
     assert_int_equal(qs_proto_node_handle(NULL, m, 9), QS_EINVAL);
@@ -340,7 +340,7 @@ static void test_node_saturation(void **state)
     (void)state;
     exec_start();
     static qs_proto_node pn;
-    qs_proto_node_cfg c = {&ex, NULL, 0, present_ok, NULL, NULL};
+    qs_proto_node_cfg c = {&ex, NULL, 0, present_ok, NULL, NULL, NULL, 0};
     assert_int_equal(qs_proto_node_init(&pn, &c), QS_OK);
     const size_t n_rec = 65537, cap = 1 + n_rec * 5 + 4;
     uint8_t *m = malloc(cap);
