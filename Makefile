@@ -55,11 +55,13 @@ endif
 # The Linux HAL (spidev, libgpiod, SocketCAN, CAN_ISOTP, POSIX time) is libqshade_linux.a, needing
 # only libc and libgpiod; the simulated bus (hal/sim) goes with the host code in libqshade_sim.a.
 # libqshade_host.a: the few host pieces qshade-panel and qshade-node use (options, PPM/PNG,
-# meshes, the simulated bus and glass), so those two build without the rest of sim/.
+# meshes, the simulated bus and glass, the key and freshness files), so those two build
+# without the rest of sim/.
 LINUX_SRC := $(sort $(wildcard hal/linux/*.c))
 HAL_SIM_SRC := $(sort $(wildcard hal/sim/*.c))
 SIM_SRC := $(sort $(wildcard sim/*.c)) $(HAL_SIM_SRC)
-HOST_SRC := sim/cli.c sim/image.c sim/mesh.c sim/mesh_import.c sim/panel_sim.c sim/scene_defs.c $(HAL_SIM_SRC)
+HOST_SRC := sim/cli.c sim/image.c sim/keyfile.c sim/mesh.c sim/mesh_import.c sim/panel_sim.c sim/scene_defs.c \
+            $(HAL_SIM_SRC)
 SIM_HDR := $(wildcard sim/*.h hal/*/*.h)
 SIM_CFLAGS_EXTRA := -Isim -Ihal/sim -Ihal/linux $(if $(filter 1,$(WITH_PNG)),$(shell pkg-config --cflags libpng 2>/dev/null)) \
                     -DQSIM_WITH_PNG=$(WITH_PNG) -DQSIM_WITH_ASSIMP=$(WITH_ASSIMP)
