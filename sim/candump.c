@@ -343,9 +343,19 @@ static void print_reply(FILE *out, const qs_proto_reply *r)
                 (unsigned)s->render_us_max, (unsigned)s->render_us_total);
         break;
     }
+    case QS_PROTO_FLOOR: fprintf(out, " freshness floor %llu", (unsigned long long)r->u.floor); break;
+    case QS_PROTO_AUTH_STATS: {
+        const qs_proto_auth_stats *a = &r->u.auth;
+        fprintf(out, " accepted %u malformed %u crc %u forged %u stale %u exhausted %u store_failed %u",
+                (unsigned)a->accepted, (unsigned)a->malformed, (unsigned)a->crc, (unsigned)a->forged,
+                (unsigned)a->stale, (unsigned)a->exhausted, (unsigned)a->store_failed);
+        break;
+    }
     default: break;
     }
 }
+
+static int print_reader(FILE *out, const char *indent, qs_proto_reader *start, bool reply);
 
 int qsim_proto_print(FILE *out, const char *indent, const uint8_t *msg, size_t len, bool reply)
 {
@@ -356,6 +366,19 @@ int qsim_proto_print(FILE *out, const char *indent, const uint8_t *msg, size_t l
         fprintf(out, "%sbad message (%zu bytes): %s\n", indent, len, qs_proto_reason_name(reason));
         return -1;
     }
+    return print_reader(out, indent, &rd, reply);
+}
+
+int qsim_proto_print_records(FILE *out, const char *indent, const uint8_t *records, size_t len, bool reply)
+{
+    qs_proto_reader rd;
+    if (qs_proto_reader_records(&rd, records, len) != QS_OK) return -1;
+    return print_reader(out, indent ? indent : "", &rd, reply);
+}
+
+static int print_reader(FILE *out, const char *indent, qs_proto_reader *start, bool reply)
+{
+    qs_proto_reader rd = *start;
     for (;;) {
         qs_proto_rec rec;
         bool got = false;
@@ -483,6 +506,8 @@ int qsim_can_node_init(qsim_can_node *n, const qsim_can_node_cfg *cfg, char *err
     c.node_id = cfg->node_id;
     c.rx_buf = n->rx;
     c.rx_bytes = n->cfg.rx_bytes;
+    c.proto.auth = cfg->auth;
+    c.proto.auth_floor = cfg->auth_floor;
     qs_err e = qs_node_init(&n->node, &c);
     if (e != QS_OK) {
         qsim_can_node_free(n);
@@ -494,6 +519,57 @@ int qsim_can_node_init(qsim_can_node *n, const qsim_can_node_cfg *cfg, char *err
 
 /* ---- replay ------------------------------------------------------------------------------ */
 static qs_err sink_send(void *ctx, const qs_can_frame *f) { (void)ctx, (void)f; return QS_OK; }
+static qs_err store_ignored(void *user, uint64_t v) { (void)user, (void)v; return QS_OK; }
+
+static const char *const auth_reason_names[QS_AUTH_R_COUNT] = {"NONE", "MALFORMED", "CRC", "AUTH (forged)",
+                                                               "EXHAUSTED", "STORE", "STALE (a replay)"};
+
+/* An authenticated message: verified with the listener's key if it has one, then its records. */
+static void print_authed(qsim_proto_listener *l, FILE *out, const uint8_t *m, size_t len, bool reply)
+{
+    const unsigned lo = len >= 5 ? (unsigned)m[1] | (unsigned)m[2] << 8 | (unsigned)m[3] << 16 | (unsigned)m[4] << 24 : 0;
+    const uint8_t *rec = NULL;
+    size_t rl = 0;
+    qs_auth_reason why = QS_AUTH_R_NONE;
+    if (!l->authed) {
+        /* no key: where the records end depends on the tag length; 8 (the default) assumed */
+        fprintf(out, "  authenticated (fresh_lo 0x%08x), NOT verified (no --key-file); records if the tag is 8 bytes:\n", lo);
+        if (len >= QS_AUTH_MSG_MIN(QS_AUTH_TAG_DEFAULT))
+            (void)qsim_proto_print_records(out, "  ", m + QS_AUTH_HDR_BYTES, len - QS_AUTH_MSG_MIN(QS_AUTH_TAG_DEFAULT), reply);
+        return;
+    }
+    if (!reply) {
+        uint64_t f = 0;
+        qs_err e = qs_auth_open(&l->rx, QS_AUTH_REQUEST, m, len, &rec, &rl, &f, &why);
+        if (len <= sizeof l->last_req) memcpy(l->last_req, m, len), l->last_req_len = len;
+        if (e != QS_OK) {
+            l->failed++;
+            fprintf(out, "  authenticated request REFUSED: %s (fresh_lo 0x%08x; the node applies nothing of it)\n",
+                    auth_reason_names[why < QS_AUTH_R_COUNT ? why : 0], lo);
+            return;
+        }
+        l->verified++;
+        l->last_fresh = f, l->have_fresh = true;
+        fprintf(out, "  authenticated request, verified: freshness %llu\n", (unsigned long long)f);
+    } else {
+        qs_err e = l->have_fresh ? qs_auth_check_reply(&l->rx.cfg, l->last_fresh, m, len, &rec, &rl, &why) : QS_EAUTH;
+        bool refusal = false;
+        if (e != QS_OK && l->last_req_len) {
+            e = qs_auth_check_refusal(&l->rx.cfg, l->last_req, l->last_req_len, m, len, &rec, &rl, &why);
+            refusal = true;
+        }
+        if (e != QS_OK) {
+            l->failed++;
+            fprintf(out, "  authenticated reply, does NOT verify (%s) against the last request: forged, or to "
+                         "another request\n", auth_reason_names[why < QS_AUTH_R_COUNT ? why : 0]);
+            return;
+        }
+        l->verified++;
+        if (refusal) fprintf(out, "  authenticated refusal of the last request, verified\n");
+        else fprintf(out, "  authenticated reply to the request of freshness %llu, verified\n", (unsigned long long)l->last_fresh);
+    }
+    (void)qsim_proto_print_records(out, "  ", rec, rl, reply);
+}
 
 void qsim_proto_listener_frame(qsim_proto_listener *l, const qs_can_frame *f, uint64_t t, FILE *out)
 {
@@ -508,9 +584,21 @@ void qsim_proto_listener_frame(qsim_proto_listener *l, const qs_can_frame *f, ui
         if (ev.flags & QS_ISOTP_EV_RX_DONE) {
             fprintf(out, "%s %u bytes at %llu.%06llu\n", k ? "reply" : "request", (unsigned)ev.rx_len,
                     (unsigned long long)(t / 1000000u), (unsigned long long)(t % 1000000u));
-            qsim_proto_print(out, "  ", k ? l->resp_buf : l->req_buf, ev.rx_len, k != 0);
+            const uint8_t *m = k ? l->resp_buf : l->req_buf;
+            if (ev.rx_len >= 1 && m[0] == QS_AUTH_VERSION_BYTE) print_authed(l, out, m, ev.rx_len, k != 0);
+            else qsim_proto_print(out, "  ", m, ev.rx_len, k != 0);
         }
     }
+}
+
+int qsim_proto_listener_auth(qsim_proto_listener *l, const qs_auth_cfg *cfg)
+{
+    if (!l || !cfg) return -1;
+    qs_auth_cfg c = *cfg;
+    c.store = store_ignored, c.user = NULL;
+    if (qs_auth_rx_init(&l->rx, &c, 0) != QS_OK) return -1;
+    l->authed = true;
+    return 0;
 }
 
 void qsim_proto_listener_init(qsim_proto_listener *l, uint8_t node)

@@ -59,14 +59,32 @@ int qsim_candump_format(const qsim_candump_rec *rec, char *buf, size_t cap);
  * frame (version, CRC) or records are malformed (also printed). */
 int qsim_proto_print(FILE *out, const char *indent, const uint8_t *msg, size_t len, bool reply);
 
+/* Print an authenticated message's records (records[0..len-1], as qs_auth_open hands them out)
+ * as qsim_proto_print does. Returns 0 or -1 (malformed records, printed). */
+int qsim_proto_print_records(FILE *out, const char *indent, const uint8_t *records, size_t len, bool reply);
+
 /* Passive protocol decoder for one node's two IDs (a bus dump): ISO-TP reassembly without
- * sending anything, then qsim_proto_print of each message. */
+ * sending anything, then qsim_proto_print of each message. An authenticated message (version
+ * byte 0x82) is verified when a key was given (qsim_proto_listener_auth): a request as the node
+ * would (freshness rebuilt above the last request that verified: a replay shows as STALE), a
+ * reply against the last verified request (or as the refusal of the last request); without
+ * a key its records are printed marked unverified. */
 typedef struct {
     qs_isotp req, resp;
     qs_hal_can sink;
     uint8_t req_buf[8192], resp_buf[QS_CFG_PROTO_REPLY_MAX + 64];
+    bool authed;
+    qs_auth_rx rx;           /* the node's receiver rule, without storage */
+    uint64_t last_fresh;     /* freshness of the last request that verified */
+    bool have_fresh;
+    uint8_t last_req[8192];  /* the last authenticated request (for its refusal) */
+    size_t last_req_len;
+    uint32_t verified, failed; /* authenticated messages that verified / did not */
 } qsim_proto_listener;
 void qsim_proto_listener_init(qsim_proto_listener *l, uint8_t node);
+/* Verify authenticated messages with cfg (key, node id, tag length; store ignored). 0, or -1
+ * for a config qs_auth_rx_init refuses. */
+int qsim_proto_listener_auth(qsim_proto_listener *l, const qs_auth_cfg *cfg);
 /* Feed a frame (any ID; others are skipped) at t_us; prints "request N bytes at T" + the
  * records when a message completes, and transport events (aborts, ignored frames) to out. */
 void qsim_proto_listener_frame(qsim_proto_listener *l, const qs_can_frame *f, uint64_t t_us, FILE *out);
@@ -91,6 +109,8 @@ typedef struct {
     void *tx_user;
     qsim_can_reply_fn reply; /* optional, called before tx with the reply's first frame */
     void *reply_user;
+    const qs_auth_cfg *auth; /* optional: authenticated mode (qs_proto_node_cfg.auth) */
+    uint64_t auth_floor;
 } qsim_can_node_cfg;
 
 typedef struct {

@@ -9,6 +9,10 @@
  *                                          one frame drawing it with MESH_DRAW (the camera,
  *                                          light and transform of qshade-sim render --mesh)
  *   qshade-can dump   --can IF [--node N] [--count N] | --log FILE.log   protocol-aware dump
+ *                                          (--key-file KEY --node N: authenticated messages verified)
+ *   qshade-can keygen KEY                  a new random AES-128 key file (mode 0600)
+ * --key-file KEY [--tag-len N]: authenticated mode (docs/protocol-auth.md): every request sealed
+ * with a fresh freshness value, every reply verified before it is believed.
  * Transports: the library's ISO-TP on a raw socket (default), the kernel's CAN_ISOTP socket
  * (--isotp-kernel), or --sim: an in-process simulated node on a virtual bus (no kernel CAN;
  * the frames can be recorded with --log FILE.log, a candump -L log qshade-sim --candump
@@ -23,11 +27,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/random.h>
 #include <time.h>
 
 #include "cli.h"
 #include "candump.h"
 #include "image.h"
+#include "keyfile.h"
 #include "mesh.h"
 #include "qshade/mesh.h"
 #include "qshade/proto.h"
@@ -42,11 +48,15 @@ static void usage_link(FILE *f)
 {
     fprintf(f, "  link: (--can IF | --sim) --node N (1..127; requests on 0x600+N, replies on 0x680+N)\n"
                "        [--fd [--brs]] [--isotp-kernel] [--bs N] [--stmin CODE] [--msg-bytes 44..4095]\n"
-               "        [--timeout MS] [--retries N] [--log FILE.log] [--verbose]\n"
+               "        [--timeout MS] [--retries N] [--log FILE.log] [--verbose] [--key-file KEY [--tag-len N]]\n"
                "  --sim: a simulated node in this process on a virtual 500 kbit/s bus; --log records every\n"
                "  frame (candump -L, which qshade-sim --candump replays); --isotp-kernel: the kernel's\n"
                "  CAN_ISOTP socket; --stmin 0..0x7F ms or 0xF1..0xF9 (100..900 us); defaults: --msg-bytes\n"
-               "  4095, --timeout 1000, --retries 2\n");
+               "  4095, --timeout 1000, --retries 2\n"
+               "  --key-file: the node is in authenticated mode (qshade-node --key-file): requests sealed with\n"
+               "  this AES-128 key (32 hex digits; refused if others may read it or the group write it),\n"
+               "  replies verified; the freshness starts at 1 and jumps above the node's floor when the node\n"
+               "  says it is behind; --tag-len bytes of CMAC, 4..16 (default 8), as the node's\n");
 }
 static void usage_send(FILE *f)
 {
@@ -82,8 +92,16 @@ static void usage_draw(FILE *f)
 static void usage_dump(FILE *f)
 {
     fprintf(f, "usage: qshade-can dump   --can IF [--node N] [--count N] [--fd] | --log FILE.log [--node N]\n"
+               "                         [--key-file KEY --node N [--tag-len N]]\n"
                "  prints every frame (candump -L) and decodes the protocol: requests, records, replies;\n"
-               "  --log reads a recorded log (candump -L or candump's plain output) instead of a bus\n");
+               "  --log reads a recorded log (candump -L or candump's plain output) instead of a bus;\n"
+               "  --key-file verifies authenticated messages as node N would (a replay shows as STALE) and\n"
+               "  replies against the last request; without it their records are shown unverified\n");
+}
+static void usage_keygen(FILE *f)
+{
+    fprintf(f, "usage: qshade-can keygen KEY\n"
+               "  writes a new random AES-128 key (getrandom) to KEY, mode 0600; never replaces a file\n");
 }
 static void usage_send_all(FILE *f)
 {
@@ -105,9 +123,14 @@ static void usage_dump_all(FILE *f)
     usage_dump(f);
     qsim_cli_exit_help(f, "unreadable or malformed log (FILE.log:LINE: why), a CAN socket failure");
 }
+static void usage_keygen_all(FILE *f)
+{
+    usage_keygen(f);
+    qsim_cli_exit_help(f, "KEY exists or cannot be written, no randomness");
+}
 static void usage(FILE *f)
 {
-    usage_send(f), usage_upload(f), usage_draw(f), usage_dump(f), usage_link(f);
+    usage_send(f), usage_upload(f), usage_draw(f), usage_dump(f), usage_keygen(f), usage_link(f);
     fprintf(f, "  qshade-can COMMAND --help: that command's usage\n");
     qsim_cli_exit_help(f, "a refusal, timeout or transport failure, bad file");
 }
@@ -122,8 +145,8 @@ static uint64_t wall_us(void)
 
 /* ---- options ------------------------------------------------------------------------------- */
 typedef struct {
-    const char *ifname, *log, *sim_out, *file;
-    long node, bs, stmin, msg_bytes, timeout_ms, retries, slot, count;
+    const char *ifname, *log, *sim_out, *file, *key_file;
+    long node, bs, stmin, msg_bytes, timeout_ms, retries, slot, count, tag_len;
     bool fd, brs, kernel, sim, keep, no_present, stats, verbose;
     /* draw */
     bool no_upload;
@@ -136,6 +159,7 @@ typedef struct {
 
 /* ---- transport ----------------------------------------------------------------------------- */
 #define QCAP 4096u
+#define SENT_COPIES 8u /* sealed copies whose replies are still recognised */
 typedef struct {
     qs_can_frame q[QCAP];
     unsigned head, n;
@@ -172,6 +196,16 @@ typedef struct {
     FILE *log;
     uint64_t frames_tx, frames_rx;
     uint64_t t_tx_start;  /* clock just before the latest frame went to the socket / bus */
+    /* authenticated mode: the key, the last freshness used, the copies sent lately (a reply
+     * may answer an earlier copy: it is checked against each) */
+    bool authed;
+    qs_cmac_key key;
+    qs_auth_cfg acfg;
+    uint64_t fresh, fresh_first;
+    struct { uint64_t fresh; uint8_t *msg; size_t len; } sent[SENT_COPIES];
+    unsigned sent_next;
+    unsigned resyncs, unverified;
+    qs_auth_cfg node_acfg; /* --sim: the simulated node's (same key and node) */
 } client;
 
 static uint64_t cl_now(client *c) { return c->o->sim ? c->vnow : mono_us(); }
@@ -221,6 +255,27 @@ static void node_tx(void *user, const qs_can_frame *f)
     log_frame(c, f);
 }
 
+static qs_err sim_store(void *user, uint64_t v) { (void)user, (void)v; return QS_OK; } /* --sim: RAM only */
+
+/* authenticated mode: the key file, the sealed-copy buffers (cap bytes each) */
+static int cl_auth(client *c, const opts *o, size_t cap, char *err, size_t errlen)
+{
+    uint8_t raw[QS_AES128_KEY_BYTES];
+    if (qsim_key_load(o->key_file, raw, err, errlen) != 0) return -1;
+    qs_err e = qs_cmac_key_init(&c->key, raw);
+    qsim_wipe(raw, sizeof raw);
+    if (e != QS_OK) { snprintf(err, errlen, "key: %s", qs_err_name(e)); return -1; }
+    memset(&c->acfg, 0, sizeof c->acfg);
+    c->acfg.key = &c->key, c->acfg.node_id = (uint8_t)o->node;
+    c->acfg.tag_len = (uint8_t)(o->tag_len ? o->tag_len : QS_AUTH_TAG_DEFAULT);
+    for (unsigned i = 0; i < SENT_COPIES; i++)
+        if (!(c->sent[i].msg = malloc(cap))) { snprintf(err, errlen, "out of memory"); return -1; }
+    c->node_acfg = c->acfg;
+    c->node_acfg.reserve = QS_AUTH_RESERVE_DEFAULT, c->node_acfg.store = sim_store;
+    c->authed = true;
+    return 0;
+}
+
 static int cl_open(client *c, const opts *o, char *err, size_t errlen)
 {
     memset(c, 0, sizeof *c);
@@ -228,6 +283,7 @@ static int cl_open(client *c, const opts *o, char *err, size_t errlen)
     c->can.fd = -1, c->kis.fd = -1;
     char why[QS_LINUX_WHY_LEN];
     uint8_t node = (uint8_t)o->node;
+    if (o->key_file && cl_auth(c, o, (size_t)o->msg_bytes + 64u, err, errlen) != 0) return -1;
     if (o->log && !(c->log = fopen(o->log, "w"))) {
         snprintf(err, errlen, "%s: cannot write", o->log);
         return -1;
@@ -248,6 +304,7 @@ static int cl_open(client *c, const opts *o, char *err, size_t errlen)
         memset(&nc, 0, sizeof nc);
         nc.node_id = node, nc.fd = o->fd, nc.brs = o->brs;
         nc.tx = node_tx, nc.tx_user = c;
+        if (c->authed) nc.auth = &c->node_acfg;
         if (!c->node || qsim_can_node_init(c->node, &nc, err, errlen) != 0) {
             if (!c->node) snprintf(err, errlen, "out of memory");
             free(c->node), c->node = NULL;
@@ -279,6 +336,8 @@ static int cl_open(client *c, const opts *o, char *err, size_t errlen)
 
 static void cl_close(client *c)
 {
+    for (unsigned i = 0; i < SENT_COPIES; i++) free(c->sent[i].msg), c->sent[i].msg = NULL;
+    qsim_wipe(&c->key, sizeof c->key);
     qs_linux_can_close(&c->can);
     qs_linux_isotp_close(&c->kis);
     if (c->node) qsim_can_node_free(c->node), free(c->node);
@@ -521,6 +580,8 @@ typedef struct {
     uint64_t bytes;
     qs_proto_stats node_stats;
     bool have_stats;
+    qs_proto_auth_stats auth_stats;
+    bool have_auth_stats;
     unsigned msg_resends, frame_resends; /* messages sent again (no or a bad reply), frames sent again */
 } run_result;
 
@@ -531,6 +592,69 @@ static int cmp_u64(const void *a, const void *b)
 }
 
 typedef const char *(*src_name_fn)(void *user, long src, char *buf, size_t cap);
+
+/* authenticated: seal the plain message m (its records) with the next freshness into the next
+ * copy buffer; *wire, *wlen: what goes on the bus */
+static int seal_copy(client *c, const message *m, const uint8_t **wire, size_t *wlen)
+{
+    if (!c->authed) {
+        *wire = m->buf, *wlen = m->len;
+        return 0;
+    }
+    if (c->fresh + 1u >= QS_AUTH_FRESH_LIMIT) return -1;
+    c->fresh++;
+    if (!c->fresh_first) c->fresh_first = c->fresh;
+    unsigned k = c->sent_next++ % SENT_COPIES;
+    size_t n;
+    if (qs_auth_seal(&c->acfg, QS_AUTH_REQUEST, c->fresh, c->sent[k].msg, (size_t)c->o->msg_bytes + 64u, m->buf + 1,
+                     m->len - 1u - QS_PROTO_CRC_BYTES, &n) != QS_OK)
+        return -1;
+    c->sent[k].fresh = c->fresh, c->sent[k].len = n;
+    *wire = c->sent[k].msg, *wlen = n;
+    return 0;
+}
+
+typedef enum { RP_OURS, RP_REFUSAL, RP_UNVERIFIED } reply_kind;
+
+/* authenticated: find the copy reply answers (newest first); a reply is rewritten in place as
+ * the plain message of its records, so what follows is the same in both modes. A refusal of the
+ * newest copy: *reason and *floor (RP_REFUSAL); of an older copy: RP_UNVERIFIED (stale news). */
+static reply_kind open_reply(client *c, uint8_t *reply, size_t *rl, uint8_t *reason, uint64_t *floor)
+{
+    for (unsigned i = 0; i < SENT_COPIES && i < c->sent_next; i++) {
+        unsigned k = (c->sent_next - 1u - i) % SENT_COPIES;
+        const uint8_t *rec;
+        size_t n;
+        bool refusal = false;
+        if (qs_auth_check_reply(&c->acfg, c->sent[k].fresh, reply, *rl, &rec, &n, NULL) != QS_OK) {
+            if (qs_auth_check_refusal(&c->acfg, c->sent[k].msg, c->sent[k].len, reply, *rl, &rec, &n, NULL) != QS_OK)
+                continue;
+            refusal = true;
+        }
+        if (refusal) {
+            if (i != 0) return RP_UNVERIFIED;
+            qs_proto_reader rd;
+            (void)qs_proto_reader_records(&rd, rec, n);
+            qs_proto_rec pr;
+            bool got;
+            *reason = QS_PROTO_R_NONE, *floor = 0;
+            while (qs_proto_read(&rd, &pr, &got) == QS_OK && got) {
+                qs_proto_reply y;
+                if (qs_proto_decode_reply(&pr, &y) != QS_OK) continue;
+                if (y.type == QS_PROTO_FLOOR) *floor = y.u.floor;
+                if (y.type == QS_PROTO_ERROR) *reason = y.u.error.reason;
+            }
+            return RP_REFUSAL;
+        }
+        memmove(reply + 1, rec, n);
+        reply[0] = QS_PROTO_VERSION;
+        uint32_t crc = qs_crc32(reply, n + 1u);
+        for (int b = 0; b < 4; b++) reply[n + 1u + (size_t)b] = (uint8_t)(crc >> (8 * b));
+        *rl = n + 5u;
+        return RP_OURS;
+    }
+    return RP_UNVERIFIED;
+}
 
 /* Send every message in order; each must be acknowledged. A lost ack shows as SEQ_DUP with
  * next_seq = the end of this message on the resend: taken as acknowledged. */
@@ -552,7 +676,13 @@ static int run_messages(client *c, const msg_list *l, src_name_fn name, void *us
             size_t rl = 0;
             uint64_t lat = 0;
             char err[256] = "";
-            int x = cl_exchange(c, listen ? NULL : m->buf, m->len, reply, &rl, &lat, err, sizeof err);
+            const uint8_t *wire = NULL;
+            size_t wlen = 0;
+            if (!listen && seal_copy(c, m, &wire, &wlen) != 0) {
+                fprintf(stderr, "qshade-can: message %zu: the freshness is exhausted: the node needs a new key\n", i + 1);
+                return 1;
+            }
+            int x = cl_exchange(c, wire, wlen, reply, &rl, &lat, err, sizeof err);
             listen = false;
             if (x == -2 || (x == -1 && tries >= o->retries)) {
                 fprintf(stderr, "qshade-can: message %zu of %zu: %s\n", i + 1, l->n, err);
@@ -563,7 +693,69 @@ static int run_messages(client *c, const msg_list *l, src_name_fn name, void *us
                 tries++, res->msg_resends++;
                 continue;
             }
-            res->bytes += m->len; /* (a reply to an earlier copy counts its message again) */
+            res->bytes += c->authed ? c->sent[(c->sent_next - 1u) % SENT_COPIES].len : m->len;
+            if (!c->authed && rl >= 1 && reply[0] == QS_AUTH_VERSION_BYTE) {
+                fprintf(stderr, "qshade-can: message %zu: the node is in authenticated mode: give --key-file\n", i + 1);
+                return 1;
+            }
+            if (c->authed && rl >= 1 && reply[0] == QS_PROTO_VERSION) {
+                qs_proto_reader prd;
+                qs_proto_rec pr;
+                bool got = false;
+                qs_proto_reply y;
+                if (qs_proto_reader_init(&prd, reply, rl, NULL) == QS_OK && qs_proto_read(&prd, &pr, &got) == QS_OK &&
+                    got && qs_proto_decode_reply(&pr, &y) == QS_OK && y.type == QS_PROTO_ERROR &&
+                    y.u.error.reason == QS_PROTO_R_VERSION) {
+                    fprintf(stderr, "qshade-can: message %zu: the node is not in authenticated mode (it refused the "
+                                    "version byte 0x82): drop --key-file, or start the node with one\n", i + 1);
+                    return 1;
+                }
+            }
+            if (c->authed) {
+                uint8_t why_r = 0;
+                uint64_t floor = 0;
+                reply_kind rk = open_reply(c, reply, &rl, &why_r, &floor);
+                if (rk == RP_UNVERIFIED) { /* not for us, forged, or about an older copy */
+                    c->unverified++;
+                    if (stale++ < 8) {
+                        if (o->verbose) fprintf(stderr, "qshade-can: message %zu: a reply that is not for this copy, ignored\n", i + 1);
+                        listen = true;
+                        continue;
+                    }
+                    if (tries++ >= o->retries) {
+                        fprintf(stderr, "qshade-can: message %zu: no reply that verifies\n", i + 1);
+                        return 1;
+                    }
+                    res->msg_resends++;
+                    continue;
+                }
+                if (rk == RP_REFUSAL) {
+                    if ((why_r == QS_PROTO_R_STALE || why_r == QS_PROTO_R_AUTH) && c->resyncs < 3u * l->n + 3u) {
+                        /* behind the node's floor (it restarted, or another sender used the key),
+                         * or more than 2^32 ahead of it: continue just above it, the same message
+                         * again with a fresh value (the refusal verified: it is the node's word) */
+                        if (o->verbose)
+                            fprintf(stderr, "qshade-can: message %zu: refused as %s; the node's floor is %llu: "
+                                            "continuing above it\n", i + 1, qs_proto_reason_name(why_r), (unsigned long long)floor);
+                        c->fresh = floor;
+                        c->resyncs++;
+                        continue;
+                    }
+                    if (why_r == QS_PROTO_R_CRC || why_r == QS_PROTO_R_VERSION) { /* noise on the way */
+                        if (tries++ >= o->retries) {
+                            fprintf(stderr, "qshade-can: message %zu: refused by the node: %s\n", i + 1, qs_proto_reason_name(why_r));
+                            return 1;
+                        }
+                        res->msg_resends++;
+                        continue;
+                    }
+                    fprintf(stderr, "qshade-can: message %zu: the node refused it: %s%s\n", i + 1, qs_proto_reason_name(why_r),
+                            why_r == QS_PROTO_R_AUTH ? " (another key, node or --tag-len than the node's?)"
+                            : why_r == QS_PROTO_R_FRESH_EXHAUSTED ? " (the node needs a new key)"
+                            : why_r == QS_PROTO_R_FRESH_STORE ? " (the node could not store its freshness floor)" : "");
+                    return 1;
+                }
+            }
             if (o->verbose) {
                 printf("message %zu: %zu bytes, %u records, reply after %llu us\n", i + 1, m->len, m->n_records,
                        (unsigned long long)lat);
@@ -599,6 +791,8 @@ static int run_messages(client *c, const msg_list *l, src_name_fn name, void *us
                 ours = true;
                 if (r.type == QS_PROTO_STATS_REPLY) {
                     res->node_stats = r.u.stats, res->have_stats = true;
+                } else if (r.type == QS_PROTO_AUTH_STATS) {
+                    res->auth_stats = r.u.auth, res->have_auth_stats = true;
                 } else if (r.type == QS_PROTO_ERROR) {
                     if (r.u.error.reason == QS_PROTO_R_SEQ_DUP && r.u.error.next_seq == end_seq) {
                         acked = true; /* applied before; the first ack was lost */
@@ -686,6 +880,18 @@ static void print_summary(const client *c, const msg_list *l, run_result *res, u
                (unsigned)s->transport_errors, (unsigned)s->replies_dropped, (unsigned)s->render_us_last,
                (unsigned)s->render_us_max, (unsigned)s->render_us_total);
     }
+    if (res->have_auth_stats) { /* counted before the STATS message itself was accepted: + 1 */
+        const qs_proto_auth_stats *a = &res->auth_stats;
+        printf("qshade-can: node auth stats: accepted %u, forged %u, stale %u, malformed or plain %u, noise %u, "
+               "exhausted %u, store failures %u\n",
+               (unsigned)a->accepted + 1u, (unsigned)a->forged, (unsigned)a->stale, (unsigned)a->malformed,
+               (unsigned)a->crc, (unsigned)a->exhausted, (unsigned)a->store_failed);
+    }
+    if (c->authed)
+        printf("qshade-can: authenticated: %u-byte tags, freshness %llu..%llu, %u resynchronisations, %u replies "
+               "that did not verify (ignored)\n",
+               (unsigned)c->acfg.tag_len, (unsigned long long)c->fresh_first, (unsigned long long)c->fresh,
+               c->resyncs, c->unverified);
 }
 
 static int sim_out(client *c)
@@ -700,6 +906,13 @@ static int sim_out(client *c)
 }
 
 /* ---- send ---------------------------------------------------------------------------------- */
+/* The plain message size that stays within --msg-bytes once sealed (fresh_lo and tag added). */
+static size_t plain_cap(const opts *o)
+{
+    size_t tag = o->key_file ? (size_t)(o->tag_len ? o->tag_len : QS_AUTH_TAG_DEFAULT) : 0u;
+    return (size_t)o->msg_bytes - (o->key_file ? QS_AUTH_OVERHEAD(tag) : 0u);
+}
+
 static const char *script_src(void *user, long src, char *buf, size_t cap)
 {
     const qsim_script *s = user;
@@ -748,7 +961,7 @@ static int cmd_send(const opts *o)
     memset(&l, 0, sizeof l);
     packer p;
     memset(&p, 0, sizeof p);
-    p.l = &l, p.cap = (size_t)o->msg_bytes;
+    p.l = &l, p.cap = plain_cap(o);
     int rc = 1;
     uint32_t tris = 0;
     rec_arg r;
@@ -855,7 +1068,7 @@ static int cmd_upload(const opts *o)
     memset(&l, 0, sizeof l);
     packer p;
     memset(&p, 0, sizeof p);
-    p.l = &l, p.cap = (size_t)o->msg_bytes;
+    p.l = &l, p.cap = plain_cap(o);
     int rc = 1;
     rec_arg r;
     memset(&r, 0, sizeof r);
@@ -914,7 +1127,7 @@ static int cmd_draw(const opts *o)
     memset(&l, 0, sizeof l);
     packer p;
     memset(&p, 0, sizeof p);
-    p.l = &l, p.cap = (size_t)o->msg_bytes;
+    p.l = &l, p.cap = plain_cap(o);
     int rc = 1;
     rec_arg r;
     memset(&r, 0, sizeof r);
@@ -972,6 +1185,7 @@ out:
 typedef struct {
     qsim_proto_listener *node[128];
     long only;
+    const qs_auth_cfg *auth; /* --key-file: node `only`'s */
 } dumper;
 
 static void dump_frame(dumper *d, const qsim_candump_rec *r, FILE *out)
@@ -991,6 +1205,7 @@ static void dump_frame(dumper *d, const qsim_candump_rec *r, FILE *out)
         d->node[node] = calloc(1, sizeof *d->node[node]);
         if (!d->node[node]) return;
         qsim_proto_listener_init(d->node[node], (uint8_t)node);
+        if (d->auth) (void)qsim_proto_listener_auth(d->node[node], d->auth);
     }
     qsim_proto_listener_frame(d->node[node], f, r->t_us, out);
 }
@@ -1000,6 +1215,20 @@ static int cmd_dump(const opts *o)
     dumper d;
     memset(&d, 0, sizeof d);
     d.only = o->node;
+    static qs_cmac_key key;
+    static qs_auth_cfg acfg;
+    if (o->key_file) {
+        uint8_t raw[QS_AES128_KEY_BYTES];
+        char kerr[512];
+        if (qsim_key_load(o->key_file, raw, kerr, sizeof kerr) != 0) { fprintf(stderr, "qshade-can: %s\n", kerr); return 1; }
+        qs_err ke = qs_cmac_key_init(&key, raw);
+        qsim_wipe(raw, sizeof raw);
+        if (ke != QS_OK) { fprintf(stderr, "qshade-can: key: %s\n", qs_err_name(ke)); return 1; }
+        memset(&acfg, 0, sizeof acfg);
+        acfg.key = &key, acfg.node_id = (uint8_t)o->node;
+        acfg.tag_len = (uint8_t)(o->tag_len ? o->tag_len : QS_AUTH_TAG_DEFAULT);
+        d.auth = &acfg;
+    }
     int rc = 0;
     long seen = 0;
     char err[256];
@@ -1051,7 +1280,11 @@ static int cmd_dump(const opts *o)
         }
         qs_linux_can_close(&can);
     }
+    if (d.auth && d.node[o->node])
+        printf("qshade-can: authenticated messages: %u verified, %u did not verify\n", (unsigned)d.node[o->node]->verified,
+               (unsigned)d.node[o->node]->failed);
     for (int i = 0; i < 128; i++) free(d.node[i]);
+    qsim_wipe(&key, sizeof key);
     return rc;
 }
 
@@ -1059,7 +1292,7 @@ static int cmd_dump(const opts *o)
 enum {
     O_CAN = QSIM_OPT_LONG, O_SIM, O_NODE, O_FD, O_BRS, O_KERNEL, O_BS, O_STMIN, O_MSG_BYTES, O_TIMEOUT, O_RETRIES,
     O_LOG, O_SIM_OUT, O_VERBOSE, O_KEEP, O_NO_PRESENT, O_STATS, O_SLOT, O_COUNT, O_NO_UPLOAD, O_SIZE, O_FORMAT,
-    O_METHOD, O_FRAME, O_SPIN, O_TILT, O_SHININESS
+    O_METHOD, O_FRAME, O_SPIN, O_TILT, O_SHININESS, O_KEY_FILE, O_TAG_LEN
 };
 #define LINK_OPTIONS                                                                                         \
     {"can", required_argument, NULL, O_CAN}, {"sim", no_argument, NULL, O_SIM},                               \
@@ -1068,7 +1301,8 @@ enum {
         {"bs", required_argument, NULL, O_BS}, {"stmin", required_argument, NULL, O_STMIN},                   \
         {"msg-bytes", required_argument, NULL, O_MSG_BYTES}, {"timeout", required_argument, NULL, O_TIMEOUT}, \
         {"retries", required_argument, NULL, O_RETRIES}, {"log", required_argument, NULL, O_LOG},             \
-        {"verbose", no_argument, NULL, O_VERBOSE}
+        {"verbose", no_argument, NULL, O_VERBOSE}, {"key-file", required_argument, NULL, O_KEY_FILE}, \
+        {"tag-len", required_argument, NULL, O_TAG_LEN}
 #define OPT_END QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}
 
 /* Every option of every command (each command's table says which it takes) into *o; the one
@@ -1114,6 +1348,8 @@ static bool parse_opts(qsim_cli *c, int argc, char **argv, opts *o)
         case O_SPIN: ok = qsim_cli_double(c, &o->spin_deg); break;
         case O_TILT: ok = qsim_cli_double(c, &o->tilt_deg); break;
         case O_SHININESS: ok = qsim_cli_long(c, 10, 1, QS_SHININESS_MAX, &o->shininess); break;
+        case O_KEY_FILE: o->key_file = c->arg; break;
+        case O_TAG_LEN: ok = qsim_cli_long(c, 0, QS_AUTH_TAG_MIN, QS_AUTH_TAG_MAX, &o->tag_len); break;
         default: return qsim_cli_usage_error(c, "option '%s' not handled", c->name), false;
         }
         if (!ok) return false;
@@ -1121,6 +1357,7 @@ static bool parse_opts(qsim_cli *c, int argc, char **argv, opts *o)
     if (optind < argc) o->file = argv[optind++];
     if (optind < argc) return qsim_cli_usage_error(c, "unexpected argument '%s' (one file)", argv[optind]), false;
     if (o->brs && !o->fd) return qsim_cli_usage_error(c, "--brs needs --fd"), false;
+    if (o->tag_len && !o->key_file) return qsim_cli_usage_error(c, "--tag-len needs --key-file"), false;
     return true;
 }
 
@@ -1188,19 +1425,51 @@ static int can_dump(int argc, char **argv)
     static const struct option longopts[] = {
         {"can", required_argument, NULL, O_CAN}, {"log", required_argument, NULL, O_LOG},
         {"node", required_argument, NULL, O_NODE}, {"count", required_argument, NULL, O_COUNT},
-        {"fd", no_argument, NULL, O_FD}, OPT_END};
+        {"fd", no_argument, NULL, O_FD}, {"key-file", required_argument, NULL, O_KEY_FILE},
+        {"tag-len", required_argument, NULL, O_TAG_LEN}, OPT_END};
     qsim_cli c;
     qsim_cli_init(&c, "qshade-can", "dump", usage_dump_all, "", longopts);
     opts o;
     if (!parse_opts(&c, argc, argv, &o)) return c.status;
     if (o.file) return qsim_cli_usage_error(&c, "unexpected argument '%s'", o.file);
     if (!o.ifname == !o.log) return qsim_cli_usage_error(&c, "give one of --can IF and --log FILE.log");
+    if (o.key_file && !o.node) return qsim_cli_usage_error(&c, "--key-file needs --node N (the key is the node's)");
     return cmd_dump(&o);
+}
+
+static int can_keygen(int argc, char **argv)
+{
+    static const struct option longopts[] = {OPT_END};
+    qsim_cli c;
+    qsim_cli_init(&c, "qshade-can", "keygen", usage_keygen_all, "", longopts);
+    for (int k; (k = qsim_cli_next(&c, argc, argv)) != QSIM_CLI_END;)
+        if (k == QSIM_CLI_STOP) return c.status;
+    if (optind + 1 != argc) return qsim_cli_usage_error(&c, "give one KEY file to create");
+    uint8_t key[QS_AES128_KEY_BYTES];
+    size_t got = 0;
+    while (got < sizeof key) {
+        ssize_t n = getrandom(key + got, sizeof key - got, 0);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            fprintf(stderr, "qshade-can: getrandom: %s\n", strerror(errno));
+            return 1;
+        }
+        got += (size_t)n;
+    }
+    char err[512];
+    int rc = qsim_key_write(argv[optind], key, err, sizeof err);
+    qsim_wipe(key, sizeof key);
+    if (rc != 0) {
+        fprintf(stderr, "qshade-can: %s\n", err);
+        return 1;
+    }
+    printf("qshade-can: wrote a new AES-128 key to %s (mode 0600)\n", argv[optind]);
+    return 0;
 }
 
 int main(int argc, char **argv)
 {
     static const qsim_cli_cmd cmds[] = {
-        {"send", can_send}, {"upload", can_upload}, {"draw", can_draw}, {"dump", can_dump}};
+        {"send", can_send}, {"upload", can_upload}, {"draw", can_draw}, {"dump", can_dump}, {"keygen", can_keygen}};
     return qsim_cli_dispatch(argc, argv, "qshade-can", usage, cmds, sizeof cmds / sizeof cmds[0], NULL);
 }

@@ -10,6 +10,7 @@
  *   qshade-node --can can0 --node 5 --panel st7789:240x320 --sim OUT.png   (simulated glass)
  *   options: [--fd [--brs]] [--bs N] [--stmin CODE] [--isotp-kernel] [--slots N] [--slot-kb K]
  *            [--max-msgs N] [--present-log FILE] [--quiet]
+ *            [--key-file KEY [--fresh-file FILE] [--tag-len 4..16] [--reserve N]]   authenticated
  *
  * Transport: the library's ISO-TP (firmware/proto qs_node) on a SocketCAN raw socket, or with
  * --isotp-kernel the kernel's CAN_ISOTP socket and only the message layer (qs_proto_node).
@@ -26,6 +27,7 @@
 
 #include "cli.h"
 #include "image.h"
+#include "keyfile.h"
 #include "panel_sim.h"
 #include "qshade/panel.h"
 #include "qshade/proto.h"
@@ -48,11 +50,16 @@ static void usage(FILE *f)
             "                   [--hz HZ] [--spi-mode 0..3] [--band ROWS]\n"
             "                   [--fd [--brs]] [--bs N] [--stmin CODE] [--isotp-kernel]\n"
             "                   [--slots N] [--slot-kb K] [--max-msgs N] [--present-log FILE] [--quiet]\n"
+            "                   [--key-file KEY [--fresh-file FILE] [--tag-len 4..16] [--reserve N]]\n"
             "  requests on 0x600+N, replies on 0x680+N (N 1..127); --sim OUT.png|OUT.ppm without --panel\n"
             "  writes the frame at every PRESENT (only presented frames: none presented, no file); with\n"
             "  --panel the simulated glass, written at the end; --present-log appends a line per\n"
             "  presented frame (its id, messages and the CRC-32 of its RGB8 pixels, as qshade-sim --crc);\n"
             "  --isotp-kernel uses the kernel's CAN_ISOTP socket; SIGINT/SIGTERM stop it (stats printed)\n"
+            "  --key-file: authenticated mode (docs/protocol-auth.md): only messages sealed with this\n"
+            "  AES-128 key for node N are applied (the file: 32 hex digits, no access for others, no\n"
+            "  group write); the freshness floor survives restarts in --fresh-file (default KEY.fresh,\n"
+            "  stored every --reserve messages, default 1024); --tag-len bytes of CMAC (default 8)\n"
             "  panels:");
     qsim_cli_print_panels(f);
     fprintf(f, "\n  defaults: slots 4 of 1024 KiB, rotate 0, hz 40000000, band 16 rows\n");
@@ -117,8 +124,26 @@ static qs_err present(void *user, const qs_fb *fb)
     return e;
 }
 
+/* ---- authenticated mode: the floor in the freshness file ------------------------------------- */
+typedef struct {
+    const char *path;
+    unsigned stores;
+} fresh_store_ctx;
+
+static qs_err fresh_store(void *user, uint64_t value)
+{
+    fresh_store_ctx *c = user;
+    char err[512];
+    if (qsim_fresh_store(c->path, value, err, sizeof err) != 0) {
+        fprintf(stderr, "qshade-node: %s\n", err);
+        return QS_EIO;
+    }
+    c->stores++;
+    return QS_OK;
+}
+
 static void print_stats(const char *ifname, const qs_proto_stats *s, const present_ctx *pc, const qs_linux_can *can,
-                        const qs_linux_isotp *kis)
+                        const qs_linux_isotp *kis, const qs_proto_node *pn)
 {
     printf("qshade-node: %s: %u messages applied, %u refused, %u transport errors, %u replies dropped, "
            "%u frames presented (%u failed), %u triangles, render us last %u max %u total %u\n",
@@ -133,6 +158,14 @@ static void print_stats(const char *ifname, const qs_proto_stats *s, const prese
     if (kis && kis->fd >= 0)
         printf("qshade-node: CAN_ISOTP %llu messages in, %llu replies out, %llu receive errors\n",
                (unsigned long long)kis->rx_msgs, (unsigned long long)kis->tx_msgs, (unsigned long long)kis->rx_errors);
+    if (pn->cfg.auth) {
+        const qs_auth_rx *a = &pn->auth;
+        printf("qshade-node: auth: %u accepted, %u forged, %u stale (replays), %u malformed or plain, %u noise, "
+               "%u exhausted, %u store failures; floor %llu, stored %llu\n",
+               (unsigned)a->accepted, (unsigned)a->bad_tag, (unsigned)a->stale, (unsigned)a->malformed,
+               (unsigned)a->crc, (unsigned)a->exhausted, (unsigned)a->store_failed,
+               (unsigned long long)qs_auth_floor(a), (unsigned long long)a->persisted);
+    }
     fflush(stdout);
 }
 
@@ -150,7 +183,7 @@ int main(int argc, char **argv)
     enum {
         O_CAN = QSIM_OPT_LONG, O_NODE, O_SIM, O_PANEL, O_SPI, O_GPIOCHIP, O_DC, O_RESET, O_BACKLIGHT, O_CS, O_ROTATE,
         O_MIRROR, O_BGR, O_INVERT, O_HZ, O_SPI_MODE, O_BAND, O_FD, O_BRS, O_BS, O_STMIN, O_KERNEL, O_SLOTS,
-        O_SLOT_KB, O_MAX_MSGS, O_PRESENT_LOG, O_QUIET
+        O_SLOT_KB, O_MAX_MSGS, O_PRESENT_LOG, O_QUIET, O_KEY_FILE, O_FRESH_FILE, O_TAG_LEN, O_RESERVE
     };
     static const struct option longopts[] = {
         {"can", required_argument, NULL, O_CAN}, {"node", required_argument, NULL, O_NODE},
@@ -166,11 +199,15 @@ int main(int argc, char **argv)
         {"isotp-kernel", no_argument, NULL, O_KERNEL}, {"slots", required_argument, NULL, O_SLOTS},
         {"slot-kb", required_argument, NULL, O_SLOT_KB}, {"max-msgs", required_argument, NULL, O_MAX_MSGS},
         {"present-log", required_argument, NULL, O_PRESENT_LOG}, {"quiet", no_argument, NULL, O_QUIET},
+        {"key-file", required_argument, NULL, O_KEY_FILE}, {"fresh-file", required_argument, NULL, O_FRESH_FILE},
+        {"tag-len", required_argument, NULL, O_TAG_LEN}, {"reserve", required_argument, NULL, O_RESERVE},
         QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}};
     qsim_cli cl;
     qsim_cli_init(&cl, "qshade-node", NULL, usage, "", longopts);
     const char *ifname = NULL, *sim_out = NULL, *log_path = NULL, *panel_s = NULL, *spi_dev = NULL, *chip = NULL;
     long node_l = 0, bs = 0, stmin = 0, slots = 4, slot_kb = 1024, max_msgs = 0;
+    const char *key_path = NULL, *fresh_path = NULL;
+    long tag_len = -1, reserve = -1;
     long lines_l[QS_GPIO_COUNT] = {-1, -1, -1, -1, -1};
     long rotate = 0, hz = 40000000, spi_mode = -1, band = 16, bgr = -1, invert = -1;
     bool fd = false, brs = false, kernel = false, quiet = false;
@@ -215,6 +252,10 @@ int main(int argc, char **argv)
         case O_MAX_MSGS: ok = qsim_cli_long(&cl, 0, 1, 1000000000, &max_msgs); break;
         case O_PRESENT_LOG: log_path = cl.arg; break;
         case O_QUIET: quiet = true; break;
+        case O_KEY_FILE: key_path = cl.arg; break;
+        case O_FRESH_FILE: fresh_path = cl.arg; break;
+        case O_TAG_LEN: ok = qsim_cli_long(&cl, 0, QS_AUTH_TAG_MIN, QS_AUTH_TAG_MAX, &tag_len); break;
+        case O_RESERVE: ok = qsim_cli_long(&cl, 0, 0, 1000000000, &reserve); break;
         default: return qsim_cli_usage_error(&cl, "option '%s' not handled", cl.name);
         }
         if (!ok) return cl.status;
@@ -225,6 +266,8 @@ int main(int argc, char **argv)
     if (panel_s && !sim_out && (!spi_dev || !chip || lines_l[QS_GPIO_DC] < 0))
         return qsim_cli_usage_error(&cl, "a real panel needs --spi, --gpiochip and --dc (or --sim OUT.png)");
     if (brs && !fd) return qsim_cli_usage_error(&cl, "--brs needs --fd");
+    if (!key_path && (fresh_path || tag_len >= 0 || reserve >= 0))
+        return qsim_cli_usage_error(&cl, "--fresh-file, --tag-len and --reserve need --key-file");
     qs_panel_module mod;
     memset(&mod, 0, sizeof mod);
     if (pm) {
@@ -323,8 +366,42 @@ int main(int argc, char **argv)
         goto fail;
     }
 
+    /* authenticated mode: the key (checked and wiped), the floor the last run stored */
+    static qs_cmac_key key;
+    static qs_auth_cfg acfg;
+    static fresh_store_ctx fsc;
+    static char fresh_default[4096];
+    uint64_t floor = 0;
+    if (key_path) {
+        uint8_t raw[QS_AES128_KEY_BYTES];
+        if (qsim_key_load(key_path, raw, err, sizeof err) != 0) goto fail;
+        qs_err ke = qs_cmac_key_init(&key, raw);
+        qsim_wipe(raw, sizeof raw);
+        if (ke != QS_OK) { snprintf(err, sizeof err, "key: %s", qs_err_name(ke)); goto fail; }
+        if (!fresh_path) {
+            if (snprintf(fresh_default, sizeof fresh_default, "%s.fresh", key_path) >= (int)sizeof fresh_default) {
+                snprintf(err, sizeof err, "--key-file path too long");
+                goto fail;
+            }
+            fresh_path = fresh_default;
+        }
+        bool exists = false;
+        if (qsim_fresh_load(fresh_path, &floor, &exists, err, sizeof err) != 0) goto fail;
+        fsc.path = fresh_path;
+        memset(&acfg, 0, sizeof acfg);
+        acfg.key = &key, acfg.node_id = node;
+        acfg.tag_len = (uint8_t)(tag_len >= 0 ? tag_len : QS_AUTH_TAG_DEFAULT);
+        acfg.reserve = (uint32_t)(reserve >= 0 ? reserve : QS_AUTH_RESERVE_DEFAULT);
+        acfg.store = fresh_store, acfg.user = &fsc;
+        if (!quiet)
+            printf("qshade-node: authenticated, %u-byte tags, freshness floor %llu (%s)\n", (unsigned)acfg.tag_len,
+                   (unsigned long long)floor, exists ? fresh_path : "new key: no freshness file yet");
+    }
+
     qs_proto_node_cfg pcfg;
     memset(&pcfg, 0, sizeof pcfg);
+    pcfg.auth = key_path ? &acfg : NULL;
+    pcfg.auth_floor = floor;
     pcfg.ex = ex;
     pcfg.slots = smem;
     pcfg.n_slots = (uint8_t)slots;
@@ -340,7 +417,8 @@ int main(int argc, char **argv)
             snprintf(err, sizeof err, "%s", why);
             goto fail;
         }
-        if (qs_proto_node_init(pn, &pcfg) != QS_OK) { snprintf(err, sizeof err, "node init failed"); goto fail; }
+        qs_err e = qs_proto_node_init(pn, &pcfg);
+        if (e != QS_OK) { snprintf(err, sizeof err, "node init: %s", qs_err_name(e)); goto fail; }
     } else {
         qs_linux_can_opts o;
         memset(&o, 0, sizeof o);
@@ -417,7 +495,7 @@ int main(int argc, char **argv)
         qs_node_poll(qn, now_us());
     }
     rc = 0;
-    print_stats(ifname, st, &pc, kernel ? NULL : &can, kernel ? &kis : NULL);
+    print_stats(ifname, st, &pc, kernel ? NULL : &can, kernel ? &kis : NULL, kernel ? pn : &qn->proto);
     /* --sim without a panel: the file already holds the last presented frame; the executor's
      * buffer may hold a frame still being drawn, which is never shown */
     if (glass_used) {
@@ -441,6 +519,9 @@ out:
     qs_linux_spi_close(&lspi);
     qsim_panel_free(&glass);
     for (unsigned i = 0; i < QS_CFG_PROTO_MAX_SLOTS; i++) free(smem[i].buf);
+    qsim_wipe(&key, sizeof key);
+    if (qn) qsim_wipe(&qn->proto.auth, sizeof qn->proto.auth);
+    if (pn) qsim_wipe(&pn->auth, sizeof pn->auth);
     free(frame), free(rx), free(scratch), free(zbuf), free(ex), free(qn), free(pn), free(bandbuf[0]), free(bandbuf[1]);
     return rc;
 }
