@@ -92,12 +92,35 @@ want_rc 0 "qshade-mesh --blob=FILE"
 # ---- qshade-can: send, upload, draw, dump --------------------------------------------------
 version qshade-can
 help qshade-can
-for c in send upload draw dump; do help qshade-can $c; bad_option qshade-can $c; done
+for c in send upload draw dump keygen; do help qshade-can $c; bad_option qshade-can $c; done
 bad_value --node 200 "$bin/qshade-can" send --sim --node 200 sim/scenes/basic.qss
 bad_value --stmin 0x80 "$bin/qshade-can" send --sim --node 5 --stmin 0x80 sim/scenes/basic.qss
 run "$bin/qshade-can" send --sim --node=5 --msg-bytes=64 sim/scenes/basic.qss
 want_rc 0 "qshade-can send --node=5 --msg-bytes=64"
 want_out "^qshade-can: [0-9]+ messages, .* all acknowledged" "qshade-can --node=5 taken"
+# authenticated mode: keygen, the key file's permission checks, a sealed exchange, dump verification
+run "$bin/qshade-can" keygen "$tmp/k.key"
+want_rc 0 "qshade-can keygen KEY"
+[ "$(stat -c %a "$tmp/k.key")" = 600 ] && ok || bad "qshade-can keygen: KEY not mode 600"
+run "$bin/qshade-can" keygen "$tmp/k.key"
+want_rc 1 "qshade-can keygen: an existing KEY is not replaced"
+run "$bin/qshade-can" keygen
+want_rc 2 "qshade-can keygen without KEY"
+bad_value --tag-len 3 "$bin/qshade-can" send --sim --node 5 --key-file "$tmp/k.key" --tag-len 3 sim/scenes/basic.qss
+run "$bin/qshade-can" send --sim --node 5 --tag-len 8 sim/scenes/basic.qss
+want_rc 2 "qshade-can --tag-len without --key-file"
+run "$bin/qshade-can" send --sim --node=5 --key-file="$tmp/k.key" --tag-len=12 --log="$tmp/a.log" sim/scenes/basic.qss
+want_rc 0 "qshade-can send --key-file=KEY --tag-len=12"
+want_out "^qshade-can: authenticated: 12-byte tags" "qshade-can --key-file taken"
+run "$bin/qshade-can" dump --log="$tmp/a.log" --node=5 --key-file="$tmp/k.key" --tag-len=12
+want_rc 0 "qshade-can dump --key-file=KEY"
+want_out "^qshade-can: authenticated messages: 2 verified, 0 did not verify" "qshade-can dump --key-file verifies"
+run "$bin/qshade-can" dump --log="$tmp/a.log" --key-file="$tmp/k.key"
+want_rc 2 "qshade-can dump --key-file without --node"
+cp "$tmp/k.key" "$tmp/open.key" && chmod 644 "$tmp/open.key"
+run "$bin/qshade-can" send --sim --node 5 --key-file "$tmp/open.key" sim/scenes/basic.qss
+want_rc 1 "qshade-can --key-file: a world-readable key is refused"
+want_err "readable by others (mode 0644)" "qshade-can names the key file's mode"
 
 # ---- qshade-node (no commands; needs CAN: the parse shown by the interface it looks for) ---
 version qshade-node
@@ -108,6 +131,12 @@ run "$bin/qshade-node" --can=qsnocan0 --node=5 --sim="$tmp/n.png"
 want_rc 1 "qshade-node --can=qsnocan0 (no such interface: a runtime error)"
 want_err "qshade-node: " "qshade-node --can=IF"
 grep -qE "qsnocan0|no SocketCAN" "$tmp/err" && ok || { bad "qshade-node --can=qsnocan0 not taken:"; cat "$tmp/err"; }
+bad_value --tag-len 17 "$bin/qshade-node" --can qsnocan0 --node 5 --sim "$tmp/n.png" --key-file "$tmp/k.key" --tag-len 17
+run "$bin/qshade-node" --can qsnocan0 --node 5 --sim "$tmp/n.png" --reserve 5
+want_rc 2 "qshade-node --reserve without --key-file"
+run "$bin/qshade-node" --can qsnocan0 --node 5 --sim "$tmp/n.png" --key-file "$tmp/open.key"
+want_rc 1 "qshade-node --key-file: a world-readable key is refused"
+want_err "readable by others (mode 0644)" "qshade-node names the key file's mode"
 
 # ---- qshade-panel (no commands) ------------------------------------------------------------
 version qshade-panel
