@@ -671,6 +671,7 @@ static int run_messages(client *c, const msg_list *l, src_name_fn name, void *us
         int tries = 0;
         bool listen = false; /* the last reply was about an earlier message: wait for ours */
         int stale = 0;       /* such replies to this message (bounded: one per earlier copy) */
+        int unverified = 0;  /* authenticated: replies to this message that did not verify */
         for (;;) {
             uint8_t reply[QS_CFG_PROTO_REPLY_MAX];
             size_t rl = 0;
@@ -685,7 +686,11 @@ static int run_messages(client *c, const msg_list *l, src_name_fn name, void *us
             int x = cl_exchange(c, wire, wlen, reply, &rl, &lat, err, sizeof err);
             listen = false;
             if (x == -2 || (x == -1 && tries >= o->retries)) {
-                fprintf(stderr, "qshade-can: message %zu of %zu: %s\n", i + 1, l->n, err);
+                if (unverified)
+                    fprintf(stderr, "qshade-can: message %zu of %zu: %d replies came, none verifies (another key, node "
+                                    "or --tag-len than the node's?); then %s\n", i + 1, l->n, unverified, err);
+                else
+                    fprintf(stderr, "qshade-can: message %zu of %zu: %s\n", i + 1, l->n, err);
                 return 1;
             }
             if (x == -1) {
@@ -716,14 +721,15 @@ static int run_messages(client *c, const msg_list *l, src_name_fn name, void *us
                 uint64_t floor = 0;
                 reply_kind rk = open_reply(c, reply, &rl, &why_r, &floor);
                 if (rk == RP_UNVERIFIED) { /* not for us, forged, or about an older copy */
-                    c->unverified++;
+                    c->unverified++, unverified++;
                     if (stale++ < 8) {
                         if (o->verbose) fprintf(stderr, "qshade-can: message %zu: a reply that is not for this copy, ignored\n", i + 1);
                         listen = true;
                         continue;
                     }
                     if (tries++ >= o->retries) {
-                        fprintf(stderr, "qshade-can: message %zu: no reply that verifies\n", i + 1);
+                        fprintf(stderr, "qshade-can: message %zu: %d replies came, none verifies (another key, node or "
+                                        "--tag-len than the node's?)\n", i + 1, unverified);
                         return 1;
                     }
                     res->msg_resends++;
