@@ -23,6 +23,12 @@ enum { SLOT_EMPTY = 0, SLOT_LOADING = 1, SLOT_READY = 2 };
 #define TAG_BYTES(n) 0u
 #endif
 
+static qs_err set_reason(uint8_t *reason, qs_proto_reason r, qs_err e)
+{
+    *reason = (uint8_t)r;
+    return e;
+}
+
 /* ---- replies -------------------------------------------------------------------------------- */
 
 /* Room kept free for the record that ends a message's reply (its ACK, or the ERROR refusing
@@ -119,16 +125,19 @@ static void reply_bind(qs_proto_node *n, uint8_t dir, uint64_t fresh)
     n->reply_fresh = fresh;
 }
 
-static uint8_t refusal_reason(qs_auth_reason r, const uint8_t *msg, size_t len)
+/* The protocol reason of qs_auth_open's refusal r (its err e) into *reason; returns the err
+ * the ERROR carries. */
+static qs_err refusal_reason(qs_auth_reason r, qs_err e, const uint8_t *msg, size_t len, uint8_t *reason)
 {
     switch (r) {
     case QS_AUTH_R_MALFORMED:
-        return len >= 1u && msg[0] == QS_PROTO_VERSION ? QS_PROTO_R_AUTH_REQUIRED : QS_PROTO_R_VERSION;
-    case QS_AUTH_R_CRC: return QS_PROTO_R_CRC;
-    case QS_AUTH_R_STALE: return QS_PROTO_R_STALE;
-    case QS_AUTH_R_EXHAUSTED: return QS_PROTO_R_FRESH_EXHAUSTED;
-    case QS_AUTH_R_STORE: return QS_PROTO_R_FRESH_STORE;
-    default: return QS_PROTO_R_AUTH;
+        if (len >= 1u && msg[0] == QS_PROTO_VERSION) return set_reason(reason, QS_PROTO_R_AUTH_REQUIRED, QS_EPROTO);
+        return set_reason(reason, QS_PROTO_R_VERSION, QS_EPROTO);
+    case QS_AUTH_R_CRC: return set_reason(reason, QS_PROTO_R_CRC, QS_EPROTO);
+    case QS_AUTH_R_STALE: return set_reason(reason, QS_PROTO_R_STALE, QS_EAUTH);
+    case QS_AUTH_R_EXHAUSTED: return set_reason(reason, QS_PROTO_R_FRESH_EXHAUSTED, QS_ERANGE);
+    case QS_AUTH_R_STORE: return set_reason(reason, QS_PROTO_R_FRESH_STORE, e); /* the callback's */
+    default: return set_reason(reason, QS_PROTO_R_AUTH, QS_EAUTH);
     }
 }
 
@@ -146,7 +155,9 @@ static void refuse(qs_proto_node *n, const uint8_t *msg, size_t len, qs_err e, q
         qs_wire_put_u32(p, (uint32_t)floor);
         qs_wire_put_u32(p + 4, (uint32_t)(floor >> 32));
     }
-    reply_error(n, 0u, QS_PROTO_INDEX_NONE, 0u, e, refusal_reason(r, msg, len), true);
+    uint8_t why = QS_PROTO_R_NONE;
+    qs_err err = refusal_reason(r, e, msg, len, &why);
+    reply_error(n, 0u, QS_PROTO_INDEX_NONE, 0u, err, why, true);
 }
 #else
 static void auth_stats_zero(qs_proto_node *n) { (void)n; }
@@ -262,12 +273,6 @@ typedef struct {
     qs_proto_frame *fr;
     bool apply;
 } pass;
-
-static qs_err set_reason(uint8_t *reason, qs_proto_reason r, qs_err e)
-{
-    *reason = (uint8_t)r;
-    return e;
-}
 
 static qs_err exec_step(const pass *ps, const qs_cmd *c, uint8_t *reason)
 {
