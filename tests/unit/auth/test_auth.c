@@ -41,16 +41,7 @@
 #include "test_bytes.h"
 #include "test_ossl.h"
 
-/* ---- the AES block counter (link-time wrap of the function every CMAC block goes through) -- */
-
-void __real_qs_aes128_encrypt_slices(const qs_aes128_key *ks, uint32_t s[8]);
-void __wrap_qs_aes128_encrypt_slices(const qs_aes128_key *ks, uint32_t s[8]);
-static unsigned long g_blocks;
-void __wrap_qs_aes128_encrypt_slices(const qs_aes128_key *ks, uint32_t s[8])
-{
-    g_blocks++;
-    __real_qs_aes128_encrypt_slices(ks, s);
-}
+#include "test_aes_count.h" /* g_aes_blocks: AES blocks spent (link-time wrap) */
 
 /* ---- helpers ----------------------------------------------------------------------------- */
 
@@ -246,10 +237,10 @@ static void test_roundtrip(void **state)
         for (size_t len = 0; len <= sizeof rec; len++) {
             fill_rand(rec, len);
             f += 1u + (rnd() & 3u); /* the sender may skip values */
-            unsigned long b0 = g_blocks;
+            unsigned long b0 = g_aes_blocks;
             size_t n = seal_ok(&c, len & 1u ? QS_AUTH_REPLY : QS_AUTH_REQUEST, f, buf, sizeof buf,
                                len ? rec : NULL, len);
-            assert_int_equal(g_blocks - b0, ceil16(len + 15u)); /* MAC input: 10 + 5 + len */
+            assert_int_equal(g_aes_blocks - b0, ceil16(len + 15u)); /* MAC input: 10 + 5 + len */
             assert_memory_equal(buf + 5, rec, len);
             /* records built in place give the same message */
             for (size_t i = 0; i < len; i++)
@@ -258,11 +249,11 @@ static void test_roundtrip(void **state)
                                 sizeof inplace, inplace + 5, len);
             assert_int_equal(n2, n);
             assert_memory_equal(inplace, buf, n);
-            b0 = g_blocks;
+            b0 = g_aes_blocks;
             open_accepted(&rx, len & 1u ? QS_AUTH_REPLY : QS_AUTH_REQUEST, buf, n, f);
             /* the stated bound: ceil((len + 6 - tag_len) / 16) blocks, within ceil((len + 14) / 16) + 1 */
-            assert_int_equal(g_blocks - b0, ceil16(n + 6u - tl));
-            assert_true(g_blocks - b0 <= ceil16(n + 14u) + 1u);
+            assert_int_equal(g_aes_blocks - b0, ceil16(n + 6u - tl));
+            assert_true(g_aes_blocks - b0 <= ceil16(n + 14u) + 1u);
             cases++;
         }
         assert_int_equal(rx.accepted, sizeof rec + 1);
@@ -296,9 +287,9 @@ static void test_bit_flips(void **state)
             size_t n = seal_ok(&c, QS_AUTH_REQUEST, 1001, m, sizeof m, rec, lens[li]);
             for (size_t bit = 0; bit < n * 8u; bit++) {
                 m[bit / 8] ^= (uint8_t)(1u << (bit % 8));
-                unsigned long b0 = g_blocks;
+                unsigned long b0 = g_aes_blocks;
                 open_refused(&rx, QS_AUTH_REQUEST, m, n, QS_AUTH_R_CRC); /* CRC-32: every 1-bit error */
-                assert_int_equal(g_blocks, b0);                          /* no AES work */
+                assert_int_equal(g_aes_blocks, b0);                          /* no AES work */
                 if (bit < (n - 4) * 8u) {
                     /* an attacker who fixes the CRC: the version byte is MALFORMED, anything
                      * else (fresh_lo, records, tag) fails the tag */
@@ -495,10 +486,10 @@ static void test_stale_or_forged(void **state)
     for (size_t i = n - 4 - 8; i < n - 4; i++) {
         m[i] ^= 0x10;
         fix_crc(m, n);
-        unsigned long b0 = g_blocks;
+        unsigned long b0 = g_aes_blocks;
         open_refused(&rx, QS_AUTH_REQUEST, m, n, QS_AUTH_R_AUTH);
         unsigned long per_mac = (unsigned long)((QS_AUTH_MAC_HDR_BYTES + n - 4 - 8 + 15) / 16);
-        assert_int_equal(g_blocks - b0, 2 * per_mac);
+        assert_int_equal(g_aes_blocks - b0, 2 * per_mac);
         m[i] ^= 0x10;
     }
     fix_crc(m, n);
@@ -510,9 +501,9 @@ static void test_stale_or_forged(void **state)
     n = seal_ok(&c, QS_AUTH_REQUEST, 200, m, sizeof m, rec, sizeof rec);
     m[n - 5] ^= 1;
     fix_crc(m, n);
-    unsigned long b0 = g_blocks;
+    unsigned long b0 = g_aes_blocks;
     open_refused(&rx, QS_AUTH_REQUEST, m, n, QS_AUTH_R_AUTH);
-    assert_int_equal(g_blocks - b0, (QS_AUTH_MAC_HDR_BYTES + n - 4 - 8 + 15) / 16);
+    assert_int_equal(g_aes_blocks - b0, (QS_AUTH_MAC_HDR_BYTES + n - 4 - 8 + 15) / 16);
 }
 
 static void test_refusal(void **state)
@@ -590,15 +581,15 @@ static void test_truncated(void **state)
             uint8_t *p = len ? malloc(len) : NULL;
             if (len)
                 memcpy(p, m, len);
-            unsigned long b0 = g_blocks;
+            unsigned long b0 = g_aes_blocks;
             open_refused(&rx, QS_AUTH_REQUEST, p, len, len < QS_AUTH_MSG_MIN(tl) ? QS_AUTH_R_MALFORMED : QS_AUTH_R_CRC);
-            assert_int_equal(g_blocks, b0); /* the MAC never ran */
+            assert_int_equal(g_aes_blocks, b0); /* the MAC never ran */
             const uint8_t *rp;
             size_t rl;
             qs_auth_reason why;
             assert_int_equal(qs_auth_check_reply(&c, 1, p, len, &rp, &rl, &why), QS_EPROTO);
             assert_true(why == QS_AUTH_R_MALFORMED || why == QS_AUTH_R_CRC);
-            assert_int_equal(g_blocks, b0);
+            assert_int_equal(g_aes_blocks, b0);
             free(p);
             cuts++;
         }
@@ -616,9 +607,9 @@ static void test_truncated(void **state)
     /* a wrong version byte behind a right CRC: MALFORMED, still no AES work */
     m[0] = 0x02;
     fix_crc(m, n);
-    unsigned long b0 = g_blocks;
+    unsigned long b0 = g_aes_blocks;
     open_refused(&rx, QS_AUTH_REQUEST, m, n, QS_AUTH_R_MALFORMED);
-    assert_int_equal(g_blocks, b0);
+    assert_int_equal(g_aes_blocks, b0);
     printf("truncated: %lu prefixes refused as MALFORMED or CRC without AES work\n", cuts);
 }
 
@@ -730,11 +721,11 @@ static void test_exhaustion(void **state)
     /* now every low half rebuilds to L or above: EXHAUSTED, without AES work */
     uint8_t m3[32];
     size_t n3 = seal_ok(&c, QS_AUTH_REQUEST, 0, m3, sizeof m3, rec, sizeof rec); /* lo 0 */
-    unsigned long b0 = g_blocks;
+    unsigned long b0 = g_aes_blocks;
     open_refused(&rx, QS_AUTH_REQUEST, m, keep, QS_AUTH_R_EXHAUSTED);  /* lo 0xFFFFFFFF */
     open_refused(&rx, QS_AUTH_REQUEST, m2, n2, QS_AUTH_R_EXHAUSTED);   /* lo 0xFFFFFFFE */
     open_refused(&rx, QS_AUTH_REQUEST, m3, n3, QS_AUTH_R_EXHAUSTED);
-    assert_int_equal(g_blocks, b0);
+    assert_int_equal(g_aes_blocks, b0);
     assert_int_equal(rx.exhausted, 3);
     /* a floor at or past the limit (a stored value may lie up to 2^32 - 1 above it) */
     static const uint64_t floors[] = {L, L + 5u, UINT64_MAX - 1u, UINT64_MAX};
@@ -778,15 +769,15 @@ static void test_reply_binding(void **state)
     /* another request's freshness: f + 1 differs in fresh_lo (refused without AES work), f +
      * 2^32 only in the high half (the tag refuses it) */
     rp = NULL, rl = 99;
-    unsigned long b0 = g_blocks;
+    unsigned long b0 = g_aes_blocks;
     assert_int_equal(qs_auth_check_reply(&c, f + 1u, m, n, &rp, &rl, &why), QS_EAUTH);
     assert_int_equal(why, QS_AUTH_R_AUTH);
-    assert_int_equal(g_blocks, b0);
+    assert_int_equal(g_aes_blocks, b0);
     assert_int_equal(qs_auth_check_reply(&c, f - 1u, m, n, &rp, &rl, &why), QS_EAUTH);
     assert_int_equal(qs_auth_check_reply(&c, f - 1u, m, n, &rp, &rl, NULL), QS_EAUTH);
     assert_int_equal(qs_auth_check_reply(&c, f + UINT64_C(0x100000000), m, n, &rp, &rl, &why), QS_EAUTH);
     assert_int_equal(why, QS_AUTH_R_AUTH);
-    assert_int_equal(g_blocks - b0, ceil16(n + 6u - 8u));
+    assert_int_equal(g_aes_blocks - b0, ceil16(n + 6u - 8u));
     assert_null(rp);
     assert_int_equal(rl, 99);
     /* another key, another node */

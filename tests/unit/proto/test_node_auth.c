@@ -20,16 +20,7 @@
 #include "qshade/crc.h"
 #include "qshade/proto.h"
 
-/* ---- the AES block counter (link-time wrap, as in test_auth) ------------------------------- */
-
-void __real_qs_aes128_encrypt_slices(const qs_aes128_key *ks, uint32_t s[8]);
-void __wrap_qs_aes128_encrypt_slices(const qs_aes128_key *ks, uint32_t s[8]);
-static unsigned long g_blocks;
-void __wrap_qs_aes128_encrypt_slices(const qs_aes128_key *ks, uint32_t s[8])
-{
-    g_blocks++;
-    __real_qs_aes128_encrypt_slices(ks, s);
-}
+#include "test_aes_count.h" /* g_aes_blocks: AES blocks spent (link-time wrap) */
 
 #define W 48
 #define H 32
@@ -329,6 +320,31 @@ static void refused(rig *r, const uint8_t *msg, size_t n, const qs_auth_cfg *ver
     assert_true(v.floor == qs_auth_floor(&r->node.auth));
 }
 
+
+/* The authenticated messages m[0..count-1] (T = TAG) as plain messages of the same records
+ * through a plain node from the same start: its presented frame into shown. The mode changes
+ * the envelope, not what is drawn, so the two nodes must present the same pixels. */
+static void plain_replay(uint8_t m[][256], const size_t *n, int count, uint8_t *shown)
+{
+    static rig p;
+    memset(&p, 0, sizeof p);
+    exec_setup(&p.ex, p.fb);
+    qs_proto_node_cfg pc;
+    memset(&pc, 0, sizeof pc);
+    pc.ex = &p.ex, pc.present = present_cb, pc.present_user = &p;
+    assert_int_equal(qs_proto_node_init(&p.node, &pc), QS_OK);
+    for (int i = 0; i < count; i++) {
+        uint8_t plain[256];
+        size_t rl = n[i] - QS_AUTH_MSG_MIN(TAG);
+        plain[0] = QS_PROTO_VERSION;
+        memcpy(plain + 1, m[i] + QS_AUTH_HDR_BYTES, rl);
+        fix_crc(plain, rl + 5);
+        assert_int_equal(qs_proto_node_handle(&p.node, plain, rl + 5), QS_OK);
+    }
+    assert_int_equal(p.presents, 1);
+    memcpy(shown, p.shown, FB_BYTES);
+}
+
 /* ---- tests ------------------------------------------------------------------------------------- */
 
 /* A frame inside authenticated mode draws the same pixels as a plain node given the same
@@ -351,27 +367,31 @@ static void test_frame_same_as_plain(void **state)
     assert_true(qs_auth_floor(&r.node.auth) == 3);
     assert_int_equal(r.node.auth.accepted, 3);
     /* the plain node, the same records */
+    static uint8_t plain_shown[FB_BYTES];
+    plain_replay(m, n, 3, plain_shown);
+    assert_memory_equal(plain_shown, r.shown, FB_BYTES);
+    /* a plain node refuses an authenticated message: unknown version */
     static rig p;
     memset(&p, 0, sizeof p);
     exec_setup(&p.ex, p.fb);
     qs_proto_node_cfg pc;
     memset(&pc, 0, sizeof pc);
-    pc.ex = &p.ex, pc.present = present_cb, pc.present_user = &p;
+    pc.ex = &p.ex;
     assert_int_equal(qs_proto_node_init(&p.node, &pc), QS_OK);
-    for (int i = 0; i < 3; i++) {
-        uint8_t plain[256];
-        size_t rl = n[i] - QS_AUTH_MSG_MIN(TAG);
-        plain[0] = QS_PROTO_VERSION;
-        memcpy(plain + 1, m[i] + QS_AUTH_HDR_BYTES, rl);
-        fix_crc(plain, rl + 5);
-        assert_int_equal(qs_proto_node_handle(&p.node, plain, rl + 5), QS_OK);
-    }
-    assert_int_equal(p.presents, 1);
-    assert_memory_equal(p.shown, r.shown, FB_BYTES);
-    /* a plain node refuses an authenticated message: unknown version */
     uint8_t extra[256];
     size_t en = frame_msg(&s, P_FRAME, 8, 0, 0, extra, sizeof extra);
     assert_int_equal(qs_proto_node_handle(&p.node, extra, en), QS_EPROTO);
+    uint8_t reply[QS_CFG_PROTO_REPLY_MAX];
+    size_t rl = qs_proto_node_take_reply(&p.node, reply, sizeof reply);
+    qs_proto_reader rd;
+    qs_proto_rec rec;
+    bool got;
+    qs_proto_reply y;
+    assert_int_equal(qs_proto_reader_init(&rd, reply, rl, NULL), QS_OK);
+    assert_int_equal(qs_proto_read(&rd, &rec, &got), QS_OK);
+    assert_true(got);
+    assert_int_equal(qs_proto_decode_reply(&rec, &y), QS_OK);
+    assert_int_equal(y.u.error.reason, QS_PROTO_R_VERSION);
 }
 
 /* Every kind of bad message: refused whole, its reason counted, the refusal verifiable only by
@@ -717,9 +737,9 @@ static void test_flood(void **state)
                     memcpy(a + 1, m[j] + 5, an - 5);
                     fix_crc(a, an);
                 }
-                unsigned long b0 = g_blocks;
+                unsigned long b0 = g_aes_blocks;
                 assert_int_not_equal(qs_proto_node_handle(&r.node, a, an), QS_OK);
-                unsigned long used = g_blocks - b0;
+                unsigned long used = g_aes_blocks - b0;
                 attack_blocks += used, attacks++;
                 if (used > max_blocks) max_blocks = used;
                 assert_true(used <= 2 * ((an + 6 - TAG + 15) / 16));
@@ -739,22 +759,7 @@ static void test_flood(void **state)
         }
         assert_int_equal(r.presents, k + 1);
         /* the frame presented is what the three messages draw on a plain node */
-        static rig p;
-        memset(&p, 0, sizeof p);
-        exec_setup(&p.ex, p.fb);
-        qs_proto_node_cfg pc;
-        memset(&pc, 0, sizeof pc);
-        pc.ex = &p.ex, pc.present = present_cb, pc.present_user = &p;
-        assert_int_equal(qs_proto_node_init(&p.node, &pc), QS_OK);
-        for (int j = 0; j < 3; j++) {
-            uint8_t plain[256];
-            size_t rl = n[j] - QS_AUTH_MSG_MIN(TAG);
-            plain[0] = QS_PROTO_VERSION;
-            memcpy(plain + 1, m[j] + 5, rl);
-            fix_crc(plain, rl + 5);
-            assert_int_equal(qs_proto_node_handle(&p.node, plain, rl + 5), QS_OK);
-        }
-        memcpy(want, p.shown, FB_BYTES);
+        plain_replay(m, n, 3, want);
         assert_memory_equal(r.shown, want, FB_BYTES);
     }
     const qs_auth_rx *a = &r.node.auth;
