@@ -7,6 +7,7 @@
 #   make test-kernel KT_CASES="10-raw 30-panel"  only those cases (tests/kernel/cases/*.sh)
 #   make test-kernel KT_REFRESH=1     forget the cached kernel, download the current one
 #   make test-kernel KT_CASES=63-can-soak KT_SOAK_FRAMES=1000 KT_CASE_TIMEOUT=3600 KT_TIMEOUT=3700
+#   (KT_SOAK_RUNS=auth-10000: only the authenticated run)
 #                                     the CAN fault soak's long run
 #
 # Hooks for later test suites (e.g. CAN): add tests/kernel/progs/NAME.c (built statically
@@ -26,6 +27,7 @@ KT_CASES ?=
 KT_TIMEOUT ?= 360
 KT_CASE_TIMEOUT ?= 150
 KT_SOAK_FRAMES ?= 30
+KT_SOAK_RUNS ?=
 
 # The guest programs are static, built without sanitizers (they run under TCG).
 KT_HAL_SRC := $(sort $(wildcard hal/linux/*.c hal/sim/*.c))
@@ -80,5 +82,5 @@ test-kernel-locked:
 	  echo "kernel: some guest test programs did not build (log: $(KT_DIR)/progs.log); each counts as a failure"; fi; \
 	echo "kernel: host side ready after $$(( $$(date +%s) - t0 )) s"; \
 	KT_DIR=$(KT_DIR) KT_PROGS="$(KT_PROGS)" KT_EXTRA_BINS="$(KT_EXTRA_BINS)" KT_MODULES="$(KT_MODULES)" \
-	  KT_CASES="$(KT_CASES)" KT_TIMEOUT=$(KT_TIMEOUT) KT_CASE_TIMEOUT=$(KT_CASE_TIMEOUT) KT_SOAK_FRAMES=$(KT_SOAK_FRAMES) bash tests/kernel/run.sh boot; rc=$$?; \
+	  KT_CASES="$(KT_CASES)" KT_TIMEOUT=$(KT_TIMEOUT) KT_CASE_TIMEOUT=$(KT_CASE_TIMEOUT) KT_SOAK_FRAMES=$(KT_SOAK_FRAMES) KT_SOAK_RUNS="$(KT_SOAK_RUNS)" bash tests/kernel/run.sh boot; rc=$$?; \
 	echo "kernel: wall time $$(( $$(date +%s) - t0 )) s"; exit $$rc

@@ -15,7 +15,8 @@
 # KT_EXTRA_BINS (more static binaries for /bin), KT_MODULES (Debian modules to load, in
 # dependency order after resolution), KT_TIMEOUT (QEMU hard timeout, s), KT_CASES (names of
 # the cases to run, e.g. "10-raw 30-panel"; default all), KT_CASE_TIMEOUT (per case in the
-# guest, s), KT_SOAK_FRAMES (frames per fault rate in cases/63-can-soak.sh), KT_REFRESH=1
+# guest, s), KT_SOAK_FRAMES (frames per fault rate in cases/63-can-soak.sh), KT_SOAK_RUNS (which
+# of its runs: "1000 10000 50000 auth-10000", the default), KT_REFRESH=1
 # (forget the cached kernel and download the current one).
 set -uo pipefail
 
@@ -299,8 +300,8 @@ build_initramfs() {
   install -m 0755 "$here/guest/init" "$tree/init"
   install -m 0644 "$here/guest/lib.sh" "$tree/lib/kt/lib.sh"
   for f in "$here"/cases/*.sh; do [ -e "$f" ] && install -m 0755 "$f" "$tree/cases/"; done
-  printf 'KT_CASES="%s"\nKT_CASE_TIMEOUT=%s\nKT_SOAK_FRAMES=%s\n' "${KT_CASES:-}" "${KT_CASE_TIMEOUT:-150}" \
-    "${KT_SOAK_FRAMES:-30}" >"$tree/etc/kt.conf"
+  printf 'KT_CASES="%s"\nKT_CASE_TIMEOUT=%s\nKT_SOAK_FRAMES=%s\nKT_SOAK_RUNS="%s"\n' "${KT_CASES:-}" \
+    "${KT_CASE_TIMEOUT:-150}" "${KT_SOAK_FRAMES:-30}" "${KT_SOAK_RUNS:-}" >"$tree/etc/kt.conf"
   (cd "$tree" && find . -print0 | LC_ALL=C sort -z | cpio --null -o -H newc --quiet -R 0:0) >"$KT_DIR/tests.cpio" \
     || die "cpio failed"
   cat "$KT_DIR/base.cpio" "$KT_DIR/tests.cpio" >"$KT_DIR/initrd.cpio"
