@@ -26,7 +26,7 @@ done
 start_node() {
   n0=$(kt_rcv_count $dev)
   qshade-node --can $dev --node 5 --sim $d/node.ppm --present-log $d/present.log --key-file $d/node.key \
-    --reserve 16 >$d/node.out 2>&1 &
+    --reserve 16 "$@" >$d/node.out 2>&1 &
   npid=$!
   kt_wait_rcv $dev $((n0 + 1)) && return 0
   kt_fail auth-node "node never registered: $(cat $d/node.out)"; kill $npid; return 1
@@ -115,6 +115,12 @@ cat $d/fl.out
 stop_node
 forged=$(sed -n 's/.*auth: [0-9]* accepted, \([0-9]*\) forged.*/\1/p' $d/node.out)
 kt_info "auth flood: the node verified ${forged:-?} forgeries while the sender's frame went through; $(grep -o 'sent again.*' $d/cl.out)"
+
+# the node on the kernel's CAN_ISOTP socket: the same mode (the sender resynchronises first)
+start_node --isotp-kernel || exit 1
+send auth-kernel-isotp-node 1 || true
+attack auth-kernel-isotp-replay "$wrap_ok" replay $dev 5 $d/f1.log
+stop_node
 
 # the node refuses a key file others may read
 cp $d/node.key $d/open.key && chmod 644 $d/open.key
