@@ -300,6 +300,18 @@ bench-foundation: deps
 .PHONY: bench-auth
 bench-auth: $(B)/libqshade.a
 	@bash sim/bench/callgrind_auth.sh $(B)/libqshade.a
+# bytes, frames and bus time an authenticated message adds, classic CAN and CAN FD, and the
+# rate of forged messages the bus carries (sim/bench/auth_bus.c; docs/protocol-auth.md, 9 and 10)
+.PHONY: bench-auth-bus
+bench-auth-bus: $(B)/bench/auth/auth_bus
+	@$(B)/bench/auth/auth_bus | tee $(B)/bench/auth/auth-bus.md
+$(B)/bench/auth/auth_bus: sim/bench/auth_bus.c $(FW_HDR) $(B)/libqshade.a
+	@mkdir -p $(dir $@)
+	$(CC) $(HOST_CFLAGS) -Werror -o $@ $< $(B)/libqshade.a
+# flash and RAM of the authenticated mode on Cortex-M0+ and M4, -Os and -O2 (sim/bench/auth_size.sh)
+.PHONY: bench-auth-size
+bench-auth-size: $(foreach c,m0plus m4,$(foreach o,-Os -O2,$(B)/fw/$(c)/lib-all$(o)/libqshade.a))
+	@bash sim/bench/auth_size.sh $(B)/fw
 
 # specular implementations: fit, measure every n = 1..1000 (errors + callgrind costs);
 # spec-table regenerates firmware/src/specular/spec_{fit,table}.h, spec-report also docs/specular.md

@@ -3,8 +3,10 @@
  * (sim/bench/callgrind_auth.sh runs it under --toggle-collect=measure):
  *   auth_cost OP REC_LEN [TAG_LEN]
  * OP: open (a valid request), forged (the tag changed, the CRC fixed: the full MAC work),
- * crc (a record byte changed: refused by the CRC), seal. RFC 4493's key, node 5, freshness 1
- * after a floor of 0, reserve 1024 (the store callback runs once, an empty function).
+ * forged2 (the same at a floor of 2^32 + 100, freshness floor + 1: the tag is tried twice,
+ * qs_auth_open telling a stale message from a forgery), crc (a record byte changed: refused by
+ * the CRC), seal. RFC 4493's key, node 5, freshness 1 after a floor of 0, reserve 1024 (the
+ * store callback runs once, an empty function).
  * Prints the call's result; exit status 0 if it is the expected one. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -40,7 +42,7 @@ int main(int argc, char **argv)
                                     0xab, 0xf7, 0x15, 0x88, 0x09, 0xcf, 0x4f, 0x3c};
     static qs_cmac_key k;
     if (argc < 3) {
-        fprintf(stderr, "usage: auth_cost open|forged|crc|seal REC_LEN [TAG_LEN]\n");
+        fprintf(stderr, "usage: auth_cost open|forged|forged2|crc|seal REC_LEN [TAG_LEN]\n");
         return 2;
     }
     size_t rec_len = strtoul(argv[2], NULL, 10), n = 0;
@@ -51,11 +53,12 @@ int main(int argc, char **argv)
         rec[i] = (uint8_t)(i * 7u + 1u);
     cfg.key = &k, cfg.node_id = 5, cfg.tag_len = (uint8_t)tl, cfg.reserve = QS_AUTH_RESERVE_DEFAULT;
     cfg.store = store_nop;
-    if (qs_auth_rx_init(&rx, &cfg, 0) != QS_OK ||
-        qs_auth_seal(&cfg, QS_AUTH_REQUEST, 1, msg, sizeof msg, rec, rec_len, &n) != QS_OK)
+    const uint64_t floor = strcmp(argv[1], "forged2") ? 0u : (UINT64_C(1) << 32) + 100u;
+    if (qs_auth_rx_init(&rx, &cfg, floor) != QS_OK ||
+        qs_auth_seal(&cfg, QS_AUTH_REQUEST, floor + 1u, msg, sizeof msg, rec, rec_len, &n) != QS_OK)
         return 2;
     qs_err want = QS_OK;
-    if (!strcmp(argv[1], "forged")) {
+    if (!strcmp(argv[1], "forged") || !strcmp(argv[1], "forged2")) {
         msg[n - 5] ^= 1u; /* the last tag byte */
         uint32_t c = qs_crc32(msg, n - 4);
         for (int i = 0; i < 4; i++)

@@ -23,7 +23,10 @@
 #   cmac           AES-128 and AES-CMAC calls (qshade/cmac.h) one by one: instructions per call,
 #                  per 16-byte block, and the CMAC's cost per further block (256 vs 64 bytes);
 #                  the auth-* rows are qshade/auth.h calls, bytes = their records (the MAC
-#                  input is 15 bytes more; auth-crc is refused before any block)
+#                  input is 15 bytes more; auth-crc is refused before any block;
+#                  auth-forged2 computes the tag twice, its blocks counted twice); the
+#                  node-* rows are qshade/proto.h node calls (handle, take_reply), bytes =
+#                  the records, no per-block figure (they do more than AES work)
 # Writes OUT_DIR/count-table.md, OUT_DIR/cmac-table.md, OUT_DIR/count-raw.md (every size and
 # band split) and OUT_DIR/NAME.count (the note / count pairs).
 set -euo pipefail
@@ -99,7 +102,8 @@ for spec in "$@"; do
         # auth call MACs node, dir, freshness, version and fresh_lo (15 bytes) with the records
         mb = cop[i] ~ /^auth-/ ? cby[i] + 15 : cby[i]
         blocks = mb > 16 ? int((mb + 15) / 16) : 1
-        per = cop[i] ~ /init|auth-crc/ ? "" : sprintf("%.0f", cin[i] / blocks)
+        if (cop[i] == "auth-forged2") blocks *= 2
+        per = cop[i] ~ /init|auth-crc|^node-/ ? "" : sprintf("%.0f", cin[i] / blocks)
         further = (cop[i] == "mac" && cby[i] == 256 && (64 in mac)) ? sprintf("%.0f", (mac[256] - mac[64]) / 12) : ""
         line = sprintf("| %s | %s | %d | %d | %s | %s |", name, cop[i], cby[i], cin[i], per, further)
         print line; print line >> cmac; fflush()

@@ -11,7 +11,17 @@
  *                                             authenticated messages (qshade/auth.h): OP
  *                                             auth-seal, auth-open (valid), auth-forged
  *                                             (tag changed, CRC fixed) or auth-crc (CRC
- *                                             wrong), BYTES the records (8-byte tag)
+ *                                             wrong), BYTES the records (8-byte tag);
+ *                                             auth-forged2: a forgery at a floor >= 2^32
+ *                                             (two tag computations); the protocol node
+ *                                             (qshade/proto.h): node-handle, node-reply
+ *                                             (a plain COLOR request, its ACK taken),
+ *                                             node-handle-auth, node-reply-sealed (the
+ *                                             same authenticated), node-forged,
+ *                                             node-forged2 (forged requests at a floor
+ *                                             < and >= 2^32), node-refusal-sealed (a
+ *                                             refusal taken), node-forged2-lo0 (floor
+ *                                             0, fresh_lo 0); BYTES the records
  *   R METHOD SIZE PART BAND PX TRIS           PART prepare | clear | draw; SIZE WxH for the
  *                                             size sweep, WxHbROWS for the band sweep
  *   S METHOD SIZE CRC PX TRIS                 (frame summary)
@@ -20,6 +30,7 @@
 #include "qshade/auth.h"
 #include "qshade/cmac.h"
 #include "qshade/crc.h"
+#include "qshade/proto.h"
 #include "semihost.h"
 
 #define BANDS 15
@@ -242,6 +253,179 @@ static int count_auth(void)
     return rc;
 }
 
+/* The last tag byte changed and the CRC made to match again: the receiver's full MAC work. */
+static void forge(uint8_t *msg, size_t n)
+{
+    msg[n - 5] ^= 1u;
+    uint32_t c = qs_crc32(msg, n - 4);
+    for (unsigned i = 0; i < 4u; i++)
+        msg[n - 4 + i] = (uint8_t)(c >> (8u * i));
+}
+
+static qs_auth_cfg auth_cfg_default(void)
+{
+    qs_auth_cfg cfg;
+    cfg.key = &cmac_key;
+    cfg.node_id = 5;
+    cfg.tag_len = QS_AUTH_TAG_DEFAULT;
+    cfg.reserve = QS_AUTH_RESERVE_DEFAULT;
+    cfg.store = auth_store;
+    cfg.user = 0;
+    return cfg;
+}
+
+/* Forgeries at a floor of 2^32 + 100: the rebuilt value's tag fails, and so does the retry
+ * 2^32 below it (qs_auth_open tells a stale message from a forged one): two tag computations,
+ * a forgery's most. Records of 0 and 64 bytes (17- and 81-byte messages), and the lengths that
+ * buy the most AES blocks per bus second (sim/bench/auth_bus.c): 2 (19 bytes: 2 blocks in 3
+ * classic frames) and 45 (62 bytes: 4 blocks in one 64-byte CAN FD frame), those also at
+ * floor 0 (one tag computation). */
+static int count_auth_forged2(void)
+{
+    static const uint32_t lens2[] = {0, 2, 45, 64}, lens1[] = {2, 45};
+    const uint64_t floor = (UINT64_C(1) << 32) + 100u;
+    qs_auth_cfg cfg = auth_cfg_default();
+    qs_auth_rx rx;
+    const uint8_t *rp;
+    size_t n = 0, rl;
+    int rc = 0;
+    for (unsigned i = 0; i < sizeof lens1 / sizeof lens1[0]; i++) {
+        rc |= qs_auth_rx_init(&rx, &cfg, 0) != QS_OK;
+        rc |= qs_auth_seal(&cfg, QS_AUTH_REQUEST, 1, auth_msg, sizeof auth_msg, auth_rec, lens1[i], &n) != QS_OK;
+        forge(auth_msg, n);
+        fwt_mark_begin();
+        qs_err e = qs_auth_open(&rx, QS_AUTH_REQUEST, auth_msg, n, &rp, &rl, 0, 0);
+        fwt_mark_end();
+        cmac_note("auth-forged", lens1[i]);
+        rc |= e != QS_EAUTH || rx.bad_tag != 1u;
+    }
+    for (unsigned i = 0; i < sizeof lens2 / sizeof lens2[0]; i++) {
+        qs_auth_reason why = QS_AUTH_R_NONE;
+        rc |= qs_auth_rx_init(&rx, &cfg, floor) != QS_OK;
+        rc |= qs_auth_seal(&cfg, QS_AUTH_REQUEST, floor + 1u, auth_msg, sizeof auth_msg, auth_rec, lens2[i], &n) != QS_OK;
+        forge(auth_msg, n);
+        fwt_mark_begin();
+        qs_err e = qs_auth_open(&rx, QS_AUTH_REQUEST, auth_msg, n, &rp, &rl, 0, &why);
+        fwt_mark_end();
+        cmac_note("auth-forged2", lens2[i]);
+        rc |= e != QS_EAUTH || why != QS_AUTH_R_AUTH || rx.bad_tag != 1u || rx.last != floor;
+    }
+    fwt_out(rc == 0 ? "S auth forged2 ok" : "E auth forged2 verdicts wrong");
+    return rc;
+}
+
+/* The protocol node's own cost per message: qs_proto_node_handle of one small request (a
+ * COLOR record: state only, no pixel; a FRAME message before it, not measured, opens the frame
+ * it needs) and qs_proto_node_take_reply of its ACK, plain and authenticated (freshness 2, no
+ * store: the floor 1 + 1024 was stored with the FRAME message); then forged requests of 0, 2
+ * and 45 bytes of records (17, 19, 62 bytes) at floors 0 and 2^32 + 100, and the take of the
+ * smallest one's refusal (FLOOR + ERROR, 38 bytes); last the smallest forgery at floor 0
+ * with fresh_lo 0, which is rebuilt as 2^32 and so also costs two tag computations. The node's executor holds a 320x16 band of band_buf (not drawn into). */
+static qs_exec node_ex;
+static qs_proto_node node;
+static uint8_t node_msg[64], node_out[QS_CFG_PROTO_REPLY_MAX];
+
+static int node_start(const qs_auth_cfg *a, uint64_t floor)
+{
+    qs_proto_node_cfg nc;
+    nc.ex = &node_ex;
+    nc.slots = 0;
+    nc.n_slots = 0;
+    nc.present = 0;
+    nc.present_user = 0;
+    nc.time = 0;
+    nc.auth = a;
+    nc.auth_floor = floor;
+    return qs_exec_init(&node_ex, band_buf, sizeof band_buf, 0, 16) != QS_OK || qs_proto_node_init(&node, &nc) != QS_OK;
+}
+
+/* A request of one FRAME (seq 0) or one COLOR (seq 1) record, sealed with freshness f if a. */
+static size_t node_request(const qs_auth_cfg *a, uint64_t f, bool color)
+{
+    uint8_t plain[32];
+    qs_proto_writer w;
+    qs_err e = qs_proto_writer_init(&w, plain, sizeof plain, color ? 1u : 0u);
+    if (color) {
+        qs_cmd c;
+        c.type = QS_CMD_COLOR;
+        c.u.rgb[0] = 0x10, c.u.rgb[1] = 0x20, c.u.rgb[2] = 0x30;
+        e |= qs_proto_put_cmd(&w, &c);
+    } else {
+        e |= qs_proto_put_frame(&w, 1);
+    }
+    size_t n = qs_proto_writer_finish(&w), out = 0;
+    if (e != QS_OK || n < QS_PROTO_MSG_MIN) return 0;
+    if (!a) {
+        for (size_t i = 0; i < n; i++) node_msg[i] = plain[i];
+        return n;
+    }
+    e = qs_auth_seal(a, QS_AUTH_REQUEST, f, node_msg, sizeof node_msg, plain + 1, n - QS_PROTO_MSG_MIN, &out);
+    return e == QS_OK ? out : 0;
+}
+
+static int count_node(void)
+{
+    const qs_auth_cfg cfg = auth_cfg_default();
+    const uint8_t *rp;
+    size_t rl;
+    int rc = 0;
+    for (int authed = 0; authed < 2; authed++) {
+        const qs_auth_cfg *a = authed ? &cfg : 0;
+        rc |= node_start(a, 0);
+        size_t n = node_request(a, 1, false);
+        rc |= n == 0 || qs_proto_node_handle(&node, node_msg, n) != QS_OK;
+        rc |= qs_proto_node_take_reply(&node, node_out, sizeof node_out) == 0u;
+        n = node_request(a, 2, true);
+        rc |= n == 0;
+        fwt_mark_begin();
+        qs_err e = qs_proto_node_handle(&node, node_msg, n);
+        fwt_mark_end();
+        cmac_note(authed ? "node-handle-auth" : "node-handle", (uint32_t)(n - (authed ? 17u : 5u)));
+        fwt_mark_begin();
+        size_t r = qs_proto_node_take_reply(&node, node_out, sizeof node_out);
+        fwt_mark_end();
+        cmac_note(authed ? "node-reply-sealed" : "node-reply", (uint32_t)(r - (authed ? 17u : 5u)));
+        rc |= e != QS_OK || r != (authed ? 23u : 11u) || node.stats.msgs_ok != 2u;
+        if (authed)
+            rc |= qs_auth_check_reply(&cfg, 2, node_out, r, &rp, &rl, 0) != QS_OK || rl != 6u;
+    }
+    for (int hi = 0; hi < 2; hi++) {
+        static const uint32_t lens[] = {0, 2, 45}; /* 17, 19, 62 bytes, as count_auth_forged2 */
+        const uint64_t floor = hi ? (UINT64_C(1) << 32) + 100u : 0u;
+        for (unsigned i = 0; i < sizeof lens / sizeof lens[0]; i++) {
+            size_t n = 0;
+            rc |= node_start(&cfg, floor);
+            rc |= qs_auth_seal(&cfg, QS_AUTH_REQUEST, floor + 1u, node_msg, sizeof node_msg, auth_rec, lens[i], &n) != QS_OK;
+            forge(node_msg, n);
+            fwt_mark_begin();
+            qs_err e = qs_proto_node_handle(&node, node_msg, n);
+            fwt_mark_end();
+            cmac_note(hi ? "node-forged2" : "node-forged", lens[i]);
+            rc |= e != QS_EAUTH || node.auth.bad_tag != 1u || node.stats.msgs_bad != 1u;
+            if (hi || i != 0u)
+                continue;
+            fwt_mark_begin();
+            size_t r = qs_proto_node_take_reply(&node, node_out, sizeof node_out);
+            fwt_mark_end();
+            cmac_note("node-refusal-sealed", (uint32_t)(r - 17u));
+            rc |= r != 38u || qs_auth_check_refusal(&cfg, node_msg, n, node_out, r, &rp, &rl, 0) != QS_OK;
+        }
+    }
+    /* the second tag computation needs no high floor: a forger sends a fresh_lo at or below
+     * the floor's low half (0 is always one), and the value is rebuilt in the next period */
+    size_t n = 0;
+    rc |= node_start(&cfg, 0);
+    rc |= qs_auth_seal(&cfg, QS_AUTH_REQUEST, UINT64_C(1) << 32, node_msg, sizeof node_msg, 0, 0, &n) != QS_OK;
+    forge(node_msg, n);
+    fwt_mark_begin();
+    qs_err e = qs_proto_node_handle(&node, node_msg, n);
+    fwt_mark_end();
+    cmac_note("node-forged2-lo0", 0);
+    rc |= e != QS_EAUTH || node.auth.bad_tag != 1u;
+    fwt_out(rc == 0 ? "S auth node ok" : "E auth node verdicts or replies wrong");
+    return rc;
+}
+
 int main(void)
 {
     static const uint16_t sizes[][2] = {{160, 120}, {240, 180}, {320, 240},
@@ -254,6 +438,8 @@ int main(void)
     fwt_out("R empty");
     int rc = count_cmac();
     rc |= count_auth();
+    rc |= count_auth_forged2();
+    rc |= count_node();
     for (int mi = 0; mi < QS_METHOD_COUNT; mi++) {
         qs_method me = (qs_method)mi;
         if (!qs_method_available(me)) continue;
