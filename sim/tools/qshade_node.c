@@ -50,7 +50,7 @@ static void usage(FILE *f)
             "                   [--hz HZ] [--spi-mode 0..3] [--band ROWS]\n"
             "                   [--fd [--brs]] [--bs N] [--stmin CODE] [--isotp-kernel]\n"
             "                   [--slots N] [--slot-kb K] [--max-msgs N] [--present-log FILE] [--quiet]\n"
-            "                   [--key-file KEY [--fresh-file FILE] [--tag-len 4..16] [--reserve N]]\n"
+            "                   [--key-file KEY [--fresh-file FILE] [--tag-len 4..16] [--reserve N] [--no-stale-check]]\n"
             "  requests on 0x600+N, replies on 0x680+N (N 1..127); --sim OUT.png|OUT.ppm without --panel\n"
             "  writes the frame at every PRESENT (only presented frames: none presented, no file); with\n"
             "  --panel the simulated glass, written at the end; --present-log appends a line per\n"
@@ -59,7 +59,9 @@ static void usage(FILE *f)
             "  --key-file: authenticated mode (docs/protocol-auth.md): only messages sealed with this\n"
             "  AES-128 key for node N are applied (the file: 32 hex digits, no access for others, no\n"
             "  group write); the freshness floor survives restarts in --fresh-file (default KEY.fresh,\n"
-            "  stored every --reserve messages, default 1024); --tag-len bytes of CMAC (default 8)\n"
+            "  stored every --reserve messages, default 1024); --tag-len bytes of CMAC (default 8);\n"
+            "  --no-stale-check: a failed tag is refused as AUTH at once (half the work per forgery;\n"
+            "  replays are then counted as forgeries)\n"
             "  panels:");
     qsim_cli_print_panels(f);
     fprintf(f, "\n  defaults: slots 4 of 1024 KiB, rotate 0, hz 40000000, band 16 rows\n");
@@ -183,7 +185,7 @@ int main(int argc, char **argv)
     enum {
         O_CAN = QSIM_OPT_LONG, O_NODE, O_SIM, O_PANEL, O_SPI, O_GPIOCHIP, O_DC, O_RESET, O_BACKLIGHT, O_CS, O_ROTATE,
         O_MIRROR, O_BGR, O_INVERT, O_HZ, O_SPI_MODE, O_BAND, O_FD, O_BRS, O_BS, O_STMIN, O_KERNEL, O_SLOTS,
-        O_SLOT_KB, O_MAX_MSGS, O_PRESENT_LOG, O_QUIET, O_KEY_FILE, O_FRESH_FILE, O_TAG_LEN, O_RESERVE
+        O_SLOT_KB, O_MAX_MSGS, O_PRESENT_LOG, O_QUIET, O_KEY_FILE, O_FRESH_FILE, O_TAG_LEN, O_RESERVE, O_NO_STALE
     };
     static const struct option longopts[] = {
         {"can", required_argument, NULL, O_CAN}, {"node", required_argument, NULL, O_NODE},
@@ -201,6 +203,7 @@ int main(int argc, char **argv)
         {"present-log", required_argument, NULL, O_PRESENT_LOG}, {"quiet", no_argument, NULL, O_QUIET},
         {"key-file", required_argument, NULL, O_KEY_FILE}, {"fresh-file", required_argument, NULL, O_FRESH_FILE},
         {"tag-len", required_argument, NULL, O_TAG_LEN}, {"reserve", required_argument, NULL, O_RESERVE},
+        {"no-stale-check", no_argument, NULL, O_NO_STALE},
         QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}};
     qsim_cli cl;
     qsim_cli_init(&cl, "qshade-node", NULL, usage, "", longopts);
@@ -208,6 +211,7 @@ int main(int argc, char **argv)
     long node_l = 0, bs = 0, stmin = 0, slots = 4, slot_kb = 1024, max_msgs = 0;
     const char *key_path = NULL, *fresh_path = NULL;
     long tag_len = -1, reserve = -1;
+    bool no_stale = false;
     long lines_l[QS_GPIO_COUNT] = {-1, -1, -1, -1, -1};
     long rotate = 0, hz = 40000000, spi_mode = -1, band = 16, bgr = -1, invert = -1;
     bool fd = false, brs = false, kernel = false, quiet = false;
@@ -256,6 +260,7 @@ int main(int argc, char **argv)
         case O_FRESH_FILE: fresh_path = cl.arg; break;
         case O_TAG_LEN: ok = qsim_cli_long(&cl, 0, QS_AUTH_TAG_MIN, QS_AUTH_TAG_MAX, &tag_len); break;
         case O_RESERVE: ok = qsim_cli_long(&cl, 0, 0, 1000000000, &reserve); break;
+        case O_NO_STALE: no_stale = true; break;
         default: return qsim_cli_usage_error(&cl, "option '%s' not handled", cl.name);
         }
         if (!ok) return cl.status;
@@ -266,8 +271,8 @@ int main(int argc, char **argv)
     if (panel_s && !sim_out && (!spi_dev || !chip || lines_l[QS_GPIO_DC] < 0))
         return qsim_cli_usage_error(&cl, "a real panel needs --spi, --gpiochip and --dc (or --sim OUT.png)");
     if (brs && !fd) return qsim_cli_usage_error(&cl, "--brs needs --fd");
-    if (!key_path && (fresh_path || tag_len >= 0 || reserve >= 0))
-        return qsim_cli_usage_error(&cl, "--fresh-file, --tag-len and --reserve need --key-file");
+    if (!key_path && (fresh_path || tag_len >= 0 || reserve >= 0 || no_stale))
+        return qsim_cli_usage_error(&cl, "--fresh-file, --tag-len, --reserve and --no-stale-check need --key-file");
     qs_panel_module mod;
     memset(&mod, 0, sizeof mod);
     if (pm) {
@@ -393,6 +398,7 @@ int main(int argc, char **argv)
         acfg.tag_len = (uint8_t)(tag_len >= 0 ? tag_len : QS_AUTH_TAG_DEFAULT);
         acfg.reserve = (uint32_t)(reserve >= 0 ? reserve : QS_AUTH_RESERVE_DEFAULT);
         acfg.store = fresh_store, acfg.user = &fsc;
+        acfg.no_stale_check = no_stale;
         if (!quiet)
             printf("qshade-node: authenticated, %u-byte tags, freshness floor %llu (%s)\n", (unsigned)acfg.tag_len,
                    (unsigned long long)floor, exists ? fresh_path : "new key: no freshness file yet");

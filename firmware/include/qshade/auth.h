@@ -94,6 +94,9 @@ typedef struct {
     const qs_cmac_key *key; /* expanded with qs_cmac_key_init; must outlive the config */
     uint8_t node_id;        /* MACed as is (docs/protocol.md numbers nodes 1..127) */
     uint8_t tag_len;        /* bytes of the CMAC on the wire: 4..16, QS_AUTH_TAG_DEFAULT 8 */
+    uint8_t no_stale_check; /* receivers: 1 refuses a failed tag as AUTH at once, without the
+                               second computation that tells STALE (halves the worst-case cost
+                               of a forgery; a sender behind the floor then sees AUTH); 0 */
     uint32_t reserve;       /* counter values stored ahead of the accepted one, 0..2^32-1
                                (QS_AUTH_RESERVE_DEFAULT 1024): one store per `reserve` messages,
                                and at most `reserve` values lost at a restart */
@@ -144,7 +147,8 @@ qs_err qs_auth_seal(const qs_auth_cfg *cfg, qs_auth_dir dir, uint64_t freshness,
 
 /* Check the message msg[0..len-1] sent in direction dir and apply the freshness rule: length,
  * CRC, version byte, freshness rebuilt above rx->last (EXHAUSTED at QS_AUTH_FRESH_LIMIT), tag
- * (constant-time compare; a failed one retried over value - 2^32 to tell STALE from AUTH), then,
+ * (constant-time compare; a failed one retried over value - 2^32 to tell STALE from AUTH, unless
+ * cfg.no_stale_check), then,
  * for a value above rx->persisted, store(value + reserve).
  * Accepted: QS_OK, *records / *rec_len = the records inside msg, *freshness = the full value,
  * rx->last = it (rx->persisted = value + reserve if stored). Refused: *reason says why and the

@@ -110,6 +110,7 @@ qs_err qs_auth_rx_init(qs_auth_rx *rx, const qs_auth_cfg *cfg, uint64_t floor)
     rx->cfg.key = cfg->key;
     rx->cfg.node_id = cfg->node_id;
     rx->cfg.tag_len = cfg->tag_len;
+    rx->cfg.no_stale_check = cfg->no_stale_check;
     rx->cfg.reserve = cfg->reserve;
     rx->cfg.store = cfg->store;
     rx->cfg.user = cfg->user;
@@ -185,7 +186,8 @@ qs_err qs_auth_open(qs_auth_rx *rx, qs_auth_dir dir, const uint8_t *msg, size_t 
     } else if (tag_check(&rx->cfg, dir, f, msg, len) != QS_OK) {
         /* f - 2^32 <= last: the value a replay, or a sender behind the floor, sealed it with */
         e = QS_EAUTH;
-        if (f >> 32 != 0u && tag_check(&rx->cfg, dir, f - (UINT64_C(1) << 32), msg, len) == QS_OK) {
+        if (!rx->cfg.no_stale_check && f >> 32 != 0u &&
+            tag_check(&rx->cfg, dir, f - (UINT64_C(1) << 32), msg, len) == QS_OK) {
             why = QS_AUTH_R_STALE;
             rx->stale++;
         } else {

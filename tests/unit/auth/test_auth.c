@@ -496,6 +496,16 @@ static void test_stale_or_forged(void **state)
     open_refused(&rx, QS_AUTH_REQUEST, m, n, QS_AUTH_R_STALE);
     assert_int_equal(rx.stale, 3);
     assert_int_equal(rx.bad_tag, 10);
+    /* no_stale_check: the same stale message is AUTH, with one tag computation */
+    qs_auth_cfg one = c;
+    one.no_stale_check = 1;
+    assert_int_equal(qs_auth_rx_init(&rx, &one, fl), QS_OK);
+    n = seal_ok(&c, QS_AUTH_REQUEST, fl - 3u, m, sizeof m, rec, sizeof rec);
+    unsigned long b1 = g_aes_blocks;
+    open_refused(&rx, QS_AUTH_REQUEST, m, n, QS_AUTH_R_AUTH);
+    assert_int_equal(g_aes_blocks - b1, (QS_AUTH_MAC_HDR_BYTES + n - 4 - 8 + 15) / 16);
+    n = seal_ok(&c, QS_AUTH_REQUEST, fl + 1u, m, sizeof m, rec, sizeof rec);
+    open_accepted(&rx, QS_AUTH_REQUEST, m, n, fl + 1u);
     /* a floor below 2^32: no second try is possible for a value rebuilt below 2^32 */
     assert_int_equal(qs_auth_rx_init(&rx, &c, 100), QS_OK);
     n = seal_ok(&c, QS_AUTH_REQUEST, 200, m, sizeof m, rec, sizeof rec);
