@@ -9,7 +9,7 @@
  *   ctl[11]     bit 0: seal the bytes as records first (freshness floor + 1 + ctl[12..13]) and
  *               open that, then the same message with byte ctl[14] % len XORed with ctl[15]
  *               (0: unchanged); bit 1: the store callback fails; bit 2: reserve 0 (store on
- *               every accepted message)
+ *               every accepted message); bit 3: no_stale_check
  *   else        the bytes are the message as received.
  * The message sits in an exact-size heap copy (ASan sees any read past its end). Checked:
  *   - a refusal changes nothing in the receiver but one counter, by one;
@@ -88,7 +88,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     uint64_t floor = 0;
     for (int i = 7; i >= 0; i--) floor = floor << 8 | data[i];
     const uint8_t flags = data[11];
-    qs_auth_cfg cfg = {&key, data[10], (uint8_t)(4u + data[8] % 13u), (flags & 4) ? 0u : QS_AUTH_RESERVE_DEFAULT, store, NULL};
+    qs_auth_cfg cfg = {&key, data[10], (uint8_t)(4u + data[8] % 13u), (flags & 4) ? 0u : QS_AUTH_RESERVE_DEFAULT, store, NULL,
+                       (uint8_t)((flags >> 3) & 1u)};
     const qs_auth_dir dir = (data[9] & 1) ? QS_AUTH_REPLY : QS_AUTH_REQUEST;
     store_fails = (flags & 2) != 0;
     stored = 0;

@@ -94,9 +94,6 @@ typedef struct {
     const qs_cmac_key *key; /* expanded with qs_cmac_key_init; must outlive the config */
     uint8_t node_id;        /* MACed as is (docs/protocol.md numbers nodes 1..127) */
     uint8_t tag_len;        /* bytes of the CMAC on the wire: 4..16, QS_AUTH_TAG_DEFAULT 8 */
-    uint8_t no_stale_check; /* receivers: 1 refuses a failed tag as AUTH at once, without the
-                               second computation that tells STALE (halves the worst-case cost
-                               of a forgery; a sender behind the floor then sees AUTH); 0 */
     uint32_t reserve;       /* counter values stored ahead of the accepted one, 0..2^32-1
                                (QS_AUTH_RESERVE_DEFAULT 1024): one store per `reserve` messages,
                                and at most `reserve` values lost at a restart */
@@ -104,6 +101,9 @@ typedef struct {
      * (receivers only; a sender's config may leave it NULL). */
     qs_err (*store)(void *user, uint64_t value);
     void *user;             /* passed to store */
+    uint8_t no_stale_check; /* receivers: 1 refuses a failed tag as AUTH at once, without the
+                               second computation that tells STALE (halves the worst-case cost
+                               of a forgery; a sender behind the floor then sees AUTH); 0 */
 } qs_auth_cfg;
 
 /* A receiver's freshness state. Counters wrap mod 2^32; one per refusal reason. */
