@@ -221,6 +221,8 @@ TEST_LIBS_cmac/test_cmac := -lcrypto
 TEST_LIBS_auth/test_auth := -lcrypto -Wl,--wrap=qs_aes128_encrypt_slices
 # test_node_auth: the AES blocks each refused message costs (the same wrap)
 TEST_LIBS_proto/test_node_auth := -Wl,--wrap=qs_aes128_encrypt_slices
+# test_node_auth_bus: the AES blocks the node spends per message and per reply on the bus
+TEST_LIBS_proto/test_node_auth_bus := -Wl,--wrap=qs_aes128_encrypt_slices
 $(B)/san/tests/%: $(B)/san/obj/tests/unit/%.o $(B)/san/libqshade_sim.a $(B)/san/libqshade.a
 	@mkdir -p $(dir $@)
 	$(CC) $(SAN_FLAGS) -o $@ $^ -lcmocka $(SIM_LIBS) $(TEST_LIBS_$*)
