@@ -319,13 +319,15 @@ spec-table spec-report: deps
 # coverage and sanitizers into build/fuzz/obj; each target links its harness against that.
 # Runs write new inputs into build/fuzz/corpus_NAME, never into tests/ (the committed seeds are
 # read as a second corpus directory).
-FUZZ_TARGETS := raster script isotp proto node candump blob bands auth
+FUZZ_TARGETS := raster script isotp proto node candump blob bands auth node_auth
 FUZZ_FLAGS := -std=c11 -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all $(FW_INC) -Isim
 FUZZ_CC := clang $(FUZZ_FLAGS) -fsanitize=fuzzer
 FUZZ_BIN := $(addprefix $(B)/fuzz/fuzz_,$(FUZZ_TARGETS))
 FUZZ_OBJ_script := $(B)/fuzz/obj/sim/script.o
 FUZZ_OBJ_candump := $(B)/fuzz/obj/sim/candump.o
 FUZZ_LIBS_script := -lm
+# fuzz_node_auth counts the AES blocks the node spends per message and per reply
+FUZZ_LIBS_node_auth := -Wl,--wrap=qs_aes128_encrypt_slices
 .SECONDARY: $(FUZZ_OBJ_script) $(FUZZ_OBJ_candump)
 # fuzz_candump keeps the simulated node's large blocks across inputs (see there)
 $(B)/fuzz/obj/sim/candump.o: FUZZ_DEFS := -Dmalloc=qsim_fuzz_malloc -Dcalloc=qsim_fuzz_calloc -Dfree=qsim_fuzz_free
@@ -350,20 +352,21 @@ fuzz:
 	    $$(test -d tests/fuzz/corpus_$$f && echo tests/fuzz/corpus_$$f) || exit 1; \
 	done
 
-# A short bounded run of the protocol, node, candump, blob and band fuzzers (part of `make
-# test`): the seed corpus (with the regression inputs) and then FUZZ_SHORT_RUNS_NAME new inputs
-# or FUZZ_SHORT_SECONDS each, whichever comes first (build/fuzz/short_NAME starts empty each
-# time, so the run is the same every time); skipped with a message if clang is absent. The
-# counts keep each of node, candump, blob and bands to a few seconds on one core.
+# A short bounded run of the protocol, node, candump, blob, band and authentication fuzzers (part
+# of `make test`): the seed corpus (with the regression inputs) and then FUZZ_SHORT_RUNS_NAME new
+# inputs or FUZZ_SHORT_SECONDS each, whichever comes first (build/fuzz/short_NAME starts empty
+# each time, so the run is the same every time); skipped with a message if clang is absent. The
+# counts keep each of node, node_auth, candump, blob and bands to a few seconds on one core.
 FUZZ_SHORT_RUNS ?= 300000
 FUZZ_SHORT_SECONDS ?= 20
-FUZZ_SHORT := isotp proto node candump blob bands auth
+FUZZ_SHORT := isotp proto node candump blob bands auth node_auth
 FUZZ_SHORT_RUNS_isotp = $(FUZZ_SHORT_RUNS)
 FUZZ_SHORT_RUNS_proto = $(FUZZ_SHORT_RUNS)
 FUZZ_SHORT_RUNS_node ?= 40000
 FUZZ_SHORT_RUNS_candump ?= 4000
 FUZZ_SHORT_RUNS_blob ?= 100000
 FUZZ_SHORT_RUNS_auth ?= 20000
+FUZZ_SHORT_RUNS_node_auth ?= 6000
 FUZZ_SHORT_RUNS_bands ?= 8000
 fuzz-short:
 	@if ! command -v clang >/dev/null 2>&1; then \
@@ -385,8 +388,9 @@ fuzz-long:
 	@$(MAKE) --no-print-directory -j$(JOBS) fuzz-build
 	@FUZZ_LONG_SECONDS=$(FUZZ_LONG_SECONDS) bash tests/fuzz/long.sh $(B)/fuzz $(FUZZ_TARGETS)
 
-# Regenerate the seed corpora of node, bands, blob and candump from the project's encoders
-# and tools (tests/fuzz/gen_seeds.c, qshade-mesh, qshade-can --sim --log); writes into tests/.
+# Regenerate the seed corpora of node, node_auth, bands, blob and candump from the project's
+# encoders and tools (tests/fuzz/gen_seeds.c, qshade-mesh, qshade-can --sim --log); writes into
+# tests/.
 fuzz-seeds: $(B)/qshade-mesh $(B)/qshade-can $(B)/libqshade.a
 	@bash tests/fuzz/gen_seeds.sh $(B)
 

@@ -1,8 +1,8 @@
 /* SPDX-License-Identifier: MIT */
-/* tests/fuzz/gen_seeds.c - writes the seed inputs of fuzz_node, fuzz_bands and fuzz_blob in
- * their input formats (see each target's header comment), with the project's own encoders:
- * protocol messages from qs_proto_writer, mesh blobs as qshade-mesh wrote them.
- *   gen_seeds node DIR | bands DIR | blob DIR BLOB.qsm...
+/* tests/fuzz/gen_seeds.c - writes the seed inputs of fuzz_node, fuzz_node_auth, fuzz_bands and
+ * fuzz_blob in their input formats (see each target's header comment), with the project's own
+ * encoders: protocol messages from qs_proto_writer, mesh blobs as qshade-mesh wrote them.
+ *   gen_seeds node DIR | node_auth DIR | bands DIR | blob DIR BLOB.qsm...
  * Run by tests/fuzz/gen_seeds.sh (`make fuzz-seeds`), which builds it against build/libqshade.a.
  * Every input is checked to be what its target expects (messages decode, blobs load). */
 #include <stdio.h>
@@ -327,6 +327,183 @@ static void gen_bands(const char *dir)
     save(dir, "04_mesh_quadratic");
 }
 
+/* ---- fuzz_node_auth ------------------------------------------------------------------------------- */
+/* configuration: tag length, cfg[1] (reserve, floor class, store failing), node id, P, band */
+static void auth_cfg(unsigned tag, uint8_t c1, uint8_t node, uint32_t p, uint8_t y0)
+{
+    b1(tag - 4u), b1(c1), b1(node - 1u), b4(p), b1(y0);
+}
+enum { A_SEALED = 0, A_RAW = 1, A_REPLAY = 2, A_TAKE = 3, A_CTRL = 4, A_UPLOAD = 5, A_PLAIN = 6, A_OTHER = 7 };
+/* the records of the message being written, behind op (SEALED, PLAIN, OTHER) */
+static void auth_rec(uint8_t op)
+{
+    const size_t len = qs_proto_writer_finish(&w);
+    if (len < QS_PROTO_MSG_MIN) die("message");
+    qs_proto_reader r;
+    ok(qs_proto_reader_init(&r, wbuf, len, NULL), "message frame");
+    const size_t n = len - QS_PROTO_MSG_MIN;
+    b1(op), b2((uint32_t)n);
+    bytes(wbuf + 1, n);
+}
+/* SEALED at floor + 1 + d, seqs expected */
+static void auth_fresh(uint8_t d)
+{
+    auth_rec(A_SEALED | 64);
+    b1(d);
+}
+static void auth_take(void) { b1(A_TAKE); }
+
+static void gen_node_auth(const char *dir)
+{
+    qs_cmd c;
+    memset(&c, 0, sizeof c);
+    /* tag 8, reserve 16, a new key: a frame of three messages, presented; replays, a plain copy,
+     * other nodes' and reflected messages; STATS with the receiver's counters, cleared */
+    auth_cfg(8, 2, 5, 0, 5);
+    msg_begin();
+    ok(qs_proto_put_reset(&w, QS_PROTO_RESET_EXEC), "reset");
+    ok(qs_proto_put_frame(&w, 1), "frame");
+    c.type = QS_CMD_CLEAR, c.u.rgb[0] = 10, c.u.rgb[1] = 20, c.u.rgb[2] = 30;
+    put(c);
+    put(tri(10, 2, 300, 10, 40, 200));
+    auth_fresh(0);
+    auth_take();
+    msg_begin();
+    put(ptri(0, 0, 319, 5, 100, 239));
+    auth_fresh(0);
+    b1(A_REPLAY);                 /* at once: STALE */
+    auth_take();
+    msg_begin();
+    ok(qs_proto_put_present(&w, 1, 3), "present");
+    auth_fresh(3);
+    b1(A_REPLAY | 1 << 3);        /* an older one, while the reply waits: only counted */
+    auth_take();
+    msg_begin();
+    ok(qs_proto_put_frame(&w, 2), "frame");
+    auth_rec(A_PLAIN);
+    auth_take();
+    msg_begin();
+    ok(qs_proto_put_frame(&w, 2), "frame");
+    auth_rec(A_OTHER | 0 << 3);   /* another node id */
+    msg_begin();
+    ok(qs_proto_put_frame(&w, 2), "frame");
+    auth_rec(A_OTHER | 1 << 3);   /* sealed as a reply */
+    auth_take();
+    msg_begin();
+    ok(qs_proto_put_stats(&w, QS_PROTO_STATS_CLEAR), "stats");
+    auth_fresh(0);
+    auth_take();
+    save(dir, "01_frame_attacks");
+
+    /* tag 8, reserve 1: a mesh upload, drawn in a frame; a restart, replays, a sender behind
+     * the floor, then fresh again */
+    auth_cfg(8, 1 | 1 << 2, 9, 1000, 30);
+    b1(A_UPLOAD | 0 << 3 | 3 << 4); /* slot 0, chunks of 4 */
+    auth_take();
+    msg_begin();
+    ok(qs_proto_put_frame(&w, 7), "frame");
+    mesh_draw_rec(0);
+    ok(qs_proto_put_present(&w, 7, 1), "present");
+    auth_fresh(0);
+    auth_take();
+    b1(A_CTRL | 16);              /* power cut */
+    for (unsigned i = 0; i < 4; i++) b1(A_REPLAY | i << 3), auth_take();
+    msg_begin();
+    ok(qs_proto_put_reset(&w, 0), "reset");
+    auth_rec(A_SEALED | 4 << 3 | 64);
+    b1(1);                        /* floor - 1: STALE, the refusal's FLOOR tells where to go on */
+    auth_take();
+    msg_begin();
+    ok(qs_proto_put_reset(&w, 0), "reset");
+    auth_fresh(0);
+    auth_take();
+    save(dir, "02_mesh_restart");
+
+    /* tag 8, reserve 16, the floor 2^32 - 256 + 200: across the wrap of the low 32 bits,
+     * replays after it, a restart, replays again */
+    auth_cfg(8, 2 | 2 << 2, 17, 200, 0);
+    for (int i = 0; i < 4; i++) {
+        msg_begin();
+        ok(qs_proto_put_reset(&w, 0), "reset");
+        auth_fresh(40);
+        auth_take();
+    }
+    for (unsigned i = 0; i < 4; i++) b1(A_REPLAY | i << 3), auth_take();
+    b1(A_CTRL | 16);
+    for (unsigned i = 0; i < 4; i++) b1(A_REPLAY | i << 3), auth_take();
+    save(dir, "03_wrap");
+
+    /* tag 8, reserve 1024, 2^64 - 2^32 - 256 + 10: fresh messages up to the limit, then
+     * EXHAUSTED; the far end of the window, beyond it */
+    auth_cfg(8, 3 | 3 << 2, 127, 10, 0);
+    for (int i = 0; i < 3; i++) {
+        msg_begin();
+        ok(qs_proto_put_reset(&w, 0), "reset");
+        auth_fresh(40);
+        auth_take();
+    }
+    msg_begin();
+    ok(qs_proto_put_reset(&w, 0), "reset");
+    auth_rec(A_SEALED | 7 << 3 | 64);
+    b4(0xFFFFFFFEu), b4(0xFFFFFFFEu); /* 2^64 - 2^32 - 2: the last value below the limit */
+    auth_take();
+    b1(A_REPLAY), auth_take(); /* EXHAUSTED: nothing is acceptable any more */
+    save(dir, "04_limit");
+
+    /* tag 4, reserve 0, the store failing at first: STORE refusals, the store back, the same
+     * message accepted; tampered copies (CRC right and wrong), the window's edges, a short
+     * take buffer, transport errors (counted, never answered) */
+    auth_cfg(4, 0 | 1 << 2 | 32, 1, 5, 59);
+    msg_begin();
+    ok(qs_proto_put_reset(&w, 0), "reset");
+    ok(qs_proto_put_frame(&w, 3), "frame");
+    auth_fresh(0);
+    auth_take();
+    b1(A_CTRL | 8);               /* the store works again */
+    b1(A_REPLAY), auth_take();
+    for (unsigned k = 0; k < 4; k++) {
+        msg_begin();
+        c.type = QS_CMD_COLOR, c.u.rgb[0] = (uint8_t)k, c.u.rgb[1] = 2, c.u.rgb[2] = 3;
+        put(c);
+        auth_rec(A_SEALED | 64 | 128);
+        b1(0), b2(3 + 2 * k), b1(k & 1 ? 0x41 : 0x40); /* a changed byte: CRC right, wrong */
+        b1(A_TAKE | 8), b1(10);  /* into 10 bytes first: kept */
+    }
+    msg_begin();
+    ok(qs_proto_put_reset(&w, 0), "reset");
+    auth_rec(A_SEALED | 5 << 3 | 64);  /* floor + 2^32: still in the window */
+    auth_take();
+    msg_begin();
+    ok(qs_proto_put_reset(&w, 0), "reset");
+    auth_rec(A_SEALED | 6 << 3 | 64);  /* floor + 2^32 + 1: beyond it */
+    b1(0);
+    auth_take();
+    b1(A_CTRL | 32), b1(3);
+    b1(A_CTRL | 32), b1(QS_ISOTP_R_WRONG_SN);
+    auth_take();
+    save(dir, "05_store_tamper_tag4");
+
+    /* tag 16, the floor P << 32: random raw bytes, another key and tag length, refusals bound
+     * to the same tag bytes collecting in one reply */
+    auth_cfg(16, 2 | 4 << 2, 64, 3, 12);
+    b1(A_RAW), b2(29);
+    for (int i = 0; i < 29; i++) b1((uint32_t)(i * 37 + 1));
+    msg_begin();
+    ok(qs_proto_put_reset(&w, 0), "reset");
+    auth_rec(A_OTHER | 3 << 3);   /* another tag length */
+    msg_begin();
+    ok(qs_proto_put_reset(&w, 0), "reset");
+    auth_rec(A_OTHER | 4 << 3);   /* another key */
+    auth_take();
+    msg_begin();
+    ok(qs_proto_put_reset(&w, 0), "reset");
+    auth_fresh(9);
+    auth_take();
+    for (int i = 0; i < 6; i++) b1(A_REPLAY); /* STALE six times, one binding */
+    auth_take();
+    save(dir, "06_tag16_bound");
+}
+
 /* ---- fuzz_blob ------------------------------------------------------------------------------------ */
 static void gen_blob(const char *dir, int argc, char **argv)
 {
@@ -357,8 +534,9 @@ static void gen_blob(const char *dir, int argc, char **argv)
 int main(int argc, char **argv)
 {
     if (argc >= 3 && !strcmp(argv[1], "node")) gen_node(argv[2]);
+    else if (argc >= 3 && !strcmp(argv[1], "node_auth")) gen_node_auth(argv[2]);
     else if (argc >= 3 && !strcmp(argv[1], "bands")) gen_bands(argv[2]);
     else if (argc >= 4 && !strcmp(argv[1], "blob")) gen_blob(argv[2], argc - 3, argv + 3);
-    else die("usage: gen_seeds node DIR | bands DIR | blob DIR BLOB.qsm...");
+    else die("usage: gen_seeds node DIR | node_auth DIR | bands DIR | blob DIR BLOB.qsm...");
     return 0;
 }

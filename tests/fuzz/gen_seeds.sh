@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# Regenerate the seed corpora of fuzz_node, fuzz_bands, fuzz_blob and fuzz_candump (make
-# fuzz-seeds) with the project's own encoders and tools:
-#   node, bands   tests/fuzz/gen_seeds.c (qs_proto_writer messages, inputs in the targets' formats)
+# Regenerate the seed corpora of fuzz_node, fuzz_node_auth, fuzz_bands, fuzz_blob and fuzz_candump
+# (make fuzz-seeds) with the project's own encoders and tools:
+#   node, node_auth, bands   tests/fuzz/gen_seeds.c (qs_proto_writer messages, inputs in the
+#                 targets' formats)
 #   blob          qshade-mesh cube|sphere|torus --blob, behind gen_seeds.c's control header
 #   candump       qshade-can send|upload --sim --log (the logs as recorded), one log of the
 #                 other line forms built from a recorded one, and recorded logs rewritten as
@@ -13,10 +14,12 @@ set -euo pipefail
 b=${1:-build}
 src=$b/fuzz/seedsrc
 rm -rf "$src"
-mkdir -p "$src" tests/fuzz/corpus_node tests/fuzz/corpus_bands tests/fuzz/corpus_blob tests/fuzz/corpus_candump
+mkdir -p "$src" tests/fuzz/corpus_node tests/fuzz/corpus_node_auth tests/fuzz/corpus_bands tests/fuzz/corpus_blob \
+    tests/fuzz/corpus_candump
 
 cc -std=c11 -O1 -Ifirmware/include -Ifirmware/config -o "$src/gen_seeds" tests/fuzz/gen_seeds.c "$b/libqshade.a"
 "$src/gen_seeds" node tests/fuzz/corpus_node
+"$src/gen_seeds" node_auth tests/fuzz/corpus_node_auth
 "$src/gen_seeds" bands tests/fuzz/corpus_bands
 
 "$b/qshade-mesh" cube --blob "$src/cube.qsm"
@@ -85,4 +88,4 @@ to_plain 1 "" <"$c/02_send_fd.log" >"$c/06_plain_fd_x.log"
     echo "  vcan0  456   [4]  41 42 20 43   'AB C'"
     to_plain "" 1 <"$src/bs.log" | tail -n +4
 } >"$c/07_plain_forms.log"
-ls -l tests/fuzz/corpus_node tests/fuzz/corpus_bands tests/fuzz/corpus_blob tests/fuzz/corpus_candump
+ls -l tests/fuzz/corpus_node tests/fuzz/corpus_node_auth tests/fuzz/corpus_bands tests/fuzz/corpus_blob tests/fuzz/corpus_candump
