@@ -65,16 +65,7 @@
 #include "qshade/proto.h"
 #include "fuzz_util.h"
 
-/* ---- the AES block counter (-Wl,--wrap, as in tests/unit/auth/test_auth.c) ----------------- */
-
-void __real_qs_aes128_encrypt_slices(const qs_aes128_key *ks, uint32_t s[8]);
-void __wrap_qs_aes128_encrypt_slices(const qs_aes128_key *ks, uint32_t s[8]);
-static unsigned long blocks;
-void __wrap_qs_aes128_encrypt_slices(const qs_aes128_key *ks, uint32_t s[8])
-{
-    blocks++;
-    __real_qs_aes128_encrypt_slices(ks, s);
-}
+#include "../unit/test_aes_count.h" /* g_aes_blocks: AES blocks spent (link-time wrap) */
 
 #define CFG_BYTES 8u
 #define OPS_MAX 128
@@ -276,9 +267,9 @@ static qs_auth_reason handle(const uint8_t *src, size_t len)
     const unsigned presents0 = presents, writes0 = nv_writes;
     const uint64_t nv0 = nv;
     const uint32_t ok0 = node.stats.msgs_ok, bad0 = node.stats.msgs_bad;
-    const unsigned long b0 = blocks;
+    const unsigned long b0 = g_aes_blocks;
     const qs_err e = qs_proto_node_handle(&node, msg, len);
-    const unsigned long used = blocks - b0;
+    const unsigned long used = g_aes_blocks - b0;
     const size_t mb = mac_blocks(len, tag_len);
     const qs_auth_rx *a = &node.auth;
 
@@ -368,9 +359,9 @@ static void take_reply(size_t cap)
     static uint8_t out[QS_CFG_PROTO_REPLY_MAX + 64];
     const size_t need = node.reply_len + QS_PROTO_CRC_BYTES + tag_len;
     const uint32_t dropped = node.stats.replies_dropped;
-    const unsigned long b0 = blocks;
+    const unsigned long b0 = g_aes_blocks;
     const size_t len = qs_proto_node_take_reply(&node, out, cap);
-    const unsigned long used = blocks - b0;
+    const unsigned long used = g_aes_blocks - b0;
     if (pend.kind == PEND_NONE) {
         check(len == 0 && used == 0);
         return;

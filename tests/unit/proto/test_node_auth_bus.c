@@ -54,16 +54,7 @@
 #include "qshade/proto.h"
 #include "isotp_harness.h"
 
-/* ---- the AES block counter (link-time wrap, as in test_auth and test_node_auth) ------------ */
-
-void __real_qs_aes128_encrypt_slices(const qs_aes128_key *ks, uint32_t s[8]);
-void __wrap_qs_aes128_encrypt_slices(const qs_aes128_key *ks, uint32_t s[8]);
-static unsigned long g_blocks;
-void __wrap_qs_aes128_encrypt_slices(const qs_aes128_key *ks, uint32_t s[8])
-{
-    g_blocks++;
-    __real_qs_aes128_encrypt_slices(ks, s);
-}
+#include "test_aes_count.h" /* g_aes_blocks: AES blocks spent (link-time wrap) */
 
 #define W 64
 #define H 48
@@ -561,11 +552,11 @@ static void node_call(const qs_can_frame *f)
         SNAP.presents = NC.presents_now;
     }
     NC.seal_blocks = 0;
-    const unsigned long b0 = g_blocks;
+    const unsigned long b0 = g_aes_blocks;
     if (f) qs_node_on_frame(n, f, P.now);
     else qs_node_poll(n, P.now);
     NC.calls++;
-    const unsigned long used = g_blocks - b0;
+    const unsigned long used = g_aes_blocks - b0;
     assert_true(used >= NC.seal_blocks);
     const unsigned long open_blocks = used - NC.seal_blocks; /* the seals are exact: the rest is opening */
     assert_int_equal(a->exhausted + a->store_failed, ex0);
