@@ -266,7 +266,7 @@ expect_rc 2 "node bad node" -- "$node" --can vcan0 --node 200 --sim x.png
 expect_rc 2 "send args" -- "$can" send --node 5 sim/scenes/basic.qss
 expect_rc 2 "send stmin" -- "$can" send --sim --node 5 --stmin 0x80 sim/scenes/basic.qss
 expect_rc 2 "unknown command" -- "$can" frob --sim
-expect_err "^qshade-can: unknown command 'frob' \(one of: send upload draw dump; see qshade-can --help\)$" "unknown command named"
+expect_err "^qshade-can: unknown command 'frob' \(one of: send upload draw dump keygen; see qshade-can --help\)$" "unknown command named"
 expect_rc 2 "unknown option" -- "$can" send --sim --node 5 --colour red sim/scenes/basic.qss
 expect_err "^qshade-can send: unknown option '--colour' \(see qshade-can send --help\)$" "unknown option named"
 expect_rc 2 "send without a script" -- "$can" send --sim --node 5
