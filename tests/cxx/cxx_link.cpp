@@ -50,7 +50,7 @@ int main()
     const uint8_t k16[16] = {1, 2, 3};
     if (qs_cmac_key_init(&key, k16) != QS_OK) return 6;
     qs_auth_cfg ac = {&key, 1, QS_AUTH_TAG_DEFAULT, QS_AUTH_RESERVE_DEFAULT,
-                      [](void *, uint64_t) { return QS_OK; }, nullptr};
+                      [](void *, uint64_t) { return QS_OK; }, nullptr, 0};
     qs_auth_rx rx;
     const uint8_t rec[6] = {0x03, 0, 3, 1, 2, 3};
     uint8_t msg[32];
