@@ -118,6 +118,7 @@ int qsim_mesh_own_copy(const qs_mesh *m, qsim_mesh *out)
     if (m->n_tri)
         memcpy(out->idx, m->idx, 6u * m->n_tri);
     out->m.scale = m->scale;
+    out->m.flags = m->flags;
     return 0;
 }
 
@@ -310,7 +311,9 @@ int qsim_mesh_encode_blob(const qs_mesh *m, uint8_t **blob, size_t *len, char *e
     }
     memcpy(b, "QSM1", 4);
     wr16(b + 4, QS_MESH_BLOB_VERSION);
-    wr16(b + 6, rgb ? 1u : 0u);
+    /* version 2: bit 0 rgb, bits 1..5 the analysis flags (qs_mesh_check kept them valid) */
+    wr16(b + 6, (uint16_t)((rgb ? QS_MESH_BLOB_F_RGB : 0u) |
+                           ((unsigned)m->flags << QS_MESH_BLOB_F_SHIFT)));
     wr16(b + 8, m->n_vert);
     wr16(b + 10, m->n_tri);
     wr32(b + 12, (uint32_t)m->scale);
@@ -408,6 +411,28 @@ int qsim_mesh_read_blob(const char *path, qsim_mesh *out, char *err, size_t errl
     }
     out->radius = sqrt(r2);
     return 0;
+}
+
+/* ---- flags ------------------------------------------------------------------------------ */
+
+const char *qsim_mesh_flags_c(uint16_t flags, char *buf, size_t cap)
+{
+    static const char *const NAME[5] = {"QS_MESH_F_ANALYSED", "QS_MESH_F_CLOSED",
+                                        "QS_MESH_F_CONVEX", "QS_MESH_F_FACETED",
+                                        "QS_MESH_F_UNIFORM_RGB"};
+    char s[160]; /* every name joined: 104 characters, then hex for bits above */
+    size_t o = 0;
+    s[0] = 0;
+    for (unsigned k = 0; k < 5u; k++)
+        if (flags & (1u << k))
+            o += (size_t)snprintf(s + o, sizeof s - o, "%s%s", o ? " | " : "", NAME[k]);
+    if (flags & ~QS_MESH_F_ALL)
+        snprintf(s + o, sizeof s - o, "%s0x%04x", o ? " | " : "", (unsigned)(flags & ~QS_MESH_F_ALL));
+    else if (flags == 0u)
+        snprintf(s, sizeof s, "0");
+    if (cap)
+        snprintf(buf, cap, "%s", s);
+    return buf;
 }
 
 /* ---- C header --------------------------------------------------------------------------- */
@@ -607,8 +632,10 @@ int qsim_mesh_write_header(const qsim_mesh *m, const char *path, const char *sym
         fprintf(f, "    .idx = %s_idx,\n", symbol);
     else
         fprintf(f, "    .idx = NULL,\n");
-    fprintf(f, "    .n_vert = %u,\n    .n_tri = %u,\n    .scale = %ld,\n};\n#endif\n\n#endif\n",
-            q->n_vert, q->n_tri, (long)q->scale);
+    char flags[160];
+    qsim_mesh_flags_c(q->flags, flags, sizeof flags);
+    fprintf(f, "    .n_vert = %u,\n    .n_tri = %u,\n    .scale = %ld,\n    .flags = %s,\n};\n#endif\n\n#endif\n",
+            q->n_vert, q->n_tri, (long)q->scale, flags);
     bool ok = !ferror(f);
     ok = (fclose(f) == 0) && ok;
     if (!ok) {

@@ -93,9 +93,10 @@ int qsim_mesh_cube(bool colour_by_pos, qsim_mesh *out);
 int qsim_mesh_from_spec(const char *spec, qsim_mesh *out, char *err, size_t errlen);
 
 /* Write m as a C header (static const arrays SYMBOL_pos/_nrm/_rgb/_idx + a `const qs_mesh
- * SYMBOL` with external linkage; with QSM_DECLARE_ONLY defined before the include only the
- * extern declaration, for other .c files), or as a blob (qshade/mesh.h format); 0 or -1 with
- * a message. symbol: checked by qsim_mesh_check_symbol (nothing is written if it fails). */
+ * SYMBOL` with external linkage, its .flags as m->m.flags; with QSM_DECLARE_ONLY defined
+ * before the include only the extern declaration, for other .c files), or as a blob
+ * (qshade/mesh.h format, version 2, with m->m.flags); 0 or -1 with a message. symbol:
+ * checked by qsim_mesh_check_symbol (nothing is written if it fails). */
 int qsim_mesh_write_header(const qsim_mesh *m, const char *path, const char *symbol, char *err,
                            size_t errlen);
 /* Whether symbol can name the mesh of a generated header: 0, or -1 with a message naming the
@@ -109,14 +110,20 @@ int qsim_mesh_write_header(const qsim_mesh *m, const char *path, const char *sym
 int qsim_mesh_check_symbol(const char *symbol, char *err, size_t errlen);
 int qsim_mesh_write_blob(const qsim_mesh *m, const char *path, char *err, size_t errlen);
 
-/* Encode any valid qs_mesh (qs_mesh_check) as a blob in memory: *blob malloc'ed (free() it,
- * 2-byte aligned), *len = qs_mesh_blob_bytes(). 0 or -1 with a message. */
+/* Encode any valid qs_mesh (qs_mesh_check) as a blob in memory, version 2 with m->flags in
+ * the header: *blob malloc'ed (free() it, 2-byte aligned), *len = qs_mesh_blob_bytes(). 0 or
+ * -1 with a message. */
 int qsim_mesh_encode_blob(const qs_mesh *m, uint8_t **blob, size_t *len, char *err,
                           size_t errlen);
 
-/* Read a blob file (qs_mesh_from_blob checks it) into an owned mesh; radius computed from the
- * positions, name from the file name. 0 or -1 with a message (*out zeroed). */
+/* Read a blob file (qs_mesh_from_blob checks it) into an owned mesh (flags as the blob
+ * claims them; version 1: 0); radius computed from the positions, name from the file name.
+ * 0 or -1 with a message (*out zeroed). */
 int qsim_mesh_read_blob(const char *path, qsim_mesh *out, char *err, size_t errlen);
+
+/* flags (qs_mesh.flags) as the C expression a generated header uses: the QS_MESH_F_* names
+ * joined by " | ", "0" for 0, unknown bits in hex. Into buf (cap bytes); returns buf. */
+const char *qsim_mesh_flags_c(uint16_t flags, char *buf, size_t cap);
 
 void qsim_mesh_free(qsim_mesh *m);
 

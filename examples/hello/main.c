@@ -49,6 +49,7 @@ static void make_cube(qs_mesh *m)
     }
     m->pos = pos, m->nrm = nrm, m->rgb = rgb, m->idx = idx;
     m->n_vert = 24, m->n_tri = 12, m->scale = 4;
+    m->flags = 0; /* not analysed: qs_mesh_analyze would find closed, convex, faceted */
 }
 
 static uint8_t frame[H][W * 3];                               /* the caller's frame */

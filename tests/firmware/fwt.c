@@ -419,7 +419,7 @@ static void gen_grid(gen_mesh *g, int kind, uint32_t rows, uint32_t cols)
             if (acd) g->idx[3 * nt] = a, g->idx[3 * nt + 1] = c, g->idx[3 * nt + 2] = d, nt++;
         }
     g->m.pos = g->pos, g->m.nrm = g->nrm, g->m.rgb = g->rgb, g->m.idx = g->idx;
-    g->m.n_vert = (uint16_t)nv, g->m.n_tri = (uint16_t)nt, g->m.scale = 4;
+    g->m.n_vert = (uint16_t)nv, g->m.n_tri = (uint16_t)nt, g->m.scale = 4, g->m.flags = 0;
 }
 
 /* cube: 24 vertices (flat normals), corners at radius 1 */
@@ -446,7 +446,7 @@ static void gen_cube(gen_mesh *g)
         t[3] = b, t[4] = (uint16_t)(b + 2), t[5] = (uint16_t)(b + 3);
     }
     g->m.pos = g->pos, g->m.nrm = g->nrm, g->m.rgb = g->rgb, g->m.idx = g->idx;
-    g->m.n_vert = 24, g->m.n_tri = 12, g->m.scale = 4;
+    g->m.n_vert = 24, g->m.n_tri = 12, g->m.scale = 4, g->m.flags = 0;
 }
 
 /* ---- 3-D scenes --------------------------------------------------------------------------- */

@@ -39,7 +39,7 @@ static const int16_t oct_pos[18] = {16384, 0, 0, -16384, 0, 0, 0, 16384, 0,
                                     0, -16384, 0, 0, 0, 16384, 0, 0, -16384};
 static const uint16_t oct_idx[24] = {0, 2, 4, 4, 2, 1, 1, 2, 5, 5, 2, 0,
                                      4, 3, 0, 1, 3, 4, 5, 3, 1, 0, 3, 5};
-static const qs_mesh oct = {oct_pos, oct_pos, 0, oct_idx, 6, 8, 4};
+static const qs_mesh oct = {oct_pos, oct_pos, 0, oct_idx, 6, 8, 4, 0};
 
 static uint16_t zbuf[W * BAND];
 static uint32_t scratch[6 * QS_SCENE_VTX_BYTES / 4];

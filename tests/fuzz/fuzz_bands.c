@@ -121,6 +121,7 @@ static bool rand_mesh(rd *r, scene *s, qs_camera *cam, qs_xform *mv, int16_t *po
     s->msh.pos = pos, s->msh.nrm = nrm, s->msh.rgb = (sel & 1) ? rgb : NULL, s->msh.idx = idx;
     s->msh.n_vert = nv, s->msh.n_tri = nt;
     s->msh.scale = (q16_16_t)(1 + take(r, 2)); /* up to 1 unit per step: |pos * scale| < 2^31 */
+    s->msh.flags = 0;
     qs_xform_identity(mv);
     for (int a = 0; a < 3; a++)
         if (qs_xform_rotate(mv, a, (qs_bangle_t)take(r, 4)) != QS_OK) return false;

@@ -27,24 +27,46 @@ typedef struct {
     uint16_t n_vert;      /* 1..65535 */
     uint16_t n_tri;       /* 0..65535 */
     q16_16_t scale;       /* model units per position step, > 0; |pos * scale| < 2^31 */
+    uint16_t flags;       /* QS_MESH_F_*: what an analysis found; 0 = not analysed */
 } qs_mesh;
 
+/* qs_mesh.flags: results of qs_mesh_analyze (exact meanings there). 0 means "not analysed":
+ * nothing is assumed. Flags a mesh carries from a blob or a generated header are the
+ * producer's claim, not checked against the arrays (only for consistency: below);
+ * qs_mesh_analyze verifies them. A property bit is set only with QS_MESH_F_ANALYSED, CONVEX
+ * only with CLOSED; qs_mesh_check refuses other combinations and bits above QS_MESH_F_ALL. */
+#define QS_MESH_F_ANALYSED 0x0001u    /* the other bits are results, not unknowns */
+#define QS_MESH_F_CLOSED 0x0002u      /* closed, consistently oriented, edge-manifold */
+#define QS_MESH_F_CONVEX 0x0004u      /* closed and every vertex on or behind every face plane */
+#define QS_MESH_F_FACETED 0x0008u     /* every triangle's three vertex normals are identical */
+#define QS_MESH_F_UNIFORM_RGB 0x0010u /* rgb == NULL or every vertex colour the same */
+#define QS_MESH_F_ALL 0x001Fu
+
 /* Blob format (docs/mesh-blob.md), little-endian, every array on an even offset:
- *   magic "QSM1" | u16 version (1) | u16 flags (bit0: has rgb; others 0) | u16 n_vert |
- *   u16 n_tri | i32 scale (Q16.16) | i16 pos[3 n_vert] | i16 nrm[3 n_vert] |
+ *   magic "QSM1" | u16 version (1 or 2) | u16 flags | u16 n_vert | u16 n_tri |
+ *   i32 scale (Q16.16) | i16 pos[3 n_vert] | i16 nrm[3 n_vert] |
  *   u8 rgb[3 n_vert] (if flag) + one zero pad byte if the flag is set and n_vert is odd |
  *   u16 idx[3 n_tri] | u32 CRC-32 (IEEE, reflected, as zlib) of every byte before it.
+ * flags bit 0: has rgb; version 2 only: bits 1..5 = qs_mesh.flags bits 0..4 (analysed, closed,
+ * convex, faceted, uniform rgb: QS_MESH_BLOB_F_ANALYSIS); every other bit 0. Version 1 has
+ * bit 0 only and loads with m->flags = 0. Both versions have the same layout and sizes.
  * Header 16 bytes, so pos at 16, nrm at 16 + 6 n_vert, rgb at 16 + 12 n_vert, idx at
  * 16 + 12 n_vert (+ 3 n_vert + (n_vert & 1) with rgb). The blob's length must be exact. */
-#define QS_MESH_BLOB_VERSION 1u
+#define QS_MESH_BLOB_VERSION 2u    /* what writers write; qs_mesh_from_blob reads 1 and 2 */
 #define QS_MESH_BLOB_HEADER_BYTES 16u
+#define QS_MESH_BLOB_F_RGB 0x0001u      /* header flags: per-vertex rgb present */
+#define QS_MESH_BLOB_F_ANALYSIS 0x003Eu /* header flags (version 2): qs_mesh.flags << 1 */
+#define QS_MESH_BLOB_F_SHIFT 1u         /* qs_mesh.flags = (header flags & ANALYSIS) >> SHIFT */
 
 /* Exact blob size for the given counts (header + arrays + CRC). Cannot fail. */
 size_t qs_mesh_blob_bytes(uint16_t n_vert, uint16_t n_tri, bool has_rgb);
 
 /* Point *m into blob (kept by the caller, 2-byte aligned) after checking it whole: magic,
- * version, flags, size, CRC, pad byte, n_vert > 0, scale > 0, |pos * scale| < 2^31, every
- * index < n_vert. QS_EPROTO for a bad magic/version/flags/CRC/pad byte or a len other than
+ * version (1 or 2), flags, size, CRC, pad byte, n_vert > 0, scale > 0, |pos * scale| < 2^31,
+ * every index < n_vert; m->flags = the header's analysis bits (version 1: 0), as claimed by
+ * the writer (not verified: qs_mesh_analyze does). QS_EPROTO for a bad magic/version/CRC/pad
+ * byte, an unknown flag bit (version 1: any but bit 0) or analysis bits that break the rules
+ * of QS_MESH_F_* (a property without ANALYSED, CONVEX without CLOSED), a len other than
  * qs_mesh_blob_bytes() of its header, QS_ERANGE for a bad index, scale, position or
  * n_vert == 0, QS_EINVAL for NULL or a misaligned blob, QS_ENOTSUP on a big-endian target
  * (the arrays are used in place). Never reads outside blob[0..len-1]. n_tri == 0 gives
@@ -53,7 +75,9 @@ qs_err qs_mesh_from_blob(qs_mesh *m, const uint8_t *blob, size_t len);
 
 /* Check a mesh: QS_EINVAL for NULL m/pos/nrm, NULL idx with n_tri > 0, or a pos/nrm/idx not
  * 2-byte aligned; QS_ERANGE for n_vert == 0, scale <= 0, |pos * scale| >= 2^31 for some
- * component, or an index >= n_vert. rgb may be NULL. O(n_vert + n_tri). */
+ * component, an index >= n_vert, or flags outside the rules of QS_MESH_F_* (a bit above
+ * QS_MESH_F_ALL, a property without ANALYSED, CONVEX without CLOSED). rgb may be NULL.
+ * O(n_vert + n_tri). */
 qs_err qs_mesh_check(const qs_mesh *m);
 /* As qs_mesh_check, and on QS_OK the largest |pos| component (<= 2^15: a position may be
  * -32768) into *pos_max if not NULL (what a transform's range bound needs, without a second

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* mesh.c - mesh checks, the mesh blob decoder and CRC-32 (qshade/mesh.h, docs/mesh-blob.md).
+/* mesh.c - mesh checks and the mesh blob decoder (qshade/mesh.h, docs/mesh-blob.md).
  *
  * The decoder reads the blob bytewise (header, indices, CRC) and never reads outside
  * blob[0 .. len-1]: every offset is computed from the 16-bit counts in size_t (at most
@@ -16,6 +16,7 @@
 #include "qshade/err.h"
 #include "qshade/crc.h"
 #include "qshade/mesh.h"
+#include "mesh_int.h"
 
 #if defined(__BYTE_ORDER__) && defined(__ORDER_BIG_ENDIAN__)
 #if __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
@@ -27,7 +28,7 @@
 #define MAGIC1 0x53u /* 'S' */
 #define MAGIC2 0x4Du /* 'M' */
 #define MAGIC3 0x31u /* '1' */
-#define FLAG_RGB 0x0001u
+#define FLAG_RGB QS_MESH_BLOB_F_RGB
 #define CRC_BYTES 4u
 
 /* Byte offsets of the arrays inside a blob (docs/mesh-blob.md). All even. */
@@ -81,7 +82,18 @@ static uint32_t pos_max_abs(const int16_t *pos, uint16_t n_vert)
     return maxabs;
 }
 
-qs_err qs_mesh_check_max(const qs_mesh *m, uint32_t *pos_max)
+bool qs_mesh_flags_valid(uint16_t flags)
+{
+    if (flags & (uint16_t)~QS_MESH_F_ALL)
+        return false;
+    if (flags != 0u && !(flags & QS_MESH_F_ANALYSED))
+        return false; /* a result without an analysis */
+    if ((flags & QS_MESH_F_CONVEX) && !(flags & QS_MESH_F_CLOSED))
+        return false; /* convex is defined for closed meshes only */
+    return true;
+}
+
+qs_err qs_mesh_check_arrays(const qs_mesh *m, uint32_t *pos_max)
 {
     if (!m || !m->pos || !m->nrm || (!m->idx && m->n_tri != 0u))
         return QS_EINVAL;
@@ -96,6 +108,19 @@ qs_err qs_mesh_check_max(const qs_mesh *m, uint32_t *pos_max)
             return QS_ERANGE;
     uint32_t maxabs = pos_max_abs(m->pos, m->n_vert);
     if ((uint64_t)maxabs * (uint64_t)(uint32_t)m->scale >= ((uint64_t)1 << 31))
+        return QS_ERANGE;
+    if (pos_max)
+        *pos_max = maxabs;
+    return QS_OK;
+}
+
+qs_err qs_mesh_check_max(const qs_mesh *m, uint32_t *pos_max)
+{
+    uint32_t maxabs;
+    qs_err e = qs_mesh_check_arrays(m, &maxabs);
+    if (e != QS_OK)
+        return e;
+    if (!qs_mesh_flags_valid(m->flags))
         return QS_ERANGE;
     if (pos_max)
         *pos_max = maxabs;
@@ -122,12 +147,17 @@ qs_err qs_mesh_from_blob(qs_mesh *m, const uint8_t *blob, size_t len)
     /* Header: 16 bytes, all inside blob (len >= 20 checked above). */
     if (blob[0] != MAGIC0 || blob[1] != MAGIC1 || blob[2] != MAGIC2 || blob[3] != MAGIC3)
         return QS_EPROTO;
-    if (rd16(blob + 4) != QS_MESH_BLOB_VERSION)
+    uint16_t version = rd16(blob + 4);
+    if (version != 1u && version != 2u)
         return QS_EPROTO;
     uint16_t flags = rd16(blob + 6);
-    if (flags & (uint16_t)~FLAG_RGB)
+    uint16_t known = version == 1u ? FLAG_RGB : (uint16_t)(FLAG_RGB | QS_MESH_BLOB_F_ANALYSIS);
+    if (flags & (uint16_t)~known)
         return QS_EPROTO; /* unknown flag bits: a newer writer */
     bool has_rgb = (flags & FLAG_RGB) != 0u;
+    uint16_t mesh_flags = (uint16_t)((flags & QS_MESH_BLOB_F_ANALYSIS) >> QS_MESH_BLOB_F_SHIFT);
+    if (!qs_mesh_flags_valid(mesh_flags))
+        return QS_EPROTO; /* analysis bits no analysis can give */
     uint16_t n_vert = rd16(blob + 8);
     uint16_t n_tri = rd16(blob + 10);
     int32_t scale = (int32_t)rd32(blob + 12);
@@ -162,6 +192,7 @@ qs_err qs_mesh_from_blob(qs_mesh *m, const uint8_t *blob, size_t len)
     m->n_vert = n_vert;
     m->n_tri = n_tri;
     m->scale = scale;
+    m->flags = mesh_flags;
     return QS_OK;
 #endif
 }

@@ -204,6 +204,7 @@ static void slot_copy(qs_proto_slot *d, const qs_proto_slot *s)
     d->mesh.pos = s->mesh.pos, d->mesh.nrm = s->mesh.nrm, d->mesh.rgb = s->mesh.rgb;
     d->mesh.idx = s->mesh.idx;
     d->mesh.n_vert = s->mesh.n_vert, d->mesh.n_tri = s->mesh.n_tri, d->mesh.scale = s->mesh.scale;
+    d->mesh.flags = s->mesh.flags;
 }
 
 static void slot_empty(qs_proto_slot *s)
@@ -214,6 +215,7 @@ static void slot_empty(qs_proto_slot *s)
     s->mesh.pos = 0, s->mesh.nrm = 0, s->mesh.rgb = 0, s->mesh.idx = 0;
     s->mesh.n_vert = s->mesh.n_tri = 0u;
     s->mesh.scale = 0;
+    s->mesh.flags = 0u;
 }
 
 qs_err qs_proto_node_init(qs_proto_node *n, const qs_proto_node_cfg *cfg)
@@ -320,6 +322,7 @@ static qs_err mesh_step(qs_proto_node *n, const pass *ps, const qs_proto_req *q,
         if (e != QS_OK) return set_reason(reason, QS_PROTO_R_MESH_BLOB, e);
         s->mesh.pos = m.pos, s->mesh.nrm = m.nrm, s->mesh.rgb = m.rgb, s->mesh.idx = m.idx;
         s->mesh.n_vert = m.n_vert, s->mesh.n_tri = m.n_tri, s->mesh.scale = m.scale;
+        s->mesh.flags = m.flags; /* the blob's claim, as qs_mesh_from_blob gives it */
         s->state = SLOT_READY;
         return QS_OK;
     }

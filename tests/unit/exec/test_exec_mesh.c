@@ -24,7 +24,7 @@ static uint16_t zbuf[W * H];
 static const int16_t pos[3 * 3] = {-16, -16, -80, 16, -16, -80, 0, 16, -80};
 static const q1_14_t nrm[3 * 3] = {0, 0, 16384, 0, 0, 16384, 0, 0, 16384};
 static const uint16_t idx[3] = {0, 1, 2};
-static const qs_mesh mesh = {pos, nrm, NULL, idx, 3, 1, 4096};
+static const qs_mesh mesh = {pos, nrm, NULL, idx, 3, 1, 4096, 0};
 
 static void exec_init(qs_exec *ex)
 {

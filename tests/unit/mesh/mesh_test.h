@@ -122,6 +122,7 @@ static inline void expect_same(const qs_mesh *a, const qs_mesh *b)
     assert_int_equal(a->n_vert, b->n_vert);
     assert_int_equal(a->n_tri, b->n_tri);
     assert_int_equal(a->scale, b->scale);
+    assert_int_equal(a->flags, b->flags);
     assert_memory_equal(a->pos, b->pos, 6u * a->n_vert);
     assert_memory_equal(a->nrm, b->nrm, 6u * a->n_vert);
     assert_int_equal(a->rgb != NULL, b->rgb != NULL);

@@ -232,7 +232,7 @@ static uint8_t *small_blob(size_t *len, bool rgb)
     static const int16_t nrm[9] = {0, 0, 16384, 0, 0, 16384, 0, 0, 16384};
     static const uint8_t col[9] = {1, 2, 3, 4, 5, 6, 7, 8, 9};
     static const uint16_t idx[3] = {0, 1, 2};
-    qs_mesh m = {pos, nrm, rgb ? col : NULL, idx, 3, 1, 4};
+    qs_mesh m = {pos, nrm, rgb ? col : NULL, idx, 3, 1, 4, 0};
     uint8_t *b;
     char err[128];
     assert_int_equal(qsim_mesh_encode_blob(&m, &b, len, err, sizeof err), 0);
@@ -315,11 +315,11 @@ static void test_blob_corruption(void **state)
 #define FRESH() memcpy(c, b, len)
     FRESH(); c[0] = 'X'; recrc(c, len);
     assert_int_equal(qs_mesh_from_blob(&m, c, len), QS_EPROTO); /* magic */
-    FRESH(); wr16(c + 4, 2); recrc(c, len);
+    FRESH(); wr16(c + 4, 3); recrc(c, len);
     assert_int_equal(qs_mesh_from_blob(&m, c, len), QS_EPROTO); /* version */
     FRESH(); wr16(c + 4, 0); recrc(c, len);
     assert_int_equal(qs_mesh_from_blob(&m, c, len), QS_EPROTO);
-    FRESH(); wr16(c + 6, 3); recrc(c, len);
+    FRESH(); wr16(c + 6, 0x41); recrc(c, len);
     assert_int_equal(qs_mesh_from_blob(&m, c, len), QS_EPROTO); /* unknown flag */
     FRESH(); c[16 + 36 + 9] = 1; recrc(c, len);
     assert_int_equal(qs_mesh_from_blob(&m, c, len), QS_EPROTO); /* pad byte */
@@ -358,13 +358,23 @@ static void test_blob_corruption(void **state)
     free(b);
 }
 
+/* The rules of QS_MESH_F_* (qshade/mesh.h), written out again */
+static bool flags_ok(unsigned f)
+{
+    if (f & ~QS_MESH_F_ALL)
+        return false;
+    if (f && !(f & QS_MESH_F_ANALYSED))
+        return false;
+    return !(f & QS_MESH_F_CONVEX) || (f & QS_MESH_F_CLOSED);
+}
+
 static void test_mesh_check(void **state)
 {
     (void)state;
     static const int16_t pos[9] = {0, 0, 0, 16384, 0, 0, 0, -16384, 0};
     static const int16_t nrm[9] = {0, 0, 16384, 0, 0, 16384, 0, 0, 16384};
     static const uint16_t idx[3] = {0, 1, 2}, bad_idx[3] = {0, 3, 2};
-    qs_mesh m = {pos, nrm, NULL, idx, 3, 1, 4};
+    qs_mesh m = {pos, nrm, NULL, idx, 3, 1, 4, 0};
     assert_int_equal(qs_mesh_check(&m), QS_OK);
     assert_int_equal(qs_mesh_check(NULL), QS_EINVAL);
     qs_mesh t = m;
@@ -395,6 +405,19 @@ static void test_mesh_check(void **state)
     size_t n;
     assert_int_equal(qsim_mesh_encode_blob(&t, &b, &n, err, sizeof err), -1);
     assert_true(strstr(err, "QS_ERANGE") != NULL);
+    /* flags: every 16-bit value against the rules; a refused one is not encoded either */
+    for (unsigned f = 0; f < 0x10000u; f++) {
+        t = m, t.flags = (uint16_t)f;
+        assert_int_equal(qs_mesh_check(&t), flags_ok(f) ? QS_OK : QS_ERANGE);
+    }
+    t = m, t.flags = QS_MESH_F_CLOSED; /* a result without ANALYSED */
+    assert_int_equal(qsim_mesh_encode_blob(&t, &b, &n, err, sizeof err), -1);
+    t.flags = QS_MESH_F_ANALYSED | QS_MESH_F_CONVEX; /* convex, not closed */
+    assert_int_equal(qs_mesh_check_max(&t, NULL), QS_ERANGE);
+    t.flags = QS_MESH_F_ANALYSED | QS_MESH_F_CONVEX | QS_MESH_F_CLOSED;
+    uint32_t pm = 0;
+    assert_int_equal(qs_mesh_check_max(&t, &pm), QS_OK);
+    assert_int_equal(pm, 16384);
 }
 
 /* ---- C header ----------------------------------------------------------------------------- */
@@ -410,6 +433,7 @@ static void test_header_compiles(void **state)
     qsim_mesh a, c;
     assert_int_equal(qsim_mesh_sphere(5, 7, true, &a), 0);
     assert_int_equal(qsim_mesh_cube(false, &c), 0);
+    c.m.flags = QS_MESH_F_ALL; /* the cube's flags as claimed, the ball's 0 */
     assert_int_equal(qsim_mesh_write_header(&a, tmp_path("ball.h"), "ball", err, sizeof err), 0);
     assert_int_equal(qsim_mesh_write_header(&c, tmp_path("box.h"), "box_mesh", err, sizeof err),
                      0);
@@ -424,8 +448,8 @@ static void test_header_compiles(void **state)
                "static unsigned long crc(const void *p, size_t n) {\n"
                "    return (unsigned long)qs_crc32((const uint8_t *)p, n); }\n"
                "static void show(const qs_mesh *m) {\n"
-               "    printf(\"%d %u %u %ld %lx %lx %lx %lx\\n\", (int)qs_mesh_check(m), m->n_vert,\n"
-               "           m->n_tri, (long)m->scale, crc(m->pos, 6u * m->n_vert),\n"
+               "    printf(\"%d %u %u %ld %x %lx %lx %lx %lx\\n\", (int)qs_mesh_check(m), m->n_vert,\n"
+               "           m->n_tri, (long)m->scale, (unsigned)m->flags, crc(m->pos, 6u * m->n_vert),\n"
                "           crc(m->nrm, 6u * m->n_vert), m->rgb ? crc(m->rgb, 3u * m->n_vert) : 0ul,\n"
                "           crc(m->idx, 6u * m->n_tri)); }\n"
                "int main(void) { show(&ball); show(&box_mesh); return other() != 1089; }\n");
@@ -449,8 +473,9 @@ static void test_header_compiles(void **state)
     for (int i = 0; i < 2; i++) {
         const qs_mesh *m = &ms[i]->m;
         char want[256], got[256];
-        snprintf(want, sizeof want, "%d %u %u %ld %lx %lx %lx %lx\n", 0, m->n_vert, m->n_tri,
-                 (long)m->scale, (unsigned long)qs_crc32((const uint8_t *)m->pos, 6u * m->n_vert),
+        snprintf(want, sizeof want, "%d %u %u %ld %x %lx %lx %lx %lx\n", 0, m->n_vert, m->n_tri,
+                 (long)m->scale, (unsigned)m->flags,
+                 (unsigned long)qs_crc32((const uint8_t *)m->pos, 6u * m->n_vert),
                  (unsigned long)qs_crc32((const uint8_t *)m->nrm, 6u * m->n_vert),
                  m->rgb ? (unsigned long)qs_crc32(m->rgb, 3u * m->n_vert) : 0ul,
                  (unsigned long)qs_crc32((const uint8_t *)m->idx, 6u * m->n_tri));
@@ -458,6 +483,17 @@ static void test_header_compiles(void **state)
         assert_string_equal(got, want);
     }
     fclose(f);
+    /* the flags as the header spells them */
+    size_t n;
+    char *h = (char *)read_all(tmp_path("box.h"), &n);
+    h[n] = 0;
+    assert_non_null(strstr(h, "    .flags = QS_MESH_F_ANALYSED | QS_MESH_F_CLOSED | QS_MESH_F_CONVEX | "
+                              "QS_MESH_F_FACETED | QS_MESH_F_UNIFORM_RGB,\n};"));
+    free(h);
+    h = (char *)read_all(tmp_path("ball.h"), &n);
+    h[n] = 0;
+    assert_non_null(strstr(h, "    .flags = 0,\n};"));
+    free(h);
     qsim_mesh_free(&a);
     qsim_mesh_free(&c);
 }

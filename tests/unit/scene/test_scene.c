@@ -122,7 +122,7 @@ static void test_clipped_grid_watertight(void **state)
             uint16_t q[6] = {a, b, d, a, d, c};
             memcpy(&idx[6 * t++], q, sizeof q);
         }
-    qs_mesh m = {pos, nrm, NULL, idx, (G + 1) * (G + 1), G * G * 2, 8 /* 1 unit = 8192 steps */};
+    qs_mesh m = {pos, nrm, NULL, idx, (G + 1) * (G + 1), G * G * 2, 8 /* 1 unit = 8192 steps */, 0};
     static uint8_t buf[W * H * 3], wc[W * H];
     for (int rep = 0; rep < 12; rep++) {
         qs_xform mv;
@@ -162,7 +162,7 @@ static void test_depth_order_independent(void **state)
     static const uint8_t rgb[24] = {255, 0, 0, 255, 0, 0, 255, 0, 0, 255, 0, 0, 0, 0, 255, 0, 0, 255, 0, 0, 255, 0, 0, 255};
     static const uint16_t near_last[] = {0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7};
     static const uint16_t near_first[] = {4, 5, 6, 4, 6, 7, 0, 1, 2, 0, 2, 3};
-    qs_mesh a = {pos, nrm, rgb, near_last, 8, 4, 4}, b = a;
+    qs_mesh a = {pos, nrm, rgb, near_last, 8, 4, 4, 0}, b = a;
     b.idx = near_first;
     static uint8_t fa[W * H * 3], fbuf[W * H * 3];
     static uint16_t za[W * H], zb[W * H];
@@ -235,7 +235,7 @@ static void test_errors(void **state)
     static const int16_t pos[9] = {32767, 32767, 32767, -32768, 0, 0, 0, -32768, 0};
     static const q1_14_t nrm[9] = {0, 0, 16384, 0, 0, 16384, 0, 0, 16384};
     static const uint16_t idx[3] = {0, 1, 2}, bad_idx[3] = {0, 1, 3};
-    qs_mesh m = {pos, nrm, NULL, idx, 3, 1, 4};
+    qs_mesh m = {pos, nrm, NULL, idx, 3, 1, 4, 0};
     qs_xform mv;
     qs_xform_identity(&mv);
     qs_scene_params sp = {&cam, &mv, &light, &mat, QS_METHOD_GOURAUD_INCR, QS_CULL_BACK};
@@ -380,7 +380,7 @@ static void test_draw_index_checked(void **state)
     static const int16_t pos[9] = {-8000, -8000, 0, 8000, -8000, 0, 0, 8000, 0};
     static const q1_14_t nrm[9] = {0, 0, 16384, 0, 0, 16384, 0, 0, 16384};
     static const uint16_t idx[6] = {0, 1, 2, 0, 1, 2}, bad[6] = {0, 1, 2, 0, 1, 3};
-    qs_mesh m = {pos, nrm, NULL, idx, 3, 2, 4}, mb = m;
+    qs_mesh m = {pos, nrm, NULL, idx, 3, 2, 4, 0}, mb = m;
     mb.idx = bad;
     qs_xform mv;
     qs_xform_identity(&mv);

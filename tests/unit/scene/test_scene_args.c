@@ -72,7 +72,7 @@ static void mesh_of(mesh *x, const int16_t (*p)[3], int n_vert, const uint16_t *
         x->nrm[3 * i + 2] = 16384;
     }
     memcpy(x->idx, idx, (size_t)n_tri * 3 * sizeof *idx);
-    x->m = (qs_mesh){x->pos, x->nrm, NULL, x->idx, (uint16_t)n_vert, (uint16_t)n_tri, 4096};
+    x->m = (qs_mesh){x->pos, x->nrm, NULL, x->idx, (uint16_t)n_vert, (uint16_t)n_tri, 4096, 0};
 }
 
 static void test_xform_camera(void **state)

@@ -396,6 +396,7 @@ static void big_cube_init(big_cube *c, q16_16_t scale)
     c->m.n_vert = 24;
     c->m.n_tri = 12;
     c->m.scale = scale;
+    c->m.flags = 0; /* not analysed */
 }
 
 static void limits_case(const qs_mesh *m, const qs_camera *cam, const qs_xform *mv, qs_cull cull,
@@ -507,7 +508,7 @@ static void test_limits_and_inside(void **state)
     }
     for (int i = 0; i < 400 * 3; i++)
         idx[i] = (uint16_t)(rnd() % 300);
-    qs_mesh soup = {pos, nrm, rgb, idx, 300, 400, 30000};
+    qs_mesh soup = {pos, nrm, rgb, idx, 300, 400, 30000, 0};
     assert_int_equal(qs_camera_perspective(&cam, qsim_deg_to_bangle(75), 30000, 32000 * 65536, 200,
                                            150), QS_OK);
     for (int k = 0; k < 6; k++) {
@@ -534,7 +535,7 @@ static void test_ref_matches_2d(void **state)
     static const int16_t pos[9] = {-9000, -7000, 0, 11000, -5000, 3000, 1000, 12000, -2000};
     static const q1_14_t nrm[9] = {-5000, 3000, 15000, 7000, -2000, 14000, 0, 9000, 13000};
     static const uint16_t idx[3] = {0, 1, 2};
-    qs_mesh m = {pos, nrm, NULL, idx, 3, 1, 4};
+    qs_mesh m = {pos, nrm, NULL, idx, 3, 1, 4, 0};
     qs_camera cam;
     qs_xform mv;
     qs_light light;
