@@ -20,6 +20,8 @@
  * The blob sits in an exact-size heap copy (ASan sees any read past its end). Checked:
  *   - an accepted blob passes qs_mesh_check and points into the copy, an index < n_vert
  *   - a refused one leaves the qs_mesh untouched
+ *   - qs_mesh_analyze of an accepted one succeeds with the exact scratch (an exact-size heap
+ *     block) and no byte less, its counts add up, and its flags pass qs_mesh_check
  *   - prepare + draw of an accepted blob write only the band, the z-buffer and scratch of the
  *     exact sizes the API asks for (exact-size heap buffers, guard bytes around the band), and
  *     a draw after a successful prepare succeeds and visits every triangle. */
@@ -91,6 +93,28 @@ static void draw(const qs_mesh *m, const uint8_t *ctl)
     free(scratch);
 }
 
+static void analyse(const qs_mesh *m)
+{
+    const size_t n = QS_MESH_ANALYZE_SCRATCH_BYTES(m->n_vert, m->n_tri);
+    void *scratch = malloc(n);
+    check(scratch != NULL);
+    qs_mesh_info a;
+    check(qs_mesh_analyze(m, scratch, n - 1, &a) == QS_ENOSPC);
+    check(qs_mesh_analyze(m, scratch, n, &a) == QS_OK);
+    free(scratch);
+    unsigned size = 0, spread = 0;
+    for (unsigned k = 0; k < QS_MESH_SIZE_BINS; k++) size += a.size_hist[k];
+    for (unsigned k = 0; k < QS_MESH_SPREAD_BINS; k++) spread += a.spread_hist[k];
+    check(a.n_degenerate == a.n_repeated_index + a.n_zero_area && size == m->n_tri - a.n_degenerate);
+    check(spread == m->n_tri && a.n_flat <= m->n_tri && a.n_edges == 3u * size);
+    check(a.n_points >= 1 && a.n_points <= m->n_vert);
+    check(a.closed == (m->n_tri > 0 && a.n_degenerate == 0 && a.n_open_edges == 0 && a.n_repeated_edges == 0));
+    check(!a.convex || a.closed);
+    qs_mesh c = *m;
+    c.flags = a.flags;
+    check((a.flags & QS_MESH_F_ANALYSED) && qs_mesh_check(&c) == QS_OK);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -137,6 +161,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     check(pos_max * (uint64_t)m.scale < (1ull << 31));
     check(qs_mesh_check(&m) == QS_OK);
     for (uint32_t i = 0; i < 3u * m.n_tri; i++) check(m.idx[i] < m.n_vert);
+    analyse(&m);
     draw(&m, ctl);
     free(mem);
     return 0;

@@ -84,6 +84,76 @@ qs_err qs_mesh_check(const qs_mesh *m);
  * pass). */
 qs_err qs_mesh_check_max(const qs_mesh *m, uint32_t *pos_max);
 
+/* ---- analysis (firmware/src/mesh/analyze.c, docs/mesh-blob.md "Analysis") ----------------
+ * What a scene may leave out for a mesh, found exactly in the mesh's integer positions (the
+ * int16 steps; scale > 0 changes none of it). Vertices are welded by position: two indices
+ * with equal pos[3] are the same point of the surface (a cube with per-face normals has 24
+ * vertices and 8 points), so the results speak of the surface, not of the index layout. */
+
+/* Size histogram: bin k counts the non-degenerate triangles whose longest edge, in position
+ * steps (Euclidean), is in [2^k, 2^(k+1)); k = 0..16 (an edge is at most sqrt(3) * 65535 <
+ * 2^17 steps, a non-degenerate triangle's at least 1). */
+#define QS_MESH_SIZE_BINS 17u
+/* Normal-spread histogram: a triangle's spread is the largest angle between two of its three
+ * vertex normals (any length; the angle from the Q1.14 dot product d and the squared lengths
+ * A, B). Bin k < 5 holds spreads <= 1, 5, 15, 30, 60 degrees: d >= 0 and d^2 * 2^32 >=
+ * K_k * A * B with K_k = round(cos^2(angle) * 2^32) (4293659107, 4262342194, 4007259041,
+ * 3221225472, 1073741824); bin 5: <= 90 degrees (d >= 0); bin 6: more than 90 degrees, or a
+ * zero normal. A triangle whose three normals are identical is in bin 0. */
+#define QS_MESH_SPREAD_BINS 7u
+#define QS_MESH_SPREAD_LIMITS_DEG {1, 5, 15, 30, 60, 90} /* upper limits of bins 0..5 */
+
+/* Caller scratch of qs_mesh_analyze, bytes: 2 per vertex (its point), 2 per vertex (the sort
+ * of the positions) and 12 per triangle (its 3 directed edges as uint32 keys); at most
+ * 1048560 bytes (65535 vertices and triangles). A 32 x 32 sphere (1089, 1984): 28164 bytes. */
+#define QS_MESH_ANALYZE_SCRATCH_BYTES(n_vert, n_tri) \
+    ((size_t)4u * (size_t)(n_vert) + (size_t)12u * (size_t)(n_tri))
+
+typedef struct {
+    uint16_t flags;         /* QS_MESH_F_ANALYSED | the QS_MESH_F_* of the properties below
+                               that hold: what to store in qs_mesh.flags */
+    bool closed;            /* n_tri > 0, no degenerate triangle, and every directed edge (a, b)
+                               (points, welded) is matched by exactly one (b, a) and by no
+                               other (a, b): n_open_edges == n_repeated_edges == 0 */
+    bool convex;            /* closed, and every point p is on or behind every face plane:
+                               N . (p - a) <= 0 with N = (b - a) x (c - a) of each triangle
+                               (a, b, c) (front = counter-clockwise, N points out), in int64 */
+    bool faceted;           /* n_tri > 0 and n_flat == n_tri: per-pixel normal interpolation
+                               gains nothing (smooth: false) */
+    bool uniform_rgb;       /* m->rgb == NULL, or every vertex's colour equals vertex 0's */
+    uint8_t rgb[3];         /* that colour when uniform_rgb and m->rgb != NULL, else 0, 0, 0 */
+    uint16_t n_points;      /* distinct vertex positions, 1..n_vert */
+    uint16_t n_degenerate;  /* triangles with a repeated index or zero area (N == 0: two
+                               points equal, or all three collinear): n_repeated_index +
+                               n_zero_area. They draw nothing and make a mesh not closed */
+    uint16_t n_repeated_index; /* triangles with two equal indices */
+    uint16_t n_zero_area;      /* triangles with three distinct indices and N == 0 */
+    uint16_t n_flat;        /* triangles whose three vertex normals are identical (every one
+                               counted, degenerate or not) */
+    uint32_t n_edges;       /* directed edges of the non-degenerate triangles: 3 per triangle */
+    uint32_t n_open_edges;  /* of those, edges (a, b) with no (b, a): a hole's border, a
+                               T-junction, or a neighbour wound the other way */
+    uint32_t n_repeated_edges; /* edges equal to another one (beyond the first): a duplicated
+                               triangle, or more than two triangles at an edge */
+    uint16_t convex_tri;    /* closed but not convex: the first triangle (in index order) with
+                               a point in front of its plane; else 0 */
+    uint16_t convex_vert;   /* and the lowest vertex index of the first such point; else 0 */
+    uint16_t size_hist[QS_MESH_SIZE_BINS];     /* longest edge, log2 position steps (above) */
+    uint16_t spread_hist[QS_MESH_SPREAD_BINS]; /* normal spread, degrees (above); every
+                                                  triangle, sum n_tri */
+} qs_mesh_info;
+
+/* Analyse mesh m (qs_mesh_check, but m->flags is neither read nor written) into *out: the
+ * results and out->flags, for the caller to store in m->flags (e.g. for a mesh built at run
+ * time, at prepare time). scratch: QS_MESH_ANALYZE_SCRATCH_BYTES(m->n_vert, m->n_tri) bytes,
+ * 4-byte aligned, overwritten. QS_EINVAL for NULL m/out/scratch or a misaligned scratch, and
+ * qs_mesh_check's QS_EINVAL / QS_ERANGE; QS_ENOSPC for a smaller scratch_bytes; on error *out
+ * is untouched. Time: O(V log V + T log T) (heap sorts of the points and of the 3T edges, no
+ * recursion) plus, only for a closed mesh, the convexity test: at most n_tri * n_points
+ * int64 dot products, stopping at the first point in front (a 32 x 32 sphere: 1984 x 994).
+ * Bounds: |position difference| <= 65535, |N| components < 2^33, |N . (p - a)| < 2^51. */
+qs_err qs_mesh_analyze(const qs_mesh *m, void *scratch, size_t scratch_bytes, qs_mesh_info *out);
+
 #ifdef __cplusplus
 }
 #endif
