@@ -413,7 +413,29 @@ int qsim_mesh_read_blob(const char *path, qsim_mesh *out, char *err, size_t errl
     return 0;
 }
 
-/* ---- flags ------------------------------------------------------------------------------ */
+/* ---- analysis --------------------------------------------------------------------------- */
+
+int qsim_mesh_analyze(qsim_mesh *m, qs_mesh_info *info, char *err, size_t errlen)
+{
+    if (!m || !info) {
+        qsim_mesh_msg(err, errlen, "mesh: NULL argument");
+        return -1;
+    }
+    size_t n = QS_MESH_ANALYZE_SCRATCH_BYTES(m->m.n_vert, m->m.n_tri);
+    void *scratch = malloc(n); /* malloc alignment >= 4 */
+    if (!scratch) {
+        qsim_mesh_msg(err, errlen, "mesh: out of memory");
+        return -1;
+    }
+    qs_err e = qs_mesh_analyze(&m->m, scratch, n, info);
+    free(scratch);
+    if (e != QS_OK) {
+        qsim_mesh_msg(err, errlen, "mesh: cannot be analysed: %s", qs_err_name(e));
+        return -1;
+    }
+    m->m.flags = info->flags;
+    return 0;
+}
 
 const char *qsim_mesh_flags_c(uint16_t flags, char *buf, size_t cap)
 {

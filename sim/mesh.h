@@ -121,6 +121,11 @@ int qsim_mesh_encode_blob(const qs_mesh *m, uint8_t **blob, size_t *len, char *e
  * 0 or -1 with a message (*out zeroed). */
 int qsim_mesh_read_blob(const char *path, qsim_mesh *out, char *err, size_t errlen);
 
+/* Analyse m with qs_mesh_analyze (scratch malloc'ed and freed) into *info and store the
+ * result in m->m.flags (so the header and blob writers carry it). 0, or -1 with a message
+ * (m unchanged). */
+int qsim_mesh_analyze(qsim_mesh *m, qs_mesh_info *info, char *err, size_t errlen);
+
 /* flags (qs_mesh.flags) as the C expression a generated header uses: the QS_MESH_F_* names
  * joined by " | ", "0" for 0, unknown bits in hex. Into buf (cap bytes); returns buf. */
 const char *qsim_mesh_flags_c(uint16_t flags, char *buf, size_t cap);

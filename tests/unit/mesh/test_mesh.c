@@ -368,6 +368,81 @@ static bool flags_ok(unsigned f)
     return !(f & QS_MESH_F_CONVEX) || (f & QS_MESH_F_CLOSED);
 }
 
+/* Version 2 carries the analysis flags in header bits 1..5; version 1 still loads (flags 0)
+ * and refuses those bits; every flags value of either version against the rules. */
+static void test_blob_versions(void **state)
+{
+    (void)state;
+    char err[256];
+    for (int c = 0; c < 4; c++) {
+        qsim_mesh q;
+        switch (c) {
+        case 0: assert_int_equal(qsim_mesh_cube(false, &q), 0); break;
+        case 1: assert_int_equal(qsim_mesh_cube(true, &q), 0); break;
+        case 2: assert_int_equal(qsim_mesh_sphere(4, 4, true, &q), 0); break; /* 25: a pad byte */
+        default: assert_int_equal(qsim_mesh_torus(3, 4, 0.5, false, &q), 0); break;
+        }
+        qs_mesh_info info;
+        assert_int_equal(qsim_mesh_analyze(&q, &info, err, sizeof err), 0);
+        assert_int_equal(q.m.flags, info.flags);
+        static const uint16_t want[4] = {QS_MESH_F_ALL, QS_MESH_F_ALL & ~QS_MESH_F_UNIFORM_RGB,
+                                         /* 4 x 4: convex even as rounded to steps */
+                                         QS_MESH_F_ANALYSED | QS_MESH_F_CLOSED | QS_MESH_F_CONVEX,
+                                         QS_MESH_F_ANALYSED | QS_MESH_F_CLOSED | QS_MESH_F_UNIFORM_RGB};
+        assert_int_equal(q.m.flags, want[c]);
+        uint8_t *b;
+        size_t len;
+        assert_int_equal(qsim_mesh_encode_blob(&q.m, &b, &len, err, sizeof err), 0);
+        assert_int_equal(b[4] | b[5] << 8, 2);
+        assert_int_equal(QS_MESH_BLOB_VERSION, 2);
+        unsigned hf = (unsigned)(b[6] | b[7] << 8);
+        assert_int_equal(hf, (q.m.rgb ? 1u : 0u) | (unsigned)q.m.flags << 1);
+        assert_int_equal(hf & ~(QS_MESH_BLOB_F_RGB | QS_MESH_BLOB_F_ANALYSIS), 0);
+        qs_mesh m;
+        assert_int_equal(qs_mesh_from_blob(&m, b, len), QS_OK);
+        expect_same(&q.m, &m); /* flags included */
+        /* through a file: the owned copy keeps the claim */
+        const char *path = tmp_path("v2.qsm");
+        assert_int_equal(qsim_mesh_write_blob(&q, path, err, sizeof err), 0);
+        qsim_mesh r;
+        assert_int_equal(qsim_mesh_read_blob(path, &r, err, sizeof err), 0);
+        assert_int_equal(r.m.flags, q.m.flags);
+        qsim_mesh_free(&r);
+        /* as version 1: the same arrays, flags 0 */
+        uint8_t *v1 = malloc(len);
+        memcpy(v1, b, len);
+        wr16(v1 + 4, 1), wr16(v1 + 6, (uint16_t)(hf & QS_MESH_BLOB_F_RGB));
+        recrc(v1, len);
+        memset(&m, 0x33, sizeof m);
+        assert_int_equal(qs_mesh_from_blob(&m, v1, len), QS_OK);
+        assert_int_equal(m.flags, 0);
+        qs_mesh q0 = q.m;
+        q0.flags = 0;
+        expect_same(&q0, &m);
+        /* every flags word: version 1 takes bit 0 only; version 2 bit 0 and bits 1..5 as
+         * the rules allow; what it loads is exactly those bits */
+        for (unsigned f = 0; f < 0x10000u; f++) {
+            if (((f & 1u) != 0) != (q.m.rgb != NULL))
+                continue; /* bit 0 changes the layout: the length check refuses it */
+            for (unsigned ver = 1; ver <= 2; ver++) {
+                wr16(v1 + 4, (uint16_t)ver), wr16(v1 + 6, (uint16_t)f);
+                recrc(v1, len);
+                bool ok = ver == 1 ? f <= 1u : (f & ~0x3Fu) == 0 && flags_ok(f >> 1);
+                qs_err e = qs_mesh_from_blob(&m, v1, len);
+                if (e != (ok ? QS_OK : QS_EPROTO)) {
+                    print_error("version %u flags 0x%04x: %s\n", ver, f, qs_err_name(e));
+                    fail();
+                }
+                if (ok)
+                    assert_int_equal(m.flags, ver == 1 ? 0u : f >> 1);
+            }
+        }
+        free(v1);
+        free(b);
+        qsim_mesh_free(&q);
+    }
+}
+
 static void test_mesh_check(void **state)
 {
     (void)state;
@@ -433,7 +508,9 @@ static void test_header_compiles(void **state)
     qsim_mesh a, c;
     assert_int_equal(qsim_mesh_sphere(5, 7, true, &a), 0);
     assert_int_equal(qsim_mesh_cube(false, &c), 0);
-    c.m.flags = QS_MESH_F_ALL; /* the cube's flags as claimed, the ball's 0 */
+    qs_mesh_info info; /* the cube analysed (every flag), the ball not (flags 0) */
+    assert_int_equal(qsim_mesh_analyze(&c, &info, err, sizeof err), 0);
+    assert_int_equal(c.m.flags, QS_MESH_F_ALL);
     assert_int_equal(qsim_mesh_write_header(&a, tmp_path("ball.h"), "ball", err, sizeof err), 0);
     assert_int_equal(qsim_mesh_write_header(&c, tmp_path("box.h"), "box_mesh", err, sizeof err),
                      0);
@@ -811,7 +888,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_crc_vectors),     cmocka_unit_test(test_blob_bytes),
         cmocka_unit_test(test_procedural),      cmocka_unit_test(test_blob_round_trip),
-        cmocka_unit_test(test_blob_corruption), cmocka_unit_test(test_mesh_check),
+        cmocka_unit_test(test_blob_corruption), cmocka_unit_test(test_blob_versions),
+        cmocka_unit_test(test_mesh_check),
         cmocka_unit_test(test_header_compiles), cmocka_unit_test(test_header_symbols),
         cmocka_unit_test(test_import_real),
         cmocka_unit_test(test_import_invalid),  cmocka_unit_test(test_import_repairs),
