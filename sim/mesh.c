@@ -224,6 +224,47 @@ int qsim_mesh_sphere(int stacks, int slices, bool colour_by_pos, qsim_mesh *out)
     return make_grid(stacks, slices, sphere_fn, NULL, stacks - 1, 0, colour_by_pos, name, out);
 }
 
+int qsim_mesh_facet(const qs_mesh *m, qsim_mesh *out)
+{
+    if (!out)
+        return -1;
+    memset(out, 0, sizeof *out);
+    if (!m || !m->pos || !m->nrm || (m->n_tri && !m->idx) || 3u * (size_t)m->n_tri > 65535u ||
+        m->n_tri == 0)
+        return -1;
+    if (qsim_mesh_alloc(out, 3u * (size_t)m->n_tri, m->n_tri, m->rgb != NULL) != 0)
+        return -1;
+    out->m.scale = m->scale;
+    for (size_t t = 0; t < m->n_tri; t++) {
+        const uint16_t *ix = &m->idx[3 * t];
+        double e1[3], e2[3], n[3];
+        for (int k = 0; k < 3; k++) {
+            e1[k] = (double)m->pos[3 * ix[1] + k] - m->pos[3 * ix[0] + k];
+            e2[k] = (double)m->pos[3 * ix[2] + k] - m->pos[3 * ix[0] + k];
+        }
+        n[0] = e1[1] * e2[2] - e1[2] * e2[1];
+        n[1] = e1[2] * e2[0] - e1[0] * e2[2];
+        n[2] = e1[0] * e2[1] - e1[1] * e2[0];
+        bool zero = n[0] == 0 && n[1] == 0 && n[2] == 0;
+        q1_14_t fn[3];
+        if (!zero)
+            qsim_mesh_put_normal(fn, n);
+        for (int i = 0; i < 3; i++) {
+            size_t v = 3 * t + (size_t)i;
+            for (int k = 0; k < 3; k++) {
+                out->pos[3 * v + k] = m->pos[3 * ix[i] + k];
+                out->nrm[3 * v + k] = zero ? m->nrm[3 * ix[0] + k] : fn[k];
+                if (m->rgb)
+                    out->rgb[3 * v + k] = m->rgb[3 * ix[i] + k];
+            }
+            out->idx[v] = (uint16_t)v;
+        }
+    }
+    set_name(out, "facets");
+    qsim_mesh_finish_radius(out);
+    return 0;
+}
+
 /* u = ring angle / 2pi, v = side angle / 2pi; par = {R, r} already scaled */
 static void torus_fn(double u, double v, const double *par, double p[3], double n[3])
 {

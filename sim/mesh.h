@@ -86,6 +86,12 @@ int qsim_mesh_sphere(int stacks, int slices, bool colour_by_pos, qsim_mesh *out)
 int qsim_mesh_torus(int rings, int sides, double minor_r, bool colour_by_pos, qsim_mesh *out);
 int qsim_mesh_cube(bool colour_by_pos, qsim_mesh *out);
 
+/* Faceted copy of m (flat shading): every triangle gets three vertices of its own, with m's
+ * positions and colours and the triangle's unit face normal (counter-clockwise: outward; a
+ * zero-area triangle keeps its first vertex's normal), so each triangle's vertex normals are
+ * equal. 0, or -1 (*out zeroed) for more than 65535 vertices (3 n_tri) or no memory. */
+int qsim_mesh_facet(const qs_mesh *m, qsim_mesh *out);
+
 /* "sphere" (= sphere:32:32), "sphere:STACKS:SLICES", "torus" (= torus:48:24:0.4),
  * "torus:RINGS:SIDES[:MINOR]", "cube", each optionally followed by ":rgb" (colour_by_pos),
  * a blob file "*.qsm" (qsim_mesh_read_blob), or any other file path (qsim_mesh_load). An

@@ -223,7 +223,9 @@ static void usage_sphere(FILE *f)
 {
     fprintf(f, "usage: qshade-bench sphere [--method M] [--format rgb888|rgb565|rgb565be] [--frames N]\n"
                "         [--sphere STACKSxSLICES] [--size WxH]   sphere-bench (callgrind: sim/bench/callgrind_gouraud.sh),\n"
-               "         or another tessellation (3..255 each) / viewport of it (sim/bench/cost_curve.sh)\n");
+               "         or another tessellation (3..255 each) / viewport of it (sim/bench/cost_curve.sh)\n"
+               "         [--ks KS] [--white] [--facets]   what the scene asks for (docs/scene-cost.md): the\n"
+               "         material's ks (0..1), one colour (no mesh colours), faceted normals (flat-shaded mesh)\n");
 }
 static void usage_walltime(FILE *f)
 {
@@ -252,7 +254,7 @@ static void usage_walltime_all(FILE *f) { usage_walltime(f), qsim_cli_exit_help(
 static void usage_paths_all(FILE *f) { usage_paths(f), qsim_cli_exit_help(f, BENCH_EXIT); }
 static void usage_quality_all(FILE *f) { usage_quality(f), qsim_cli_exit_help(f, BENCH_EXIT); }
 
-enum { O_METHOD = QSIM_OPT_LONG, O_FORMAT, O_FRAMES, O_GRID, O_PNG, O_SPHERE, O_SIZE };
+enum { O_METHOD = QSIM_OPT_LONG, O_FORMAT, O_FRAMES, O_GRID, O_PNG, O_SPHERE, O_SIZE, O_KS, O_WHITE, O_FACETS };
 #define F_RGB888 (1u << QS_FMT_RGB888)
 #define F_RGB565 (1u << QS_FMT_RGB565_LE)
 #define F_RGB565BE (1u << QS_FMT_RGB565_BE)
@@ -464,6 +466,35 @@ fail:
     return -1;
 }
 
+/* What the scene asks of the shading (docs/scene-cost.md): ks (>= 0: the material's, Q16 rounded),
+ * white (the mesh's colours dropped: the material colour, white), facets (the mesh made flat-
+ * shaded, qsim_mesh_facet; the vertex scratch follows). 0, or -1 with a message. */
+static int pipe_scene_asks(pipe3d *p, double ks, bool white, bool facets)
+{
+    if (ks >= 0) p->sc.mat.ks = (q16_16_t)lround(ks * 65536);
+    if (white) {
+        free(p->mesh.rgb);
+        p->mesh.rgb = NULL, p->mesh.m.rgb = NULL;
+    }
+    if (facets) {
+        qsim_mesh f;
+        if (qsim_mesh_facet(&p->mesh.m, &f) != 0) {
+            fprintf(stderr, "qshade-bench: --facets: the mesh has more than 21845 triangles\n");
+            return -1;
+        }
+        qsim_mesh_free(&p->mesh);
+        p->mesh = f;
+        free(p->scratch);
+        p->scratch_bytes = (size_t)p->mesh.m.n_vert * QS_SCENE_VTX_BYTES;
+        p->scratch = malloc(p->scratch_bytes);
+        if (!p->scratch) {
+            fprintf(stderr, "qshade-bench: out of memory\n");
+            return -1;
+        }
+    }
+    return 0;
+}
+
 /* The scene sphere-bench defines (qsim_scene_sphere_bench), field by field except the name */
 static bool same_scene(const qsim_scene *a, const qsim_scene *b)
 {
@@ -480,9 +511,13 @@ static int sphere_main(int argc, char **argv)
     static const struct option longopts[] = {
         {"method", required_argument, NULL, O_METHOD}, {"format", required_argument, NULL, O_FORMAT},
         {"frames", required_argument, NULL, O_FRAMES}, {"sphere", required_argument, NULL, O_SPHERE},
-        {"size", required_argument, NULL, O_SIZE}, QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}};
+        {"size", required_argument, NULL, O_SIZE}, {"ks", required_argument, NULL, O_KS},
+        {"white", no_argument, NULL, O_WHITE}, {"facets", no_argument, NULL, O_FACETS},
+        QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}};
     qsim_cli cl;
     qsim_cli_init(&cl, "qshade-bench", "sphere", usage_sphere_all, "", longopts);
+    double ks = -1; /* < 0: the scene's own */
+    bool white = false, facets = false;
     const char *fname = "rgb888";
     long frames = 3;
     int stacks = 32, slices = 32, w = QSIM_SPHERE_BENCH_W, h = QSIM_SPHERE_BENCH_H;
@@ -498,6 +533,12 @@ static int sphere_main(int argc, char **argv)
         case O_FRAMES: ok = qsim_cli_long(&cl, 10, 1, 1000, &frames); break;
         case O_SPHERE: ok = qsim_cli_size(&cl, 3, 255, &stacks, &slices), custom = true; break;
         case O_SIZE: ok = qsim_cli_size(&cl, 1, QS_FB_MAX_DIM, &w, &h), custom = true; break;
+        case O_KS:
+            ok = qsim_cli_double(&cl, &ks);
+            if (ok && (ks < 0 || ks > 1)) return qsim_cli_bad_value(&cl, "ks must be in 0..1");
+            break;
+        case O_WHITE: white = true; break;
+        case O_FACETS: facets = true; break;
         default: return qsim_cli_usage_error(&cl, "option '%s' not handled", cl.name);
         }
         if (!ok) return cl.status;
@@ -514,6 +555,10 @@ static int sphere_main(int argc, char **argv)
             return 1;
         }
     } else if (pipe_open(&p, "sphere-bench", 0, 0, fmt) != 0) return 1;
+    if (pipe_scene_asks(&p, ks, white, facets) != 0) {
+        pipe_close(&p);
+        return 1;
+    }
     for (long k = 0; k < frames; k++)
         if (render_frame3d(&p, m, (uint32_t)k) != 0) return 1;
     /* FNV-1a of the last measured frame (before the counting passes redraw the buffer), so runs
@@ -530,6 +575,7 @@ static int sphere_main(int argc, char **argv)
     printf("sphere=%dx%d\nsize=%dx%d\nmesh_vertices=%u\nmesh_triangles=%u\n", stacks, slices, p.w, p.h,
            (unsigned)p.mesh.m.n_vert, (unsigned)p.mesh.m.n_tri);
     printf("triangles_drawn_total=%ld\nframe_fnv1a=%08x\n", drawn, sum);
+    printf("ks_q16=%d\nwhite=%d\nfacets=%d\n", (int)p.sc.mat.ks, white, facets);
     pipe_close(&p);
     return 0;
 }
