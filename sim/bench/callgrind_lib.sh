@@ -12,7 +12,8 @@
 #   cg_spans FILE     "IR COUNT" of the span callbacks: the calls the rasterizer's walker
 #                     (qs_raster_walk, and walk_part if gcc kept it apart) makes to anything but
 #                     its helpers walk_part / edge_start, plus the own instructions of the
-#                     kernels on the fused walker (qs_incr_draw, qs_shade_flat, qs_shade_phong_fd: loop, rows and
+#                     kernels on the fused walker (qs_incr_draw, qs_fill_q8 - flat's and the one-colour
+#                     fill -, qs_phong_lit_const, qs_shade_phong_fd: loop, rows and
 #                     span starts; COUNT has no calls of theirs). callgrind counts calls also
 #                     outside the collected function, so COUNT includes unmeasured passes.
 #   cg_walk FILE      the walker's own Ir plus its helpers'
@@ -53,7 +54,7 @@ cg_parse() { # MODE FILE [FN]
         function walker(f) { return f == "qs_raster_walk" || f ~ /^walk_part/ }
         # the kernels on the fused walker (span.h qs_tri_walk, inlined into their draw
         # function): their own instructions are the span loop, rows and span starts
-        function fused(f) { return f ~ /^qs_incr_draw/ || f ~ /^qs_shade_flat/ || f ~ /^qs_shade_phong_fd/ }
+        function fused(f) { return f ~ /^qs_incr_draw/ || f ~ /^qs_fill_q8/ || f ~ /^qs_phong_lit_const/ || f ~ /^qs_shade_phong_fd/ }
         function helper(f) { return f ~ /^walk_part/ || f ~ /^edge_start/ }
         /^fn=/    { cur = fname(substr($0, 4)); next }
         /^cfn=/   { callee = fname(substr($0, 5)); next }

@@ -224,8 +224,9 @@ static void usage_sphere(FILE *f)
     fprintf(f, "usage: qshade-bench sphere [--method M] [--format rgb888|rgb565|rgb565be] [--frames N]\n"
                "         [--sphere STACKSxSLICES] [--size WxH]   sphere-bench (callgrind: sim/bench/callgrind_gouraud.sh),\n"
                "         or another tessellation (3..255 each) / viewport of it (sim/bench/cost_curve.sh)\n"
-               "         [--ks KS] [--white] [--facets]   what the scene asks for (docs/scene-cost.md): the\n"
-               "         material's ks (0..1), one colour (no mesh colours), faceted normals (flat-shaded mesh)\n");
+               "         [--ks KS] [--white] [--facets] [--general]   what the scene asks for (docs/scene-cost.md):\n"
+               "         the material's ks (0..1), one colour (no mesh colours), faceted normals (flat-shaded\n"
+               "         mesh); --general: no shortcut (qs_shade_opts.general), the same pixels\n");
 }
 static void usage_walltime(FILE *f)
 {
@@ -254,7 +255,7 @@ static void usage_walltime_all(FILE *f) { usage_walltime(f), qsim_cli_exit_help(
 static void usage_paths_all(FILE *f) { usage_paths(f), qsim_cli_exit_help(f, BENCH_EXIT); }
 static void usage_quality_all(FILE *f) { usage_quality(f), qsim_cli_exit_help(f, BENCH_EXIT); }
 
-enum { O_METHOD = QSIM_OPT_LONG, O_FORMAT, O_FRAMES, O_GRID, O_PNG, O_SPHERE, O_SIZE, O_KS, O_WHITE, O_FACETS };
+enum { O_METHOD = QSIM_OPT_LONG, O_FORMAT, O_FRAMES, O_GRID, O_PNG, O_SPHERE, O_SIZE, O_KS, O_WHITE, O_FACETS, O_GENERAL };
 #define F_RGB888 (1u << QS_FMT_RGB888)
 #define F_RGB565 (1u << QS_FMT_RGB565_LE)
 #define F_RGB565BE (1u << QS_FMT_RGB565_BE)
@@ -347,6 +348,7 @@ typedef struct {
     uint16_t *z;
     void *scratch;
     size_t scratch_bytes;
+    qs_shade_opts opts; /* the target's (zero: the defaults; --general) */
 } pipe3d;
 
 /* The frame, write counts, z-buffer and vertex scratch of p's scene and mesh: 0, or -1 when
@@ -406,7 +408,7 @@ static int frame3d(const pipe3d *p, qs_method m, uint32_t k, bool count, qs_scen
     if (qsim_scene_xform(&p->sc, k, &mv) != 0 || pipe_fb(p, &fb, count) != 0) return -1;
     qsim_scene_params(&p->sc, &mv, m, &sp);
     if (qs_scene_prepare(&sp, &p->mesh.m, p->scratch, p->scratch_bytes) != QS_OK) return -1;
-    qs_target tg = {&fb, p->sc.zbuf ? p->z : NULL, NULL};
+    qs_target tg = {&fb, p->sc.zbuf ? p->z : NULL, &p->opts};
     (void)qs_fb_clear(&fb, 0, 0, 0);
     if (tg.zbuf) qs_zbuf_clear(tg.zbuf, (size_t)p->w * (size_t)p->h);
     return qs_scene_draw(&tg, &sp, &p->mesh.m, p->scratch, p->scratch_bytes, st) == QS_OK ? 0 : -1;
@@ -513,11 +515,12 @@ static int sphere_main(int argc, char **argv)
         {"frames", required_argument, NULL, O_FRAMES}, {"sphere", required_argument, NULL, O_SPHERE},
         {"size", required_argument, NULL, O_SIZE}, {"ks", required_argument, NULL, O_KS},
         {"white", no_argument, NULL, O_WHITE}, {"facets", no_argument, NULL, O_FACETS},
+        {"general", no_argument, NULL, O_GENERAL},
         QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}};
     qsim_cli cl;
     qsim_cli_init(&cl, "qshade-bench", "sphere", usage_sphere_all, "", longopts);
     double ks = -1; /* < 0: the scene's own */
-    bool white = false, facets = false;
+    bool white = false, facets = false, general = false;
     const char *fname = "rgb888";
     long frames = 3;
     int stacks = 32, slices = 32, w = QSIM_SPHERE_BENCH_W, h = QSIM_SPHERE_BENCH_H;
@@ -535,10 +538,11 @@ static int sphere_main(int argc, char **argv)
         case O_SIZE: ok = qsim_cli_size(&cl, 1, QS_FB_MAX_DIM, &w, &h), custom = true; break;
         case O_KS:
             ok = qsim_cli_double(&cl, &ks);
-            if (ok && (ks < 0 || ks > 1)) return qsim_cli_bad_value(&cl, "ks must be in 0..1");
+            if (ok && (ks < 0 || ks > 1)) return qsim_cli_bad_value(&cl, "want a number in 0..1");
             break;
         case O_WHITE: white = true; break;
         case O_FACETS: facets = true; break;
+        case O_GENERAL: general = true; break;
         default: return qsim_cli_usage_error(&cl, "option '%s' not handled", cl.name);
         }
         if (!ok) return cl.status;
@@ -559,6 +563,7 @@ static int sphere_main(int argc, char **argv)
         pipe_close(&p);
         return 1;
     }
+    p.opts.general = general;
     for (long k = 0; k < frames; k++)
         if (render_frame3d(&p, m, (uint32_t)k) != 0) return 1;
     /* FNV-1a of the last measured frame (before the counting passes redraw the buffer), so runs
@@ -575,7 +580,7 @@ static int sphere_main(int argc, char **argv)
     printf("sphere=%dx%d\nsize=%dx%d\nmesh_vertices=%u\nmesh_triangles=%u\n", stacks, slices, p.w, p.h,
            (unsigned)p.mesh.m.n_vert, (unsigned)p.mesh.m.n_tri);
     printf("triangles_drawn_total=%ld\nframe_fnv1a=%08x\n", drawn, sum);
-    printf("ks_q16=%d\nwhite=%d\nfacets=%d\n", (int)p.sc.mat.ks, white, facets);
+    printf("ks_q16=%d\nwhite=%d\nfacets=%d\ngeneral=%d\n", (int)p.sc.mat.ks, white, facets, general);
     pipe_close(&p);
     return 0;
 }

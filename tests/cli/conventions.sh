@@ -156,6 +156,10 @@ bad_value --frames 0 "$bin/qshade-bench" sphere --frames 0
 run "$bin/qshade-bench" sphere --method=flat --frames=1 --sphere=3x3 --size=8x6
 want_rc 0 "qshade-bench sphere --method=flat --sphere=3x3 --size=8x6"
 want_out "^sphere=3x3$" "qshade-bench --sphere=3x3 taken"
+bad_value --ks 2 "$bin/qshade-bench" sphere --ks 2
+run "$bin/qshade-bench" sphere --method=phong --frames=1 --sphere=3x3 --size=8x6 --ks=0 --white --facets --general
+want_rc 0 "qshade-bench sphere --ks=0 --white --facets --general"
+want_out "^facets=1$" "qshade-bench --facets taken"
 
 # ---- qshade-trade: measure, frame, tris, scenes, rows, autocost, autotable, report --------
 version qshade-trade

@@ -56,18 +56,37 @@ void qs_light_terms(const qs_material *m, q1_30_t n_dot_l, q1_30_t n_dot_h, int3
 void qs_light_normal_terms(const qs_light *light, const qs_material *m, int32_t nx, int32_t ny,
                            int32_t nz, int32_t *diff_q24, int32_t *spec_q24);
 
+/* The diffuse factor alone, as qs_light_terms / qs_light_normal_terms give it (the same
+ * arithmetic: qs_light_terms uses this one), without N.H and the power: for a material with
+ * ks = 0, whose specular term is then exactly 0 ((0 * p + 2^21) >> 22 for every power p), these
+ * and a zero term are those functions' results (docs/scene-cost.md). Cannot fail. */
+static inline int32_t qs_light_diffuse(const qs_material *m, q1_30_t n_dot_l)
+{
+    /* ka + kd max(0, N.L), Q8.24: kd (<= 2^16) * nl (<= 2^30) < 2^47; ka + kd <= 2: <= 2^25 */
+    int64_t nl = n_dot_l > 0 ? n_dot_l : 0;
+    return (int32_t)(((int64_t)m->ka << 8) + ((m->kd * nl + (1 << 21)) >> 22));
+}
+int32_t qs_light_normal_diffuse(const qs_light *light, const qs_material *m, int32_t nx, int32_t ny,
+                                int32_t nz);
+/* qs_light_normal_terms' signature with qs_light_normal_diffuse and *spec_q24 = 0: equal to
+ * qs_light_normal_terms when m->ks = 0. Cannot fail. */
+void qs_light_normal_terms_diffuse(const qs_light *light, const qs_material *m, int32_t nx, int32_t ny,
+                                   int32_t nz, int32_t *diff_q24, int32_t *spec_q24);
+
 /* out[c] = clamp(C_c * diff + 255 * spec) in Q16.16 (0..255 << 16) for base colour C in
  * Q16.16 (0..255 << 16, e.g. interpolated per pixel). Cannot fail. */
 void qs_light_combine(const uint32_t c_q16[3], int32_t diff_q24, int32_t spec_q24,
                       uint32_t out_q16[3]);
 
 /* out[c] (Q16.16, 0..255<<16) from the cosines N.L and N.H (Q1.30, any sign) of a unit
- * normal. Power t^n exact (qs_powi_q30) or m->spec's approximation. Error <= 2^-6 of an 8-bit step. Cannot fail. */
+ * normal. Power t^n exact (qs_powi_q30) or m->spec's approximation, not evaluated for ks = 0
+ * (the term is 0). Error <= 2^-6 of an 8-bit step. Cannot fail. */
 void qs_light_from_dots(const qs_material *m, q1_30_t n_dot_l, q1_30_t n_dot_h,
                         uint32_t out_q16[3]);
 
 /* out[c] (as above) for a normal given in any integer scale (Q1.14 mesh normals, Q1.30
- * interpolated ones): normalizes first. A zero normal lights with ambient only. */
+ * interpolated ones): normalizes first. A zero normal lights with ambient only. For ks = 0
+ * neither N.H nor the power is computed (qs_light_normal_diffuse: the same result). */
 void qs_light_normal(const qs_light *light, const qs_material *m, int32_t nx, int32_t ny,
                      int32_t nz, uint32_t out_q16[3]);
 

@@ -47,7 +47,11 @@ typedef struct { qs_pt_q4 p; q1_14_t n[3]; } qs_nvtx;
 /* Render settings of the methods that take parameters; a field at 0 takes its default. */
 typedef struct qs_shade_opts {
     uint8_t segments_log2;  /* phong-segments: 0 = the adaptive rule, 1..5 = fixed 2^k px */
-    uint8_t reserved0;      /* 0 */
+    uint8_t general;        /* 1: no triangle takes the shortcuts that model only what it needs
+                               (docs/scene-cost.md: no specular work for ks = 0, one colour
+                               filled, one lighting for equal normals), every one through its
+                               method's general path, pixel for pixel the same (tests, benches);
+                               0: the shortcuts */
     uint16_t slerp_restart_px; /* phong-slerp: exact restart every this many px, 0 = default */
     uint32_t bisect_tol_q30; /* phong-bisect: stop bisecting under this relative length error
                                 of the normal (Q2.30), 0 = default */

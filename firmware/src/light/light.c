@@ -94,10 +94,8 @@ qs_err qs_material_set(qs_material *m, q16_16_t ka, q16_16_t kd, q16_16_t ks, ui
 void qs_light_terms(const qs_material *m, q1_30_t n_dot_l, q1_30_t n_dot_h, int32_t *diff_q24,
                     int32_t *spec_q24)
 {
-    int64_t nl = n_dot_l > 0 ? n_dot_l : 0;
     q1_30_t nh = n_dot_h > 0 ? n_dot_h : 0;
-    /* kd (<= 2^16) * nl (<= 2^30) < 2^47; ka + kd <= 2: diffuse <= 2^25 */
-    *diff_q24 = (int32_t)(((int64_t)m->ka << 8) + ((m->kd * nl + (1 << 21)) >> 22));
+    *diff_q24 = qs_light_diffuse(m, n_dot_l);
     q1_30_t p = m->spec ? qs_specular_eval(m->spec, nh) : qs_powi_q30(nh, m->n); /* <= 2^30 */
     *spec_q24 = (int32_t)(((int64_t)m->ks * p + (1 << 21)) >> 22);
 }
@@ -116,8 +114,9 @@ void qs_light_combine(const uint32_t c_q16[3], int32_t diff_q24, int32_t spec_q2
 void qs_light_from_dots(const qs_material *m, q1_30_t n_dot_l, q1_30_t n_dot_h,
                         uint32_t out_q16[3])
 {
-    int32_t diff, spec;
-    qs_light_terms(m, n_dot_l, n_dot_h, &diff, &spec);
+    int32_t diff, spec = 0; /* ks = 0: (0 * p + 2^21) >> 22 = 0 for every power p */
+    if (m->ks == 0) diff = qs_light_diffuse(m, n_dot_l);
+    else qs_light_terms(m, n_dot_l, n_dot_h, &diff, &spec);
     uint32_t c[3] = {(uint32_t)m->rgb[0] << 16, (uint32_t)m->rgb[1] << 16, (uint32_t)m->rgb[2] << 16};
     qs_light_combine(c, diff, spec, out_q16);
 }
@@ -134,11 +133,34 @@ void qs_light_normal_terms(const qs_light *light, const qs_material *m, int32_t 
                    spec_q24);
 }
 
+/* qs_light_normal_terms' diffuse factor: the same normalization, N.L and rounding */
+static inline int32_t normal_diffuse_q24(const qs_light *light, const qs_material *m, int32_t nx, int32_t ny,
+                                         int32_t nz)
+{
+    qs_vec3_q30 n;
+    if (qs_vec3_normalize_q30(nx, ny, nz, &n) != QS_OK) return qs_light_diffuse(m, 0);
+    return qs_light_diffuse(m, qs_vec3_dot_q30(&n, &light->l));
+}
+
+int32_t qs_light_normal_diffuse(const qs_light *light, const qs_material *m, int32_t nx, int32_t ny,
+                                int32_t nz)
+{
+    return normal_diffuse_q24(light, m, nx, ny, nz);
+}
+
+void qs_light_normal_terms_diffuse(const qs_light *light, const qs_material *m, int32_t nx, int32_t ny,
+                                   int32_t nz, int32_t *diff_q24, int32_t *spec_q24)
+{
+    *diff_q24 = normal_diffuse_q24(light, m, nx, ny, nz);
+    *spec_q24 = 0;
+}
+
 void qs_light_normal(const qs_light *light, const qs_material *m, int32_t nx, int32_t ny,
                      int32_t nz, uint32_t out_q16[3])
 {
     int32_t diff, spec;
-    qs_light_normal_terms(light, m, nx, ny, nz, &diff, &spec);
+    /* ks = 0: the term is 0 whatever the power (qs_light_terms), neither N.H nor the power */
+    (m->ks != 0 ? qs_light_normal_terms : qs_light_normal_terms_diffuse)(light, m, nx, ny, nz, &diff, &spec);
     uint32_t c[3] = {(uint32_t)m->rgb[0] << 16, (uint32_t)m->rgb[1] << 16, (uint32_t)m->rgb[2] << 16};
     qs_light_combine(c, diff, spec, out_q16);
 }

@@ -20,6 +20,9 @@
 #define QS_NEED_PHONG_BASE                                                                   \
     (QS_NEED_PHONG || QS_CFG_METHOD_PHONG_SEGMENTS || QS_CFG_METHOD_PHONG_BISECT ||           \
      QS_CFG_METHOD_PHONG_SLERP || QS_CFG_METHOD_PHONG_PAIR)
+/* the one-colour fill (kernel/fill.c): flat's kernel, and the shortcut of every Gouraud- and
+ * Phong-family method for a triangle of one colour (docs/scene-cost.md) */
+#define QS_NEED_FILL (QS_CFG_METHOD_FLAT || QS_CFG_METHOD_GOURAUD || QS_NEED_INCR || QS_NEED_PHONG_BASE)
 #define QS_NEED_HIGHLIGHT \
     (QS_CFG_METHOD_GOURAUD_HIGHLIGHT || (QS_CFG_METHOD_ADAPTIVE && QS_CFG_SHADE_ADAPTIVE_HIGHLIGHT))
 #define QS_NEED_PEAK \

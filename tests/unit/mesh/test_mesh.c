@@ -171,6 +171,44 @@ static void test_procedural(void **state)
 
 /* ---- blob ------------------------------------------------------------------------------- */
 
+/* qsim_mesh_facet: three vertices of its own per triangle, the positions and colours of the
+ * source, one outward unit normal (Q1.14) per triangle; refused past 65535 vertices */
+static void test_facet(void **state)
+{
+    (void)state;
+    qsim_mesh s, f;
+    assert_int_equal(qsim_mesh_sphere(12, 16, true, &s), 0);
+    assert_int_equal(qsim_mesh_facet(&s.m, &f), 0);
+    assert_int_equal(qs_mesh_check(&f.m), QS_OK);
+    assert_int_equal(f.m.n_tri, s.m.n_tri);
+    assert_int_equal(f.m.n_vert, 3 * s.m.n_tri);
+    assert_int_equal(f.m.scale, s.m.scale);
+    assert_non_null(f.m.rgb);
+    for (uint32_t t = 0; t < f.m.n_tri; t++) {
+        double c[3] = {0, 0, 0}, len2 = 0, out = 0;
+        for (int i = 0; i < 3; i++) {
+            const uint32_t v = f.m.idx[3 * t + i], o = s.m.idx[3 * t + i];
+            assert_int_equal(v, 3 * t + (uint32_t)i);
+            assert_memory_equal(&f.m.pos[3 * v], &s.m.pos[3 * o], 6);
+            assert_memory_equal(&f.m.rgb[3 * v], &s.m.rgb[3 * o], 3);
+            assert_memory_equal(&f.m.nrm[3 * v], &f.m.nrm[3 * (3 * t)], 6); /* one normal */
+            for (int k = 0; k < 3; k++) c[k] += f.m.pos[3 * v + k];
+        }
+        for (int k = 0; k < 3; k++) {
+            len2 += (double)f.m.nrm[9 * t + k] * f.m.nrm[9 * t + k];
+            out += (double)f.m.nrm[9 * t + k] * c[k]; /* the sphere's centre is the origin */
+        }
+        assert_true(fabs(sqrt(len2) - 16384.0) < 2.0);
+        assert_true(out > 0);
+    }
+    qsim_mesh_free(&f);
+    qsim_mesh_free(&s);
+    assert_int_equal(qsim_mesh_sphere(140, 200, false, &s), 0); /* 55,600 triangles: 166,800 vertices */
+    assert_int_equal(qsim_mesh_facet(&s.m, &f), -1);
+    assert_null(f.m.pos);
+    qsim_mesh_free(&s);
+}
+
 static void test_blob_round_trip(void **state)
 {
     (void)state;
@@ -774,7 +812,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_crc_vectors),     cmocka_unit_test(test_blob_bytes),
-        cmocka_unit_test(test_procedural),      cmocka_unit_test(test_blob_round_trip),
+        cmocka_unit_test(test_procedural),      cmocka_unit_test(test_facet),
+        cmocka_unit_test(test_blob_round_trip),
         cmocka_unit_test(test_blob_corruption), cmocka_unit_test(test_mesh_check),
         cmocka_unit_test(test_header_compiles), cmocka_unit_test(test_header_symbols),
         cmocka_unit_test(test_import_real),

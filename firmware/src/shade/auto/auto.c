@@ -139,7 +139,9 @@ void qs_auto_features(const qs_light *light, const qs_material *mat, const qs_pt
         uu[i] = qs_vec3_dot_q30(&u[i], &u[(i + 1) % 3]);
         if (uu[i] < cmin) cmin = uu[i];
         nh[i] = qs_vec3_dot_q30(&u[i], &light->h);
-        qs_light_terms(mat, qs_vec3_dot_q30(&u[i], &light->l), nh[i], &f->diff_q24[i], &f->spec_q24[i]);
+        const q1_30_t nl = qs_vec3_dot_q30(&u[i], &light->l);
+        if (mat->ks == 0) f->diff_q24[i] = qs_light_diffuse(mat, nl); /* the term stays 0 (light.h) */
+        else qs_light_terms(mat, nl, nh[i], &f->diff_q24[i], &f->spec_q24[i]);
     }
     int64_t s = (int64_t)QS_Q30_ONE - cmin; /* in [0, 2^31] */
     if (s < 0) s = 0;

@@ -4,25 +4,18 @@
 #include "qshade/config.h"
 #include "qshade/vec.h"
 #include "../kernel/span.h"
+#include "../kernel/fill.h"
 #include "../method.h"
 #include "flat.h"
 #if QS_CFG_METHOD_FLAT
-
-/* One colour: no plane, the biased Q8.8 channels are the walker's constants. */
-QS_INLINE void flat_colour(void *run, uint32_t c[3])
-{
-    const uint32_t *f = ((const qs_prun *)run)->k;
-    c[0] = f[0], c[1] = f[1], c[2] = f[2];
-}
-QS_INLINE void flat_advance(void *run) { (void)run; }
 
 void qs_shade_flat(const qs_tri_job *job, const qs_tri_in *in)
 {
     const uint32_t(*c)[3] = in->rgb_q16;
     uint32_t f[3];
     /* centroid colour: sum < 2^26, one division per triangle */
-    for (int k = 0; k < 3; k++) f[k] = (((c[0][k] + c[1][k] + c[2][k] + 1u) / 3u) + QS_PLANE_BIAS_Q16) >> 8;
-    qs_tri_walk(job, 0, 0, f, flat_colour, flat_advance);
+    for (int k = 0; k < 3; k++) f[k] = (c[0][k] + c[1][k] + c[2][k] + 1u) / 3u;
+    qs_fill_q16(job, f); /* no plane: the biased Q8.8 channels are the walker's constants */
 }
 
 void qs_flat_light_tri(const qs_light *light, const qs_material *mat, qs_vtx v[3])

@@ -50,8 +50,8 @@ void qs_shade_adaptive(const qs_tri_job *job, const qs_tri_in *in)
     }
     uint32_t lit[3][3];
     for (int i = 0; i < 3; i++) {
-        int32_t diff, spec;
-        qs_light_normal_terms(in->light, in->mat, in->n_q29[i][0], in->n_q29[i][1], in->n_q29[i][2], &diff, &spec);
+        /* the specular term is dropped here: only the diffuse factor is computed */
+        const int32_t diff = qs_light_normal_diffuse(in->light, in->mat, in->n_q29[i][0], in->n_q29[i][1], in->n_q29[i][2]);
         qs_light_combine(in->rgb_q16[i], diff, 0, lit[i]);
     }
     qs_incr_draw(job, (const uint32_t(*)[3])lit);

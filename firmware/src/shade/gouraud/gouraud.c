@@ -6,6 +6,7 @@
 #include "../method.h" /* (also keeps the unit non-empty when the method is compiled out) */
 #if QS_CFG_METHOD_GOURAUD
 #include "../kernel/span.h"
+#include "../kernel/fill.h"
 #include "../needs.h"
 
 /* one edge a->b with ya < yb: x and colour as functions of the row centre */
@@ -89,6 +90,8 @@ static void gouraud_span(void *user, const qs_span *s)
 
 void qs_shade_gouraud(const qs_tri_job *job, const qs_tri_in *in)
 {
+    /* one colour: every edge and span slope is 0, each pixel (c + QS_PLANE_BIAS_Q16) >> 8 */
+    if (qs_fill_if_one_colour(job, in->rgb_q16)) return;
     gouraud_st g;
     const qs_raster_tri *t = job->t;
     uint32_t c[3][3];

@@ -31,6 +31,7 @@
  * (measured in docs/gouraud-family.md). */
 #include "qshade/config.h"
 #include "../kernel/span.h"
+#include "../kernel/fill.h"
 #include "../method.h"
 #include "../needs.h"
 #include "gouraud_incr.h"
@@ -134,6 +135,8 @@ QS_SPAN_CLASSES(eo_span, eo_span_body)
 
 void qs_shade_gouraud_evenodd(const qs_tri_job *job, const qs_tri_in *in)
 {
+    /* one colour: a zero step leaves both chains at G1's exact start fields, G1's pixels */
+    if (qs_fill_if_one_colour(job, in->rgb_q16)) return;
     eo_st e;
     qs_incr_setup(&e.g, job, in->rgb_q16);
     const qs_fmt_only cls = qs_span_raw_class(job->fb);

@@ -6,6 +6,7 @@
  * methods built on G1 (gouraud_incr.h). */
 #include "qshade/config.h"
 #include "../kernel/span.h"
+#include "../kernel/fill.h"
 #include "../method.h"
 #include "../needs.h"
 #include "gouraud_incr.h"
@@ -57,6 +58,7 @@ void qs_incr_span(void *user, const qs_span *s)
 
 void qs_incr_draw(const qs_tri_job *job, const uint32_t rgb_q16[3][3])
 {
+    if (qs_fill_if_one_colour(job, rgb_q16)) return; /* constant planes: the same pixels */
     qs_incr_st g;
     qs_incr_setup(&g, job, rgb_q16);
     if (QS_CFG_FB_RGB888 && job->fb->format == QS_FMT_RGB888) {

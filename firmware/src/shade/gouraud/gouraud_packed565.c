@@ -18,6 +18,7 @@
  * RGB565 use gouraud-incr. */
 #include "qshade/config.h"
 #include "../kernel/span.h"
+#include "../kernel/fill.h"
 #include "../method.h"
 #include "../needs.h"
 #include "gouraud_incr.h"
@@ -61,6 +62,8 @@ static void p565_span(void *user, const qs_span *s) { qs_span_pieces(s, P565_MAX
 
 void qs_shade_gouraud_packed565(const qs_tri_job *job, const qs_tri_in *in)
 {
+    /* one colour: a zero step keeps every piece at G1's exact start fields, G1's pixels */
+    if (qs_fill_if_one_colour(job, in->rgb_q16)) return;
     p565_st e;
     qs_incr_setup(&e.g, job, in->rgb_q16);
     if (qs_span_raw_class(job->fb) != QS_ONLY_565) {

@@ -21,6 +21,7 @@
  * (docs/gouraud-family.md). */
 #include "qshade/config.h"
 #include "../kernel/span.h"
+#include "../kernel/fill.h"
 #include "../method.h"
 #include "../needs.h"
 #include "gouraud_incr.h"
@@ -57,6 +58,7 @@ bool qs_sierpinski_splits(const qs_raster_tri *t)
 
 void qs_shade_gouraud_sierpinski(const qs_tri_job *job, const qs_tri_in *in)
 {
+    if (qs_fill_if_one_colour(job, in->rgb_q16)) return; /* the lanes' planes are constant */
     qs_incr_st g;
     qs_incr_setup(&g, job, in->rgb_q16);
     if (!qs_sierpinski_splits(job->t)) {

@@ -52,8 +52,9 @@ static bool pt_before(const qs_pt_q4 *a, const qs_pt_q4 *b)
 static void light_at(const qs_light *light, const qs_material *mat, int32_t nx, int32_t ny, int32_t nz,
                      const uint32_t base_q16[3], uint32_t out_q16[3])
 {
-    int32_t diff, spec;
-    qs_light_normal_terms(light, mat, nx, ny, nz, &diff, &spec);
+    int32_t diff, spec = 0; /* ks = 0: the term is 0 without N.H and the power (light.h) */
+    if (mat->ks == 0) diff = qs_light_normal_diffuse(light, mat, nx, ny, nz);
+    else qs_light_normal_terms(light, mat, nx, ny, nz, &diff, &spec);
     qs_light_combine(base_q16, diff, spec, out_q16);
 }
 

@@ -4,6 +4,7 @@
 #ifndef QSHADE_SRC_SHADE_KERNEL_JOB_H
 #define QSHADE_SRC_SHADE_KERNEL_JOB_H
 
+#include <stdbool.h>
 #include <stdint.h>
 #include "qshade/fb.h"
 #include "qshade/light.h"
@@ -31,6 +32,21 @@ typedef struct {
     const qs_draw_batch *batch; /* the batch drawing it, with what it prepared for the method
                                    (phong-fd's specular table, auto's gate), or NULL */
 } qs_tri_in;
+
+/* The shortcuts of docs/scene-cost.md may be taken for job's triangle (not when its target
+ * asks for the general path, qs_shade_opts.general). */
+static inline bool qs_job_shortcuts(const qs_tri_job *job)
+{
+    return !job->opts->general;
+}
+
+/* The specular kernels for material m: its term can be nonzero (ks != 0), or the general path
+ * is asked for; else the diffuse variants, the same pixels without N.H and the power (for
+ * ks = 0 the term is (0 * p + 2^21) >> 22 = 0 whatever p). Chosen once per triangle. */
+static inline bool qs_job_spec(const qs_tri_job *job, const qs_material *m)
+{
+    return m->ks != 0 || job->opts->general;
+}
 
 /* A method's entry (the ENTRY column of qshade/methods.def). */
 typedef void (*qs_method_fn)(const qs_tri_job *job, const qs_tri_in *in);

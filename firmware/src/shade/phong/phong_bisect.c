@@ -211,6 +211,10 @@ typedef struct {
     uint32_t tol_lo_q30; /* default rule for spans whose N.H stays <= cut_q30 */
     uint32_t sqrtn_q16; /* sqrt(n), Q16.16 */
     int32_t cut_q30;   /* specular cull: N.H <= cut -> ks t^n < 1/64 step (INT32_MIN: none) */
+    int32_t kcut_q30;  /* the kernel's: cut_q30, or INT32_MAX for ks = 0 (the diffuse kernel
+                          everywhere: its term is 0, qs_job_spec) */
+    bool approx;       /* mat->spec's kernel (never culled), not for ks = 0 */
+    bool spec;         /* qs_job_spec: the exact fallback lights N.H too */
 } bis_st;
 
 /* Per-pixel state (local: stays in registers). nl, nh: Q1.30 modulo 2^32. */
@@ -328,7 +332,7 @@ QS_INLINE void bis_colour_exact(void *run, uint32_t c[3])
 static __attribute__((noinline)) void bis_exact_span(const bis_st *p, const qs_span *s)
 {
     qs_phong_run run;
-    qs_phong_run_at(&run, p->light, p->mat, p->pl, p->col, s);
+    qs_phong_run_at(&run, p->light, p->mat, p->pl, p->col, s, p->spec);
     qs_span_emit(p->job, s, &run, bis_colour_exact, qs_phong_advance);
 }
 
@@ -369,8 +373,8 @@ QS_INLINE void bis_emit_piece(void *user, int32_t k0, int32_t n, uint32_t nl, ui
                               uint32_t dnl, uint32_t dnh, int32_t nh_max)
 {
     bis_emit_ctx *x = user;
-    if (x->p->mat->spec) bis_piece_approx_pow(x, k0, n, nl, nh, dnl, dnh);
-    else if (nh_max > x->p->cut_q30) bis_piece_exact_pow(x, k0, n, nl, nh, dnl, dnh);
+    if (x->p->approx) bis_piece_approx_pow(x, k0, n, nl, nh, dnl, dnh);
+    else if (nh_max > x->p->kcut_q30) bis_piece_exact_pow(x, k0, n, nl, nh, dnl, dnh);
     else bis_piece_diffuse(x, k0, n, nl, nh, dnl, dnh);
 }
 
@@ -483,6 +487,49 @@ static void bis_span(void *user, const qs_span *s)
     }
 }
 
+/* A faceted triangle (three equal normals): every span's two ends are the one vector (its
+ * planes are constant), so each span has the same unit end, dots, cos psi and delta = 0. When
+ * the direction test passes and the plan stops at level 0 (independent of the span's length
+ * then), every span is one piece with zero steps: every pixel is the piece kernel of (nl, nh)
+ * (chosen by nh as bis_emit_piece does) with the pixel's base colour, whose sum has
+ * qs_phong_lit_const's form (bis_store is that sum in uint64: the same for diff >= 0). A zero
+ * normal sends every span to the exact fallback: phong's terms. Otherwise (midpoints, or
+ * spans of >= 3 px falling back) the pixels are not one lighting: false, nothing drawn. */
+static bool bis_faceted(const bis_st *p, const qs_tri_in *in)
+{
+    const int32_t *n = in->n_q29[0];
+    const qs_material *m = p->mat;
+    bis_unit na;
+    if (!bis_unit_of(n, &na)) {
+        int32_t diff, spec = 0;
+        if (p->spec) qs_light_normal_terms(p->light, m, n[0], n[1], n[2], &diff, &spec);
+        else diff = qs_light_normal_diffuse(p->light, m, n[0], n[1], n[2]);
+        qs_phong_lit_const(p->job, in->rgb_q16, diff, (255 * (int64_t)spec + (1 << 7)) >> 8);
+        return true;
+    }
+    const qs_vec3_q30 *l = &p->light->l, *h = &p->light->h;
+    const int32_t nl = bis_unit_dot(&na, l->x, l->y, l->z), nh = bis_unit_dot(&na, h->x, h->y, h->z);
+    /* bis_span's decision for a span of >= 3 px with a = b (as there: tmax, delta 0) */
+    const q1_30_t c = bis_unit_cos(&na, &na);
+    const int64_t u = ONE_Q30 - c, t = nh + u / 2;
+    const int32_t tmax = u > ONE_Q30 || t > ONE_Q30 || m->spec ? QS_Q30_ONE : (int32_t)t;
+    if (!bis_direction_ok(m, c, tmax, 0u, p->sqrtn_q16)) return false;
+    uint32_t tol = p->tol_q30;
+    if (tol == 0u) tol = m->spec || tmax <= p->cut_q30 ? p->tol_lo_q30 : qs_bisect_default_tol_q30(m, tmax);
+    qs_bisect_plan plan;
+    qs_bisect_plan_levels(c, tol, 2, &plan); /* level 0 iff its test passes, for every length */
+    if (plan.levels != 0) return false;
+    const bis_run run = {(uint32_t)nl, (uint32_t)nh, 0, 0, m->ka << 8, m->kd, 255u * (uint32_t)m->ks, m->n, m->spec,
+                         {0, 0, 0}, {0, 0, 0}};
+    const int32_t diff = bis_diffuse(&run);
+    if (diff < 0) return false; /* bis_store's uint64 sum differs from the int64 one only there */
+    uint32_t spec = 0;
+    if (p->approx) spec = bis_spec255(&run, qs_specular_eval_call(m->spec, nh));
+    else if (nh > p->kcut_q30) spec = bis_spec255(&run, bis_pow(nh, m->n));
+    qs_phong_lit_const(p->job, in->rgb_q16, diff, spec);
+    return true;
+}
+
 q1_30_t qs_bisect_pow_q30(q1_30_t t, uint32_t n)
 {
     return n == 0u ? QS_Q30_ONE : bis_pow(t, n);
@@ -527,6 +574,11 @@ void qs_shade_phong_bisect(const qs_tri_job *job, const qs_tri_in *in)
         p.cut_q30 = n <= 10u ? 0 : QS_Q30_ONE - (int32_t)((10u * (uint64_t)QS_Q30_ONE + n - 1u) / n);
         p.tol_lo_q30 = qs_bisect_default_tol_q30(in->mat, p.cut_q30);
     }
+    /* ks = 0: every piece diffuse (bis_spec255 of any power is (0 + 2^29) >> 30 = 0) */
+    p.spec = qs_job_spec(job, in->mat);
+    p.approx = p.spec && in->mat->spec;
+    p.kcut_q30 = p.spec ? p.cut_q30 : INT32_MAX;
+    if (qs_job_shortcuts(job) && qs_n3_equal(in->n_q29) && bis_faceted(&p, in)) return;
     qs_raster_walk(job->t, bis_span, &p);
 }
 #endif

@@ -118,18 +118,23 @@ QS_INLINE void fd_start(void *run)
     u->s[0] = u->s[1] = r;
 }
 
-/* phong's lighting (qs_light_terms, qs_light_combine) from N.L and N.H of the current pixel;
- * out <= 255 << 16 per channel. */
-QS_INLINE void fd_light(qs_prun *u, uint32_t out[3])
+/* N.L or N.H / |N| (Q1.30) of the dot a for r = 1/|N| (Q4.28): a >> 30 is the dot in units of
+ * |N| 2^30 (|.| <= 2^30), times r */
+QS_INLINE int32_t fd_cos(uint64_t a, uint32_t r)
+{
+    return (int32_t)((fd_s64(a) >> 30) * (int64_t)r >> 28);
+}
+
+/* phong's terms (qs_light_terms) from N.L and N.H of the current pixel: the diffuse factor
+ * (Q8.24) and the specular part of the sum (Q16, 255 ks t^n). */
+QS_INLINE void fd_terms(qs_prun *u, int32_t *diff_q24, int32_t *spec_q16)
 {
     const fd_k *k = u->k;
     const qs_material *m = k->mat;
     const uint32_t q = (uint32_t)(u->w[2] >> 30); /* |N|^2, Q2.30 in [2^25, 2^30] */
     const uint32_t r = fd_rsqrt(q, u->s[0], k->e_max_q30);
     u->s[0] = r;
-    /* N.L / |N|: A >> 30 is N.L in units of |N| 2^30 (|.| <= 2^30), times r (Q4.28) */
-    const int32_t nl = (int32_t)((fd_s64(u->w[0]) >> 30) * (int64_t)r >> 28);
-    const int32_t nh = (int32_t)((fd_s64(u->w[1]) >> 30) * (int64_t)r >> 28);
+    const int32_t nl = fd_cos(u->w[0], r), nh = fd_cos(u->w[1], r);
     const int64_t nlp = nl > 0 ? nl : 0;
     const int32_t diff = (int32_t)(((int64_t)m->ka << 8) + ((m->kd * nlp + (1 << 21)) >> 22)); /* <= 2^25 */
     int32_t spec255 = 0;
@@ -144,6 +149,15 @@ QS_INLINE void fd_light(qs_prun *u, uint32_t out[3])
         const int32_t spec = (int32_t)(((int64_t)m->ks * p + (1 << 21)) >> 22);
         spec255 = (int32_t)((255 * (int64_t)spec + (1 << 7)) >> 8);
     }
+    *diff_q24 = diff, *spec_q16 = spec255;
+}
+
+/* phong's lighting (qs_light_terms, qs_light_combine) from N.L and N.H of the current pixel;
+ * out <= 255 << 16 per channel. */
+QS_INLINE void fd_light(qs_prun *u, uint32_t out[3])
+{
+    int32_t diff, spec255;
+    fd_terms(u, &diff, &spec255);
     QS_UNROLL
     for (int c = 0; c < 3; c++) {
         /* C (<= 2^24, Q16) * diff (<= 2^25, Q24) < 2^49 */
@@ -239,6 +253,43 @@ bool qs_phong_fd_spec_table(qs_fd_spec_table *t, const qs_material *m)
 }
 #endif
 
+/* A faceted triangle (three equal normals): the normal planes pl are one vector, so N.L, N.H
+ * and |N|^2 are the same exact integers at every pixel, and the forward differences add 0. The
+ * one thing that moves is r, Newton from the previous pixel: the first span starts at r1 =
+ * fd_rsqrt(q, exact), each later one from the start before it, and every pixel steps once more,
+ * so the pixels' r are r2, r3, ... of that one chain. When it reaches a fixed point within
+ * FD_CHAIN_MAX steps and every r on it from r2 gives the same N.L and N.H (checked here), every
+ * pixel has fd_terms of r2: one (diff, spec) with fd_light's sum (qs_phong_lit_const's). false
+ * (nothing drawn) otherwise. */
+#define FD_CHAIN_MAX 4
+
+static bool fd_faceted(const qs_tri_job *job, const qs_tri_in *in, const qs_plane pl[6], const fd_k *k)
+{
+    qs_prun u;
+    u.k = k;
+    uint64_t A = 0, B = 0, Q = 0;
+    for (int i = 0; i < 3; i++) {
+        const int64_t n = qs_u2s(pl[i].v_ref); /* dx = dy = 0: the value at every pixel */
+        A += (uint64_t)(n * k->l[i]), B += (uint64_t)(n * k->h[i]), Q += (uint64_t)(n * n);
+    }
+    u.w[0] = A, u.w[1] = B, u.w[2] = Q;
+    const uint32_t q = (uint32_t)(Q >> 30);
+    const uint32_t r1 = fd_rsqrt(q, fd_rsqrt_exact(q), k->e_max_q30);
+    uint32_t r = fd_rsqrt(q, r1, k->e_max_q30);
+    const int32_t nl = fd_cos(A, r), nh = fd_cos(B, r);
+    for (int i = 0;; i++) {
+        const uint32_t rn = fd_rsqrt(q, r, k->e_max_q30);
+        if (rn == r) break;
+        if (i == FD_CHAIN_MAX || fd_cos(A, rn) != nl || fd_cos(B, rn) != nh) return false;
+        r = rn;
+    }
+    u.s[0] = r1;
+    int32_t diff, spec255;
+    fd_terms(&u, &diff, &spec255); /* its step from r1: r2's terms, every pixel's */
+    qs_phong_lit_const(job, in->rgb_q16, diff, spec255);
+    return true;
+}
+
 void qs_shade_phong_fd(const qs_tri_job *job, const qs_tri_in *in)
 {
     const int32_t(*n)[3] = in->n_q29;
@@ -299,6 +350,7 @@ void qs_shade_phong_fd(const qs_tri_job *job, const qs_tri_in *in)
         k.cut_q30 = k.lut->t_lo;
     }
 #endif
+    if (qs_job_shortcuts(job) && qs_n3_equal(in->n_q29) && fd_faceted(job, in, pl, &k)) return;
     if (QS_CFG_FB_RGB888 && job->fb->format == QS_FMT_RGB888) {
         qs_tri_walk_k(job, pl, 6, &k, fd_start, fd_bytes, fd_advance, QS_WALK_888, QS_WALK_FAST, true);
         return;

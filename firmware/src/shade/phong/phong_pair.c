@@ -22,6 +22,8 @@ typedef struct {
     qs_plane pl[3];  /* scaled normal components (|.| < 2^28 inside, modulo 2^32) */
     qs_plane col[3]; /* base colour, Q16.16 */
     uint32_t w_q8;   /* W of phong_pair.h, 8-bit steps Q8 */
+    bool spec;       /* qs_job_spec: else (ks = 0) no span keeps the term (0 at every pixel),
+                        without qs_pair_has_spec's power */
 } pair_st;
 
 typedef struct {
@@ -80,21 +82,30 @@ QS_INLINE uint32_t pair_chan(uint32_t c, int32_t diff, int64_t s8)
     return ((o + 128u) >> 8) + QS_PACK_BIAS_Q8;
 }
 
+/* qs_light_terms for cosines nl, nh: the diffuse factor (Q8.24) and the specular part of the
+ * sum (Q16); spec false drops the specular term. */
+QS_INLINE void pair_terms(const qs_material *m, int32_t nl, int32_t nh, bool spec, int32_t *diff, int64_t *s8)
+{
+    int64_t l = nl > 0 ? nl : 0;
+    /* kd (<= 2^16) * nl (<= 2^30 (1 + 2^-20)) < 2^47; ka + kd <= 2: diffuse <= 2^25 */
+    *diff = (int32_t)(((int64_t)m->ka << 8) + ((m->kd * l + (1 << 21)) >> 22));
+    *s8 = 0;
+    if (spec) {
+        q1_30_t t = nh > 0 ? nh : 0;
+        q1_30_t p = m->spec ? qs_specular_eval(m->spec, t) : qs_powi_q30(t, m->n); /* <= 2^30 */
+        int64_t sp = ((int64_t)m->ks * p + (1 << 21)) >> 22;
+        *s8 = (255 * sp + (1 << 7)) >> 8;
+    }
+}
+
 /* qs_light_terms + qs_light_combine for cosines nl, nh and base colour c0..c2: biased Q8.8
  * channels (phong's values for the same cosines); spec false drops the specular term. */
 QS_INLINE void pair_light(const qs_material *m, int32_t nl, int32_t nh, bool spec, uint32_t c0,
                           uint32_t c1, uint32_t c2, uint32_t out[3])
 {
-    int64_t l = nl > 0 ? nl : 0;
-    /* kd (<= 2^16) * nl (<= 2^30 (1 + 2^-20)) < 2^47; ka + kd <= 2: diffuse <= 2^25 */
-    int32_t diff = (int32_t)(((int64_t)m->ka << 8) + ((m->kd * l + (1 << 21)) >> 22));
-    int64_t s8 = 0;
-    if (spec) {
-        q1_30_t t = nh > 0 ? nh : 0;
-        q1_30_t p = m->spec ? qs_specular_eval(m->spec, t) : qs_powi_q30(t, m->n); /* <= 2^30 */
-        int64_t sp = ((int64_t)m->ks * p + (1 << 21)) >> 22;
-        s8 = (255 * sp + (1 << 7)) >> 8;
-    }
+    int32_t diff;
+    int64_t s8;
+    pair_terms(m, nl, nh, spec, &diff, &s8);
     out[0] = pair_chan(c0, diff, s8), out[1] = pair_chan(c1, diff, s8), out[2] = pair_chan(c2, diff, s8);
 }
 
@@ -312,8 +323,53 @@ static void pair_span(void *user, const qs_span *s)
     uint64_t qmin;
     run.tier = qs_pair_tier(na, dn, len, p->w_q8, &qmin);
     run.rm = 0, run.em = 0;
-    run.spec = qs_pair_has_spec(p->mat, run.dh, run.dh + (int64_t)(len - 1) * run.ddh, qmin);
+    /* ks = 0 (qs_job_spec): the term is 0 at every pixel, dropped without the span's power */
+    run.spec = p->spec && qs_pair_has_spec(p->mat, run.dh, run.dh + (int64_t)(len - 1) * run.ddh, qmin);
     pair_emit(p->job, s, &run);
+}
+
+/* A faceted triangle (three equal normals): the scaled normal planes are one vector na, so
+ * every span has dN = 0 and the same N.L, N.H, |N|^2 (exact), tier and spec flag (neither
+ * depends on the length then). The EXACT tier takes pair_rsq's r at every pixel; the SHARED one
+ * starts every span at it and steps the midpoints' r by two Newton steps per pair (rd = 0 as
+ * Q(j + 1) = Q(j)): the same chain r0, r1, ... in every span. When it reaches a fixed point
+ * within PAIR_CHAIN_MAX steps and every r on it gives the same two cosines (checked here), every
+ * pixel has the same terms: one (diff, spec) with pair_chan's sum (qs_phong_lit_const's). false
+ * (nothing drawn) otherwise. */
+#define PAIR_CHAIN_MAX 4
+static bool pair_faceted(const pair_st *p, const qs_tri_in *in)
+{
+    int32_t na[3];
+    const int32_t dn[3] = {0, 0, 0};
+    for (int k = 0; k < 3; k++) na[k] = qs_u2s(p->pl[k].v_ref); /* dx = dy = 0: the value everywhere */
+    const qs_vec3_q30 *l = &p->l, *h = &p->h;
+    const int64_t dl = (int64_t)na[0] * l->x + (int64_t)na[1] * l->y + (int64_t)na[2] * l->z;
+    const int64_t dh = (int64_t)na[0] * h->x + (int64_t)na[1] * h->y + (int64_t)na[2] * h->z;
+    const int64_t q = (int64_t)na[0] * na[0] + (int64_t)na[1] * na[1] + (int64_t)na[2] * na[2];
+    uint64_t qmin;
+    const uint32_t tier = qs_pair_tier(na, dn, 1, p->w_q8, &qmin);
+    if (tier == QS_PAIR_NEWTON) return false; /* eps = 0 gives SHARED or EXACT; not taken */
+    const bool spec = p->spec && qs_pair_has_spec(p->mat, dh, dh, qmin);
+    int32_t nl = 0, nh = 0;
+    uint32_t r;
+    int32_t e;
+    const uint64_t m4 = (uint64_t)q * 4u; /* 2 (Q(j) + Q(j + 1)) - |dN|^2 */
+    if (pair_rsq(m4, &r, &e)) {
+        const uint64_t x = m4 >> e; /* in [2^29, 2^31): pair_rsq's scaling */
+        const int32_t sh = 14 + e / 2;
+        nl = pair_cos(dl, r, sh), nh = pair_cos(dh, r, sh);
+        for (int i = 0; tier == QS_PAIR_SHARED; i++) {
+            const uint32_t rn = pair_newton_x(r, x);
+            if (rn == r) break;
+            if (i == PAIR_CHAIN_MAX || pair_cos(dl, rn, sh) != nl || pair_cos(dh, rn, sh) != nh) return false;
+            r = rn;
+        }
+    }
+    int32_t diff;
+    int64_t s8;
+    pair_terms(p->mat, nl, nh, spec, &diff, &s8);
+    qs_phong_lit_const(p->job, in->rgb_q16, diff, s8);
+    return true;
 }
 
 void qs_shade_phong_pair(const qs_tri_job *job, const qs_tri_in *in)
@@ -335,6 +391,8 @@ void qs_shade_phong_pair(const qs_tri_job *job, const qs_tri_in *in)
     /* W = kd Cmax + 255 ks n in 8-bit steps Q8: kd Cmax < 2^40 >> 24; 255 ks n < 2^34 >> 8 */
     p.w_q8 = (uint32_t)(((uint64_t)(uint32_t)in->mat->kd * cmax) >> 24) +
              (uint32_t)(((uint64_t)255u * (uint32_t)in->mat->ks * in->mat->n) >> 8);
+    p.spec = qs_job_spec(job, in->mat);
+    if (qs_job_shortcuts(job) && qs_n3_equal(in->n_q29) && pair_faceted(&p, in)) return;
     qs_raster_walk(job->t, pair_span, &p);
 }
 #endif

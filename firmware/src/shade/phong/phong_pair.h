@@ -45,7 +45,8 @@ uint32_t qs_pair_tier(const int32_t na[3], const int32_t dn[3], int32_t len_px, 
 
 /* false when ks max(N.H / |N|)^n * 255 over the span, bounded by max(N.H at the ends) /
  * sqrt(qmin), is below QS_CFG_SHADE_PAIR_SPEC_CUT_Q8 (the span drops its specular term); dh0, dh1 =
- * N.H at the span's ends (Q27 x Q30 units). One power. Cannot fail. */
+ * N.H at the span's ends (Q27 x Q30 units). One power. Cannot fail. (For ks = 0 the method
+ * drops the term without asking: it is 0 at every pixel.) */
 bool qs_pair_has_spec(const qs_material *mat, int64_t dh0, int64_t dh1, uint64_t qmin);
 
 #endif

@@ -26,6 +26,10 @@ static const uint32_t seg_rcp24[33] = {
     932067u,   883011u,   838860u,  798915u,  762600u,  729444u,  699050u,  671088u,  645277u,
     621378u,   599186u,   578524u,  559240u,  541200u,  524288u};
 
+struct seg_smp;
+/* The lighting of one sample (seg_light, or seg_light_diffuse for ks = 0: qs_job_spec) */
+typedef void (*seg_light_fn)(const struct seg_smp *s, int32_t j, uint32_t v[3], qs_seg_end *e);
+
 typedef struct {
     const qs_tri_job *job;
     const qs_light *light;
@@ -34,11 +38,12 @@ typedef struct {
     qs_plane col[3]; /* base colour per channel, Q16.16 */
     uint32_t k_fixed; /* 1..5, or 0: the rule */
     qs_seg_rule rule;
+    seg_light_fn light_at; /* chosen once per triangle */
 } seg_st;
 
 /* The sampler of one span: its address escapes into seg_next (out of line), the hot run's
  * does not (a local the pixel stores cannot alias stays in registers). */
-typedef struct {
+typedef struct seg_smp {
     const seg_st *st;
     uint32_t n0[3], dn[3], c0[3], dc[3]; /* normal and base colour at x0, per px steps */
     int32_t pos, last;                   /* current sample (px from x0), last pixel */
@@ -55,8 +60,9 @@ typedef struct {
 
 /* Exact lighting of pixel j of the span (phong's arithmetic), biased Q16.16 before the clamp
  * into v (min(v, bias + 255 << 16) >> 8 = phong's biased Q8.8 channel); e (if not NULL) gets
- * the rule's end data. */
-static void seg_light(const seg_smp *s, int32_t j, uint32_t v[3], qs_seg_end *e)
+ * the rule's end data. spec false (ks = 0): N.H and the power skipped, nh and the term 0 (the
+ * term is 0 there; the rule reads nh only with a ks factor). */
+QS_INLINE void seg_light_with(const seg_smp *s, int32_t j, uint32_t v[3], qs_seg_end *e, bool spec)
 {
     const seg_st *p = s->st;
     const uint32_t uj = (uint32_t)j;
@@ -66,8 +72,13 @@ static void seg_light(const seg_smp *s, int32_t j, uint32_t v[3], qs_seg_end *e)
     o->ok = qs_vec3_normalize_q30(qs_u2s(s->n0[0] + uj * s->dn[0]), qs_u2s(s->n0[1] + uj * s->dn[1]),
                                   qs_u2s(s->n0[2] + uj * s->dn[2]), &o->u) == QS_OK;
     o->nl = o->ok ? qs_vec3_dot_q30(&o->u, &p->light->l) : 0;
-    o->nh = o->ok ? qs_vec3_dot_q30(&o->u, &p->light->h) : 0;
-    qs_light_terms(p->mat, o->nl, o->nh, &diff, &o->spec_q24);
+    if (spec) {
+        o->nh = o->ok ? qs_vec3_dot_q30(&o->u, &p->light->h) : 0;
+        qs_light_terms(p->mat, o->nl, o->nh, &diff, &o->spec_q24);
+    } else {
+        o->nh = 0, o->spec_q24 = 0;
+        diff = qs_light_diffuse(p->mat, o->nl);
+    }
     /* qs_light_combine's sum without its clamp (the run clamps per pixel: interpolating the
      * clamped ends would cut the corner where a channel saturates between two samples):
      * C (<= 2^24) * diff (<= 2^25) < 2^49 -> Q16 <= 510 << 16; 255 * spec < 2^33 -> <= 255 << 16 */
@@ -77,6 +88,11 @@ static void seg_light(const seg_smp *s, int32_t j, uint32_t v[3], qs_seg_end *e)
         int64_t val = (((int64_t)c * diff + ((int64_t)1 << 23)) >> 24) + sp; /* [0, 765 << 16] */
         v[k] = (uint32_t)val + QS_PLANE_BIAS_Q16;                              /* < 2^26 */
     }
+}
+static void seg_light(const seg_smp *s, int32_t j, uint32_t v[3], qs_seg_end *e) { seg_light_with(s, j, v, e, true); }
+static void seg_light_diffuse(const seg_smp *s, int32_t j, uint32_t v[3], qs_seg_end *e)
+{
+    seg_light_with(s, j, v, e, false);
 }
 
 /* (b - a) / m truncated toward zero, modulo 2^32; a, b biased unclamped Q16.16 (< 2^26),
@@ -104,7 +120,7 @@ static void seg_next(seg_smp *s)
     if (s->pos + (int32_t)s->m == s->last)
         for (int c = 0; c < 3; c++) s->vend[c] = s->vlast[c];
     else
-        seg_light(s, s->pos + (int32_t)s->m, s->vend, 0);
+        s->st->light_at(s, s->pos + (int32_t)s->m, s->vend, 0);
     for (int c = 0; c < 3; c++) s->dv[c] = seg_step(s->v[c], s->vend[c], s->m, s->k);
 }
 
@@ -152,7 +168,8 @@ static seg_est seg_estimate(const qs_seg_rule *r, const qs_light *light, const q
 #if QS_NEED_PEAK
     uint32_t tq;
     int32_t cp;
-    if (qs_peak_edge(&a->u, &b->u, &light->h, &tq, &cp)) {
+    /* ks = 0: every specular term is 0, f stays 0 without the search */
+    if (mat->ks != 0 && qs_peak_edge(&a->u, &b->u, &light->h, &tq, &cp)) {
         int32_t d, sp;
         qs_light_terms(mat, 0, cp, &d, &sp);
         f = sp > f ? sp : f;
@@ -245,8 +262,8 @@ static void seg_span(void *user, const qs_span *sp)
     s.pos = 0;
     s.last = sp->x1 - sp->x0 - 1;
     qs_seg_end ea, eb;
-    seg_light(&s, 0, s.vend, &ea); /* seg_next moves vend to v */
-    if (s.last > 0) seg_light(&s, s.last, s.vlast, &eb);
+    p->light_at(&s, 0, s.vend, &ea); /* seg_next moves vend to v */
+    if (s.last > 0) p->light_at(&s, s.last, s.vlast, &eb);
     s.k = p->k_fixed;
     if (s.k == 0u && s.last >= 2) {
         /* the span's normal and its step: exact int32 with two pixels inside (< 2^31) */
@@ -264,6 +281,16 @@ static void seg_span(void *user, const qs_span *sp)
 
 void qs_shade_phong_segments(const qs_tri_job *job, const qs_tri_in *in)
 {
+    /* faceted and one colour: every sample is phong's one pixel (seg_light is phong's
+     * arithmetic), so every segment is constant, and its clamp min(v, bias + 255 << 16) >> 8 is
+     * phong's channel for a sum >= 0. With several colours the interpolation between samples
+     * is not the per-pixel sum: no shortcut then. */
+    int32_t diff;
+    int64_t spec;
+    if (qs_rgb3_equal(in->rgb_q16) && qs_phong_const_terms(job, in, &diff, &spec) && diff >= 0 && spec >= 0) {
+        qs_phong_lit_const(job, in->rgb_q16, diff, spec);
+        return;
+    }
     seg_st p;
     p.job = job;
     p.light = in->light;
@@ -279,6 +306,7 @@ void qs_shade_phong_segments(const qs_tri_job *job, const qs_tri_in *in)
     p.rule.n255 = 255u * in->mat->n;
     p.rule.ks_q16 = (uint32_t)in->mat->ks;
     p.rule.n = in->mat->n;
+    p.light_at = qs_job_spec(job, in->mat) ? seg_light : seg_light_diffuse;
     qs_raster_walk(job->t, seg_span, &p);
 }
 

@@ -214,10 +214,22 @@ typedef struct {
     qs_plane col[3]; /* base colour, Q16.16 */
     int32_t restart; /* px, 1..2048 */
     uint32_t emax_q20;
+    bool spec; /* qs_job_spec: the kernels with N.H and the power */
 } slerp_st;
+
+/* qs_light_terms, or for ks = 0 (qs_job_spec) its diffuse twin (the same terms there) */
+typedef void (*slerp_terms_fn)(const qs_material *m, q1_30_t n_dot_l, q1_30_t n_dot_h, int32_t *diff_q24,
+                               int32_t *spec_q24);
+static void slerp_terms_diffuse(const qs_material *m, q1_30_t n_dot_l, q1_30_t n_dot_h, int32_t *diff_q24,
+                                int32_t *spec_q24)
+{
+    (void)n_dot_h;
+    *diff_q24 = qs_light_diffuse(m, n_dot_l), *spec_q24 = 0;
+}
 
 typedef struct {
     const qs_material *mat;
+    slerp_terms_fn terms; /* chosen once per triangle: the pixel calls it either way */
     qs_slerp_acc l, h;
     qs_slerp_coef k;
     uint32_t c[3], dc[3]; /* base colour, Q16.16 */
@@ -228,7 +240,7 @@ QS_INLINE void slerp_colour(void *run, uint32_t c[3])
     const slerp_run *u = run;
     uint32_t out[3];
     int32_t diff, spec;
-    qs_light_terms(u->mat, qs_slerp_hi(&u->l), qs_slerp_hi(&u->h), &diff, &spec);
+    u->terms(u->mat, qs_slerp_hi(&u->l), qs_slerp_hi(&u->h), &diff, &spec);
     qs_light_combine(u->c, diff, spec, out);
     for (int k = 0; k < 3; k++) c[k] = ((out[k] + 128u) >> 8) + QS_PACK_BIAS_Q8; /* out <= 255 << 16 */
 }
@@ -246,7 +258,7 @@ QS_INLINE void slerp_advance(void *run)
 static void exact_span(const slerp_st *p, const qs_span *s)
 {
     qs_phong_run run;
-    qs_phong_run_at(&run, p->light, p->mat, p->pl, p->col, s);
+    qs_phong_run_at(&run, p->light, p->mat, p->pl, p->col, s, p->spec);
     qs_span_emit(p->job, s, &run, qs_phong_colour, qs_phong_advance);
 }
 
@@ -309,6 +321,7 @@ static void slerp_span(void *user, const qs_span *s)
         }
         slerp_run run;
         run.mat = p->mat;
+        run.terms = p->spec ? qs_light_terms : slerp_terms_diffuse;
         qs_slerp_start(a, b, phi, steps, &run.k, &run.l, &run.h);
         for (int k = 0; k < 3; k++) run.c[k] = qs_plane_at(&p->col[k], x, s->y), run.dc[k] = p->col[k].dx;
         qs_span piece;
@@ -322,6 +335,14 @@ static void slerp_span(void *user, const qs_span *s)
 
 void qs_shade_phong_slerp(const qs_tri_job *job, const qs_tri_in *in)
 {
+    /* faceted: both ends of every piece are the one normal (phi = 0: the linear start with a
+     * zero step, the dots phong's exactly), the exact pixels phong's: phong's terms everywhere */
+    int32_t diff;
+    int64_t spec;
+    if (qs_phong_const_terms(job, in, &diff, &spec)) {
+        qs_phong_lit_const(job, in->rgb_q16, diff, spec);
+        return;
+    }
     slerp_st p;
     p.job = job;
     p.light = in->light;
@@ -329,6 +350,7 @@ void qs_shade_phong_slerp(const qs_tri_job *job, const qs_tri_in *in)
     uint32_t r = job->opts->slerp_restart_px ? job->opts->slerp_restart_px : QS_SLERP_RESTART_DEFAULT;
     p.restart = (int32_t)(r > QS_SLERP_RESTART_MAX ? QS_SLERP_RESTART_MAX : r);
     p.emax_q20 = qs_slerp_emax_q20(in->mat);
+    p.spec = qs_job_spec(job, in->mat);
     qs_phong_planes(p.pl, p.col, &job->basis, in->n_q29, in->rgb_q16, 0);
     /* Cost rule (not accuracy: the piece rule keeps the bound): where the normal turns so fast
      * per px (w ~ |dN/dx| / |N|, from the planes and the vertex normals) that w^2 > E_max, short

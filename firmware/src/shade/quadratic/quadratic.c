@@ -27,6 +27,7 @@
  *   raw roundings' half step absorb the undershoot where no clamp runs. */
 #include "qshade/config.h"
 #include "../kernel/span.h"
+#include "../kernel/fill.h"
 #include "../method.h"
 #include "../needs.h"
 #if QS_CFG_METHOD_QUADRATIC
@@ -253,13 +254,49 @@ void qs_quad_draw(const qs_tri_job *job, const int32_t s_q16[6][3])
     qs_raster_walk(job->t, in_range ? quad_span_for(raw) : quad_span_clamp_for(raw), &q);
 }
 
+/* ---- one value: the six samples equal ------------------------------------------------------
+ * Then the fit is c0 = s, c1..c5 = 0 (qs_quad_fit), every span starts at F = 64 s (Q22) with
+ * zero differences (al, be, ga, dd are 0), the samples are in range: every pixel is the one
+ * value of quad_bytes / quad_565 / quad_colour at F = 64 s, filled (kernel/fill.h) with the
+ * channels the stores turn into those bytes, levels or Q8.8 values. A faceted triangle usually
+ * gets here; not always: its edge midpoints' normals are na / 2 + nb / 2, one less than na in
+ * each odd component, which can move a sample by a unit. */
+static bool quad_one_value(const int32_t s[6][3])
+{
+    for (int i = 1; i < 6; i++)
+        for (int k = 0; k < 3; k++)
+            if (s[i][k] != s[0][k]) return false;
+    return true;
+}
+
+static void quad_fill(const qs_tri_job *job, const int32_t s[3])
+{
+    const qs_fmt_only raw = qs_span_raw_class(job->fb);
+    const uint32_t h = 1u << (QS_QUAD_FRAC - 1);
+    uint32_t c[3];
+    for (int k = 0; k < 3; k++) {
+        const uint32_t f = (uint32_t)s[k] * 64u; /* F, Q22: s <= 255 << 16 */
+        if (raw == QS_ONLY_888) { /* quad_bytes */
+            c[k] = qs_fill_c8_of_byte((f + h) >> QS_QUAD_FRAC);
+        } else if (raw == QS_ONLY_565) { /* qs_quad_draw's levels, then quad_565 */
+            const uint32_t max = k == 1 ? 63u : 31u;
+            const uint32_t fl = (uint32_t)((int64_t)s[k] * max / 255) * 64u;
+            c[k] = qs_fill_c8_of_level((fl + h) >> QS_QUAD_FRAC, max);
+        } else { /* quad_colour */
+            c[k] = (f + QUAD_TO_Q8_K) >> 14;
+        }
+    }
+    qs_fill_q8(job, c);
+}
+
 /* Exact lighting of one sample: normal (any scale) and base colour (Q16.16) -> Q16.16. */
 static void quad_light(const qs_light *light, const qs_material *mat, int32_t nx, int32_t ny,
                        int32_t nz, const uint32_t base_q16[3], int32_t out[3])
 {
-    int32_t diff, spec;
+    int32_t diff, spec = 0; /* ks = 0: the term is 0 without N.H and the power (light.h) */
     uint32_t o[3];
-    qs_light_normal_terms(light, mat, nx, ny, nz, &diff, &spec);
+    if (mat->ks == 0) diff = qs_light_normal_diffuse(light, mat, nx, ny, nz);
+    else qs_light_normal_terms(light, mat, nx, ny, nz, &diff, &spec);
     qs_light_combine(base_q16, diff, spec, o);
     for (int k = 0; k < 3; k++) out[k] = (int32_t)o[k]; /* <= 255 << 16 */
 }
@@ -286,6 +323,10 @@ void qs_shade_quadratic(const qs_tri_job *job, const qs_tri_in *in)
         for (int k = 0; k < 3; k++) base[k] = (in->rgb_q16[ea[e]][k] + in->rgb_q16[eb[e]][k] + 1u) >> 1;
         quad_light(in->light, in->mat, na[0] / 2 + nb[0] / 2, na[1] / 2 + nb[1] / 2, na[2] / 2 + nb[2] / 2,
                    base, s[3 + e]);
+    }
+    if (qs_job_shortcuts(job) && quad_one_value((const int32_t(*)[3])s)) {
+        quad_fill(job, s[0]);
+        return;
     }
     qs_quad_draw(job, (const int32_t(*)[3])s);
 }
