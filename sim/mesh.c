@@ -159,8 +159,25 @@ static void colour_of(uint8_t *dst, const double p[3])
  * triangle is degenerate (sphere poles), -1 for none. */
 typedef void (*grid_fn)(double u, double v, const double *par, double p[3], double n[3]);
 
+/* d strictly in front of the plane of (a, b, c) (counter-clockwise = front), exactly in the
+ * integer positions: the quad a b c d then folds outwards along a-c (concave there) */
+static bool in_front(const int16_t *pos, uint16_t a, uint16_t b, uint16_t c, uint16_t d)
+{
+    int64_t u[3], v[3], w[3];
+    for (int k = 0; k < 3; k++) {
+        u[k] = pos[3 * b + k] - pos[3 * a + k];
+        v[k] = pos[3 * c + k] - pos[3 * a + k];
+        w[k] = pos[3 * d + k] - pos[3 * a + k];
+    }
+    const int64_t n0 = u[1] * v[2] - u[2] * v[1], n1 = u[2] * v[0] - u[0] * v[2];
+    const int64_t n2 = u[0] * v[1] - u[1] * v[0];
+    return n0 * w[0] + n1 * w[1] + n2 * w[2] > 0;
+}
+
+/* convex: a quad whose a-c diagonal folds outwards (in_front) takes the b-d diagonal, so a
+ * grid on a convex surface is exactly convex in its integer positions (qs_mesh_analyze) */
 static int make_grid(int rows, int cols, grid_fn fn, const double *par, int skip_abc_row,
-                     int skip_acd_row, bool colour, const char *name, qsim_mesh *out)
+                     int skip_acd_row, bool colour, bool convex, const char *name, qsim_mesh *out)
 {
     size_t nv = (size_t)(rows + 1) * (size_t)(cols + 1);
     size_t nt = 2 * (size_t)rows * (size_t)cols - (skip_abc_row >= 0 ? (size_t)cols : 0) -
@@ -187,6 +204,13 @@ static int make_grid(int rows, int cols, grid_fn fn, const double *par, int skip
         for (int j = 0; j < cols; j++) {
             uint16_t a = (uint16_t)(i * (cols + 1) + j), b = (uint16_t)(a + cols + 1);
             uint16_t c = (uint16_t)(b + 1), d = (uint16_t)(a + 1);
+            if (convex && i != skip_abc_row && i != skip_acd_row && in_front(out->pos, a, b, c, d)) {
+                out->idx[3 * t] = a, out->idx[3 * t + 1] = b, out->idx[3 * t + 2] = d;
+                t++;
+                out->idx[3 * t] = b, out->idx[3 * t + 1] = c, out->idx[3 * t + 2] = d;
+                t++;
+                continue;
+            }
             if (i != skip_abc_row) {
                 out->idx[3 * t] = a, out->idx[3 * t + 1] = b, out->idx[3 * t + 2] = c;
                 t++;
@@ -213,7 +237,7 @@ static void sphere_fn(double u, double v, const double *par, double p[3], double
     n[0] = p[0], n[1] = p[1], n[2] = p[2];
 }
 
-int qsim_mesh_sphere(int stacks, int slices, bool colour_by_pos, qsim_mesh *out)
+static int sphere(int stacks, int slices, bool colour_by_pos, bool convex, qsim_mesh *out)
 {
     if (!out)
         return -1;
@@ -221,8 +245,18 @@ int qsim_mesh_sphere(int stacks, int slices, bool colour_by_pos, qsim_mesh *out)
     if (stacks < 3 || stacks > 255 || slices < 3 || slices > 255)
         return -1;
     char name[64];
-    snprintf(name, sizeof name, "sphere_%d_%d", stacks, slices);
-    return make_grid(stacks, slices, sphere_fn, NULL, stacks - 1, 0, colour_by_pos, name, out);
+    snprintf(name, sizeof name, convex ? "sphere_convex_%d_%d" : "sphere_%d_%d", stacks, slices);
+    return make_grid(stacks, slices, sphere_fn, NULL, stacks - 1, 0, colour_by_pos, convex, name, out);
+}
+
+int qsim_mesh_sphere(int stacks, int slices, bool colour_by_pos, qsim_mesh *out)
+{
+    return sphere(stacks, slices, colour_by_pos, false, out);
+}
+
+int qsim_mesh_sphere_convex(int stacks, int slices, bool colour_by_pos, qsim_mesh *out)
+{
+    return sphere(stacks, slices, colour_by_pos, true, out);
 }
 
 int qsim_mesh_facet(const qs_mesh *m, qsim_mesh *out)
@@ -288,7 +322,7 @@ int qsim_mesh_torus(int rings, int sides, double minor_r, bool colour_by_pos, qs
     double par[2] = {1.0 / (1.0 + minor_r), minor_r / (1.0 + minor_r)};
     char name[64];
     snprintf(name, sizeof name, "torus_%d_%d", rings, sides);
-    return make_grid(rings, sides, torus_fn, par, -1, -1, colour_by_pos, name, out);
+    return make_grid(rings, sides, torus_fn, par, -1, -1, colour_by_pos, false, name, out);
 }
 
 int qsim_mesh_cube(bool colour_by_pos, qsim_mesh *out)
@@ -759,14 +793,16 @@ int qsim_mesh_from_spec(const char *spec, qsim_mesh *out, char *err, size_t errl
     long v[2];
     bool rgb;
     double r = 0.4;
-    if (!exists && strncmp(spec, "sphere", 6) == 0 && (spec[6] == 0 || spec[6] == ':')) {
-        int n = parse_ints(spec + 6, v, 2, &rgb, NULL);
+    const bool cvx = strncmp(spec, "csphere", 7) == 0;
+    const size_t sl = cvx ? 7 : 6;
+    if (!exists && (cvx || strncmp(spec, "sphere", 6) == 0) && (spec[sl] == 0 || spec[sl] == ':')) {
+        int n = parse_ints(spec + sl, v, 2, &rgb, NULL);
         if (n == 0)
             v[0] = v[1] = 32;
         if ((n != 0 && n != 2) || v[0] < 3 || v[0] > 255 || v[1] < 3 || v[1] > 255 ||
-            qsim_mesh_sphere((int)v[0], (int)v[1], rgb, out) != 0) {
-            qsim_mesh_msg(err, errlen, "%s: bad sphere spec (sphere[:STACKS:SLICES][:rgb], 3..255, at "
-                "most 65535 vertices/triangles)", spec);
+            sphere((int)v[0], (int)v[1], rgb, cvx, out) != 0) {
+            qsim_mesh_msg(err, errlen, "%s: bad sphere spec (%s[:STACKS:SLICES][:rgb], 3..255, at "
+                "most 65535 vertices/triangles)", spec, cvx ? "csphere" : "sphere");
             return -1;
         }
         return 0;

@@ -83,6 +83,10 @@ int qsim_mesh_load_opts(const char *path, const qsim_mesh_import_opts *opts, qsi
  * Return 0, or -1 (and *out zeroed) for bad parameters: counts outside 3..255, or more than
  * 65535 vertices or triangles (e.g. sphere 255 x 255). */
 int qsim_mesh_sphere(int stacks, int slices, bool colour_by_pos, qsim_mesh *out);
+/* The same sphere with each quad split along the diagonal that keeps it convex (the other one
+ * where a-c folds outwards in the integer positions): exactly convex (qs_mesh_analyze), the
+ * mesh a z-buffer-free draw needs (qshade/scene.h). Spec "csphere[:STACKS:SLICES][:rgb]". */
+int qsim_mesh_sphere_convex(int stacks, int slices, bool colour_by_pos, qsim_mesh *out);
 int qsim_mesh_torus(int rings, int sides, double minor_r, bool colour_by_pos, qsim_mesh *out);
 int qsim_mesh_cube(bool colour_by_pos, qsim_mesh *out);
 

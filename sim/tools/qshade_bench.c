@@ -226,7 +226,10 @@ static void usage_sphere(FILE *f)
                "         or another tessellation (3..255 each) / viewport of it (sim/bench/cost_curve.sh)\n"
                "         [--ks KS] [--white] [--facets] [--general]   what the scene asks for (docs/scene-cost.md):\n"
                "         the material's ks (0..1), one colour (no mesh colours), faceted normals (flat-shaded\n"
-               "         mesh); --general: no shortcut (qs_shade_opts.general), the same pixels\n");
+               "         mesh); --general: no shortcut (qs_shade_opts.general), the same pixels\n"
+               "         [--convex] [--no-zbuf]   the sphere split along its convex diagonals (exactly convex,\n"
+               "         qsim_mesh_sphere_convex); no z-buffer: allocated, cleared or tested (qs_scene_depth_free:\n"
+               "         a closed convex mesh draws its z-buffered pixels; any other in mesh order)\n");
 }
 static void usage_walltime(FILE *f)
 {
@@ -255,7 +258,8 @@ static void usage_walltime_all(FILE *f) { usage_walltime(f), qsim_cli_exit_help(
 static void usage_paths_all(FILE *f) { usage_paths(f), qsim_cli_exit_help(f, BENCH_EXIT); }
 static void usage_quality_all(FILE *f) { usage_quality(f), qsim_cli_exit_help(f, BENCH_EXIT); }
 
-enum { O_METHOD = QSIM_OPT_LONG, O_FORMAT, O_FRAMES, O_GRID, O_PNG, O_SPHERE, O_SIZE, O_KS, O_WHITE, O_FACETS, O_GENERAL };
+enum { O_METHOD = QSIM_OPT_LONG, O_FORMAT, O_FRAMES, O_GRID, O_PNG, O_SPHERE, O_SIZE, O_KS, O_WHITE, O_FACETS, O_GENERAL, O_CONVEX,
+       O_NO_ZBUF };
 #define F_RGB888 (1u << QS_FMT_RGB888)
 #define F_RGB565 (1u << QS_FMT_RGB565_LE)
 #define F_RGB565BE (1u << QS_FMT_RGB565_BE)
@@ -515,9 +519,11 @@ static int sphere_main(int argc, char **argv)
         {"frames", required_argument, NULL, O_FRAMES}, {"sphere", required_argument, NULL, O_SPHERE},
         {"size", required_argument, NULL, O_SIZE}, {"ks", required_argument, NULL, O_KS},
         {"white", no_argument, NULL, O_WHITE}, {"facets", no_argument, NULL, O_FACETS},
-        {"general", no_argument, NULL, O_GENERAL},
+        {"general", no_argument, NULL, O_GENERAL}, {"convex", no_argument, NULL, O_CONVEX},
+        {"no-zbuf", no_argument, NULL, O_NO_ZBUF},
         QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}};
     qsim_cli cl;
+    bool convex = false, no_zbuf = false;
     qsim_cli_init(&cl, "qshade-bench", "sphere", usage_sphere_all, "", longopts);
     double ks = -1; /* < 0: the scene's own */
     bool white = false, facets = false, general = false;
@@ -543,11 +549,14 @@ static int sphere_main(int argc, char **argv)
         case O_WHITE: white = true; break;
         case O_FACETS: facets = true; break;
         case O_GENERAL: general = true; break;
+        case O_CONVEX: convex = true; break;
+        case O_NO_ZBUF: no_zbuf = true; break;
         default: return qsim_cli_usage_error(&cl, "option '%s' not handled", cl.name);
         }
         if (!ok) return cl.status;
     }
     if (optind < argc) return qsim_cli_usage_error(&cl, "unexpected argument '%s'", argv[optind]);
+    if (convex && facets) return qsim_cli_usage_error(&cl, "--convex and --facets: the faceted copy is not analysed convex");
     pipe3d p;
     if (custom) {
         if (pipe_open_sphere(&p, stacks, slices, w, h, fmt) != 0) return 1;
@@ -559,11 +568,35 @@ static int sphere_main(int argc, char **argv)
             return 1;
         }
     } else if (pipe_open(&p, "sphere-bench", 0, 0, fmt) != 0) return 1;
+    if (convex) { /* the same grid of vertices: the vertex scratch fits */
+        qsim_mesh_free(&p.mesh);
+        if (qsim_mesh_sphere_convex(stacks, slices, true, &p.mesh) != 0) {
+            fprintf(stderr, "qshade-bench: --convex: sphere %dx%d refused\n", stacks, slices);
+            pipe_close(&p);
+            return 1;
+        }
+    }
     if (pipe_scene_asks(&p, ks, white, facets) != 0) {
         pipe_close(&p);
         return 1;
     }
     p.opts.general = general;
+    bool depth_free = false;
+    if (no_zbuf) {
+        qs_mesh_info info;
+        char err[256];
+        if (qsim_mesh_analyze(&p.mesh, &info, err, sizeof err) != 0) {
+            fprintf(stderr, "qshade-bench: %s\n", err);
+            pipe_close(&p);
+            return 1;
+        }
+        p.sc.zbuf = false;
+        free(p.z), p.z = NULL;
+        qs_xform mv;
+        qs_scene_params sp;
+        depth_free = qsim_scene_xform(&p.sc, 0, &mv) == 0 &&
+                     (qsim_scene_params(&p.sc, &mv, m, &sp), qs_scene_depth_free(&sp, &p.mesh.m) == QS_OK);
+    }
     for (long k = 0; k < frames; k++)
         if (render_frame3d(&p, m, (uint32_t)k) != 0) return 1;
     /* FNV-1a of the last measured frame (before the counting passes redraw the buffer), so runs
@@ -581,6 +614,7 @@ static int sphere_main(int argc, char **argv)
            (unsigned)p.mesh.m.n_vert, (unsigned)p.mesh.m.n_tri);
     printf("triangles_drawn_total=%ld\nframe_fnv1a=%08x\n", drawn, sum);
     printf("ks_q16=%d\nwhite=%d\nfacets=%d\ngeneral=%d\n", (int)p.sc.mat.ks, white, facets, general);
+    printf("convex=%d\nzbuf=%d\ndepth_free=%d\n", convex, !no_zbuf, depth_free);
     pipe_close(&p);
     return 0;
 }

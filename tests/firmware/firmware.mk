@@ -71,7 +71,7 @@ FWT_CFLAGS := -std=c11 -g -ffreestanding -nostdlib -ffunction-sections -fdata-se
 FWT_LDFLAGS := -nostdlib -Wl,--gc-sections
 FWT_IMG_INC := -I$(FWT)/gen -I$(FWT_DIR)
 FWT_COMMON_SRC := $(FWT_DIR)/fwt.c $(FWT_DIR)/sb_mesh.c $(FWT_DIR)/semihost.c $(FWT_DIR)/libc_support.c
-FWT_HDRS := $(FW_HDR) $(wildcard $(FWT_DIR)/*.h) $(FWT)/gen/sphere_bench_mesh.h $(wildcard hal/mcu/*.h)
+FWT_HDRS := $(FW_HDR) $(wildcard $(FWT_DIR)/*.h) $(FWT)/gen/sphere_bench_mesh.h $(FWT)/gen/sphere_bench_convex_mesh.h $(wildcard hal/mcu/*.h)
 # hal/mcu (Cortex-M backends): a library per ARM target (checked like the firmware's), the HAL
 # image run on the mps2 boards, the STM32F411 panel image (built, not run)
 FWT_HAL_SRC := $(sort $(wildcard hal/mcu/*.c))
@@ -136,6 +136,9 @@ $(foreach c,$(FWT_CPUS),$(foreach p,$(FWT_PROFILES),$(foreach k,3d 2d,$(eval $(c
 $(FWT)/gen/sphere_bench_mesh.h: $(B)/qshade-mesh
 	@mkdir -p $(dir $@)
 	$(B)/qshade-mesh sphere:32:32:rgb --symbol fwt_sphere_bench -o $@ >/dev/null
+$(FWT)/gen/sphere_bench_convex_mesh.h: $(B)/qshade-mesh
+	@mkdir -p $(dir $@)
+	$(B)/qshade-mesh csphere:32:32:rgb --symbol fwt_sphere_bench_convex -o $@ >/dev/null
 $(FWT)/qshade-fwt-host: $(FWT_DIR)/host_main.c $(FWT_DIR)/fwt.c $(FWT_DIR)/sb_mesh.c $(FWT_HDRS) $(B)/libqshade_sim.a $(B)/libqshade.a
 	@mkdir -p $(dir $@)
 	$(CC) $(HOST_CFLAGS) $(SIM_CFLAGS_EXTRA) $(FWT_IMG_INC) -o $@ $(FWT_DIR)/host_main.c $(FWT_DIR)/fwt.c \

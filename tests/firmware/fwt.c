@@ -11,7 +11,9 @@
  *    UV sphere 8 x 10 (two frames), a torus 12 x 6 straddling the near plane (clipping, no
  *    culling) and a cube with front faces culled; each in 8-row and 7-row bands (must agree).
  *  sphere-bench (320 x 240 RGB565 big-endian, 16-row bands, frames 0 and 100): unless
- *    FWT_SET_SMALL or built with FWT_NO_SPHERE_BENCH.
+ *    FWT_SET_SMALL or built with FWT_NO_SPHERE_BENCH; and its sphere on the convex
+ *    triangulation, analysed on the target (qs_mesh_analyze), frame 0 with its z-buffer and
+ *    without one (qs_scene_depth_free), which must agree.
  * Every compiled-in method, every compiled-in format (RGB565 also with dither). */
 #include "fwt.h"
 
@@ -499,7 +501,7 @@ qs_err fwt_render_banded(const fwt_scene3d *s, const qs_mesh *m, qs_format fmt, 
         size_t n_px = (size_t)w * rows;
         if (hooks) hooks->begin();
         e = qs_fb_clear(&fb, 0, 0, 0);
-        qs_zbuf_clear(zbuf, n_px);
+        if (zbuf) qs_zbuf_clear(zbuf, n_px);
         if (hooks) hooks->end(), hooks->note(1, bi, 0, 0);
         if (e != QS_OK) return e;
         qs_target tg = {&fb, zbuf, 0};
@@ -507,8 +509,8 @@ qs_err fwt_render_banded(const fwt_scene3d *s, const qs_mesh *m, qs_format fmt, 
         if (hooks) hooks->begin();
         e = qs_scene_draw(&tg, &s->sp, m, scratch, scratch_bytes, &st);
         if (hooks) hooks->end();
-        uint32_t bpx = 0;
-        for (size_t i = 0; i < n_px; i++) bpx += zbuf[i] != 0;
+        uint32_t bpx = 0; /* covered pixels, counted on the z-buffer (0 without one) */
+        for (size_t i = 0; zbuf && i < n_px; i++) bpx += zbuf[i] != 0;
         if (hooks) hooks->note(2, bi, bpx, st.tris_drawn);
         if (e != QS_OK) return e;
         npx += bpx;
@@ -621,6 +623,46 @@ static void run_sphere_bench(void)
             }
             result_line(name, me, "rgb565be", crc, "px=", px, "tris=", tris);
         }
+    }
+    /* the sphere on its convex triangulation: analysed here, then frame 0 drawn with its
+     * z-buffer and without one (qs_scene_depth_free accepts it): the two must be equal */
+    qs_mesh cv;
+    if (!fwt_sb_mesh_convex(&cv)) return;
+    qs_mesh_info info;
+    typedef char an_fits[QS_MESH_ANALYZE_SCRATCH_BYTES(1089, 1984) <= sizeof arena ? 1 : -1];
+    (void)sizeof(an_fits);
+    qs_err e = qs_mesh_analyze(&cv, arena, QS_MESH_ANALYZE_SCRATCH_BYTES(1089, 1984), &info);
+    {
+        fwt_line l;
+        fwt_line_start(&l, "sphere-bench-convex analysis ");
+        fwt_line_hex(&l, e == QS_OK ? info.flags : 0xEEEEu);
+        fwt_line_emit(&l);
+        n_lines++;
+    }
+    if (e != QS_OK) {
+        fail_line("analyse", "sphere-bench-convex", QS_METHOD_FLAT, "-", (uint32_t)e, 0);
+        return;
+    }
+    cv.flags = info.flags;
+    for (int mi = 0; mi < QS_METHOD_COUNT; mi++) {
+        qs_method me = (qs_method)mi;
+        if (!qs_method_available(me)) continue;
+        fwt_scene3d s;
+        uint32_t crc, px, tris, crc_nz, px_nz, tris_nz;
+        e = fwt_sb_setup(&s, FWT_SB_W, FWT_SB_H, 0, me);
+        if (e == QS_OK && qs_scene_depth_free(&s.sp, &cv) != QS_OK) e = QS_ENOTSUP;
+        if (e == QS_OK)
+            e = fwt_render_banded(&s, &cv, QS_FMT_RGB565_BE, false, SB_BAND, band, FWT_SB_W * SB_BAND * 2, zbuf,
+                                  scratch, scratch_bytes, 0, &crc, &px, &tris);
+        if (e == QS_OK)
+            e = fwt_render_banded(&s, &cv, QS_FMT_RGB565_BE, false, SB_BAND, band, FWT_SB_W * SB_BAND * 2, 0,
+                                  scratch, scratch_bytes, 0, &crc_nz, &px_nz, &tris_nz);
+        if (e != QS_OK) {
+            fail_line("render", "sphere-bench-convex-f000", me, "rgb565be", (uint32_t)e, 0);
+            continue;
+        }
+        if (crc_nz != crc || tris_nz != tris) fail_line("no-zbuf", "sphere-bench-convex-f000", me, "rgb565be", crc, crc_nz);
+        result_line("sphere-bench-convex-f000", me, "rgb565be", crc_nz, "px=", px, "tris=", tris_nz);
     }
 }
 #else

@@ -10,6 +10,7 @@
 #ifndef QSHADE_TESTS_FIRMWARE_FWT_H
 #define QSHADE_TESTS_FIRMWARE_FWT_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 #include "qshade/scene.h"
@@ -66,6 +67,9 @@ qs_err fwt_sb_setup(fwt_scene3d *s, uint16_t w, uint16_t h, uint32_t frame, qs_m
 /* The sphere-bench mesh (sphere 32 x 32 with colour by position), const data; NULL when the
  * image was built without it (FWT_NO_SPHERE_BENCH). */
 const qs_mesh *fwt_sb_mesh(void);
+/* sphere-bench's vertices with the convex triangulation's indices (flags 0); false without
+ * sphere-bench. */
+bool fwt_sb_mesh_convex(qs_mesh *out);
 
 /* Optional hooks around the measured parts of a banded frame (the count image sets begin and
  * end to its marker functions; NULL elsewhere). After each begin/end pair, note() says what

@@ -96,8 +96,19 @@ typedef struct {
 qs_err qs_scene_prepare(const qs_scene_params *sp, const qs_mesh *m, void *scratch,
                         size_t scratch_bytes);
 
+/* QS_OK when m drawn with sp needs no z-buffer: m's flags say closed and convex
+ * (QS_MESH_F_ANALYSED | CLOSED | CONVEX, as qs_mesh_analyze sets them: a wrong flag draws
+ * defined but wrong pixels), back faces are culled, and far <= 4096 near (every depth then
+ * passes the test against a cleared z-buffer). Then qs_scene_draw with tg->zbuf NULL draws the
+ * triangles whose winding projection may have flipped (slivers) first and the others over
+ * them: the z-buffered frame's pixels except where rounding folds a silhouette sliver over a
+ * front face whose depth ties or loses (docs/scene-cost.md: measured 1 px in 2 * 10^8).
+ * QS_ENOTSUP otherwise (the mesh needs a z-buffer), QS_EINVAL for NULL. O(1). */
+qs_err qs_scene_depth_free(const qs_scene_params *sp, const qs_mesh *m);
+
 /* Draw every triangle of m into tg's band: reject those missing the band, cull, clip,
- * rasterize with sp->method, depth test if tg->zbuf. stats (optional) accumulates.
+ * rasterize with sp->method, depth test if tg->zbuf; without one in mesh order, or for a mesh
+ * qs_scene_depth_free accepts in its order (slivers first). stats (optional) accumulates.
  * Contract: m, sp and scratch are those of the last successful qs_scene_prepare, unchanged
  * (prepare validated the mesh; draw does not re-check positions or normals, which it never
  * reads). Checked anyway, O(1) before drawing: pointers, alignment, method, sizes (QS_EINVAL,

@@ -22,6 +22,12 @@ q1_30_t qs_vec3_dot_q30(const qs_vec3_q30 *a, const qs_vec3_q30 *b);
  * QS_EDEGEN for the zero vector (out untouched). */
 qs_err qs_vec3_normalize_q30(int32_t x, int32_t y, int32_t z, qs_vec3_q30 *out);
 
+/* Sign of the triple product a . (b x c) (-1, 0, 1) for any int32 components, exact: the
+ * terms reach 3 * 2^93, summed in 128 bits of 32-bit limbs (no 128-bit type needed). It is
+ * the orientation of the triangle (a, b, c) seen from the origin: < 0 when a, b, c run
+ * counter-clockwise as seen from the origin. Cannot fail. */
+int qs_vec3_triple_sign_i32(const int32_t a[3], const int32_t b[3], const int32_t c[3]);
+
 #ifdef __cplusplus
 }
 #endif

@@ -408,10 +408,29 @@ static inline __attribute__((always_inline)) bool misses_band(const band_rows *b
     return x_hi < 8 || ((x_lo + 7) >> 4) >= bd->w; /* no pixel centre of [0, w) in range */
 }
 
+/* The passes of qs_scene_draw: every triangle (mesh order), or for a closed convex mesh
+ * without a z-buffer (qs_scene_depth_free) the slivers (draw_slivers) and then the others. */
+typedef enum { PASS_ALL = 0, PASS_SOLID = 1 } draw_pass;
+
+/* (a, b, c) is a sliver: its determinant is within twice the change that rounding each
+ * projected coordinate to 1/16 px can make (|d det| <= |e1x| + |e1y| + |e2x| + |e2y| + 2, the
+ * edges e1 = b - a, e2 = c - a in 1/16 px; twice for the reciprocal's rounding), so its
+ * winding on screen may differ from its facing in eye space (a back face seen edge-on drawn),
+ * and rounding may fold it over a neighbour. |e| < 2^20 inside the guard band: the sum < 2^23. */
+static inline bool is_sliver(int64_t det, const scene_vtx *a, const scene_vtx *b, const scene_vtx *c)
+{
+    const int32_t e1x = b->x_q4 - a->x_q4, e1y = b->y_q4 - a->y_q4;
+    const int32_t e2x = c->x_q4 - a->x_q4, e2y = c->y_q4 - a->y_q4;
+    const int64_t per = (int64_t)(e1x < 0 ? -e1x : e1x) + (e1y < 0 ? -e1y : e1y) + (e2x < 0 ? -e2x : e2x) +
+                        (e2y < 0 ? -e2y : e2y);
+    return (det < 0 ? -det : det) <= 2 * per + 4;
+}
+
 /* One triangle of projected vertices that has a row in the band (misses_band false): winding
- * and cull, then the draw. */
+ * and cull, then the draw; PASS_SOLID leaves the slivers to draw_slivers (which drew those
+ * not culled). */
 static void draw_one(const qs_draw_batch *bt, const qs_scene_params *sp, const scene_vtx *a,
-                     const scene_vtx *b, const scene_vtx *c, qs_scene_stats *st)
+                     const scene_vtx *b, const scene_vtx *c, draw_pass pass, qs_scene_stats *st)
 {
     int64_t det = det_of(a, b, c);
     if (det == 0) return;
@@ -419,6 +438,7 @@ static void draw_one(const qs_draw_batch *bt, const qs_scene_params *sp, const s
         st->tris_culled++;
         return;
     }
+    if (pass == PASS_SOLID && is_sliver(det, a, b, c)) return;
     qs_vtx v[3];
     const bool base = bt->base; /* normals read only then */
     to_vtx(a, &v[0], base), to_vtx(b, &v[1], base), to_vtx(c, &v[2], base);
@@ -441,8 +461,152 @@ static __attribute__((noinline)) void draw_clipped(const qs_draw_batch *bt, cons
     int n = clip_poly(sp->cam, any, poly, 3);
     for (int i = 1; i + 1 < n; i++) {
         if (misses_band(bd, &poly[0], &poly[i], &poly[i + 1])) st->tris_outside++;
-        else draw_one(bt, sp, &poly[0], &poly[i], &poly[i + 1], st);
+        else draw_one(bt, sp, &poly[0], &poly[i], &poly[i + 1], PASS_ALL, st); /* pieces: mesh order */
     }
+}
+
+/* One pass of qs_scene_draw over every triangle of m (see there), counting into st. */
+static qs_err draw_pass_tris(const qs_draw_batch *bt, const qs_scene_params *sp, const band_rows *bd,
+                             const qs_mesh *m, const scene_vtx *vc, draw_pass pass, qs_scene_stats *st)
+{
+    const uint16_t *idx = m->idx;
+    const uint32_t nv = m->n_vert, nt = m->n_tri;
+    /* the loop every triangle takes in every band, kept short: the visited and outside counts
+     * in locals (added to st at the end), the band test inline, the rest out of line */
+    uint32_t n_in = 0, n_out = 0;
+    qs_err e2 = QS_OK;
+    for (uint32_t t = 0; t < nt; t++, idx += 3) {
+        uint32_t ia = idx[0], ib = idx[1], ic = idx[2];
+        /* a mesh changed since qs_scene_prepare (a contract breach): refused, never read
+         * outside the scratch; triangles before it may have been drawn */
+        if (ia >= nv || ib >= nv || ic >= nv) {
+            e2 = QS_ERANGE;
+            break;
+        }
+        const scene_vtx *a = &vc[ia], *b = &vc[ib], *c = &vc[ic];
+        n_in++;
+        uint32_t any = a->out | b->out | c->out;
+        if (!any) {
+            if (misses_band(bd, a, b, c)) n_out++;
+            else draw_one(bt, sp, a, b, c, pass, st);
+            continue;
+        }
+        if (a->out & b->out & c->out) { /* all outside one plane */
+            n_out++;
+            continue;
+        }
+        draw_clipped(bt, sp, bd, a, b, c, any, st);
+    }
+    st->tris_in += n_in;
+    st->tris_outside += n_out;
+    return e2;
+}
+
+/* ---- the slivers of a mesh drawn without a z-buffer ------------------------------------- */
+
+/* Where rounding folds drawn triangles over each other (only slivers do: a back face turned to
+ * the front on screen, or a front face near the silhouette), the z-buffer keeps the nearer.
+ * On a convex surface that is the front face over the back one, and of two front faces the one
+ * seen less edge-on (near the silhouette the surface recedes towards it). So the slivers are
+ * drawn first, back faces (in eye space) before front faces, these by increasing cosine of the
+ * view angle, and the solid triangles over them. The order is a function of the triangles
+ * alone (key, then index), so every band split draws the same. */
+typedef struct { uint32_t key; uint32_t tri; } sliver_ref;
+
+#define SLIVER_BATCH 16 /* slivers ordered per pass over the mesh: 128 B of stack */
+
+/* v >> s with the least s that makes every |v[k]| < 2^bits (|v[k] >> s| then <= 2^bits) */
+static void shift_below(int64_t v[3], int bits)
+{
+    int64_t m = 0;
+    for (int k = 0; k < 3; k++) m |= v[k] < 0 ? -v[k] : v[k];
+    int sh = 0;
+    while ((m >> sh) >= ((int64_t)1 << bits)) sh++;
+    for (int k = 0; k < 3; k++) v[k] >>= sh;
+}
+
+/* 0 for a back face (eye space, exact sign) or edge-on; else 1 + the cosine between the face
+ * normal and the direction to its centroid, Q1.30 (<= 2^30): larger = seen more face-on. */
+static uint32_t sliver_key(const scene_vtx *a, const scene_vtx *b, const scene_vtx *c)
+{
+    if (qs_vec3_triple_sign_i32(a->eye, b->eye, c->eye) >= 0) return 0;
+    int64_t u[3], v[3], n[3], g[3];
+    for (int k = 0; k < 3; k++) {
+        u[k] = (int64_t)b->eye[k] - a->eye[k], v[k] = (int64_t)c->eye[k] - a->eye[k]; /* < 2^32 */
+        g[k] = (int64_t)a->eye[k] + b->eye[k] + c->eye[k];                               /* < 2^33 */
+    }
+    /* the edges to < 2^20 by one shift (it keeps their ratio): the cross product < 2^41 */
+    int64_t m = 0;
+    for (int k = 0; k < 3; k++) m |= (u[k] < 0 ? -u[k] : u[k]) | (v[k] < 0 ? -v[k] : v[k]);
+    int sh = 0;
+    while ((m >> sh) >= ((int64_t)1 << 20)) sh++;
+    for (int k = 0; k < 3; k++) u[k] >>= sh, v[k] >>= sh; /* arithmetic (gcc, clang) */
+    n[0] = u[1] * v[2] - u[2] * v[1], n[1] = u[2] * v[0] - u[0] * v[2], n[2] = u[0] * v[1] - u[1] * v[0];
+    shift_below(n, 30), shift_below(g, 30);
+    qs_vec3_q30 nn, gg;
+    if (qs_vec3_normalize_q30((int32_t)n[0], (int32_t)n[1], (int32_t)n[2], &nn) != QS_OK ||
+        qs_vec3_normalize_q30((int32_t)g[0], (int32_t)g[1], (int32_t)g[2], &gg) != QS_OK)
+        return 1;
+    const int64_t cs = -(int64_t)qs_vec3_dot_q30(&nn, &gg); /* front: n . g < 0; |.| <= 2^30 + 2^3 */
+    return 1u + (uint32_t)(cs < 0 ? 0 : cs > QS_Q30_ONE ? QS_Q30_ONE : cs);
+}
+
+static inline bool ref_less(uint32_t ka, uint32_t ta, uint32_t kb, uint32_t tb)
+{
+    return ka < kb || (ka == kb && ta < tb);
+}
+
+/* Draws the unclipped slivers of m that are not culled and have a row in the band, in the
+ * order above: SLIVER_BATCH of them per pass over the mesh (the next ones after the last
+ * drawn). A sliver crossing a clip plane is drawn with the solid triangles (its pieces in mesh
+ * order). Counts its draws into st. */
+static qs_err draw_slivers(const qs_draw_batch *bt, const qs_scene_params *sp, const band_rows *bd,
+                           const qs_mesh *m, const scene_vtx *vc, qs_scene_stats *st)
+{
+    uint32_t after_key = 0, after_tri = 0;
+    bool first = true;
+    for (;;) {
+        sliver_ref batch[SLIVER_BATCH];
+        int n = 0;
+        bool more = false;
+        const uint16_t *idx = m->idx;
+        for (uint32_t t = 0; t < m->n_tri; t++, idx += 3) {
+            const uint32_t ia = idx[0], ib = idx[1], ic = idx[2];
+            if (ia >= m->n_vert || ib >= m->n_vert || ic >= m->n_vert) return QS_ERANGE;
+            const scene_vtx *a = &vc[ia], *b = &vc[ib], *c = &vc[ic];
+            if ((a->out | b->out | c->out) || misses_band(bd, a, b, c)) continue;
+            const int64_t det = det_of(a, b, c);
+            if (det == 0 || culled(sp, det) || !is_sliver(det, a, b, c)) continue;
+            const uint32_t key = sliver_key(a, b, c);
+            if (!first && !ref_less(after_key, after_tri, key, t)) continue; /* drawn already */
+            if (n == SLIVER_BATCH) {
+                more = true;
+                if (!ref_less(key, t, batch[n - 1].key, batch[n - 1].tri)) continue;
+                n--; /* the last makes room; a later pass draws it */
+            }
+            int i = n++;
+            for (; i > 0 && ref_less(key, t, batch[i - 1].key, batch[i - 1].tri); i--) batch[i] = batch[i - 1];
+            batch[i].key = key, batch[i].tri = t;
+        }
+        for (int i = 0; i < n; i++) {
+            const uint16_t *q = m->idx + 3 * (size_t)batch[i].tri;
+            draw_one(bt, sp, &vc[q[0]], &vc[q[1]], &vc[q[2]], PASS_ALL, st);
+        }
+        if (!more) return QS_OK;
+        after_key = batch[n - 1].key, after_tri = batch[n - 1].tri, first = false;
+    }
+}
+
+qs_err qs_scene_depth_free(const qs_scene_params *sp, const qs_mesh *m)
+{
+    if (!sp || !sp->cam || !m) return QS_EINVAL;
+    const uint16_t need = QS_MESH_F_ANALYSED | QS_MESH_F_CLOSED | QS_MESH_F_CONVEX;
+    if ((m->flags & need) != need || sp->cull != QS_CULL_BACK) return QS_ENOTSUP;
+    /* every drawn depth >= 1: a vertex's >= 65535 near / far >= 16 (4096 in Q16.8), and a
+     * covered pixel's plane value lies within 2049 Q16.8 units of the vertices' range
+     * (qs_plane) */
+    if ((int64_t)sp->cam->far_q16 > 4096 * (int64_t)sp->cam->near_q16) return QS_ENOTSUP;
+    return QS_OK;
 }
 
 qs_err qs_scene_draw(const qs_target *tg, const qs_scene_params *sp, const qs_mesh *m,
@@ -468,35 +632,12 @@ qs_err qs_scene_draw(const qs_target *tg, const qs_scene_params *sp, const qs_me
     bd.y1 = (int32_t)tg->fb->band_y0 + tg->fb->band_rows;
     bd.w = tg->fb->width_px;
     const scene_vtx *vc = (const scene_vtx *)scratch;
-    const uint16_t *idx = m->idx;
-    const uint32_t nv = m->n_vert, nt = m->n_tri;
-    /* the loop every triangle takes in every band, kept short: the visited and outside counts
-     * in locals (added to st at the end), the band test inline, the rest out of line */
-    uint32_t n_in = 0, n_out = 0;
-    qs_err e2 = QS_OK;
-    for (uint32_t t = 0; t < nt; t++, idx += 3) {
-        uint32_t ia = idx[0], ib = idx[1], ic = idx[2];
-        /* a mesh changed since qs_scene_prepare (a contract breach): refused, never read
-         * outside the scratch; triangles before it may have been drawn */
-        if (ia >= nv || ib >= nv || ic >= nv) {
-            e2 = QS_ERANGE;
-            break;
-        }
-        const scene_vtx *a = &vc[ia], *b = &vc[ib], *c = &vc[ic];
-        n_in++;
-        uint32_t any = a->out | b->out | c->out;
-        if (!any) {
-            if (misses_band(&bd, a, b, c)) n_out++;
-            else draw_one(bt, sp, a, b, c, st);
-            continue;
-        }
-        if (a->out & b->out & c->out) { /* all outside one plane */
-            n_out++;
-            continue;
-        }
-        draw_clipped(bt, sp, &bd, a, b, c, any, st);
-    }
-    st->tris_in += n_in;
-    st->tris_outside += n_out;
+    if (tg->zbuf || qs_scene_depth_free(sp, m) != QS_OK) return draw_pass_tris(bt, sp, &bd, m, vc, PASS_ALL, st);
+    /* no z-buffer for a closed convex mesh: the slivers, then the others over them (draw_slivers) */
+    qs_scene_stats slivers = {0, 0, 0, 0, 0};
+    qs_err e2 = draw_slivers(bt, sp, &bd, m, vc, &slivers);
+    if (e2 != QS_OK) return e2;
+    e2 = draw_pass_tris(bt, sp, &bd, m, vc, PASS_SOLID, st);
+    st->tris_drawn += slivers.tris_drawn;
     return e2;
 }

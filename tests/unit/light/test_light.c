@@ -127,6 +127,50 @@ static void test_dot(void **state)
     }
 }
 
+/* qs_vec3_triple_sign_i32 against __int128 (host only): the extremes (every component
+ * INT32_MIN / INT32_MAX / 0 / +-1, where the terms reach 2^93), random vectors at every
+ * scale, and near-coplanar triples whose product is a few units (the signs a cull relies on). */
+static int triple_ref(const int32_t a[3], const int32_t b[3], const int32_t c[3])
+{
+    const __int128 t = (__int128)a[0] * ((__int128)b[1] * c[2] - (__int128)b[2] * c[1]) +
+                       (__int128)a[1] * ((__int128)b[2] * c[0] - (__int128)b[0] * c[2]) +
+                       (__int128)a[2] * ((__int128)b[0] * c[1] - (__int128)b[1] * c[0]);
+    return t < 0 ? -1 : t > 0;
+}
+
+static void test_triple_sign(void **state)
+{
+    (void)state;
+    static const int32_t ext[] = {INT32_MIN, INT32_MIN + 1, -1, 0, 1, INT32_MAX - 1, INT32_MAX};
+    int32_t a[3], b[3], c[3];
+    for (int i = 0; i < 200000; i++) {
+        for (int k = 0; k < 3; k++) {
+            a[k] = ext[rnd() % 7], b[k] = ext[rnd() % 7], c[k] = ext[rnd() % 7];
+            if (i & 1) c[k] = (int32_t)rnd(); /* one vector random */
+        }
+        assert_int_equal(qs_vec3_triple_sign_i32(a, b, c), triple_ref(a, b, c));
+    }
+    int nonzero = 0;
+    for (int i = 0; i < 200000; i++) {
+        const int sh = (int)(rnd() % 32);
+        for (int k = 0; k < 3; k++)
+            a[k] = (int32_t)rnd() >> sh, b[k] = (int32_t)rnd() >> sh, c[k] = (int32_t)rnd() >> sh;
+        if (i % 3 == 0) /* c = a + b + a small offset: nearly coplanar with the origin */
+            for (int k = 0; k < 3; k++)
+                c[k] = (int32_t)(((int64_t)a[k] + b[k]) / 2 + (int64_t)(rnd() % 3) - 1);
+        const int r = triple_ref(a, b, c);
+        nonzero += r != 0;
+        assert_int_equal(qs_vec3_triple_sign_i32(a, b, c), r);
+        assert_int_equal(qs_vec3_triple_sign_i32(b, c, a), r);  /* cyclic: the same */
+        assert_int_equal(qs_vec3_triple_sign_i32(b, a, c), -r); /* odd: negated */
+    }
+    assert_true(nonzero > 100000);
+    const int32_t x[3] = {1, 0, 0}, y[3] = {0, 1, 0}, z[3] = {0, 0, 1}, mz[3] = {0, 0, -1};
+    assert_int_equal(qs_vec3_triple_sign_i32(x, y, z), 1);
+    assert_int_equal(qs_vec3_triple_sign_i32(x, y, mz), -1);
+    assert_int_equal(qs_vec3_triple_sign_i32(x, x, z), 0);
+}
+
 static void test_light_set(void **state)
 {
     (void)state;
@@ -423,6 +467,7 @@ int main(void)
         cmocka_unit_test(test_normalize_exact_and_limits),
         cmocka_unit_test(test_normalize_random),
         cmocka_unit_test(test_dot),
+        cmocka_unit_test(test_triple_sign),
         cmocka_unit_test(test_light_set),
         cmocka_unit_test(test_opposite_exact),
         cmocka_unit_test(test_material_set),
