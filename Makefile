@@ -298,6 +298,12 @@ demo: deps-demo
 bench-foundation: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) $(B)/qshade-bench
 	@bash sim/bench/callgrind_foundation.sh $(B)/qshade-bench
+# x86-64 instructions per covered pixel of sphere-bench's convex sphere with and without its
+# z-buffer (callgrind; docs/scene-cost.md, "depth"); the Cortex-M rows come from make count-arm
+.PHONY: bench-depth
+bench-depth: deps
+	@$(MAKE) --no-print-directory -j$(JOBS) $(B)/qshade-bench
+	@QS_BENCH_JOBS=$(JOBS) bash sim/bench/callgrind_depth.sh $(B)/qshade-bench
 # x86-64 instructions per call of qshade/auth.h (callgrind; docs/protocol-auth.md, "Cost")
 .PHONY: bench-auth
 bench-auth: $(B)/libqshade.a

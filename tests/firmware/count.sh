@@ -27,8 +27,12 @@
 #                  auth-forged2 computes the tag twice, its blocks counted twice); the
 #                  node-* rows are qshade/proto.h node calls (handle, take_reply), bytes =
 #                  the records, no per-block figure (they do more than AES work)
-# Writes OUT_DIR/count-table.md, OUT_DIR/cmac-table.md, OUT_DIR/count-raw.md (every size and
-# band split) and OUT_DIR/NAME.count (the note / count pairs).
+#   depth          the convex sphere (sphere-bench's vertices, csphere) at 320x240 in 15 bands,
+#                  frame 0, with its z-buffer and without one (qs_scene_depth_free): the frame's
+#                  instructions (prepare, clears, draws), per covered px, the z-buffered clear
+#                  per frame pixel, and what dropping the z-buffer saves
+# Writes OUT_DIR/count-table.md, OUT_DIR/cmac-table.md, OUT_DIR/depth-table.md, OUT_DIR/count-raw.md
+# (every size and band split) and OUT_DIR/NAME.count (the note / count pairs).
 set -euo pipefail
 out=$1 plugin=$2
 shift 2
@@ -39,6 +43,8 @@ printf '%s\n%s\n' \
   "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|" | tee "$table"
 printf '%s\n%s\n' "| target | call | bytes | insns | /16 B block | per further block |" \
   "|---|---|---:|---:|---:|---:|" >"$out/cmac-table.md"
+printf '%s\n%s\n' "| target | method | z-buffered: insns | /px | clear /frame px | without: insns | /px | saved /px | saved | ms saved @168 MHz |" \
+  "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|" >"$out/depth-table.md"
 printf '%s\n%s\n' "| target | method | size | bands | prepare | clear | draw | spans | px | tris drawn |" \
   "|---|---|---|---:|---:|---:|---:|---:|---:|---:|" >"$out/count-raw.md"
 for spec in "$@"; do
@@ -71,11 +77,19 @@ for spec in "$@"; do
   nc=$(grep -vc '^total' "$out/$name.plugin" || true)
   [ "$nr" = "$nc" ] && [ "$nr" -gt 1 ] || { echo "count: $name: $nr notes but $nc counts"; exit 1; }
   paste -d' ' <(grep '^R ' "$out/$name.notes") <(grep -v '^total' "$out/$name.plugin") >"$out/$name.count"
-  awk -v name="$name" -v table="$table" -v raw="$out/count-raw.md" -v cmac="$out/cmac-table.md" '
+  awk -v name="$name" -v table="$table" -v raw="$out/count-raw.md" -v cmac="$out/cmac-table.md" -v depth="$out/depth-table.md" '
     # fields: R method SIZE part band px tris | insns h_span... h_vtx
     $2 == "empty" { empty = $3; next }
     # fields: R cmac OP BYTES | insns h...
     $2 == "cmac" { nc++; cop[nc] = $3; cby[nc] = $4; cin[nc] = $5 - empty; if ($3 == "mac") mac[$4] = cin[nc]; next }
+    # fields: R depth method MODE part band px tris | insns h...
+    $2 == "depth" {
+      if (!($3 in dseen)) { dseen[$3] = 1; dord[++nd] = $3 }
+      dtot[$3, $4] += $9 - empty
+      if ($4 == "z" && $5 == "clear") dclr[$3] += $9 - empty
+      if ($4 == "z" && $5 == "draw") dpx[$3] += $7
+      next
+    }
     {
       k = $2 " " $3; n = $8 - empty
       if (!(k in seen)) { seen[k] = 1; order[++nk] = k }
@@ -107,6 +121,12 @@ for spec in "$@"; do
         further = (cop[i] == "mac" && cby[i] == 256 && (64 in mac)) ? sprintf("%.0f", (mac[256] - mac[64]) / 12) : ""
         line = sprintf("| %s | %s | %d | %d | %s | %s |", name, cop[i], cby[i], cin[i], per, further)
         print line; print line >> cmac; fflush()
+      }
+      for (i = 1; i <= nd; i++) {
+        m = dord[i]; a = dtot[m, "z"]; b = dtot[m, "nz"]; p = dpx[m]
+        line = sprintf("| %s | %s | %d | %.1f | %.1f | %d | %.1f | %.1f | %.1f %% | %.2f |", name, m, a, a / p, \
+          dclr[m] / 76800, b, b / p, (a - b) / p, 100 * (a - b) / a, (a - b) / 168000)
+        print line; print line >> depth; fflush()
       }
       for (i = 1; i <= nk; i++) { split(order[i], q, " "); m = q[1]; if (!(m in mseen)) { mseen[m] = 1; ms[++nm] = m } }
       for (j = 1; j <= nm; j++) {

@@ -25,6 +25,12 @@
  *   R METHOD SIZE PART BAND PX TRIS           PART prepare | clear | draw; SIZE WxH for the
  *                                             size sweep, WxHbROWS for the band sweep
  *   S METHOD SIZE CRC PX TRIS                 (frame summary)
+ *   R depth METHOD MODE PART BAND PX TRIS     sphere-bench's sphere on its convex
+ *                                             triangulation, 320x240 in 15 bands, frame 0:
+ *                                             MODE z (z-buffered) or nz (none:
+ *                                             qs_scene_depth_free); PX counted in z only
+ *   S depth METHOD MODE CRC PX TRIS           (its summary; the image fails unless the two
+ *                                             modes' frames are equal)
  * tests/firmware/count.sh pairs them line by line. Exit status 0, or 1 on a render error. */
 #include "fwt.h"
 #include "qshade/auth.h"
@@ -426,6 +432,80 @@ static int count_node(void)
     return rc;
 }
 
+/* ---- the depth test's cost: the convex sphere with and without a z-buffer ---------------- */
+
+static const char *cur_depth_mode;
+
+static void depth_note(uint32_t part, uint32_t band, uint32_t px, uint32_t tris)
+{
+    static const char *const parts[3] = {"prepare", "clear", "draw"};
+    fwt_line l;
+    fwt_line_start(&l, "R depth ");
+    fwt_line_str(&l, cur_method);
+    fwt_line_str(&l, " ");
+    fwt_line_str(&l, cur_depth_mode);
+    fwt_line_str(&l, " ");
+    fwt_line_str(&l, parts[part < 3 ? part : 2]);
+    fwt_line_str(&l, " ");
+    fwt_line_dec(&l, band);
+    fwt_line_str(&l, " ");
+    fwt_line_dec(&l, px);
+    fwt_line_str(&l, " ");
+    fwt_line_dec(&l, tris);
+    fwt_line_emit(&l);
+}
+
+static int depth_frame(const qs_mesh *cv, qs_method me, bool with_z, uint32_t *crc)
+{
+    const fwt_hooks hooks = {fwt_mark_begin, fwt_mark_end, depth_note};
+    fwt_scene3d s;
+    uint32_t px = 0, tris = 0;
+    cur_depth_mode = with_z ? "z" : "nz";
+    qs_err e = fwt_sb_setup(&s, 320, 240, 0, me);
+    if (e == QS_OK && qs_scene_depth_free(&s.sp, cv) != QS_OK) e = QS_ENOTSUP;
+    if (e == QS_OK)
+        e = fwt_render_banded(&s, cv, QS_FMT_RGB565_BE, false, 240 / BANDS, band_buf, sizeof band_buf,
+                              with_z ? zbuf : 0, scratch, sizeof scratch, &hooks, crc, &px, &tris);
+    fwt_line l;
+    fwt_line_start(&l, e == QS_OK ? "S depth " : "E depth ");
+    fwt_line_str(&l, cur_method);
+    fwt_line_str(&l, " ");
+    fwt_line_str(&l, cur_depth_mode);
+    fwt_line_str(&l, " ");
+    fwt_line_hex(&l, *crc);
+    fwt_line_str(&l, " ");
+    fwt_line_dec(&l, px);
+    fwt_line_str(&l, " ");
+    fwt_line_dec(&l, tris);
+    fwt_line_emit(&l);
+    return e == QS_OK ? 0 : 1;
+}
+
+static int count_depth(void)
+{
+    static const qs_method methods[] = {QS_METHOD_FLAT, QS_METHOD_GOURAUD_INCR, QS_METHOD_PHONG,
+                                        QS_METHOD_PHONG_BISECT, QS_METHOD_PHONG_FD, QS_METHOD_AUTO};
+    qs_mesh cv;
+    qs_mesh_info info;
+    if (!fwt_sb_mesh_convex(&cv)) return 1;
+    /* the analysis in the band buffer (28 KB of its 150 KB), before any frame uses it */
+    if (qs_mesh_analyze(&cv, band_buf, QS_MESH_ANALYZE_SCRATCH_BYTES(1089, 1984), &info) != QS_OK) return 1;
+    cv.flags = info.flags;
+    int rc = 0;
+    for (unsigned i = 0; i < sizeof methods / sizeof methods[0]; i++) {
+        if (!qs_method_available(methods[i])) continue;
+        cur_method = qs_method_name(methods[i]);
+        uint32_t crc_z = 0, crc_nz = 0;
+        rc |= depth_frame(&cv, methods[i], true, &crc_z);
+        rc |= depth_frame(&cv, methods[i], false, &crc_nz);
+        if (crc_z != crc_nz) {
+            fwt_out("E depth frames differ without the z-buffer");
+            rc = 1;
+        }
+    }
+    return rc;
+}
+
 int main(void)
 {
     static const uint16_t sizes[][2] = {{160, 120}, {240, 180}, {320, 240},
@@ -440,6 +520,7 @@ int main(void)
     rc |= count_auth();
     rc |= count_auth_forged2();
     rc |= count_node();
+    rc |= count_depth();
     for (int mi = 0; mi < QS_METHOD_COUNT; mi++) {
         qs_method me = (qs_method)mi;
         if (!qs_method_available(me)) continue;

@@ -97,13 +97,14 @@ qs_err qs_scene_prepare(const qs_scene_params *sp, const qs_mesh *m, void *scrat
                         size_t scratch_bytes);
 
 /* QS_OK when m drawn with sp needs no z-buffer: m's flags say closed and convex
- * (QS_MESH_F_ANALYSED | CLOSED | CONVEX, as qs_mesh_analyze sets them: a wrong flag draws
- * defined but wrong pixels), back faces are culled, and far <= 4096 near (every depth then
- * passes the test against a cleared z-buffer). Then qs_scene_draw with tg->zbuf NULL draws the
- * triangles whose winding projection may have flipped (slivers) first and the others over
- * them: the z-buffered frame's pixels except where rounding folds a silhouette sliver over a
- * front face whose depth ties or loses (docs/scene-cost.md: measured 1 px in 2 * 10^8).
- * QS_ENOTSUP otherwise (the mesh needs a z-buffer), QS_EINVAL for NULL. O(1). */
+ * (QS_MESH_F_ANALYSED | CLOSED | CONVEX, as qs_mesh_analyze sets them; a wrong flag draws
+ * defined but wrong pixels), back faces are culled, and far <= 4096 near (every drawn depth
+ * then passes the test against a cleared z-buffer). qs_scene_draw with tg->zbuf NULL then
+ * draws the slivers first (triangles whose screen winding rounding may have changed: back
+ * faces in eye space, then front faces from edge-on to face-on) and the others over them,
+ * the order in which the z-buffer's nearer pixel is drawn last where rounding folds the
+ * silhouette: measured equal to the z-buffered frame on every pixel (docs/scene-cost.md), not
+ * proven so. QS_ENOTSUP otherwise (keep the z-buffer), QS_EINVAL for NULL. O(1). */
 qs_err qs_scene_depth_free(const qs_scene_params *sp, const qs_mesh *m);
 
 /* Draw every triangle of m into tg's band: reject those missing the band, cull, clip,

@@ -502,6 +502,7 @@ static qs_err draw_pass_tris(const qs_draw_batch *bt, const qs_scene_params *sp,
     return e2;
 }
 
+#if QS_CFG_SCENE_DEPTH_FREE
 /* ---- the slivers of a mesh drawn without a z-buffer ------------------------------------- */
 
 /* Where rounding folds drawn triangles over each other (only slivers do: a back face turned to
@@ -559,9 +560,11 @@ static inline bool ref_less(uint32_t ka, uint32_t ta, uint32_t kb, uint32_t tb)
 /* Draws the unclipped slivers of m that are not culled and have a row in the band, in the
  * order above: SLIVER_BATCH of them per pass over the mesh (the next ones after the last
  * drawn). A sliver crossing a clip plane is drawn with the solid triangles (its pieces in mesh
- * order). Counts its draws into st. */
-static qs_err draw_slivers(const qs_draw_batch *bt, const qs_scene_params *sp, const band_rows *bd,
-                           const qs_mesh *m, const scene_vtx *vc, qs_scene_stats *st)
+ * order). Counts its draws into st. Out of line: its batch stays off the stack of a draw with
+ * a z-buffer. */
+static __attribute__((noinline)) qs_err draw_slivers(const qs_draw_batch *bt, const qs_scene_params *sp,
+                                                    const band_rows *bd, const qs_mesh *m,
+                                                    const scene_vtx *vc, qs_scene_stats *st)
 {
     uint32_t after_key = 0, after_tri = 0;
     bool first = true;
@@ -597,11 +600,13 @@ static qs_err draw_slivers(const qs_draw_batch *bt, const qs_scene_params *sp, c
     }
 }
 
+#endif
+
 qs_err qs_scene_depth_free(const qs_scene_params *sp, const qs_mesh *m)
 {
     if (!sp || !sp->cam || !m) return QS_EINVAL;
     const uint16_t need = QS_MESH_F_ANALYSED | QS_MESH_F_CLOSED | QS_MESH_F_CONVEX;
-    if ((m->flags & need) != need || sp->cull != QS_CULL_BACK) return QS_ENOTSUP;
+    if (!QS_CFG_SCENE_DEPTH_FREE || (m->flags & need) != need || sp->cull != QS_CULL_BACK) return QS_ENOTSUP;
     /* every drawn depth >= 1: a vertex's >= 65535 near / far >= 16 (4096 in Q16.8), and a
      * covered pixel's plane value lies within 2049 Q16.8 units of the vertices' range
      * (qs_plane) */
@@ -633,11 +638,16 @@ qs_err qs_scene_draw(const qs_target *tg, const qs_scene_params *sp, const qs_me
     bd.w = tg->fb->width_px;
     const scene_vtx *vc = (const scene_vtx *)scratch;
     if (tg->zbuf || qs_scene_depth_free(sp, m) != QS_OK) return draw_pass_tris(bt, sp, &bd, m, vc, PASS_ALL, st);
+#if QS_CFG_SCENE_DEPTH_FREE
     /* no z-buffer for a closed convex mesh: the slivers, then the others over them (draw_slivers) */
-    qs_scene_stats slivers = {0, 0, 0, 0, 0};
+    qs_scene_stats slivers; /* field by field: an initializer may become a memset call */
+    slivers.tris_in = slivers.tris_culled = slivers.tris_clipped = slivers.tris_outside = slivers.tris_drawn = 0;
     qs_err e2 = draw_slivers(bt, sp, &bd, m, vc, &slivers);
     if (e2 != QS_OK) return e2;
     e2 = draw_pass_tris(bt, sp, &bd, m, vc, PASS_SOLID, st);
     st->tris_drawn += slivers.tris_drawn;
     return e2;
+#else
+    return QS_ENOTSUP; /* not reached: qs_scene_depth_free refuses every draw */
+#endif
 }

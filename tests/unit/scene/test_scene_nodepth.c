@@ -167,10 +167,10 @@ static void analyse(qsim_mesh *s, bool convex)
 }
 
 /* The spheres' differing pixels over the views of test_spheres at 96 x 72: at most this many
- * (measured: 4 of 523,664 covered; the 320 x 240 figure is in docs/scene-cost.md). Drawn in
+ * (measured: 0 of 523,664 covered; the 320 x 240 figure is in docs/scene-cost.md). Drawn in
  * mesh order instead (flags cleared: no pass of the hidden slivers) the same views differ in
  * more: the pass is what keeps the count this low. */
-#define SPHERE_DIFF_MAX_PX 4
+#define SPHERE_DIFF_MAX_PX 0
 
 static void test_spheres(void **state)
 {
@@ -335,6 +335,27 @@ static void test_controls(void **state)
         assert_int_equal(qs_scene_depth_free(&sp, &s.m), QS_ENOTSUP);
         cam.far_q16 = 4096 * 16384;
         assert_int_equal(qs_scene_depth_free(&sp, &s.m), QS_OK);
+    }
+    /* a mesh changed after qs_scene_prepare: an index out of range is refused by the sliver
+     * pass too (QS_ERANGE), never read outside the scratch */
+    {
+        static uint16_t idx2[3 * 1984];
+        assert_int_equal(qs_camera_perspective(&cam, DEG(60), 16384, 40 * 65536, W, H), QS_OK);
+        qs_scene_params sp;
+        qs_xform mv;
+        params(&sp, &cam, &mv, &g_light, &g_mat, QS_METHOD_GOURAUD_INCR, 3.0);
+        assert_int_equal(qs_scene_prepare(&sp, &s.m, scratch, sizeof scratch), QS_OK);
+        memcpy(idx2, s.m.idx, sizeof idx2);
+        qs_mesh bad = s.m;
+        bad.idx = idx2;
+        static uint8_t px[W * H * 3];
+        qs_fb b;
+        assert_int_equal(qs_fb_init(&b, px, sizeof px, QS_FMT_RGB888, W, H, 0, H, 0), QS_OK);
+        qs_target tg = {&b, NULL, NULL};
+        for (int at = 0; at < 2; at++) {
+            idx2[at ? 3 * 1983 + 2 : 1] = (uint16_t)s.m.n_vert; /* the first / the last triangle */
+            assert_int_equal(qs_scene_draw(&tg, &sp, &bad, scratch, sizeof scratch, NULL), QS_ERANGE);
+        }
     }
     assert_int_equal(qs_camera_perspective(&cam, DEG(2), 2, 32000 * 65536, W, H), QS_OK);
     qs_scene_params sp;
