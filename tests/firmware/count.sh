@@ -123,9 +123,9 @@ for spec in "$@"; do
         print line; print line >> cmac; fflush()
       }
       for (i = 1; i <= nd; i++) {
-        m = dord[i]; a = dtot[m, "z"]; b = dtot[m, "nz"]; p = dpx[m]
-        line = sprintf("| %s | %s | %d | %.1f | %.1f | %d | %.1f | %.1f | %.1f %% | %.2f |", name, m, a, a / p, \
-          dclr[m] / 76800, b, b / p, (a - b) / p, 100 * (a - b) / a, (a - b) / 168000)
+        dm = dord[i]; dz = dtot[dm, "z"]; dn = dtot[dm, "nz"]; dp = dpx[dm]
+        line = sprintf("| %s | %s | %d | %.1f | %.1f | %d | %.1f | %.1f | %.1f %% | %.2f |", name, dm, dz, dz / dp, \
+          dclr[dm] / 76800, dn, dn / dp, (dz - dn) / dp, 100 * (dz - dn) / dz, (dz - dn) / 168000)
         print line; print line >> depth; fflush()
       }
       for (i = 1; i <= nk; i++) { split(order[i], q, " "); m = q[1]; if (!(m in mseen)) { mseen[m] = 1; ms[++nm] = m } }
