@@ -14,6 +14,8 @@
 #endif
 #if QS_NEED_INCR
 #include "gouraud/gouraud_incr.h"
+#endif
+#if QS_NEED_FD_TABLE
 #include "phong/phong_fd.h"
 #endif
 #if QS_CFG_METHOD_AUTO
@@ -117,13 +119,13 @@ qs_err qs_draw_batch_begin(qs_draw_batch *b, const qs_target *tg, qs_method m, c
     b->tg = tg, b->m = m, b->light = light, b->mat = mat, b->lights = lights;
     b->base = qs_method_in(QS_METHODS_NORMALS | QS_METHODS_TRI_COLOUR, m);
     b->tri_colour = qs_method_in(QS_METHODS_TRI_COLOUR & QS_METHODS_ON, m);
-#if QS_CFG_METHOD_PHONG_FD && QS_CFG_SHADE_FD_LUT_ENTRIES
+#if QS_NEED_FD_TABLE
     /* auto draws with phong-fd too */
     b->fd_spec_on = (m == QS_METHOD_PHONG_FD || m == QS_METHOD_AUTO) && !mat->spec &&
                     qs_phong_fd_spec_table(&b->fd_spec, mat);
 #endif
 #if QS_CFG_METHOD_AUTO
-    b->auto_gate_px = m == QS_METHOD_AUTO ? qs_auto_gate_px(tg->fb->format != QS_FMT_RGB888) : 0;
+    b->auto_gate_px = m == QS_METHOD_AUTO ? qs_auto_gate_px(tg->opts, tg->fb->format != QS_FMT_RGB888) : 0;
 #endif
     return QS_OK;
 }

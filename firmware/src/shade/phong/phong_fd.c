@@ -145,7 +145,11 @@ QS_INLINE void fd_terms(qs_prun *u, int32_t *diff_q24, int32_t *spec_q16)
 #endif
     if (__builtin_expect(nh > k->cut_q30, 0)) {
         const q1_30_t t = nh < QS_Q30_ONE ? nh : QS_Q30_ONE;
+#if QS_CFG_SPECULAR_LUT
         const q1_30_t p = k->lut ? qs_spec_eval_lut(k->lut, t) : fd_power(m, t); /* <= 2^30 */
+#else
+        const q1_30_t p = fd_power(m, t); /* k->lut is set only with the table compiled in */
+#endif
         const int32_t spec = (int32_t)(((int64_t)m->ks * p + (1 << 21)) >> 22);
         spec255 = (int32_t)((255 * (int64_t)spec + (1 << 7)) >> 8);
     }
