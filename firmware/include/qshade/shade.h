@@ -57,6 +57,13 @@ typedef struct qs_shade_opts {
                                 of the normal (Q2.30), 0 = default */
     uint32_t max_error_q8;  /* auto: error budget in 8-bit steps, Q24.8 (256 = 1/255), 0 =
                                default */
+    uint32_t auto_methods;  /* auto: decide as a build whose compiled-in methods are these
+                               (bit m for qs_method m, taken within the compiled-in ones): its
+                               candidates, safe method and gate; 0 = every compiled-in one.
+                               What `qshade-sim profile` checks a smaller build against */
+    uint32_t *auto_picks;   /* auto: if not NULL, auto_picks[m] += 1 for each triangle auto
+                               draws with method m (QS_METHOD_COUNT entries + 1, the last for
+                               its diffuse-only gouraud-incr): the methods a scene uses */
 } qs_shade_opts;
 
 /* A render target: a frame or band (qs_fb) and an optional 16-bit z-buffer holding exactly

@@ -187,11 +187,18 @@ static uint64_t table_bound(unsigned k, const qs_auto_feat *f, uint32_t kdc_q16,
     return b;
 }
 
-/* The candidates auto may draw with on a format class: compiled in, not auto itself, and on
- * RGB565 targets not the two whose RGB565 kernels round differently from the measured ones. */
-static unsigned cand_mask(bool rgb565)
+/* The methods auto decides with: the compiled-in ones, narrowed by opts->auto_methods (a
+ * smaller build's set, so that its decisions can be made, and checked, in this one). */
+static unsigned methods_on(const qs_shade_opts *opts)
 {
-    unsigned m = QS_METHODS_ON & ~(1u << QS_METHOD_AUTO);
+    return QS_METHODS_ON & (opts && opts->auto_methods ? (unsigned)opts->auto_methods : ~0u);
+}
+
+/* The candidates auto may draw with on a format class: in on, not auto itself, and on RGB565
+ * targets not the two whose RGB565 kernels round differently from the measured ones. */
+static unsigned cand_mask(unsigned on, bool rgb565)
+{
+    unsigned m = on & ~(1u << QS_METHOD_AUTO);
     if (rgb565) m &= ~((1u << QS_METHOD_GOURAUD_EVENODD) | (1u << QS_METHOD_GOURAUD_PACKED565));
     return m;
 }
@@ -201,23 +208,23 @@ static uint64_t cand_cost(const qs_auto_cand *c, int fc, uint32_t area_px)
     return c->t[fc] + (((uint64_t)c->a_x16[fc] * area_px) >> 4); /* < 2^32 + 2^16 2^22 */
 }
 
-/* The safe method: phong-fd when compiled in (phong's pixels within 1/32 step, and phong itself
- * for the triangles it cannot bound), else phong, else the first Phong-family method compiled
- * in, else phong (its kernel is always compiled in with auto). */
-static int fallback(void)
+/* The safe method among on: phong-fd when there (phong's pixels within 1/32 step, and phong
+ * itself for the triangles it cannot bound), else phong, else the first Phong-family method
+ * there, else phong (its kernel is always compiled in with auto). */
+static int fallback(unsigned on)
 {
-    if (qs_method_available(QS_METHOD_PHONG_FD)) return QS_METHOD_PHONG_FD;
-    if (qs_method_available(QS_METHOD_PHONG)) return QS_METHOD_PHONG;
+    if (qs_method_in(on, QS_METHOD_PHONG_FD)) return QS_METHOD_PHONG_FD;
+    if (qs_method_in(on, QS_METHOD_PHONG)) return QS_METHOD_PHONG;
     for (int m = 0; m < QS_METHOD_COUNT; m++)
-        if (m != QS_METHOD_AUTO && qs_method_available((qs_method)m) && qs_method_is_phong_family((qs_method)m))
-            return m;
+        if (m != QS_METHOD_AUTO && qs_method_in(on & QS_METHODS_PHONG, (qs_method)m)) return m;
     return QS_METHOD_PHONG;
 }
 
-uint32_t qs_auto_gate_px(bool rgb565)
+uint32_t qs_auto_gate_px(const qs_shade_opts *opts, bool rgb565)
 {
-    const int fc = rgb565 ? 1 : 0, safe = fallback();
-    const unsigned mask = cand_mask(rgb565);
+    const unsigned on = methods_on(opts);
+    const int fc = rgb565 ? 1 : 0, safe = fallback(on);
+    const unsigned mask = cand_mask(on, rgb565);
     int64_t t_safe = -1, a_safe = 0, t_min = INT64_MAX, a_min = INT64_MAX;
     for (unsigned k = 0; k < QS_AUTO_N_CAND; k++) {
         const qs_auto_cand *c = &qs_auto_cands[k];
@@ -235,14 +242,15 @@ uint32_t qs_auto_gate_px(bool rgb565)
     return gate < (int64_t)UINT32_MAX ? (uint32_t)gate : UINT32_MAX;
 }
 
-int qs_auto_choose(const qs_material *mat, const uint32_t rgb_q16[3][3], const qs_auto_feat *f,
-                   uint32_t max_error_q8, bool rgb565, bool fd_table, uint32_t *bound_q8)
+/* qs_auto_choose among the methods on */
+static int choose(unsigned on, const qs_material *mat, const uint32_t rgb_q16[3][3], const qs_auto_feat *f,
+                  uint32_t max_error_q8, bool rgb565, bool fd_table, uint32_t *bound_q8)
 {
     uint64_t budget = max_error_q8 ? max_error_q8 : QS_AUTO_DEFAULT_Q8;
     uint32_t dummy;
     if (!bound_q8) bound_q8 = &dummy;
     *bound_q8 = UINT32_MAX;
-    if (!f->ok || !mat || !rgb_q16) return fallback();
+    if (!f->ok || !mat || !rgb_q16) return fallback(on);
     const int fc = rgb565 ? 1 : 0;
     /* scales: kd max(C) / 255 and ks, both Q16 (<= 65536) */
     uint32_t cmax = 0, dc = 0;
@@ -281,10 +289,10 @@ int qs_auto_choose(const qs_material *mat, const uint32_t rgb_q16[3][3], const q
 #if QS_CFG_SPECULAR_CHOOSE
         uint32_t sb;
         if (qs_specular_bound((qs_spec_method)mat->spec->method, mat->n, mat->spec->last + 1u, &sb) != QS_OK)
-            return fallback();
+            return fallback(on);
         spec_extra = scale_q16(sb, ks_q16);
 #else
-        return fallback();
+        return fallback(on);
 #endif
     }
     /* the dropped specular term of the diffuse-only path, Q8: peak (Q30) ks 255 */
@@ -293,7 +301,7 @@ int qs_auto_choose(const qs_material *mat, const uint32_t rgb_q16[3][3], const q
     uint64_t best_cost = UINT64_MAX, best_bound = UINT64_MAX;
     /* phong-fd's measured cost is with its table (a batch); without it the exact power per pixel
      * costs more than the model says */
-    const unsigned mask = cand_mask(rgb565) & (fd_table ? ~0u : ~(1u << QS_METHOD_PHONG_FD));
+    const unsigned mask = cand_mask(on, rgb565) & (fd_table ? ~0u : ~(1u << QS_METHOD_PHONG_FD));
     /* gouraud-incr first: its bound also makes the diffuse-only variant's and flat's */
     uint64_t incr_bound = UINT64_MAX;
     int flat_row = -1;
@@ -345,19 +353,34 @@ int qs_auto_choose(const qs_material *mat, const uint32_t rgb_q16[3][3], const q
         const uint64_t b = tb + spec_extra + (qs_method_in(QS_METHODS_PHONG, m) ? 0 : prod);
         if (b + QS_AUTO_MARGIN_Q8 <= budget) best = (int)m, best_cost = cost, best_bound = b;
     }
-    if (best < 0) return fallback();
+    if (best < 0) return fallback(on);
     *bound_q8 = best_bound < UINT32_MAX ? (uint32_t)best_bound : UINT32_MAX;
     return best;
+}
+
+int qs_auto_choose(const qs_material *mat, const uint32_t rgb_q16[3][3], const qs_auto_feat *f,
+                   uint32_t max_error_q8, bool rgb565, bool fd_table, uint32_t *bound_q8)
+{
+    return choose(QS_METHODS_ON, mat, rgb_q16, f, max_error_q8, rgb565, fd_table, bound_q8);
+}
+
+/* qs_shade_opts.auto_picks: one more triangle drawn with m (a qs_method or QS_AUTO_DIFFUSE_ONLY) */
+static inline void note_pick(const qs_tri_job *job, int m)
+{
+    if (job->opts->auto_picks) job->opts->auto_picks[m]++;
 }
 
 void qs_shade_auto(const qs_tri_job *job, const qs_tri_in *in)
 {
     const qs_raster_tri *t = job->t;
+    const unsigned on = methods_on(job->opts);
     /* a small triangle in a batch: the decision would cost more than it can save */
     if (in->batch) {
         const uint64_t area_px = (uint64_t)(t->det_q8 < 0 ? -t->det_q8 : t->det_q8) >> 9; /* |det| < 2^50 */
         if (area_px <= in->batch->auto_gate_px) {
-            qs_method_fn safe = qs_method_entry((qs_method)fallback());
+            const int m = fallback(on);
+            qs_method_fn safe = qs_method_entry((qs_method)m);
+            note_pick(job, safe ? m : QS_METHOD_PHONG);
             (safe ? safe : qs_shade_phong)(job, in);
             return;
         }
@@ -372,10 +395,11 @@ void qs_shade_auto(const qs_tri_job *job, const qs_tri_in *in)
 #else
     const bool fd_table = false;
 #endif
-    int m = qs_auto_choose(in->mat, in->rgb_q16, &f, job->opts->max_error_q8, fmt != QS_FMT_RGB888, fd_table, 0);
+    int m = choose(on, in->mat, in->rgb_q16, &f, job->opts->max_error_q8, fmt != QS_FMT_RGB888, fd_table, 0);
     uint32_t lit[3][3];
     const qs_tri_in lit_in = {0, 0, 0, (const uint32_t(*)[3])lit, 0}; /* lit colours, no normals */
     if (m == QS_AUTO_DIFFUSE_ONLY) {
+        note_pick(job, m);
         for (int i = 0; i < 3; i++) qs_light_combine(in->rgb_q16[i], f.diff_q24[i], 0, lit[i]);
         qs_shade_gouraud_incr(job, &lit_in);
         return;
@@ -384,6 +408,7 @@ void qs_shade_auto(const qs_tri_job *job, const qs_tri_in *in)
     /* phong where nothing else is safe (an unanalysed triangle always chose a normals method) */
     if (!entry || m == QS_METHOD_AUTO || (!f.ok && !qs_method_needs_normals((qs_method)m)))
         m = QS_METHOD_PHONG, entry = qs_shade_phong;
+    note_pick(job, m);
     if (qs_method_needs_normals((qs_method)m)) {
         entry(job, in);
         return;
