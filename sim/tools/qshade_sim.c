@@ -3,7 +3,9 @@
  * executor, optionally with the double reference, and reports error metrics. `render` renders
  * a mesh or a named 3-D scene through the firmware pipeline (qs_scene_prepare/qs_scene_draw),
  * full frame or in bands, times it, and compares with the double reference (sim/ref_scene).
- * `demo` streams four viewports through the ILI9341 driver, hal/sim and the simulated panel. */
+ * `demo` streams four viewports through the ILI9341 driver, hal/sim and the simulated panel.
+ * `profile` runs auto over a product's scenes and writes the qshade_config.h of the methods
+ * and switches those scenes use (sim/profile.h). */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include <errno.h>
 #include <math.h>
@@ -18,6 +20,7 @@
 #include "mesh.h"
 #include "metrics.h"
 #include "panel_sim.h"
+#include "profile.h"
 #include "qshade/exec.h"
 #include "qshade/panel.h"
 #include "qshade/scene.h"
@@ -83,12 +86,31 @@ static void usage_candump(FILE *f)
                "  node refused goes to stderr as FILE.log:LINE: why; --verbose decodes every message\n");
 }
 
+static void usage_profile(FILE *f)
+{
+    fprintf(f, "usage: qshade-sim profile --mesh SPEC [--mesh SPEC ...] [--material KA,KD,KS,N[,R,G,B]] ...\n"
+               "                  [--specular NAME] [--light X,Y,Z[:HALF:N]] [--view TILT,YAW[:HALF:N]]\n"
+               "                  [--spin TILT:STEP:N] [--format F] [--dither off|on|both] [--size WxH]\n"
+               "                  [--panel NAME] [--fit F] [--max-error E] [-o qshade_config.h]\n"
+               "                  [--checksums FILE]\n"
+               "  renders every combination of the meshes, materials, specular terms, lights, views and\n"
+               "  formats with auto through the firmware's 3-D pipeline, collects the methods auto draws\n"
+               "  with, renders it all again with auto deciding as a build of only those methods would\n"
+               "  (qs_shade_opts.auto_methods: candidates, safe method, gate) and adds methods until the\n"
+               "  frames are byte for byte the same; writes that build's qshade_config.h (to stdout\n"
+               "  without -o; the summary then goes to stderr)\n");
+    qsim_profile_usage(f);
+    fprintf(f, "  --checksums FILE     one line per frame: its number, the FNV-1a 64 of its pixels and\n"
+               "                       z-buffer, and its sample (tests/profile/ compares a build's)\n");
+}
+
 static void usage(FILE *f)
 {
     usage_run(f);
     usage_render(f);
     usage_method_opts(f);
     usage_demo(f);
+    usage_profile(f);
     usage_candump(f);
     fprintf(f, "  TOOL COMMAND --help: that command's usage\n");
     qsim_cli_exit_help(f, "runtime error: unreadable or bad file, refused command, no frame presented");
@@ -111,6 +133,11 @@ static void usage_demo_all(FILE *f)
     usage_demo(f);
     qsim_cli_exit_help(f, "runtime error: the panel, a render or the output failed");
 }
+static void usage_profile_all(FILE *f)
+{
+    usage_profile(f);
+    qsim_cli_exit_help(f, "runtime error: a mesh not loaded, a firmware error, an unwritable output");
+}
 static void usage_candump_all(FILE *f)
 {
     usage_candump(f);
@@ -121,7 +148,7 @@ static void usage_candump_all(FILE *f)
 enum {
     O_METHOD = QSIM_OPT_LONG, O_WRITES, O_MAX_ERROR, O_SEGMENTS, O_BISECT_TOL, O_SLERP_RESTART, O_SPECULAR,
     O_REF, O_METRICS, O_MESH, O_SCENE, O_SIZE, O_FORMAT, O_FRAMES, O_SPIN, O_TILT, O_SHININESS, O_BAND,
-    O_NODE, O_VERBOSE
+    O_NODE, O_VERBOSE, O_CHECKSUMS
 };
 #define METHOD_OPTIONS                                                                                     \
     {"max-error", required_argument, NULL, O_MAX_ERROR}, {"segments", required_argument, NULL, O_SEGMENTS}, \
@@ -927,9 +954,208 @@ static int cmd_candump(int argc, char **argv)
     return rc;
 }
 
+/* ---- profile: the methods and switches a product's scenes use (sim/profile.h) -------------- */
+
+/* frames of a and b that differ, plus the methods whose counts differ */
+static size_t profile_diff(const uint64_t *a, const uint64_t *b, size_t n, const uint32_t *pa, const uint32_t *pb)
+{
+    size_t d = 0;
+    for (size_t i = 0; i < n; i++) d += a[i] != b[i];
+    for (int m = 0; m < QSIM_PROFILE_PICKS; m++) d += pa[m] != pb[m];
+    return d;
+}
+
+/* the config's name of method m: "GOURAUD_INCR" for "gouraud-incr" */
+static void profile_cfg_name(qs_method m, char *buf, size_t cap)
+{
+    const char *n = qs_method_name(m);
+    size_t i = 0;
+    for (; n[i] && i + 1 < cap; i++) buf[i] = n[i] == '-' ? '_' : (char)(n[i] >= 'a' && n[i] <= 'z' ? n[i] - 32 : n[i]);
+    buf[i] = '\0';
+}
+
+static int profile_write(FILE *o, const qsim_profile *p, int argc, char **argv, uint32_t set, const uint32_t *picks,
+                         size_t frames, unsigned rounds)
+{
+    fprintf(o, "/* SPDX-License-Identifier: MIT */\n/* qshade_config.h of a product, written by `qshade-sim profile` from:\n *  ");
+    for (int i = 0; i < argc; i++) {
+        fputc(' ', o);
+        for (const char *q = argv[i]; *q; q++)
+            if (!(q[0] == '*' && q[1] == '/') && *q != '\n') fputc(*q, o); /* nothing ends the comment */
+    }
+    uint64_t tris = 0;
+    for (int m = 0; m < QSIM_PROFILE_PICKS; m++) tris += picks[m];
+    fprintf(o, "\n * auto at max_error_q8 %u over %zu frames (%llu triangles): the methods it drew with, and\n"
+               " * those it weighs them against; with these only, auto draws the same pixels (checked by\n"
+               " * rendering every frame both ways, %u round%s). Every method not listed is off. */\n",
+            (unsigned)(p->max_error_q8 ? p->max_error_q8 : 512u), frames, (unsigned long long)tris, rounds,
+            rounds == 1 ? "" : "s");
+    fprintf(o, "#ifndef QSHADE_PRODUCT_CONFIG_H\n#define QSHADE_PRODUCT_CONFIG_H\n#define QS_CFG_METHOD_DEFAULT 0\n");
+    for (int m = 0; m < QS_METHOD_COUNT; m++) {
+        if (!(set >> m & 1u)) continue;
+        char name[32];
+        profile_cfg_name((qs_method)m, name, sizeof name);
+        if (m == QS_METHOD_AUTO)
+            fprintf(o, "#define QS_CFG_METHOD_%s 1 /* the scenes' method */\n", name);
+        else if (picks[m])
+            fprintf(o, "#define QS_CFG_METHOD_%s 1 /* drew %u triangles */\n", name, (unsigned)picks[m]);
+        else if (m == QS_METHOD_GOURAUD_INCR && (picks[QS_METHOD_FLAT] || picks[QSIM_PROFILE_PICKS - 1]))
+            fprintf(o, "#define QS_CFG_METHOD_%s 1 /* its bound makes flat's and the diffuse-only variant's */\n", name);
+        else
+            fprintf(o, "#define QS_CFG_METHOD_%s 1 /* drew none: auto's choice or gate differs without it */\n", name);
+    }
+    if (picks[QSIM_PROFILE_PICKS - 1])
+        fprintf(o, "/* auto's diffuse-only gouraud-incr drew %u triangles */\n", (unsigned)picks[QSIM_PROFILE_PICKS - 1]);
+    bool f888 = false, f565 = false, fgray = false, spec_used = false;
+    for (int i = 0; i < p->n_fmt; i++) {
+        f888 |= p->fmt[i] == QS_FMT_RGB888, fgray |= p->fmt[i] == QS_FMT_GRAY8;
+        f565 |= p->fmt[i] == QS_FMT_RGB565_LE || p->fmt[i] == QS_FMT_RGB565_BE;
+    }
+    fprintf(o, "#define QS_CFG_FB_RGB888 %d\n#define QS_CFG_FB_RGB565 %d\n#define QS_CFG_FB_GRAY8 %d\n", f888, f565, fgray);
+    fprintf(o, "#define QS_CFG_FB_DITHER %d\n", p->dither != QSIM_DITHER_OFF);
+    fprintf(o, "#define QS_CFG_SHADE_ZBUF 1 /* the scenes are depth-tested */\n#define QS_CFG_SHADE_WRITE_COUNT 0\n");
+    /* the specular families of the terms given; auto bounds an approximation's error with
+     * qs_specular_bound (the choose table) wherever ks != 0 */
+    static const struct { const char *sw; unsigned kinds; } fam[] = {
+        {"EXACT", 1u << QS_SPEC_EXACT}, {"LUT", 1u << QS_SPEC_LUT},
+        {"COSK", 0xFFu << QS_SPEC_COSK1_LIN}, {"SCHLICK", 1u << QS_SPEC_SCHLICK},
+        {"SCHLICK_MOD", 1u << QS_SPEC_SCHLICK_MOD}, {"POLY", 0xFu << QS_SPEC_POLY2}};
+    unsigned kinds = 0;
+    for (int i = 0; i < p->n_spec; i++) kinds |= 1u << p->spec[i];
+    for (int i = 0; i < p->n_mat; i++) spec_used |= p->n_spec && p->mat[i].ks != 0;
+    for (size_t i = 0; i < sizeof fam / sizeof fam[0]; i++)
+        fprintf(o, "#define QS_CFG_SPECULAR_%s %d\n", fam[i].sw, (kinds & fam[i].kinds) != 0);
+    fprintf(o, "#define QS_CFG_SPECULAR_CHOOSE %d\n", spec_used);
+    if (p->panel) {
+        static const char *const ctrl[] = {"ST7789", "ILI9341", "GC9A01"};
+        static const char *const low[] = {"st7789", "ili9341", "gc9a01"};
+        for (int i = 0; i < 3; i++)
+            fprintf(o, "#define QS_CFG_PANEL_%s %d\n", ctrl[i], p->panel->drv && !strcmp(p->panel->drv->name, low[i]));
+    }
+    fprintf(o, "#endif\n");
+    return ferror(o) ? -1 : 0;
+}
+
+static int cmd_profile(int argc, char **argv)
+{
+    static const struct option longopts[] = {QSIM_PROFILE_OPTIONS, {"checksums", required_argument, NULL, O_CHECKSUMS},
+                                             QSIM_CLI_STD_OPTIONS, {NULL, 0, NULL, 0}};
+    qsim_cli c;
+    qsim_cli_init(&c, "qshade-sim", "profile", usage_profile_all, "o:", longopts);
+    static qsim_profile p;
+    qsim_profile_init(&p);
+    const char *out = NULL, *sums_path = NULL;
+    for (int o; (o = qsim_cli_next(&c, argc, argv)) != QSIM_CLI_END;) {
+        bool ok = true;
+        if (o == QSIM_CLI_STOP) return c.status;
+        if (o >= QSIM_PROFILE_OPT0 && o < QSIM_PO_END) ok = qsim_profile_option(&p, &c, o);
+        else if (o == 'o') out = c.arg;
+        else if (o == O_CHECKSUMS) sums_path = c.arg;
+        else return qsim_cli_usage_error(&c, "option '%s' not handled", c.name);
+        if (!ok) return c.status;
+    }
+    if (optind < argc) return qsim_cli_usage_error(&c, "unexpected argument '%s'", argv[optind]);
+    if (!qsim_profile_finish(&p, &c)) {
+        qsim_profile_free(&p);
+        return c.status;
+    }
+    FILE *info = out ? stdout : stderr;
+    const size_t n = qsim_profile_frames(&p);
+    uint64_t *full = calloc(n, sizeof *full), *mine = calloc(n, sizeof *mine);
+    uint32_t pf[QSIM_PROFILE_PICKS] = {0}, pm[QSIM_PROFILE_PICKS];
+    char err[512] = "";
+    int rc = 1;
+    FILE *sf = NULL;
+    if (!full || !mine) {
+        fprintf(stderr, "qshade-sim profile: out of memory\n");
+        goto done;
+    }
+    if (sums_path && !(sf = fopen(sums_path, "w"))) {
+        fprintf(stderr, "qshade-sim profile: %s: cannot write: %s\n", sums_path, strerror(errno));
+        goto done;
+    }
+    /* every compiled-in method: this build's decisions, the ones to reproduce */
+    uint32_t all = 0;
+    for (int m = 0; m < QS_METHOD_COUNT; m++)
+        if (qs_method_available((qs_method)m)) all |= 1u << m;
+    if (!(all >> QS_METHOD_AUTO & 1u)) {
+        fprintf(stderr, "qshade-sim profile: auto is not compiled in\n");
+        goto done;
+    }
+    if (qsim_profile_render(&p, 0, pf, full, sf, err, sizeof err) != 0) {
+        fprintf(stderr, "qshade-sim profile: %s\n", err);
+        goto done;
+    }
+    if (sf && fclose(sf) != 0) {
+        sf = NULL;
+        fprintf(stderr, "qshade-sim profile: %s: write failed\n", sums_path);
+        goto done;
+    }
+    sf = NULL;
+    /* what auto drew with, auto itself, and gouraud-incr where flat or the diffuse-only variant
+     * was chosen (auto weighs both against gouraud-incr's bound, a candidate only when on) */
+    uint32_t set = 1u << QS_METHOD_AUTO;
+    for (int m = 0; m < QS_METHOD_COUNT; m++)
+        if (pf[m]) set |= 1u << m;
+    if (pf[QS_METHOD_FLAT] || pf[QSIM_PROFILE_PICKS - 1]) set |= 1u << QS_METHOD_GOURAUD_INCR;
+    unsigned rounds = 0;
+    for (;;) {
+        memset(pm, 0, sizeof pm);
+        rounds++;
+        if (qsim_profile_render(&p, set, pm, mine, NULL, err, sizeof err) != 0) {
+            fprintf(stderr, "qshade-sim profile: %s\n", err);
+            goto done;
+        }
+        size_t d = profile_diff(full, mine, n, pf, pm);
+        if (!d) break;
+        fprintf(info, "profile: with %u methods, %zu frames or counts differ; adding one\n",
+                (unsigned)__builtin_popcount(set), d);
+        /* the candidates' costs set auto's gate and its choice: add the method that brings the
+         * decisions closest to this build's (the first of the best) */
+        int best = -1;
+        size_t best_d = d;
+        for (int m = 0; m < QS_METHOD_COUNT && best_d; m++) {
+            if ((set >> m & 1u) || !(all >> m & 1u)) continue;
+            uint32_t trial[QSIM_PROFILE_PICKS] = {0};
+            rounds++;
+            if (qsim_profile_render(&p, set | 1u << m, trial, mine, NULL, err, sizeof err) != 0) {
+                fprintf(stderr, "qshade-sim profile: %s\n", err);
+                goto done;
+            }
+            size_t dm = profile_diff(full, mine, n, pf, trial);
+            if (dm < best_d) best = m, best_d = dm;
+        }
+        set |= best >= 0 ? 1u << best : all; /* none helps alone: every method (the full build) */
+    }
+    FILE *o = out ? fopen(out, "w") : stdout;
+    if (!o) {
+        fprintf(stderr, "qshade-sim profile: %s: cannot write: %s\n", out, strerror(errno));
+        goto done;
+    }
+    int we = profile_write(o, &p, argc, argv, set, pf, n, rounds);
+    if ((out && fclose(o) != 0) || we != 0) {
+        fprintf(stderr, "qshade-sim profile: %s: write failed\n", out ? out : "stdout");
+        goto done;
+    }
+    fprintf(info, "profile: %zu frames, %dx%d; auto drew with:", n, p.w, p.h);
+    for (int m = 0; m < QSIM_PROFILE_PICKS; m++)
+        if (pf[m]) fprintf(info, " %s %u", m < QS_METHOD_COUNT ? qs_method_name((qs_method)m) : "diffuse-only", (unsigned)pf[m]);
+    fprintf(info, "; the build:");
+    for (int m = 0; m < QS_METHOD_COUNT; m++)
+        if (set >> m & 1u) fprintf(info, " %s", qs_method_name((qs_method)m));
+    fprintf(info, " (%u rounds)%s%s\n", rounds, out ? "; wrote " : "", out ? out : "");
+    rc = 0;
+done:
+    if (sf) fclose(sf);
+    free(full), free(mine);
+    qsim_profile_free(&p);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
-    static const qsim_cli_cmd cmds[] = {
-        {"run", cmd_run}, {"render", cmd_render}, {"demo", cmd_demo}, {"--candump", cmd_candump}};
+    static const qsim_cli_cmd cmds[] = {{"run", cmd_run},        {"render", cmd_render},
+                                        {"demo", cmd_demo},      {"profile", cmd_profile},
+                                        {"--candump", cmd_candump}};
     return qsim_cli_dispatch(argc, argv, "qshade-sim", usage, cmds, sizeof cmds / sizeof cmds[0], NULL);
 }

@@ -65,7 +65,7 @@ bad_value() {
 # ---- qshade-sim: run, render, demo, --candump ---------------------------------------------
 version qshade-sim
 help qshade-sim
-for c in run render demo --candump; do help qshade-sim $c; bad_option qshade-sim $c; done
+for c in run render demo profile --candump; do help qshade-sim $c; bad_option qshade-sim $c; done
 bad_value --frames 0 "$bin/qshade-sim" render --mesh cube --frames 0
 run "$bin/qshade-sim" render --mesh=cube --size=64x48 --frames=1 -o "$tmp/sim.png"
 want_rc 0 "qshade-sim render --mesh=cube --size=64x48"
@@ -78,7 +78,7 @@ want_rc 2 "qshade-sim --no-such-option"
 want_err "qshade-sim: unknown option '--no-such-option'" "qshade-sim names an option before the command"
 run "$bin/qshade-sim" frob
 want_rc 2 "qshade-sim frob"
-want_err "qshade-sim: unknown command 'frob' (one of: run render demo --candump; see qshade-sim --help)" "unknown command named"
+want_err "qshade-sim: unknown command 'frob' (one of: run render demo profile --candump; see qshade-sim --help)" "unknown command named"
 
 # ---- qshade-mesh (no commands; no numeric option: --symbol's value instead) ----------------
 version qshade-mesh
