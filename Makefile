@@ -245,6 +245,7 @@ test: deps
 	  QS_MESH=$(B)/qshade-mesh bash tests/cli/can.sh
 	@$(MAKE) --no-print-directory $(B)/san/qshade-mesh && QS_MESH=$(B)/san/qshade-mesh bash tests/cli/mesh.sh
 	@$(MAKE) --no-print-directory -j$(JOBS) $(subst $(B)/,$(B)/san/,$(TOOLS)) && QS_BIN=$(B)/san bash tests/cli/conventions.sh
+	@$(MAKE) --no-print-directory check-profile
 	@$(MAKE) --no-print-directory cxx-link
 	@bash tests/consumer/check.sh
 	@bash tests/consumer/cortex_m.sh
@@ -273,6 +274,13 @@ check-registry:
 # the config's range checks at their limits (tests/config/check.sh)
 check-config:
 	@bash tests/config/check.sh
+# a minimal build per product (qshade-sim profile's qshade_config.h) draws every frame of its
+# scenes as the full build does, and the check catches a config missing a method
+# (tests/profile/check.sh, plant_test.sh)
+.PHONY: check-profile
+check-profile: $(B)/qshade-sim
+	@QS_SIM=$(B)/qshade-sim PROFILE_ASSIMP=$(WITH_ASSIMP) bash tests/profile/check.sh
+	@QS_SIM=$(B)/qshade-sim PROFILE_ASSIMP=$(WITH_ASSIMP) bash tests/profile/plant_test.sh
 
 # ---- constant time -----------------------------------------------------------------------
 # AES-128 / AES-CMAC under valgrind's memcheck with key, message and tag marked secret: no
