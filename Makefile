@@ -323,6 +323,12 @@ $(B)/bench/auth/auth_bus: sim/bench/auth_bus.c $(FW_HDR) $(B)/libqshade.a
 bench-auth-size: $(foreach c,m0plus m4,$(foreach o,-Os -O2,$(B)/fw/$(c)/lib-all$(o)/libqshade.a))
 	@bash sim/bench/auth_size.sh $(B)/fw
 
+# flash and RAM of a minimal build per product (qshade-sim profile) against the full build,
+# Cortex-M0+ and M4 at -Os (sim/bench/profile_size.sh; docs/scene-cost.md)
+.PHONY: bench-profile
+bench-profile: $(foreach c,m0plus m4,$(B)/fw/$(c)/lib-all-Os/libqshade.a) $(B)/qshade-sim
+	@bash sim/bench/profile_size.sh $(B)/fw $(B)/qshade-sim
+
 # specular implementations: fit, measure every n = 1..1000 (errors + callgrind costs);
 # spec-table regenerates firmware/src/specular/spec_{fit,table}.h, spec-report also docs/specular.md
 SPEC_FIT := firmware/src/specular/spec_fit.h
