@@ -3,7 +3,7 @@
 # product"), as `qshade-sim profile` options; sourced by tests/profile/check.sh and
 # sim/bench/profile_size.sh. PROFILE_ASSIMP=0: the demo's procedural stand-ins (as `qshade-sim
 # demo` takes them when assimp or assimp-testmodels are missing).
-#   logo: a ring logo (the torus of sim/mesh.c, 1152 triangles) turning about its Y axis at a
+#   logo: a ring logo (the torus of sim/mesh.c, 2304 triangles) turning about its Y axis at a
 #         20-degree tilt, 32 views 11.25 degrees apart (a full turn), on a 240x240 GC9A01 in
 #         RGB565 (the panel's byte order), one material, one light fixed in eye space
 #   demo: the four meshes of `qshade-sim demo` (Suzanne, Wuson, the torus, the spider) in its

@@ -32,7 +32,9 @@
  * The safe method (unanalysable triangles, and small ones in a batch): phong-fd when compiled
  * in, else phong. The gate: in a batch, a triangle whose area is at most qs_auto_gate_px (no
  * candidate can save the decision's measured cost against the safe method) is drawn by the
- * safe method without features or choice.
+ * safe method without features or choice. qs_shade_opts.auto_methods narrows the compiled-in
+ * methods for all three (candidates, safe method, gate): the decisions of a smaller build, made
+ * in this one (qshade-sim profile checks a product's build so).
  * Formats: the bound sums are uint64 (each part < 2^40). Cost per triangle: the features
  * (about 3 normalizations, 3 vertex lightings, the peak search) and a pass over the table. */
 #include "qshade/config.h"
