@@ -1014,6 +1014,7 @@ static int profile_write(FILE *o, const qsim_profile *p, int argc, char **argv, 
     fprintf(o, "#define QS_CFG_FB_RGB888 %d\n#define QS_CFG_FB_RGB565 %d\n#define QS_CFG_FB_GRAY8 %d\n", f888, f565, fgray);
     fprintf(o, "#define QS_CFG_FB_DITHER %d\n", p->dither != QSIM_DITHER_OFF);
     fprintf(o, "#define QS_CFG_SHADE_ZBUF 1 /* the scenes are depth-tested */\n#define QS_CFG_SHADE_WRITE_COUNT 0\n");
+    fprintf(o, "#define QS_CFG_SCENE_DEPTH_FREE 0 /* every draw has its z-buffer */\n");
     /* the specular families of the terms given; auto bounds an approximation's error with
      * qs_specular_bound (the choose table) wherever ks != 0 */
     static const struct { const char *sw; unsigned kinds; } fam[] = {
