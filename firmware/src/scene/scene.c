@@ -23,6 +23,8 @@ typedef struct {
     uint32_t depth_q8;    /* 65535 * near / -z in Q16.8, < 2^24 */
     uint16_t rgb_q8[3];   /* Gouraud family: lit colour; flat, Phong: base colour; <= 255 << 8 */
     uint8_t out;          /* OUT_* planes this vertex violates */
+    uint8_t sliver_map;   /* a draw qs_scene_depth_free accepts: bit k set when triangle
+                             8 i + k is a sliver to draw first (map_slivers); else unread */
 } scene_vtx;
 
 typedef char scene_vtx_fits[sizeof(scene_vtx) <= QS_SCENE_VTX_BYTES ? 1 : -1];
@@ -238,6 +240,10 @@ static void mark_used(const qs_scene_params *sp, const qs_mesh *m, scene_vtx *vc
     }
 }
 
+#if QS_CFG_SCENE_DEPTH_FREE
+static void map_slivers(const qs_scene_params *sp, const qs_mesh *m, scene_vtx *vc);
+#endif
+
 qs_err qs_scene_prepare(const qs_scene_params *sp, const qs_mesh *m, void *scratch,
                         size_t scratch_bytes)
 {
@@ -276,6 +282,9 @@ qs_err qs_scene_prepare(const qs_scene_params *sp, const qs_mesh *m, void *scrat
             o->rgb_q8[0] = VTX_UNLIT;
         }
     }
+#if QS_CFG_SCENE_DEPTH_FREE
+    map_slivers(sp, m, out); /* a pass over the triangles, for a mesh qs_scene_depth_free accepts */
+#endif
     if (base) return QS_OK;
     mark_used(sp, m, out);
     for (uint32_t i = 0; i < m->n_vert; i++) {
@@ -552,14 +561,31 @@ static uint32_t sliver_key(const scene_vtx *a, const scene_vtx *b, const scene_v
     return 1u + (uint32_t)(cs < 0 ? 0 : cs > QS_Q30_ONE ? QS_Q30_ONE : cs);
 }
 
+/* The sliver map of a draw qs_scene_depth_free accepts, in the vertices' spare byte (8 bits
+ * per vertex, one per triangle: a closed convex mesh has at most 2 V - 4 triangles): the
+ * unclipped triangles not culled that are slivers, found once per frame, so that each band
+ * visits only them for the first pass. Left as it was for any other draw (never read). A
+ * z-buffered draw of such a mesh pays this pass too (prepare does not know the target). */
+static void map_slivers(const qs_scene_params *sp, const qs_mesh *m, scene_vtx *vc)
+{
+    if (qs_scene_depth_free(sp, m) != QS_OK) return; /* never read then */
+    for (uint32_t i = 0; 8u * i < m->n_tri; i++) vc[i].sliver_map = 0; /* i < n_vert: depth_free */
+    const uint16_t *idx = m->idx; /* qs_mesh_check: every index < n_vert */
+    for (uint32_t t = 0; t < m->n_tri; t++, idx += 3) {
+        const scene_vtx *a = &vc[idx[0]], *b = &vc[idx[1]], *c = &vc[idx[2]];
+        if (a->out | b->out | c->out) continue; /* clipped: drawn with the others */
+        const int64_t det = det_of(a, b, c);
+        if (det != 0 && !culled(sp, det) && is_sliver(det, a, b, c)) vc[t >> 3].sliver_map |= (uint8_t)(1u << (t & 7u));
+    }
+}
+
 static inline bool ref_less(uint32_t ka, uint32_t ta, uint32_t kb, uint32_t tb)
 {
     return ka < kb || (ka == kb && ta < tb);
 }
 
-/* Draws the unclipped slivers of m that are not culled and have a row in the band, in the
- * order above: SLIVER_BATCH of them per pass over the mesh (the next ones after the last
- * drawn). A sliver crossing a clip plane is drawn with the solid triangles (its pieces in mesh
+/* Draws the slivers of the map (map_slivers) that have a row in the band, in the order above:
+ * SLIVER_BATCH of them per pass over the map (the next ones after the last drawn). A sliver crossing a clip plane is drawn with the solid triangles (its pieces in mesh
  * order). Counts its draws into st. Out of line: its batch stays off the stack of a draw with
  * a z-buffer. */
 static __attribute__((noinline)) qs_err draw_slivers(const qs_draw_batch *bt, const qs_scene_params *sp,
@@ -572,24 +598,26 @@ static __attribute__((noinline)) qs_err draw_slivers(const qs_draw_batch *bt, co
         sliver_ref batch[SLIVER_BATCH];
         int n = 0;
         bool more = false;
-        const uint16_t *idx = m->idx;
-        for (uint32_t t = 0; t < m->n_tri; t++, idx += 3) {
-            const uint32_t ia = idx[0], ib = idx[1], ic = idx[2];
-            if (ia >= m->n_vert || ib >= m->n_vert || ic >= m->n_vert) return QS_ERANGE;
-            const scene_vtx *a = &vc[ia], *b = &vc[ib], *c = &vc[ic];
-            if ((a->out | b->out | c->out) || misses_band(bd, a, b, c)) continue;
-            const int64_t det = det_of(a, b, c);
-            if (det == 0 || culled(sp, det) || !is_sliver(det, a, b, c)) continue;
-            const uint32_t key = sliver_key(a, b, c);
-            if (!first && !ref_less(after_key, after_tri, key, t)) continue; /* drawn already */
-            if (n == SLIVER_BATCH) {
-                more = true;
-                if (!ref_less(key, t, batch[n - 1].key, batch[n - 1].tri)) continue;
-                n--; /* the last makes room; a later pass draws it */
+        for (uint32_t t8 = 0; t8 < m->n_tri; t8 += 8) {
+            for (uint32_t bits = vc[t8 >> 3].sliver_map; bits; bits &= bits - 1u) {
+                uint32_t t = t8;
+                while (!((bits >> (t - t8)) & 1u)) t++;
+                const uint16_t *q = m->idx + 3 * (size_t)t;
+                /* map_slivers read these indices, in range then; a mesh changed since is refused */
+                if (q[0] >= m->n_vert || q[1] >= m->n_vert || q[2] >= m->n_vert) return QS_ERANGE;
+                const scene_vtx *a = &vc[q[0]], *b = &vc[q[1]], *c = &vc[q[2]];
+                if (misses_band(bd, a, b, c)) continue;
+                const uint32_t key = sliver_key(a, b, c);
+                if (!first && !ref_less(after_key, after_tri, key, t)) continue; /* drawn already */
+                if (n == SLIVER_BATCH) {
+                    more = true;
+                    if (!ref_less(key, t, batch[n - 1].key, batch[n - 1].tri)) continue;
+                    n--; /* the last makes room; a later pass draws it */
+                }
+                int i = n++;
+                for (; i > 0 && ref_less(key, t, batch[i - 1].key, batch[i - 1].tri); i--) batch[i] = batch[i - 1];
+                batch[i].key = key, batch[i].tri = t;
             }
-            int i = n++;
-            for (; i > 0 && ref_less(key, t, batch[i - 1].key, batch[i - 1].tri); i--) batch[i] = batch[i - 1];
-            batch[i].key = key, batch[i].tri = t;
         }
         for (int i = 0; i < n; i++) {
             const uint16_t *q = m->idx + 3 * (size_t)batch[i].tri;
@@ -607,6 +635,7 @@ qs_err qs_scene_depth_free(const qs_scene_params *sp, const qs_mesh *m)
     if (!sp || !sp->cam || !m) return QS_EINVAL;
     const uint16_t need = QS_MESH_F_ANALYSED | QS_MESH_F_CLOSED | QS_MESH_F_CONVEX;
     if (!QS_CFG_SCENE_DEPTH_FREE || (m->flags & need) != need || sp->cull != QS_CULL_BACK) return QS_ENOTSUP;
+    if (m->n_tri > 8u * m->n_vert) return QS_ENOTSUP; /* the sliver map's room (flags not true) */
     /* every drawn depth >= 1: a vertex's >= 65535 near / far >= 16 (4096 in Q16.8), and a
      * covered pixel's plane value lies within 2049 Q16.8 units of the vertices' range
      * (qs_plane) */

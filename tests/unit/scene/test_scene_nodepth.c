@@ -352,10 +352,10 @@ static void test_controls(void **state)
         qs_fb b;
         assert_int_equal(qs_fb_init(&b, px, sizeof px, QS_FMT_RGB888, W, H, 0, H, 0), QS_OK);
         qs_target tg = {&b, NULL, NULL};
-        for (int at = 0; at < 2; at++) {
-            idx2[at ? 3 * 1983 + 2 : 1] = (uint16_t)s.m.n_vert; /* the first / the last triangle */
-            assert_int_equal(qs_scene_draw(&tg, &sp, &bad, scratch, sizeof scratch, NULL), QS_ERANGE);
-        }
+        idx2[1] = (uint16_t)s.m.n_vert; /* the first triangle (drawn in the second pass) */
+        assert_int_equal(qs_scene_draw(&tg, &sp, &bad, scratch, sizeof scratch, NULL), QS_ERANGE);
+        for (int k = 0; k < 1984; k++) idx2[3 * k + 2] = (uint16_t)s.m.n_vert; /* every one: the slivers too */
+        assert_int_equal(qs_scene_draw(&tg, &sp, &bad, scratch, sizeof scratch, NULL), QS_ERANGE);
     }
     assert_int_equal(qs_camera_perspective(&cam, DEG(2), 2, 32000 * 65536, W, H), QS_OK);
     qs_scene_params sp;
