@@ -27,8 +27,9 @@
  *   S METHOD SIZE CRC PX TRIS                 (frame summary)
  *   R depth METHOD MODE PART BAND PX TRIS     sphere-bench's sphere on its convex
  *                                             triangulation, 320x240 in 15 bands, frame 0:
- *                                             MODE z (z-buffered) or nz (none:
- *                                             qs_scene_depth_free); PX counted in z only
+ *                                             MODE z (z-buffered, the mesh's flags
+ *                                             cleared) or nz (none: qs_scene_depth_free);
+ *                                             PX counted in z only
  *   S depth METHOD MODE CRC PX TRIS           (its summary; the image fails unless the two
  *                                             modes' frames are equal)
  * tests/firmware/count.sh pairs them line by line. Exit status 0, or 1 on a render error. */
@@ -67,23 +68,41 @@ static void size_label(fwt_line *l)
     }
 }
 
-static void note(uint32_t part, uint32_t band, uint32_t px, uint32_t tris)
+/* A note's fields after its label: " PART BAND PX TRIS", then the line out. */
+static void note_emit(fwt_line *l, uint32_t part, uint32_t band, uint32_t px, uint32_t tris)
 {
     static const char *const parts[3] = {"prepare", "clear", "draw"};
+    fwt_line_str(l, " ");
+    fwt_line_str(l, parts[part < 3 ? part : 2]);
+    fwt_line_str(l, " ");
+    fwt_line_dec(l, band);
+    fwt_line_str(l, " ");
+    fwt_line_dec(l, px);
+    fwt_line_str(l, " ");
+    fwt_line_dec(l, tris);
+    fwt_line_emit(l);
+}
+
+static void note(uint32_t part, uint32_t band, uint32_t px, uint32_t tris)
+{
     fwt_line l;
     fwt_line_start(&l, "R ");
     fwt_line_str(&l, cur_method);
     fwt_line_str(&l, " ");
     size_label(&l);
-    fwt_line_str(&l, " ");
-    fwt_line_str(&l, parts[part < 3 ? part : 2]);
-    fwt_line_str(&l, " ");
-    fwt_line_dec(&l, band);
-    fwt_line_str(&l, " ");
-    fwt_line_dec(&l, px);
-    fwt_line_str(&l, " ");
-    fwt_line_dec(&l, tris);
-    fwt_line_emit(&l);
+    note_emit(&l, part, band, px, tris);
+}
+
+/* A summary's fields after its label: " CRC PX TRIS", then the line out. */
+static void summary_emit(fwt_line *l, uint32_t crc, uint32_t px, uint32_t tris)
+{
+    fwt_line_str(l, " ");
+    fwt_line_hex(l, crc);
+    fwt_line_str(l, " ");
+    fwt_line_dec(l, px);
+    fwt_line_str(l, " ");
+    fwt_line_dec(l, tris);
+    fwt_line_emit(l);
 }
 
 static int frame(const qs_mesh *m, qs_method me, uint16_t band_rows)
@@ -100,13 +119,7 @@ static int frame(const qs_mesh *m, qs_method me, uint16_t band_rows)
     fwt_line_str(&l, cur_method);
     fwt_line_str(&l, " ");
     size_label(&l);
-    fwt_line_str(&l, " ");
-    fwt_line_hex(&l, crc);
-    fwt_line_str(&l, " ");
-    fwt_line_dec(&l, px);
-    fwt_line_str(&l, " ");
-    fwt_line_dec(&l, tris);
-    fwt_line_emit(&l);
+    summary_emit(&l, crc, px, tris);
     return e == QS_OK ? 0 : 1;
 }
 
@@ -438,21 +451,12 @@ static const char *cur_depth_mode;
 
 static void depth_note(uint32_t part, uint32_t band, uint32_t px, uint32_t tris)
 {
-    static const char *const parts[3] = {"prepare", "clear", "draw"};
     fwt_line l;
     fwt_line_start(&l, "R depth ");
     fwt_line_str(&l, cur_method);
     fwt_line_str(&l, " ");
     fwt_line_str(&l, cur_depth_mode);
-    fwt_line_str(&l, " ");
-    fwt_line_str(&l, parts[part < 3 ? part : 2]);
-    fwt_line_str(&l, " ");
-    fwt_line_dec(&l, band);
-    fwt_line_str(&l, " ");
-    fwt_line_dec(&l, px);
-    fwt_line_str(&l, " ");
-    fwt_line_dec(&l, tris);
-    fwt_line_emit(&l);
+    note_emit(&l, part, band, px, tris);
 }
 
 static int depth_frame(const qs_mesh *cv, qs_method me, bool with_z, uint32_t *crc)
@@ -461,23 +465,20 @@ static int depth_frame(const qs_mesh *cv, qs_method me, bool with_z, uint32_t *c
     fwt_scene3d s;
     uint32_t px = 0, tris = 0;
     cur_depth_mode = with_z ? "z" : "nz";
+    /* z-buffered: the mesh as it is drawn today, its flags cleared (no sliver map in prepare) */
+    qs_mesh plain = *cv;
+    plain.flags = 0;
     qs_err e = fwt_sb_setup(&s, 320, 240, 0, me);
-    if (e == QS_OK && qs_scene_depth_free(&s.sp, cv) != QS_OK) e = QS_ENOTSUP;
+    if (e == QS_OK && !with_z && qs_scene_depth_free(&s.sp, cv) != QS_OK) e = QS_ENOTSUP;
     if (e == QS_OK)
-        e = fwt_render_banded(&s, cv, QS_FMT_RGB565_BE, false, 240 / BANDS, band_buf, sizeof band_buf,
-                              with_z ? zbuf : 0, scratch, sizeof scratch, &hooks, crc, &px, &tris);
+        e = fwt_render_banded(&s, with_z ? &plain : cv, QS_FMT_RGB565_BE, false, 240 / BANDS, band_buf,
+                              sizeof band_buf, with_z ? zbuf : 0, scratch, sizeof scratch, &hooks, crc, &px, &tris);
     fwt_line l;
     fwt_line_start(&l, e == QS_OK ? "S depth " : "E depth ");
     fwt_line_str(&l, cur_method);
     fwt_line_str(&l, " ");
     fwt_line_str(&l, cur_depth_mode);
-    fwt_line_str(&l, " ");
-    fwt_line_hex(&l, *crc);
-    fwt_line_str(&l, " ");
-    fwt_line_dec(&l, px);
-    fwt_line_str(&l, " ");
-    fwt_line_dec(&l, tris);
-    fwt_line_emit(&l);
+    summary_emit(&l, *crc, px, tris);
     return e == QS_OK ? 0 : 1;
 }
 
