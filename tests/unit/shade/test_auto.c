@@ -400,6 +400,54 @@ static void test_peak_bound(void **state)
 
 /* A frame drawn band by band equals the frame drawn whole, bit for bit: auto's choice depends on
  * the triangle, light and material only (not on the band's clip), in a batch and out of one. */
+/* auto's safe method within qs_shade_opts.auto_methods (as a build of only those methods has
+ * it): phong-fd, else phong, else the first Phong-family method, else phong's kernel. A
+ * triangle of 2 px in a batch is under every gate and drawn by the safe method; auto_picks
+ * says which. */
+static void test_safe_method_by_mask(void **state)
+{
+    (void)state;
+    static const struct { uint32_t mask; qs_method safe; } cases[] = {
+        {0, QS_METHOD_PHONG_FD},
+        {1u << QS_METHOD_AUTO | 1u << QS_METHOD_GOURAUD_INCR | 1u << QS_METHOD_PHONG_FD, QS_METHOD_PHONG_FD},
+        {1u << QS_METHOD_AUTO | 1u << QS_METHOD_GOURAUD_INCR | 1u << QS_METHOD_PHONG, QS_METHOD_PHONG},
+        {1u << QS_METHOD_AUTO | 1u << QS_METHOD_GOURAUD_INCR | 1u << QS_METHOD_PHONG_PAIR, QS_METHOD_PHONG_PAIR},
+        {1u << QS_METHOD_AUTO | 1u << QS_METHOD_GOURAUD_INCR | 1u << QS_METHOD_FLAT, QS_METHOD_PHONG},
+    };
+    static uint8_t buf16[16 * 16 * 3];
+    qs_light l;
+    qs_material mat;
+    light_mat(&l, &mat, 32, 32768);
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        bool all_in = true;
+        for (int m = 0; m < QS_METHOD_COUNT; m++)
+            if ((cases[i].mask >> m & 1u) && !qs_method_available((qs_method)m)) all_in = false;
+        if (!all_in || !qs_method_available(cases[i].safe)) continue;
+        uint32_t picks[QS_METHOD_COUNT + 1];
+        memset(picks, 0, sizeof picks);
+        qs_shade_opts opts;
+        memset(&opts, 0, sizeof opts);
+        opts.auto_methods = cases[i].mask;
+        opts.auto_picks = picks;
+        qs_fb fb;
+        assert_int_equal(qs_fb_init(&fb, buf16, sizeof buf16, QS_FMT_RGB888, 16, 16, 0, 16, 0), QS_OK);
+        qs_target tg = {&fb, NULL, &opts};
+        qs_vtx v[3];
+        memset(v, 0, sizeof v);
+        const int32_t xy[3][2] = {{4 * 16, 4 * 16}, {6 * 16, 4 * 16}, {4 * 16, 6 * 16}};
+        for (int k = 0; k < 3; k++) {
+            v[k].p.x_q4 = xy[k][0], v[k].p.y_q4 = xy[k][1];
+            v[k].n_q29[2] = 1 << 29, v[k].n_q29[0] = k * (1 << 25);
+            for (int c = 0; c < 3; c++) v[k].rgb_q16[c] = 200u << 16;
+        }
+        qs_draw_batch b; /* the gate is a batch's */
+        assert_int_equal(qs_draw_batch_begin(&b, &tg, QS_METHOD_AUTO, &l, &mat), QS_OK);
+        assert_true(qs_draw_batch_vtx(&b, v));
+        for (int m = 0; m < QS_METHOD_COUNT + 1; m++)
+            assert_int_equal(picks[m], m == (int)cases[i].safe ? 1u : 0u);
+    }
+}
+
 static void test_band_exact(void **state)
 {
     (void)state;
@@ -492,6 +540,7 @@ int main(void)
         cmocka_unit_test(test_rules),
         cmocka_unit_test(test_peak_bound),
         cmocka_unit_test(test_band_exact),
+        cmocka_unit_test(test_safe_method_by_mask),
         cmocka_unit_test(test_budget_2d_scenes),
         cmocka_unit_test(test_budget_random),
         cmocka_unit_test(test_budget_sphere_bench),

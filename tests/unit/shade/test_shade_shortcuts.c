@@ -369,6 +369,34 @@ static void test_one_colour_tri_records(void **state)
 
 /* Every method that lights from normals, three equal normals per triangle (any length, zero
  * at times), one colour or several, any ks and specular approximation. */
+/* Faceted normals perpendicular to L and H (N.L = N.H = 0 at every length), lengths random:
+ * about 1 % of the lengths make phong-fd's Newton chain from r2 move on (or oscillate) while
+ * the cosines it checks stay 0, so its faceted shortcut follows the chain to its end or to
+ * its step limit. Every method that lights, against the general path. */
+static void test_faceted_perpendicular_light(void **state)
+{
+    (void)state;
+    set s;
+    long px = 0;
+    const int32_t ld[3] = {65536, 0, 0}, vd[3] = {0, 65536, 0};
+    assert_int_equal(qs_light_set(&s.light, ld, vd), QS_OK);
+    for (int m = 0; m < QS_METHOD_COUNT; m++) {
+        if (!qs_method_available((qs_method)m) || !lights((qs_method)m)) continue;
+        const int trials = m == QS_METHOD_PHONG_FD ? 300 : 5;
+        for (int trial = 0; trial < trials; trial++) {
+            rand_material(&s, 1);
+            for (int t = 0; t < TRIS; t++) {
+                rand_tri(s.v[t]);
+                s.v[t][0].n_q29[0] = s.v[t][0].n_q29[1] = 0;
+                s.v[t][0].n_q29[2] = rr(1 << 20, INT32_MAX) * (rnd() % 2 ? 1 : -1);
+                same_normal(s.v[t]);
+            }
+            px += check_set(&s, (qs_method)m, "faceted, N perpendicular to L and H", trial);
+        }
+    }
+    assert_true(px > 10000);
+}
+
 static void test_faceted_every_method(void **state)
 {
     (void)state;
@@ -483,6 +511,7 @@ int main(void)
         cmocka_unit_test(test_one_colour_every_method),
         cmocka_unit_test(test_one_colour_tri_records),
         cmocka_unit_test(test_faceted_every_method),
+        cmocka_unit_test(test_faceted_perpendicular_light),
         cmocka_unit_test(test_faceted_at_the_highlight),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
