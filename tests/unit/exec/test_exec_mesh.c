@@ -2,7 +2,9 @@
 /* tests/unit/exec/test_exec_mesh.c - QS_CMD_MESH through the executor (qshade/exec.h): every
  * refusal of the mesh command with its documented error, through qs_exec_apply (nothing drawn,
  * cmds_failed counted, tris_drawn not) and the dry run qs_exec_check (the same error); a good
- * mesh drawn with and without the z-buffer flags; NULL arguments of the dry run. */
+ * mesh drawn with and without the z-buffer flags; a closed convex mesh drawn without any
+ * z-buffer memory equal to its z-buffered frame (qs_scene_depth_free); NULL arguments of the
+ * dry run. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -14,6 +16,7 @@
 #include "qshade/exec.h"
 #include "qshade/mesh.h"
 #include "qshade/scene.h"
+#include "mesh.h" /* sim: the procedural cube and the analysis */
 
 #define W 80
 #define H 60
@@ -159,11 +162,46 @@ static void test_mesh_draws(void **state)
     assert_int_equal(ex.cmds_failed, 0);
 }
 
+/* The cube, analysed closed and convex, drawn without ZTEST by an executor that has no
+ * z-buffer at all: the pixels of the z-buffered draw, in views that show three faces. */
+static void test_convex_mesh_without_zbuffer(void **state)
+{
+    (void)state;
+    static uint32_t big_scratch[24 * QS_SCENE_VTX_BYTES / 4];
+    static uint8_t with_z[W * H * 3];
+    qsim_mesh cube;
+    qs_mesh_info info;
+    assert_int_equal(qsim_mesh_cube(true, &cube), 0);
+    assert_int_equal(qsim_mesh_analyze(&cube, &info, NULL, 0), 0);
+    assert_true(cube.m.flags & QS_MESH_F_CONVEX);
+    for (int view = 0; view < 8; view++) {
+        qs_cmd c = mesh_cmd(&cube.m);
+        assert_int_equal(qs_xform_rotate(&c.u.mesh.mv, 0, 0x12345678u * (uint32_t)(view + 1)), QS_OK);
+        assert_int_equal(qs_xform_rotate(&c.u.mesh.mv, 1, 0x9abcdef1u * (uint32_t)(view + 3)), QS_OK);
+        c.u.mesh.mv.t[2] = -3 * 65536;
+        qs_exec ex;
+        exec_init(&ex);
+        assert_int_equal(qs_exec_set_scene_mem(&ex, big_scratch, sizeof big_scratch, zbuf, W * H), QS_OK);
+        memset(buf, 0, sizeof buf);
+        c.u.mesh.flags = QS_EXEC_MESH_ZTEST | QS_EXEC_MESH_ZCLEAR;
+        assert_int_equal(qs_exec_apply(&ex, &c), QS_OK);
+        memcpy(with_z, buf, sizeof with_z);
+        assert_int_equal(qs_exec_set_scene_mem(&ex, big_scratch, sizeof big_scratch, NULL, 0), QS_OK);
+        memset(buf, 0, sizeof buf);
+        c.u.mesh.flags = 0;
+        assert_int_equal(qs_exec_apply(&ex, &c), QS_OK);
+        assert_memory_equal(buf, with_z, sizeof with_z);
+        assert_true(lit_px() > 300);
+    }
+    qsim_mesh_free(&cube);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_mesh_refusals),
         cmocka_unit_test(test_mesh_draws),
+        cmocka_unit_test(test_convex_mesh_without_zbuffer),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
