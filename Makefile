@@ -17,6 +17,8 @@ DEB_PKGS := build-essential libcmocka-dev libpng-dev pkg-config gcc-arm-none-eab
 DEB_PKGS += libssl-dev
 # firmware targets (tests/firmware/firmware.mk): cross compilers and QEMU
 DEB_PKGS += gcc-riscv64-unknown-elf binutils-riscv64-unknown-elf qemu-system-arm qemu-system-misc
+# aarch64 Linux (tests/arm64/arm64.mk): cross compiler, its libc, qemu-user
+DEB_PKGS += gcc-aarch64-linux-gnu libc6-dev-arm64-cross qemu-user
 # real-kernel tests (tests/kernel/kernel.mk): QEMU and what goes into the guest
 DEB_PKGS += qemu-system-x86 busybox-static can-utils gpiod libgpiod-dev cpio
 # hal/linux GPIO backend (libgpiod 1.6, v1 API)
@@ -256,6 +258,7 @@ test: deps
 	@bash tests/ct/check.sh
 	@$(MAKE) --no-print-directory fuzz-short
 	@$(MAKE) --no-print-directory firmware-test
+	@$(MAKE) --no-print-directory test-arm64    # skips (says why) without the aarch64 cross compiler or qemu-aarch64
 	@$(MAKE) --no-print-directory test-kernel   # skips (says why) unless root or the packages are there
 	@echo "make test: all suites passed"
 
@@ -431,6 +434,9 @@ clean:
 
 # firmware on real targets: `make firmware | firmware-test | size | count-arm`
 include tests/firmware/firmware.mk
+
+# aarch64 Linux under qemu-user: `make arm64 | test-arm64` (docs/firmware-targets.md)
+include tests/arm64/arm64.mk
 
 # the speed/accuracy benchmark and report: `make bench [BENCH_ARGS=--quick]` (docs/tradeoffs.md)
 -include sim/bench/bench.mk
