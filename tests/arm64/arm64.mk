@@ -9,7 +9,7 @@
 #                     qshade-fwt-host, qshade-fwt-host-small and qshade-panel
 #   make test-arm64   runs them under qemu-aarch64 and compares with the x86 build (part of `make
 #                     test`; skipped, saying why, without the cross compiler or qemu-aarch64):
-#                     tests/arm64/run.sh
+#                     tests/arm64/run.sh, then tests/arm64/plant_test.sh (planted faults it catches)
 #
 # Debian packages (in the Makefile's DEB_PKGS): gcc-aarch64-linux-gnu, libc6-dev-arm64-cross,
 # qemu-user. Debian has no arm64 cross package of libgpiod, libpng or assimp: the cross build is
@@ -88,5 +88,6 @@ test-arm64:
 	$(MAKE) --no-print-directory -j$(JOBS) $(A64_ALL) $(FWT)/qshade-fwt-host $(B)/qshade-panel $(B)/qshade-mesh >$(A64)/build.log 2>&1 \
 	  || { tail -30 $(A64)/build.log; echo "test-arm64: build FAILED (log: $(A64)/build.log)"; exit 1; }; \
 	echo "test-arm64: built in $$(( $$(date +%s) - t0 )) s"; \
-	A64_QEMU="$(A64_QEMU) -L $(A64_SYSROOT)" A64_NM=$(A64_TC)nm A64_CC=$(A64_CC) \
-	  bash tests/arm64/run.sh $(A64) $(FWT)/qshade-fwt-host $(B)/qshade-panel $(B)/qshade-mesh
+	export A64_RUNNER="$(A64_QEMU) -L $(A64_SYSROOT)" A64_NM=$(A64_TC)nm A64_AR=$(A64_TC)ar A64_CC=$(A64_CC); \
+	bash tests/arm64/run.sh $(A64) $(FWT)/qshade-fwt-host $(B)/qshade-panel $(B)/qshade-mesh && \
+	  bash tests/arm64/plant_test.sh $(A64) $(FWT)/qshade-fwt-host $(B)/qshade-panel $(B)/qshade-mesh

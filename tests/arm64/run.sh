@@ -3,11 +3,15 @@
 # test-arm64: the aarch64 cross build (tests/arm64/arm64.mk) run under qemu-user against the x86
 # build, every output compared byte for byte.
 #   run.sh A64_DIR X86_FWT_HOST X86_PANEL X86_MESH
-# env: A64_QEMU (the runner, e.g. "qemu-aarch64 -L /usr/aarch64-linux-gnu"), A64_CC, A64_NM.
+# env: A64_RUNNER (the emulator command, e.g. "qemu-aarch64 -L /usr/aarch64-linux-gnu"), A64_CC, A64_NM;
+# A64_PARTS (default "lib fwt panel"), A64_FWT_MODES (default "--check --small"; "list": no option) and
+# A64_METHODS (default every method of qshade/methods.def) narrow the run (plant_test.sh);
+# A64_OUT: where the outputs go (default A64_DIR/run, emptied first).
 #  1. libqshade.a (aarch64, -ffreestanding) needs no symbol from outside at all; libqshade_linux.a
 #     links whole with libqshade.a and libc alone (no libgpiod: see gpio_none.c).
-#  2. qshade-fwt-host and qshade-fwt-host-small (QS_CFG_SHADE_FUSED_LOOPS 0) under qemu: the plain
-#     list, --check and --small equal the x86 qshade-fwt-host's line for line, exit status 0.
+#  2. qshade-fwt-host and qshade-fwt-host-small (QS_CFG_SHADE_FUSED_LOOPS 0) under qemu: --check
+#     (the whole list, and the host checks of sphere-bench) and --small (the micro:bit list) equal
+#     the x86 qshade-fwt-host's line for line, exit status 0 both.
 #  3. qshade-panel under qemu and on x86, the same commands: the simulated panel (--sim PPM with
 #     --check) with the HAL stream recorded (--dump QSPD, --mosi bytes), every method, across the
 #     panels, rotations, mirrors, band heights and 1 or 2 buffers; the test pattern; a .qsm blob;
@@ -16,16 +20,18 @@
 set -uo pipefail
 abs() { echo "$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"; }
 a64=$(abs "$1") x_fwt=$(abs "$2") x_panel=$(abs "$3") x_mesh=$(abs "$4")
-Q=${A64_QEMU:-qemu-aarch64 -L /usr/aarch64-linux-gnu}
+Q=${A64_RUNNER:-qemu-aarch64 -L /usr/aarch64-linux-gnu}
 CC64=${A64_CC:-aarch64-linux-gnu-gcc} NM64=${A64_NM:-aarch64-linux-gnu-nm}
-out=$a64/run
+out=${A64_OUT:-$a64/run}
 rm -rf "$out" && mkdir -p "$out"
 fail=0
 t_all=$(date +%s%N)
 bad() { echo "test-arm64: FAIL $*"; fail=1; }
 
-# ---- 1. libraries ---------------------------------------------------------------------------
+parts=" ${A64_PARTS:-lib fwt panel} "
 lib=$a64/libqshade.a
+# ---- 1. libraries ---------------------------------------------------------------------------
+if [[ $parts == *" lib "* ]]; then
 need=$(comm -23 <("$NM64" -u "$lib" | awk 'NF && $NF !~ /:$/ {print $NF}' | sort -u) \
                 <("$NM64" --defined-only "$lib" | awk 'NF == 3 {print $3}' | sort -u))
 [ -z "$need" ] && echo "test-arm64: ok   libqshade.a (aarch64, -ffreestanding): needs no outside symbol" \
@@ -37,9 +43,11 @@ if "$CC64" -o "$out/linux-whole" "$out/main.c" -Wl,--whole-archive "$a64/libqsha
 else
   bad "libqshade_linux.a (aarch64) needs more than libqshade.a and libc: $(head -5 "$out/linux-whole.err")"
 fi
+fi
 
 # ---- 2. the firmware test set's host program ---------------------------------------------------
-for mode in list --check --small; do
+[[ $parts == *" fwt "* ]] || A64_FWT_MODES=" "
+for mode in ${A64_FWT_MODES:---check --small}; do
   args=(); [ $mode = list ] || args=("$mode")
   "$x_fwt" "${args[@]}" >"$out/fwt-x86$mode.txt"; rc_x=$?
   n=$(grep -vc '^end ' "$out/fwt-x86$mode.txt")
@@ -58,6 +66,7 @@ for mode in list --check --small; do
 done
 
 # ---- 3. qshade-panel ---------------------------------------------------------------------------
+if [[ $parts == *" panel "* ]]; then
 "$x_mesh" sphere:24:24:rgb --blob "$out/ball.qsm" >/dev/null || bad "qshade-mesh --blob"
 n_panel=0 n_panel_bad=0 n_bytes=0
 # same NAME WANT_RC ARGS...: run both builds in their own directory (OUT = a file name there)
@@ -88,8 +97,8 @@ panels=("st7789:240x320" "ili9341:240x320 --rotate 90" "gc9a01:240x240 --mirror 
         "st7789:172x320 --rotate 180 --mirror xy" "st7789:240x240 --bgr 1 --invert 0")
 meshes=(torus sphere cube "$out/ball.qsm")
 bands=("" "--band 7" "--buffers 1" "--band 1 --buffers 1")
-methods=$(sed -n 's/^QS_METHOD_DEF([A-Z0-9_]*, *[0-9]*, *"\([a-z0-9-]*\)".*/\1/p' \
-          "$(dirname "$0")/../../firmware/include/qshade/methods.def")
+methods=${A64_METHODS:-$(sed -n 's/^QS_METHOD_DEF([A-Z0-9_]*, *[0-9]*, *"\([a-z0-9-]*\)".*/\1/p' \
+          "$(dirname "$0")/../../firmware/include/qshade/methods.def")}
 [ -n "$methods" ] || bad "no method list (firmware/include/qshade/methods.def)"
 i=0
 for m in $methods; do
@@ -107,5 +116,6 @@ same decode 0 --decode "$out/panel-x86/pattern/s.qspd" --panel st7789:240x320 --
 same no-spidev 1 --spi /nonexistent/spidev0.0 --gpiochip gpiochip0 --dc 25 --panel st7789:240x320 --pattern
 [ $n_panel_bad = 0 ] && echo "test-arm64: ok   qshade-panel: $n_panel runs, exit status, stdout, stderr and every" \
      "file (PPM, QSPD, MOSI) equal to x86's ($n_bytes bytes compared)"
+fi
 echo "test-arm64: $([ $fail = 0 ] && echo "all checks passed" || echo FAILED) ($((($(date +%s%N) - t_all) / 1000000)) ms)"
 exit $fail
