@@ -1,10 +1,12 @@
 /* SPDX-License-Identifier: MIT */
-/* Cortex-M startup (ARMv6-M and ARMv7-M: M0+, M3, M4, M7), freestanding, no libc.
+/* Cortex-M startup (ARMv6-M, ARMv7-M and ARMv8-M mainline: M0+, M3, M4, M7, M33, M55),
+ * freestanding, no libc.
  *
  * Vector table (.vectors, first in FLASH): initial SP = _stack_top, the reset handler, the
- * ARMv7-M system exceptions and 32 external interrupts. The reset handler enables the FPU in
- * an FPU build (__ARM_FP: -mfloat-abi=softfp or hard), copies .data from its flash load image,
- * zeroes .bss, calls main() and hands its return value to qs_board_exit(). Every fault and unexpected exception or interrupt goes to one handler that
+ * system exceptions (ARMv8-M's SecureFault in slot 7, reserved on ARMv6-M and ARMv7-M) and 32
+ * external interrupts. The reset handler enables the FPU in an FPU or MVE build (__ARM_FP or
+ * __ARM_FEATURE_MVE: -mfloat-abi=softfp or hard; MVE uses the FP registers, CPACR gates both),
+ * copies .data from its flash load image, zeroes .bss, calls main() and hands its return value to qs_board_exit(). Every fault and unexpected exception or interrupt goes to one handler that
  * reads the stacked PC, LR and xPSR and calls qs_board_fault(). Both hooks are weak here (they
  * park the core, which is right for a board without a debugger); a test image or board
  * support package overrides them, e.g. tests/firmware/semihost.c reports over semihosting and
@@ -43,9 +45,10 @@ __attribute__((optimize("no-tree-loop-distribute-patterns")))
 #endif
 void qs_reset_handler(void)
 {
-#if defined(__ARM_FP)
-    /* An FPU build (-mfloat-abi=softfp or hard): full access to CP10/CP11 (CPACR) before any
-     * code runs, since the compiler may keep 64-bit integers in FPU registers. */
+#if defined(__ARM_FP) || defined(__ARM_FEATURE_MVE)
+    /* An FPU or MVE build (-mfloat-abi=softfp or hard): full access to CP10/CP11 (CPACR) before
+     * any code runs, since the compiler may keep 64-bit integers in FPU registers or vectorize
+     * integer loops with MVE. */
     *(volatile uint32_t *)0xE000ED88u |= 0xFu << 20;
     __asm volatile("dsb\n"
                    "isb" ::: "memory");
@@ -58,7 +61,7 @@ void qs_reset_handler(void)
 }
 
 /* Exception number (IPSR) to a name: 2 NMI, 3 HardFault, 4 MemManage, 5 BusFault,
- * 6 UsageFault, 11 SVCall, 12 DebugMon, 14 PendSV, 15 SysTick, 16+ IRQ. */
+ * 6 UsageFault, 7 SecureFault (ARMv8-M), 11 SVCall, 12 DebugMon, 14 PendSV, 15 SysTick, 16+ IRQ. */
 static const char *exception_name(uint32_t n)
 {
     switch (n) {
@@ -67,6 +70,7 @@ static const char *exception_name(uint32_t n)
     case 4: return "MemManage";
     case 5: return "BusFault";
     case 6: return "UsageFault";
+    case 7: return "SecureFault";
     case 11: return "SVCall";
     case 12: return "DebugMon";
     case 14: return "PendSV";
@@ -103,7 +107,7 @@ __attribute__((naked)) void qs_exception_entry(void)
 #define QS_EXC qs_exception_entry
 __attribute__((section(".vectors"), used)) static void (*const vectors[16 + 32])(void) = {
     (void (*)(void))(uintptr_t)_stack_top, qs_reset_handler,
-    QS_EXC, QS_EXC, QS_EXC, QS_EXC, QS_EXC, 0, 0, 0, 0, QS_EXC, QS_EXC, 0, QS_EXC, QS_EXC,
+    QS_EXC, QS_EXC, QS_EXC, QS_EXC, QS_EXC, QS_EXC, 0, 0, 0, QS_EXC, QS_EXC, 0, QS_EXC, QS_EXC,
     QS_EXC, QS_EXC, QS_EXC, QS_EXC, QS_EXC, QS_EXC, QS_EXC, QS_EXC,
     QS_EXC, QS_EXC, QS_EXC, QS_EXC, QS_EXC, QS_EXC, QS_EXC, QS_EXC,
     QS_EXC, QS_EXC, QS_EXC, QS_EXC, QS_EXC, QS_EXC, QS_EXC, QS_EXC,

@@ -18,7 +18,7 @@
 
 FWT := $(B)/fw
 FWT_DIR := tests/firmware
-FWT_CPUS := m0plus m3 m4 m7 rv32
+FWT_CPUS := m0plus m3 m4 m7 m33 m55 rv32
 FWT_COUNT_TARGETS ?= m4 m0plus
 
 FWT_m0plus_TC := arm-none-eabi-
@@ -29,6 +29,13 @@ FWT_m4_TC := arm-none-eabi-
 FWT_m4_ARCH := -mcpu=cortex-m4 -mthumb -mfloat-abi=soft
 FWT_m7_TC := arm-none-eabi-
 FWT_m7_ARCH := -mcpu=cortex-m7 -mthumb -mfloat-abi=soft
+# Armv8-M: the M33 with its DSP extension (as the M4: __ARM_FEATURE_DSP, SIMD32), the M55 as an
+# integer build: with -mfloat-abi=soft gcc 12 leaves MVE off (__ARM_FEATURE_MVE undefined, also
+# for +mve); MVE needs the FP register file (softfp or hard ABI), docs/firmware-targets.md
+FWT_m33_TC := arm-none-eabi-
+FWT_m33_ARCH := -mcpu=cortex-m33 -mthumb -mfloat-abi=soft
+FWT_m55_TC := arm-none-eabi-
+FWT_m55_ARCH := -mcpu=cortex-m55 -mthumb -mfloat-abi=soft
 FWT_rv32_TC := riscv64-unknown-elf-
 FWT_rv32_ARCH := -march=rv32imac_zicsr -mabi=ilp32 -mcmodel=medany
 
@@ -42,11 +49,15 @@ FWT_m0plus_START := $(FWT_ARM_START)
 FWT_m3_START := $(FWT_ARM_START)
 FWT_m4_START := $(FWT_ARM_START)
 FWT_m7_START := $(FWT_ARM_START)
+FWT_m33_START := $(FWT_ARM_START)
+FWT_m55_START := $(FWT_ARM_START)
 FWT_rv32_START := $(FWT_RV_START)
 FWT_m0plus_LIBGCC := $(FWT_ARM_LIBGCC)
 FWT_m3_LIBGCC := $(FWT_ARM_LIBGCC)
 FWT_m4_LIBGCC := $(FWT_ARM_LIBGCC)
 FWT_m7_LIBGCC := $(FWT_ARM_LIBGCC)
+FWT_m33_LIBGCC := $(FWT_ARM_LIBGCC)
+FWT_m55_LIBGCC := $(FWT_ARM_LIBGCC)
 FWT_rv32_LIBGCC := $(FWT_RV_LIBGCC)
 FWT_ARM_LD := linker/cortex-m/generic.ld
 # the directory the memory maps INCLUDE their shared sections from (by bare name)
@@ -55,11 +66,15 @@ FWT_m0plus_LDDIR := $(FWT_ARM_LDDIR)
 FWT_m3_LDDIR := $(FWT_ARM_LDDIR)
 FWT_m4_LDDIR := $(FWT_ARM_LDDIR)
 FWT_m7_LDDIR := $(FWT_ARM_LDDIR)
+FWT_m33_LDDIR := $(FWT_ARM_LDDIR)
+FWT_m55_LDDIR := $(FWT_ARM_LDDIR)
 FWT_rv32_LDDIR := -Llinker/riscv
 FWT_m0plus_LD := $(FWT_ARM_LD)
 FWT_m3_LD := $(FWT_ARM_LD)
 FWT_m4_LD := $(FWT_ARM_LD)
 FWT_m7_LD := $(FWT_ARM_LD)
+FWT_m33_LD := linker/cortex-m/mps2-an505.ld
+FWT_m55_LD := linker/cortex-m/mps3-an547.ld
 FWT_rv32_LD := linker/riscv/virt.ld
 
 FWT_PROF_all :=
@@ -107,7 +122,8 @@ $(eval $(call FWT_IMAGE,$(FWT)/stm32f411/test.elf,m4,linker/cortex-m/stm32f411.l
 # count images and fault images
 $(foreach c,$(FWT_CPUS),$(eval $(call FWT_IMAGE,$(FWT)/$(c)/count.elf,$(c),$(FWT_$(c)_LD),$(FWT_COMMON_SRC) $(FWT_DIR)/image_count.c,,$(call FWT_LIB_O2,$(c)))))
 FWT_FAULT_LD_m0plus := linker/cortex-m/microbit.ld
-$(foreach c,m0plus m3 rv32,$(eval $(call FWT_IMAGE,$(FWT)/$(c)/fault.elf,$(c),$(or $(FWT_FAULT_LD_$(c)),$(FWT_$(c)_LD)),$(FWT_COMMON_SRC) $(FWT_DIR)/image_fault.c,-DFWT_NO_SPHERE_BENCH,$(call FWT_LIB_O2,$(c)))))
+FWT_FAULT_CPUS := m0plus m3 m33 m55 rv32
+$(foreach c,$(FWT_FAULT_CPUS),$(eval $(call FWT_IMAGE,$(FWT)/$(c)/fault.elf,$(c),$(or $(FWT_FAULT_LD_$(c)),$(FWT_$(c)_LD)),$(FWT_COMMON_SRC) $(FWT_DIR)/image_fault.c,-DFWT_NO_SPHERE_BENCH,$(call FWT_LIB_O2,$(c)))))
 
 # hal/mcu: $(FWT)/CPU/hal/libqshade_mcu.a, $(FWT)/CPU/hal.elf, $(FWT)/stm32f411/panel.elf
 define FWT_HAL_LIB
@@ -158,7 +174,7 @@ FWT_TEST_IMAGES := $(foreach c,$(FWT_CPUS),$(FWT)/$(c)/test.elf) $(FWT)/m0plus/t
                    $(FWT)/stm32f411/panel.elf
 FWT_HAL_LIBS := $(foreach c,$(FWT_HAL_CPUS),$(FWT)/$(c)/hal/libqshade_mcu.a)
 FWT_COUNT_IMAGES := $(foreach c,$(FWT_CPUS),$(FWT)/$(c)/count.elf)
-FWT_FAULT_IMAGES := $(foreach c,m0plus m3 rv32,$(FWT)/$(c)/fault.elf)
+FWT_FAULT_IMAGES := $(foreach c,$(FWT_FAULT_CPUS),$(FWT)/$(c)/fault.elf)
 FWT_SIZE_IMAGES := $(foreach c,$(FWT_CPUS),$(foreach p,$(FWT_PROFILES),$(foreach k,3d 2d,$(FWT)/$(c)/size-$(p)-$(k).elf)))
 
 .PHONY: firmware firmware-test size count-arm fwt-images fwt-size-images
@@ -174,9 +190,13 @@ FWT_RUNS := m0plus:$(FWT)/m0plus/test.elf:qemu-system-arm:mps2-an385:full \
             m3:$(FWT)/m3/test.elf:qemu-system-arm:mps2-an385:full \
             m4:$(FWT)/m4/test.elf:qemu-system-arm:mps2-an386:full \
             m7:$(FWT)/m7/test.elf:qemu-system-arm:mps2-an500:full \
+            m33:$(FWT)/m33/test.elf:qemu-system-arm:mps2-an505:full \
+            m55:$(FWT)/m55/test.elf:qemu-system-arm:mps3-an547:full \
             rv32:$(FWT)/rv32/test.elf:qemu-system-riscv32:virt:full \
             m0plus-microbit-fault:$(FWT)/m0plus/fault.elf:qemu-system-arm:microbit:fault \
             m3-fault:$(FWT)/m3/fault.elf:qemu-system-arm:mps2-an385:fault \
+            m33-fault:$(FWT)/m33/fault.elf:qemu-system-arm:mps2-an505:fault \
+            m55-fault:$(FWT)/m55/fault.elf:qemu-system-arm:mps3-an547:fault \
             rv32-fault:$(FWT)/rv32/fault.elf:qemu-system-riscv32:virt:fault \
             m0plus-hal:$(FWT)/m0plus/hal.elf:qemu-system-arm:mps2-an385:self \
             m3-hal:$(FWT)/m3/hal.elf:qemu-system-arm:mps2-an385:self \
@@ -201,6 +221,8 @@ FWT_QEMU_m0plus := qemu-system-arm:mps2-an385
 FWT_QEMU_m3 := qemu-system-arm:mps2-an385
 FWT_QEMU_m4 := qemu-system-arm:mps2-an386
 FWT_QEMU_m7 := qemu-system-arm:mps2-an500
+FWT_QEMU_m33 := qemu-system-arm:mps2-an505
+FWT_QEMU_m55 := qemu-system-arm:mps3-an547
 FWT_QEMU_rv32 := qemu-system-riscv32:virt
 count-arm: firmware
 	@bash $(FWT_DIR)/count.sh $(FWT)/count $(FWT)/qshade-count.so \
