@@ -136,6 +136,8 @@ endef
 $(foreach c,$(FWT_HAL_CPUS),$(eval $(call FWT_HAL_LIB,$(c))))
 $(foreach c,$(FWT_HAL_CPUS),$(eval $(call FWT_IMAGE,$(FWT)/$(c)/hal.elf,$(c),$(FWT_ARM_LD),$(FWT_COMMON_SRC) $(FWT_DIR)/image_hal.c,-DFWT_NO_SPHERE_BENCH $(FWT_HAL_INC),$(FWT)/$(c)/hal/libqshade_mcu.a $(call FWT_LIB_O2,$(c)))))
 $(eval $(call FWT_IMAGE,$(FWT)/stm32f411/panel.elf,m4,linker/cortex-m/stm32f411.ld,$(FWT_DIR)/image_panel_stm32.c $(FWT_DIR)/libc_support.c,$(FWT_HAL_INC),$(FWT)/m4/hal/libqshade_mcu.a $(call FWT_LIB_O2,m4)))
+# the same image with its self-checks, run on QEMU's netduinoplus2 (STM32F405: the F411's SPI1 modelled)
+$(eval $(call FWT_IMAGE,$(FWT)/stm32f411/panel-run.elf,m4,linker/cortex-m/stm32f411.ld,$(FWT_COMMON_SRC) $(FWT_DIR)/image_panel_stm32.c,-DFWT_NO_SPHERE_BENCH -DFWT_PANEL_RUN $(FWT_HAL_INC),$(FWT)/m4/hal/libqshade_mcu.a $(call FWT_LIB_O2,m4)))
 
 # size images (-Os): $(FWT)/CPU/size-PROFILE-{3d,2d}.elf
 define FWT_SIZE_IMAGE
@@ -171,7 +173,7 @@ $(FWT)/qshade-count.so: $(FWT_DIR)/count_plugin.c
 
 FWT_TEST_IMAGES := $(foreach c,$(FWT_CPUS),$(FWT)/$(c)/test.elf) $(FWT)/m0plus/test-microbit.elf \
                    $(FWT)/stm32f411/test.elf $(foreach c,$(FWT_HAL_CPUS),$(FWT)/$(c)/hal.elf) \
-                   $(FWT)/stm32f411/panel.elf
+                   $(FWT)/stm32f411/panel.elf $(FWT)/stm32f411/panel-run.elf
 FWT_HAL_LIBS := $(foreach c,$(FWT_HAL_CPUS),$(FWT)/$(c)/hal/libqshade_mcu.a)
 FWT_COUNT_IMAGES := $(foreach c,$(FWT_CPUS),$(FWT)/$(c)/count.elf)
 FWT_FAULT_IMAGES := $(foreach c,$(FWT_FAULT_CPUS),$(FWT)/$(c)/fault.elf)
@@ -201,7 +203,8 @@ FWT_RUNS := m0plus:$(FWT)/m0plus/test.elf:qemu-system-arm:mps2-an385:full \
             m0plus-hal:$(FWT)/m0plus/hal.elf:qemu-system-arm:mps2-an385:self \
             m3-hal:$(FWT)/m3/hal.elf:qemu-system-arm:mps2-an385:self \
             m4-hal:$(FWT)/m4/hal.elf:qemu-system-arm:mps2-an386:self \
-            m7-hal:$(FWT)/m7/hal.elf:qemu-system-arm:mps2-an500:self
+            m7-hal:$(FWT)/m7/hal.elf:qemu-system-arm:mps2-an500:self \
+            stm32f411-panel:$(FWT)/stm32f411/panel-run.elf:qemu-system-arm:netduinoplus2:self
 firmware-test: firmware
 	@bash $(FWT_DIR)/check_images.sh $(FWT_TEST_IMAGES) $(FWT_COUNT_IMAGES) \
 	  $(foreach c,$(FWT_CPUS),$(FWT)/$(c)/lib-all-O2/libqshade.a) $(FWT_HAL_LIBS)
