@@ -170,6 +170,9 @@ $(FWT)/qshade-fwt-host-small: $(FWT_DIR)/host_main.c $(FWT_DIR)/fwt.c $(FWT_DIR)
 $(FWT)/qshade-count.so: $(FWT_DIR)/count_plugin.c
 	@mkdir -p $(dir $@)
 	$(CC) -std=c11 -O2 -Wall -Wextra -fPIC -shared -o $@ $<
+$(FWT)/qshade-mmio.so: $(FWT_DIR)/mmio_plugin.c
+	@mkdir -p $(dir $@)
+	$(CC) -std=c11 -O2 -Wall -Wextra -fPIC -shared -o $@ $<
 
 FWT_TEST_IMAGES := $(foreach c,$(FWT_CPUS),$(FWT)/$(c)/test.elf) $(FWT)/m0plus/test-microbit.elf \
                    $(FWT)/stm32f411/test.elf $(foreach c,$(FWT_HAL_CPUS),$(FWT)/$(c)/hal.elf) \
@@ -181,7 +184,7 @@ FWT_SIZE_IMAGES := $(foreach c,$(FWT_CPUS),$(foreach p,$(FWT_PROFILES),$(foreach
 
 .PHONY: firmware firmware-test size count-arm fwt-images fwt-size-images
 fwt-images: $(FWT_TEST_IMAGES) $(FWT_COUNT_IMAGES) $(FWT_FAULT_IMAGES) $(FWT)/qshade-fwt-host $(FWT)/qshade-fwt-host-small \
-            $(FWT)/qshade-count.so
+            $(FWT)/qshade-count.so $(FWT)/qshade-mmio.so
 fwt-size-images: $(FWT_SIZE_IMAGES) $(FWT)/stm32f411/test.elf
 firmware: deps
 	@$(MAKE) --no-print-directory -j$(JOBS) fwt-images
@@ -204,7 +207,7 @@ FWT_RUNS := m0plus:$(FWT)/m0plus/test.elf:qemu-system-arm:mps2-an385:full \
             m3-hal:$(FWT)/m3/hal.elf:qemu-system-arm:mps2-an385:self \
             m4-hal:$(FWT)/m4/hal.elf:qemu-system-arm:mps2-an386:self \
             m7-hal:$(FWT)/m7/hal.elf:qemu-system-arm:mps2-an500:self \
-            stm32f411-panel:$(FWT)/stm32f411/panel-run.elf:qemu-system-arm:netduinoplus2:self
+            stm32f411-panel:$(FWT)/stm32f411/panel-run.elf:qemu-system-arm:netduinoplus2:stm32
 firmware-test: firmware
 	@bash $(FWT_DIR)/check_images.sh $(FWT_TEST_IMAGES) $(FWT_COUNT_IMAGES) \
 	  $(foreach c,$(FWT_CPUS),$(FWT)/$(c)/lib-all-O2/libqshade.a) $(FWT_HAL_LIBS)
