@@ -41,10 +41,15 @@ typedef struct {
  * least us microseconds (up to 2^32 - 1). */
 qs_err qs_mcu_time_init(qs_mcu_systick *st, uintptr_t base, uint32_t core_hz, qs_hal_time *t);
 
-/* ---- MPS2 (QEMU mps2-an385 / an386 / an500): PL022 SPI + FPGAIO MISC lines ------------------ */
+/* ---- MPS2 (QEMU mps2-an385 / an386 / an500 / an505): PL022 SPI + FPGAIO MISC lines ----------- */
 #define QS_MPS2_SPI_CLCD_BASE 0x40021000u /* the PL022 wired to the LCD connector */
 #define QS_MPS2_FPGAIO_BASE 0x40028000u   /* MISC at +0x4C: the LCD's control lines */
 #define QS_MPS2_PCLK_HZ 25000000u         /* SSPCLK = the 25 MHz peripheral clock */
+/* mps2-an505 (Cortex-M33, SSE-200): the same PL022 and FPGAIO blocks elsewhere, given at their
+ * Secure aliases (Non-secure: 0x40206000, 0x40302000); MISC's LCD bits as on AN385 */
+#define QS_MPS2_AN505_SPI_CLCD_BASE 0x50206000u /* SSP0, the CLCD's PL022 */
+#define QS_MPS2_AN505_FPGAIO_BASE 0x50302000u
+#define QS_MPS2_AN505_CLK_HZ 20000000u /* core (SysTick) and peripheral clock */
 
 typedef struct {
     uintptr_t base;      /* PL022 registers */

@@ -90,7 +90,11 @@ FWT_HDRS := $(FW_HDR) $(wildcard $(FWT_DIR)/*.h) $(FWT)/gen/sphere_bench_mesh.h 
 # hal/mcu (Cortex-M backends): a library per ARM target (checked like the firmware's), the HAL
 # image run on the mps2 boards, the STM32F411 panel image (built, not run)
 FWT_HAL_SRC := $(sort $(wildcard hal/mcu/*.c))
-FWT_HAL_CPUS := m0plus m3 m4 m7
+FWT_HAL_CPUS := m0plus m3 m4 m7 m33
+FWT_HAL_LIB_CPUS := $(FWT_HAL_CPUS) m55
+# the M33's HAL image: mps2-an505's addresses and clock (image_hal.c); the M55's board (mps3-an547)
+# has no PL022 behind its display (docs/firmware-targets.md), so only its library is built
+FWT_HAL_DEF_m33 := -DFWT_HAL_AN505
 FWT_HAL_INC := -Ihal/mcu
 FWT_LDS := $(wildcard linker/*/*.ld)
 FWT_LIB_HDR := $(FW_HDR) $(wildcard firmware/config/profiles/*.h)
@@ -133,8 +137,8 @@ $(FWT)/$(1)/hal/%.o: %.c $(FW_HDR) $(wildcard hal/mcu/*.h)
 $(FWT)/$(1)/hal/libqshade_mcu.a: $(patsubst %.c,$(FWT)/$(1)/hal/%.o,$(FWT_HAL_SRC))
 	@rm -f $$@; $(FWT_$(1)_TC)ar rcs $$@ $$^
 endef
-$(foreach c,$(FWT_HAL_CPUS),$(eval $(call FWT_HAL_LIB,$(c))))
-$(foreach c,$(FWT_HAL_CPUS),$(eval $(call FWT_IMAGE,$(FWT)/$(c)/hal.elf,$(c),$(FWT_ARM_LD),$(FWT_COMMON_SRC) $(FWT_DIR)/image_hal.c,-DFWT_NO_SPHERE_BENCH $(FWT_HAL_INC),$(FWT)/$(c)/hal/libqshade_mcu.a $(call FWT_LIB_O2,$(c)))))
+$(foreach c,$(FWT_HAL_LIB_CPUS),$(eval $(call FWT_HAL_LIB,$(c))))
+$(foreach c,$(FWT_HAL_CPUS),$(eval $(call FWT_IMAGE,$(FWT)/$(c)/hal.elf,$(c),$(FWT_$(c)_LD),$(FWT_COMMON_SRC) $(FWT_DIR)/image_hal.c,-DFWT_NO_SPHERE_BENCH $(FWT_HAL_DEF_$(c)) $(FWT_HAL_INC),$(FWT)/$(c)/hal/libqshade_mcu.a $(call FWT_LIB_O2,$(c)))))
 $(eval $(call FWT_IMAGE,$(FWT)/stm32f411/panel.elf,m4,linker/cortex-m/stm32f411.ld,$(FWT_DIR)/image_panel_stm32.c $(FWT_DIR)/libc_support.c,$(FWT_HAL_INC),$(FWT)/m4/hal/libqshade_mcu.a $(call FWT_LIB_O2,m4)))
 # the same image with its self-checks, run on QEMU's netduinoplus2 (STM32F405: the F411's SPI1 modelled)
 $(eval $(call FWT_IMAGE,$(FWT)/stm32f411/panel-run.elf,m4,linker/cortex-m/stm32f411.ld,$(FWT_COMMON_SRC) $(FWT_DIR)/image_panel_stm32.c,-DFWT_NO_SPHERE_BENCH -DFWT_PANEL_RUN $(FWT_HAL_INC),$(FWT)/m4/hal/libqshade_mcu.a $(call FWT_LIB_O2,m4)))
@@ -177,7 +181,7 @@ $(FWT)/qshade-mmio.so: $(FWT_DIR)/mmio_plugin.c
 FWT_TEST_IMAGES := $(foreach c,$(FWT_CPUS),$(FWT)/$(c)/test.elf) $(FWT)/m0plus/test-microbit.elf \
                    $(FWT)/stm32f411/test.elf $(foreach c,$(FWT_HAL_CPUS),$(FWT)/$(c)/hal.elf) \
                    $(FWT)/stm32f411/panel.elf $(FWT)/stm32f411/panel-run.elf
-FWT_HAL_LIBS := $(foreach c,$(FWT_HAL_CPUS),$(FWT)/$(c)/hal/libqshade_mcu.a)
+FWT_HAL_LIBS := $(foreach c,$(FWT_HAL_LIB_CPUS),$(FWT)/$(c)/hal/libqshade_mcu.a)
 FWT_COUNT_IMAGES := $(foreach c,$(FWT_CPUS),$(FWT)/$(c)/count.elf)
 FWT_FAULT_IMAGES := $(foreach c,$(FWT_FAULT_CPUS),$(FWT)/$(c)/fault.elf)
 FWT_SIZE_IMAGES := $(foreach c,$(FWT_CPUS),$(foreach p,$(FWT_PROFILES),$(foreach k,3d 2d,$(FWT)/$(c)/size-$(p)-$(k).elf)))
@@ -207,6 +211,7 @@ FWT_RUNS := m0plus:$(FWT)/m0plus/test.elf:qemu-system-arm:mps2-an385:full \
             m3-hal:$(FWT)/m3/hal.elf:qemu-system-arm:mps2-an385:self \
             m4-hal:$(FWT)/m4/hal.elf:qemu-system-arm:mps2-an386:self \
             m7-hal:$(FWT)/m7/hal.elf:qemu-system-arm:mps2-an500:self \
+            m33-hal:$(FWT)/m33/hal.elf:qemu-system-arm:mps2-an505:self \
             stm32f411-panel:$(FWT)/stm32f411/panel-run.elf:qemu-system-arm:netduinoplus2:stm32
 firmware-test: firmware
 	@bash $(FWT_DIR)/check_images.sh $(FWT_TEST_IMAGES) $(FWT_COUNT_IMAGES) \

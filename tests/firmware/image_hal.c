@@ -1,11 +1,15 @@
 /* SPDX-License-Identifier: MIT */
 /* HAL image (hal/mcu under QEMU's mps2 boards): one line per check over semihosting, "FAIL ..."
- * for a failed one, a last line "end CHECKS FAILURES"; exit status 0 when all passed.
- *   time    SysTick (qs_mcu_time_init at the boards' 25 MHz core clock): monotonic over many
+ * for a failed one, a last line "end CHECKS FAILURES"; exit status 0 when all passed. Built for
+ * AN385 / AN386 / AN500 (25 MHz, PL022 at 0x40021000, FPGAIO at 0x40028000) or, with
+ * FWT_HAL_AN505, for the Cortex-M33 on mps2-an505 (20 MHz, the CLCD PL022 and the FPGAIO at
+ * their Secure aliases 0x50206000 and 0x50302000: the image runs Secure).
+ *   time    SysTick (qs_mcu_time_init at the board's core clock): monotonic over many
  *           readings; delay_us against the FPGAIO's own 100 Hz counter (another clock of the
- *           model), also across counter wraps (2^24 ticks = 671 ms);
+ *           model), also across counter wraps (2^24 ticks = 671 ms at 25 MHz, 839 at 20);
  *   pl022   the LCD connector's PL022 in loopback: configure() register values and the chosen
- *           clock, errors, bytes looped back equal the bytes sent;
+ *           clock (expected values derived from the board's PCLK), errors, bytes looped back
+ *           equal the bytes sent;
  *   gpio    the FPGAIO MISC lines: initial levels, set/get, no TE;
  *   panel   qs_panel_init + one banded ST7789 frame through PL022 + MISC + SysTick: every byte
  *           the driver handed to the HAL came back through the PL022 (count and CRC), DC was low
@@ -34,7 +38,19 @@ static void check(bool ok, const char *what, uint32_t a, uint32_t b)
     if (!ok) n_fail++;
 }
 
-static volatile uint32_t *fpgaio(uint32_t off) { return (volatile uint32_t *)(QS_MPS2_FPGAIO_BASE + off); }
+#ifdef FWT_HAL_AN505
+#define HAL_FPGAIO QS_MPS2_AN505_FPGAIO_BASE
+#define HAL_SPI QS_MPS2_AN505_SPI_CLCD_BASE
+#define HAL_PCLK QS_MPS2_AN505_CLK_HZ
+#define HAL_CORE_HZ QS_MPS2_AN505_CLK_HZ
+#else
+#define HAL_FPGAIO QS_MPS2_FPGAIO_BASE
+#define HAL_SPI QS_MPS2_SPI_CLCD_BASE
+#define HAL_PCLK QS_MPS2_PCLK_HZ
+#define HAL_CORE_HZ 25000000u
+#endif
+
+static volatile uint32_t *fpgaio(uint32_t off) { return (volatile uint32_t *)(HAL_FPGAIO + off); }
 #define CLK100HZ 0x14u
 #define MISC 0x4Cu
 
@@ -58,7 +74,7 @@ static void delay_vs_ref(uint32_t us, const char *what)
 
 static void test_time(void)
 {
-    check(qs_mcu_time_init(&st, QS_MCU_SYSTICK_BASE, 25000000u, &tm) == QS_OK, "time: init 25 MHz", 0, 0);
+    check(qs_mcu_time_init(&st, QS_MCU_SYSTICK_BASE, HAL_CORE_HZ, &tm) == QS_OK, "time: init at the core clock (Hz)", HAL_CORE_HZ, 0);
     qs_mcu_systick bad;
     qs_hal_time bt;
     check(qs_mcu_time_init(&bad, QS_MCU_SYSTICK_BASE, 25500000u, &bt) == QS_ERANGE, "time: 25.5 MHz refused", 0, 0);
@@ -72,7 +88,7 @@ static void test_time(void)
     }
     check(back == 0, "time: 20000 readings monotonic (backward steps)", back, 0);
     delay_vs_ref(200000u, "time: delay_us(200 ms) took (us)");
-    delay_vs_ref(1500000u, "time: delay_us(1.5 s), two counter wraps, took (us)");
+    delay_vs_ref(1500000u, "time: delay_us(1.5 s), across counter wraps, took (us)");
 }
 
 /* ---- PL022 ------------------------------------------------------------------------------------ */
@@ -81,23 +97,27 @@ static uint8_t pl_rx[PL_RX_CAP];
 static qs_mps2_spi pl;
 static qs_hal_spi spi;
 
-static volatile uint32_t *ssp(uint32_t off) { return (volatile uint32_t *)(QS_MPS2_SPI_CLCD_BASE + off); }
+static volatile uint32_t *ssp(uint32_t off) { return (volatile uint32_t *)(HAL_SPI + off); }
 
 static void test_pl022(void)
 {
-    pl.base = QS_MPS2_SPI_CLCD_BASE;
-    pl.pclk_hz = QS_MPS2_PCLK_HZ;
+    pl.base = HAL_SPI;
+    pl.pclk_hz = HAL_PCLK;
     pl.loopback = true;
     pl.rx = pl_rx;
     pl.rx_cap = sizeof pl_rx;
     check(qs_mps2_spi_init(&pl, &spi) == QS_OK && spi.write_async == 0, "pl022: init", 0, 0);
-    check(spi.configure(spi.ctx, 12500000u, 0) == QS_OK, "pl022: 12.5 MHz mode 0", pl.hz, 12500000u);
-    check(pl.hz == 12500000u && (*ssp(0) & 0xFFFFu) == 0x0007u && *ssp(0x10) == 2u, "pl022: CR0 CPSR", *ssp(0), *ssp(0x10));
-    check(spi.configure(spi.ctx, 1000000u, 3) == QS_OK && pl.hz == 961538u, "pl022: 1 MHz mode 3 gives (Hz)", pl.hz, 961538u);
-    check((*ssp(0) & 0xFFu) == 0xC7u && ((*ssp(0) >> 8) + 1u) * *ssp(0x10) == 26u, "pl022: CR0 SPO SPH, divisor 26", *ssp(0), *ssp(0x10));
+    /* PCLK / 2 (12.5 MHz at 25 MHz): CPSDVSR 2, SCR 0. 1 MHz: the divisor is ceil(PCLK / 1 MHz)
+     * made even (CPSDVSR is even), 26 at 25 MHz (961538 Hz), 20 at 20 MHz (1 MHz). */
+    const uint32_t half = HAL_PCLK / 2u, need = HAL_PCLK / 1000000u + (HAL_PCLK % 1000000u != 0);
+    const uint32_t div1 = need + (need & 1u);
+    check(spi.configure(spi.ctx, half, 0) == QS_OK, "pl022: PCLK / 2 mode 0", pl.hz, half);
+    check(pl.hz == half && (*ssp(0) & 0xFFFFu) == 0x0007u && *ssp(0x10) == 2u, "pl022: CR0 CPSR", *ssp(0), *ssp(0x10));
+    check(spi.configure(spi.ctx, 1000000u, 3) == QS_OK && pl.hz == HAL_PCLK / div1, "pl022: 1 MHz mode 3 gives (Hz)", pl.hz, HAL_PCLK / div1);
+    check((*ssp(0) & 0xFFu) == 0xC7u && ((*ssp(0) >> 8) + 1u) * *ssp(0x10) == div1, "pl022: CR0 SPO SPH, divisor", *ssp(0), div1);
     check(spi.configure(spi.ctx, 300u, 0) == QS_ERANGE, "pl022: 300 Hz refused", 0, 0);
     check(spi.configure(spi.ctx, 1000000u, 4) == QS_ERANGE, "pl022: mode 4 refused", 0, 0);
-    check(spi.configure(spi.ctx, 25000000u, 0) == QS_OK && pl.hz == 12500000u, "pl022: 25 MHz asked, 12.5 MHz the fastest", pl.hz, 0);
+    check(spi.configure(spi.ctx, HAL_PCLK, 0) == QS_OK && pl.hz == half, "pl022: PCLK asked, PCLK / 2 the fastest", pl.hz, half);
     static uint8_t tx[1000];
     for (uint32_t i = 0; i < sizeof tx; i++) tx[i] = (uint8_t)(i * 7u + 3u);
     pl.rx_len = 0;
@@ -119,7 +139,7 @@ static qs_hal_gpio gpio;
 static void test_gpio(void)
 {
     *fpgaio(MISC) = 1u << 1; /* SPI_nSS: another device's select, must survive */
-    gp.fpgaio = QS_MPS2_FPGAIO_BASE;
+    gp.fpgaio = HAL_FPGAIO;
     check(qs_mps2_gpio_init(&gp, &gpio) == QS_OK, "gpio: init", 0, 0);
     check((*fpgaio(MISC) & 0x5Bu) == 0x0Bu, "gpio: RESET, CS high, DC, BL low, SPI_nSS kept", *fpgaio(MISC), 0x0Bu);
     bool lv = false;
