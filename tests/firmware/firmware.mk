@@ -36,6 +36,15 @@ FWT_m33_TC := arm-none-eabi-
 FWT_m33_ARCH := -mcpu=cortex-m33 -mthumb -mfloat-abi=soft
 FWT_m55_TC := arm-none-eabi-
 FWT_m55_ARCH := -mcpu=cortex-m55 -mthumb -mfloat-abi=soft
+# m55mve: the M55 with integer MVE (__ARM_FEATURE_MVE 1, no FP: __ARM_FP undefined); library and
+# test image only (no size, count or fault image): the startup enables CP10/CP11 for it (`=`:
+# the FWT_ARM_* values are set below)
+FWT_m55mve_TC := arm-none-eabi-
+FWT_m55mve_ARCH := -mcpu=cortex-m55+nofp -mthumb -mfloat-abi=softfp
+FWT_m55mve_START = $(FWT_ARM_START)
+FWT_m55mve_LIBGCC = $(FWT_ARM_LIBGCC)
+FWT_m55mve_LDDIR = $(FWT_ARM_LDDIR)
+FWT_m55mve_LD := linker/cortex-m/mps3-an547.ld
 FWT_rv32_TC := riscv64-unknown-elf-
 FWT_rv32_ARCH := -march=rv32imac_zicsr -mabi=ilp32 -mcmodel=medany
 
@@ -109,6 +118,7 @@ $(FWT)/$(1)/lib-$(2)$(3)/libqshade.a: $(patsubst %.c,$(FWT)/$(1)/lib-$(2)$(3)/%.
 	@rm -f $$@; $(FWT_$(1)_TC)ar rcs $$@ $$^
 endef
 $(foreach c,$(FWT_CPUS),$(foreach p,$(FWT_PROFILES),$(eval $(call FWT_LIB,$(c),$(p),-O2))$(eval $(call FWT_LIB,$(c),$(p),-Os))))
+$(eval $(call FWT_LIB,m55mve,all,-O2))
 
 # ---- images --------------------------------------------------------------------------------
 # $(1) image path, $(2) cpu, $(3) link script, $(4) sources, $(5) extra flags, $(6) library
@@ -120,7 +130,7 @@ $(1): $(4) $(FWT_$(2)_START) $(6) $(FWT_HDRS) $(FWT_LDS)
 endef
 FWT_LIB_O2 = $(FWT)/$(1)/lib-all-O2/libqshade.a
 # test images: every cpu with the generic map; the micro:bit set; the board image
-$(foreach c,$(FWT_CPUS),$(eval $(call FWT_IMAGE,$(FWT)/$(c)/test.elf,$(c),$(FWT_$(c)_LD),$(FWT_COMMON_SRC) $(FWT_DIR)/image_test.c,,$(call FWT_LIB_O2,$(c)))))
+$(foreach c,$(FWT_CPUS) m55mve,$(eval $(call FWT_IMAGE,$(FWT)/$(c)/test.elf,$(c),$(FWT_$(c)_LD),$(FWT_COMMON_SRC) $(FWT_DIR)/image_test.c,,$(call FWT_LIB_O2,$(c)))))
 $(eval $(call FWT_IMAGE,$(FWT)/m0plus/test-microbit.elf,m0plus,linker/cortex-m/microbit.ld,$(FWT_COMMON_SRC) $(FWT_DIR)/image_test.c,-DFWT_NO_SPHERE_BENCH -DFWT_IMAGE_FLAGS=FWT_SET_SMALL,$(call FWT_LIB_O2,m0plus)))
 $(eval $(call FWT_IMAGE,$(FWT)/stm32f411/test.elf,m4,linker/cortex-m/stm32f411.ld,$(FWT_COMMON_SRC) $(FWT_DIR)/image_test.c,,$(call FWT_LIB_O2,m4)))
 # count images and fault images
@@ -178,7 +188,7 @@ $(FWT)/qshade-mmio.so: $(FWT_DIR)/mmio_plugin.c
 	@mkdir -p $(dir $@)
 	$(CC) -std=c11 -O2 -Wall -Wextra -fPIC -shared -o $@ $<
 
-FWT_TEST_IMAGES := $(foreach c,$(FWT_CPUS),$(FWT)/$(c)/test.elf) $(FWT)/m0plus/test-microbit.elf \
+FWT_TEST_IMAGES := $(foreach c,$(FWT_CPUS) m55mve,$(FWT)/$(c)/test.elf) $(FWT)/m0plus/test-microbit.elf \
                    $(FWT)/stm32f411/test.elf $(foreach c,$(FWT_HAL_CPUS),$(FWT)/$(c)/hal.elf) \
                    $(FWT)/stm32f411/panel.elf $(FWT)/stm32f411/panel-run.elf
 FWT_HAL_LIBS := $(foreach c,$(FWT_HAL_LIB_CPUS),$(FWT)/$(c)/hal/libqshade_mcu.a)
@@ -201,6 +211,7 @@ FWT_RUNS := m0plus:$(FWT)/m0plus/test.elf:qemu-system-arm:mps2-an385:full \
             m7:$(FWT)/m7/test.elf:qemu-system-arm:mps2-an500:full \
             m33:$(FWT)/m33/test.elf:qemu-system-arm:mps2-an505:full \
             m55:$(FWT)/m55/test.elf:qemu-system-arm:mps3-an547:full \
+            m55mve:$(FWT)/m55mve/test.elf:qemu-system-arm:mps3-an547:full \
             rv32:$(FWT)/rv32/test.elf:qemu-system-riscv32:virt:full \
             m0plus-microbit-fault:$(FWT)/m0plus/fault.elf:qemu-system-arm:microbit:fault \
             m3-fault:$(FWT)/m3/fault.elf:qemu-system-arm:mps2-an385:fault \
@@ -215,7 +226,7 @@ FWT_RUNS := m0plus:$(FWT)/m0plus/test.elf:qemu-system-arm:mps2-an385:full \
             stm32f411-panel:$(FWT)/stm32f411/panel-run.elf:qemu-system-arm:netduinoplus2:stm32
 firmware-test: firmware
 	@bash $(FWT_DIR)/check_images.sh $(FWT_TEST_IMAGES) $(FWT_COUNT_IMAGES) \
-	  $(foreach c,$(FWT_CPUS),$(FWT)/$(c)/lib-all-O2/libqshade.a) $(FWT_HAL_LIBS)
+	  $(foreach c,$(FWT_CPUS) m55mve,$(FWT)/$(c)/lib-all-O2/libqshade.a) $(FWT_HAL_LIBS)
 	@cmp -s <($(FWT)/qshade-fwt-host) <($(FWT)/qshade-fwt-host-small) \
 	  && echo "firmware-test: ok   host with QS_CFG_SHADE_FUSED_LOOPS 0: every checksum equal" \
 	  || { echo "firmware-test: FAILED: QS_CFG_SHADE_FUSED_LOOPS 0 changes checksums"; exit 1; }
