@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* hal/mcu - Cortex-M backends of the HAL tables (qshade/hal.h): time from SysTick, SPI and GPIO
- * for the STM32F411 (SPI1, GPIO ODR/BSRR; built, not run) and for QEMU's MPS2 boards (PL022 SPI,
+ * for the STM32F411 (SPI1, GPIO ODR/BSRR; run by `make firmware-test` on QEMU's netduinoplus2,
+ * an STM32F405 whose SPI1 is modelled, RCC and GPIO not) and for QEMU's MPS2 boards (PL022 SPI,
  * the FPGAIO MISC lines of the board's LCD connector; run by `make firmware-test`).
  *
  * Freestanding C11 like the firmware: integer only, no heap, no libc. A backend's state is the

@@ -1,8 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 /* hal/mcu for the STM32F411 (RM0383): SPI1 as a transmit-only master, GPIO outputs through BSRR
  * (one atomic store per edge, no read-modify-write of ODR), the RCC clock enables. Built for the
- * Cortex-M4 target and linked into build/fw/stm32f411/panel.elf; not run (QEMU has no STM32F4
- * board). Register offsets and bits from RM0383 (SPI: 20.5, GPIO: 8.4, RCC: 6.3). */
+ * Cortex-M4 target and linked into build/fw/stm32f411/panel.elf and panel-run.elf; the latter
+ * runs on QEMU's netduinoplus2 (STM32F405: the same SPI1, RCC and GPIO addresses; QEMU models
+ * the SPI block only). Register offsets and bits from RM0383 (SPI: 20.5, GPIO: 8.4, RCC: 6.3). */
 #include "qshade_mcu.h"
 
 /* RCC */

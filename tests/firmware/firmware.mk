@@ -8,13 +8,19 @@
 #                       host program's (part of `make test`); checks every image's symbols
 #   make size           flash / RAM per target and per profile (-Os): build/fw/size-table.md
 #   make count-arm      exact instruction counts (QEMU plugin) on Cortex-M4 and M0+:
-#                       build/fw/count/count-table.md (FWT_COUNT_TARGETS to choose)
+#                       build/fw/count/count-table.md (FWT_COUNT_TARGETS to choose, any of
+#                       FWT_CPUS: FWT_COUNT_TARGETS="m4 m33 m55")
 #
 # Targets: m0plus (Cortex-M0+: run on mps2-an385, an ARMv6-M binary on the M3 model, and,
 # as m0plus-mb, the 16 KB set on QEMU's micro:bit, a Cortex-M0 = ARMv6-M core), m3
-# (mps2-an385), m4 (mps2-an386), m7 (mps2-an500), rv32 (virt), stm32f411 (Cortex-M4 board
-# memory map, built, not run). Outputs under build/fw/. Uses the Makefile's B, FW_SRC,
-# FW_HDR, FW_INC, WARN, CC, HOST_CFLAGS, SIM_CFLAGS_EXTRA, SIM_LIBS.
+# (mps2-an385), m4 (mps2-an386), m7 (mps2-an500), m33 (Cortex-M33, Armv8-M mainline + DSP:
+# mps2-an505, Secure state, linker/cortex-m/mps2-an505.ld), m55 (Cortex-M55, Armv8.1-M, soft
+# float, MVE off: mps3-an547, ITCM + DTCM, mps3-an547.ld), m55mve (the M55 with integer MVE:
+# library and test image only), rv32 (virt), stm32f411 (Cortex-M4 board memory map: the test
+# image is linked, not run; the panel image's run build, panel-run.elf, runs on QEMU's
+# netduinoplus2, an STM32F405 with the same SPI1 block modelled, and qshade-mmio.so counts its
+# stores to SPI1 DR). HAL images on mps2-an385/an386/an500/an505. Outputs under build/fw/. Uses
+# the Makefile's B, FW_SRC, FW_HDR, FW_INC, WARN, CC, HOST_CFLAGS, SIM_CFLAGS_EXTRA, SIM_LIBS.
 
 FWT := $(B)/fw
 FWT_DIR := tests/firmware
@@ -97,7 +103,8 @@ FWT_IMG_INC := -I$(FWT)/gen -I$(FWT_DIR)
 FWT_COMMON_SRC := $(FWT_DIR)/fwt.c $(FWT_DIR)/sb_mesh.c $(FWT_DIR)/semihost.c $(FWT_DIR)/libc_support.c
 FWT_HDRS := $(FW_HDR) $(wildcard $(FWT_DIR)/*.h) $(FWT)/gen/sphere_bench_mesh.h $(FWT)/gen/sphere_bench_convex_mesh.h $(wildcard hal/mcu/*.h)
 # hal/mcu (Cortex-M backends): a library per ARM target (checked like the firmware's), the HAL
-# image run on the mps2 boards, the STM32F411 panel image (built, not run)
+# image run on the mps2 boards, the STM32F411 panel image (board build; its run build runs on
+# netduinoplus2)
 FWT_HAL_SRC := $(sort $(wildcard hal/mcu/*.c))
 FWT_HAL_CPUS := m0plus m3 m4 m7 m33
 FWT_HAL_LIB_CPUS := $(FWT_HAL_CPUS) m55
