@@ -140,7 +140,8 @@ endif()
 # ---- qshade::cortex_m (add_subdirectory only) ----------------------------------------------
 # The startup (vector table, reset handler, fault hooks) as a source of the executable that
 # links it, and the linker scripts' folder on its -L path; the executable picks its memory map
-# with target_link_options(app PRIVATE -T generic.ld) (or microbit.ld, stm32f411.ld, its own).
+# with target_link_options(app PRIVATE -T generic.ld) (or microbit.ld, stm32f411.ld,
+# mps2-an505.ld, mps3-an547.ld, its own).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(arm|cortex-m)")
     add_library(qshade_cortex_m INTERFACE)
     add_library(qshade::cortex_m ALIAS qshade_cortex_m)
