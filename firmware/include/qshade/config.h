@@ -145,6 +145,12 @@ extern "C" {
 #ifndef QS_CFG_SHADE_ZBUF
 #define QS_CFG_SHADE_ZBUF 1
 #endif
+/* the Gouraud family fills a triangle of one lit colour with flat's kernel (the same pixels,
+ * no planes stepped; docs/scene-cost.md): 1 = on (about 0.9 KB of Cortex-M0+ flash where no
+ * flat is compiled in), 0 = every triangle through its method's loop; 0 or 1 */
+#ifndef QS_CFG_SHADE_ONE_COLOUR_FILL
+#define QS_CFG_SHADE_ONE_COLOUR_FILL 1
+#endif
 /* a closed convex mesh drawn without a z-buffer in the z-buffer's order (qs_scene_depth_free;
  * about 2 KB of flash on Cortex-M at -Os); 0: qs_scene_depth_free says QS_ENOTSUP and a draw
  * without z-buffer is in mesh order; 0 or 1 */
@@ -254,7 +260,8 @@ extern "C" {
 #error "qshade config: a QS_CFG_METHOD_* switch must be 0 or 1"
 #endif
 #if QS_CFG_BOOL_BAD_(QS_CFG_SHADE_ADAPTIVE_HIGHLIGHT) || QS_CFG_BOOL_BAD_(QS_CFG_SHADE_ZBUF) ||     \
-    QS_CFG_BOOL_BAD_(QS_CFG_SHADE_FUSED_LOOPS) || QS_CFG_BOOL_BAD_(QS_CFG_SCENE_DEPTH_FREE) ||       \
+    QS_CFG_BOOL_BAD_(QS_CFG_SHADE_FUSED_LOOPS) || QS_CFG_BOOL_BAD_(QS_CFG_SCENE_DEPTH_FREE) ||      \
+    QS_CFG_BOOL_BAD_(QS_CFG_SHADE_ONE_COLOUR_FILL) ||       \
     QS_CFG_BOOL_BAD_(QS_CFG_SHADE_WRITE_COUNT) || QS_CFG_BOOL_BAD_(QS_CFG_FB_RGB888) ||              \
     QS_CFG_BOOL_BAD_(QS_CFG_FB_RGB565) || QS_CFG_BOOL_BAD_(QS_CFG_FB_GRAY8) ||                       \
     QS_CFG_BOOL_BAD_(QS_CFG_FB_DITHER) || QS_CFG_BOOL_BAD_(QS_CFG_RASTER_PLANE_DIVLU) ||             \

@@ -58,11 +58,11 @@ static inline bool qs_n3_equal(const int32_t n_q29[3][3])
     return true;
 }
 
-/* gouraud-family shortcut: job may take it and the three lit colours are one; then filled,
- * true. */
+/* gouraud-family shortcut: compiled in (QS_CFG_SHADE_ONE_COLOUR_FILL), job may take it and the
+ * three lit colours are one; then filled, true. */
 static inline bool qs_fill_if_one_colour(const qs_tri_job *job, const uint32_t rgb_q16[3][3])
 {
-    if (!qs_job_shortcuts(job) || !qs_rgb3_equal(rgb_q16)) return false;
+    if (!QS_CFG_SHADE_ONE_COLOUR_FILL || !qs_job_shortcuts(job) || !qs_rgb3_equal(rgb_q16)) return false;
     qs_fill_q16(job, rgb_q16[0]);
     return true;
 }
