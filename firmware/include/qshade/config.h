@@ -141,6 +141,15 @@ extern "C" {
 #ifndef QS_CFG_SHADE_FUSED_LOOPS
 #define QS_CFG_SHADE_FUSED_LOOPS 1
 #endif
+/* SIMD span kernels where the compiler targets an ISA that has them (today: NEON on aarch64,
+ * gouraud-incr's fused loops for RGB888 and RGB565 without dither, firmware/src/shade/kernel/
+ * neon/): 1 = the ISA kernel draws a span's whole 4-px blocks and the portable loop the rest
+ * (bit-identical pixels and depth values), 0 = the portable loops only. No effect on a target
+ * without such an ISA (x86 builds, every Cortex-M and RISC-V target compile no SIMD code);
+ * 0 or 1 */
+#ifndef QS_CFG_SHADE_SIMD
+#define QS_CFG_SHADE_SIMD 1
+#endif
 /* 16-bit z-buffer support in the span loops (qs_target.zbuf); 0 or 1 */
 #ifndef QS_CFG_SHADE_ZBUF
 #define QS_CFG_SHADE_ZBUF 1
@@ -261,7 +270,7 @@ extern "C" {
 #endif
 #if QS_CFG_BOOL_BAD_(QS_CFG_SHADE_ADAPTIVE_HIGHLIGHT) || QS_CFG_BOOL_BAD_(QS_CFG_SHADE_ZBUF) ||     \
     QS_CFG_BOOL_BAD_(QS_CFG_SHADE_FUSED_LOOPS) || QS_CFG_BOOL_BAD_(QS_CFG_SCENE_DEPTH_FREE) ||      \
-    QS_CFG_BOOL_BAD_(QS_CFG_SHADE_ONE_COLOUR_FILL) ||       \
+    QS_CFG_BOOL_BAD_(QS_CFG_SHADE_ONE_COLOUR_FILL) || QS_CFG_BOOL_BAD_(QS_CFG_SHADE_SIMD) ||        \
     QS_CFG_BOOL_BAD_(QS_CFG_SHADE_WRITE_COUNT) || QS_CFG_BOOL_BAD_(QS_CFG_FB_RGB888) ||              \
     QS_CFG_BOOL_BAD_(QS_CFG_FB_RGB565) || QS_CFG_BOOL_BAD_(QS_CFG_FB_GRAY8) ||                       \
     QS_CFG_BOOL_BAD_(QS_CFG_FB_DITHER) || QS_CFG_BOOL_BAD_(QS_CFG_RASTER_PLANE_DIVLU) ||             \

@@ -6,6 +6,7 @@
  * methods built on G1 (gouraud_incr.h). */
 #include "qshade/config.h"
 #include "../kernel/span.h"
+#include "../kernel/span_simd.h"
 #include "../kernel/fill.h"
 #include "../method.h"
 #include "../needs.h"
@@ -63,12 +64,14 @@ void qs_incr_draw(const qs_tri_job *job, const uint32_t rgb_q16[3][3])
     qs_incr_setup(&g, job, rgb_q16);
     if (QS_CFG_FB_RGB888 && job->fb->format == QS_FMT_RGB888) {
         for (int k = 0; k < 3; k++) g.pl[k].v_ref += INCR_888_FOLD_Q16;
-        qs_tri_walk_raw(job, g.pl, 3, 0, incr_bytes_w, incr_advance_w, QS_WALK_888, QS_WALK_FAST, true);
+        qs_tri_walk_rgb3(job, g.pl, 3, 0, qs_prun_start_none, incr_bytes_w, incr_advance_w, QS_WALK_888,
+                         QS_WALK_FAST, true);
         return;
     }
-    /* RGB888 went above: every other format (all of them when RGB888 is compiled out) */
-    qs_tri_walk_raw(job, g.pl, 3, 0, incr_colour_w, incr_advance_w,
-                    QS_CFG_FB_RGB888 ? QS_WALK_ALL & ~QS_WALK_888 : QS_WALK_ALL, QS_WALK_FAST, false);
+    /* RGB888 went above: every other format (all of them when RGB888 is compiled out); the SIMD
+     * head (span_simd.h: the same kernel, 4 px a step) where the ISA has one */
+    qs_tri_walk_rgb3(job, g.pl, 3, 0, qs_prun_start_none, incr_colour_w, incr_advance_w,
+                     QS_CFG_FB_RGB888 ? QS_WALK_ALL & ~QS_WALK_888 : QS_WALK_ALL, QS_WALK_FAST, false);
 }
 
 void qs_shade_gouraud_incr(const qs_tri_job *job, const qs_tri_in *in)

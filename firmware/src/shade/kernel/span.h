@@ -428,6 +428,14 @@ typedef struct {
     uint32_t s[2];            /* and scalars, kept from span to span */
 } qs_prun;
 
+/* A SIMD head (kernel/span_simd.h): draws the pixels of [x, x1) from x on that it takes (its
+ * whole blocks), p at x, fmt a constant, depth NULL without a depth test; advances run's v and
+ * depth's d past them and returns the first pixel it left to the portable loop (x: none). The
+ * fused walker's own loops (a format, no dither, no write counter) call it at each span's start
+ * when a kernel gives one (NULL: the portable loop draws the whole span). */
+typedef int32_t (*qs_span_simd_fn)(uint8_t *p, int32_t x, int32_t x1, qs_prun *run, qs_depth_run *depth,
+                                   qs_format fmt);
+
 /* start() of the kernels that use only v and d. */
 QS_INLINE void qs_prun_start_none(void *run)
 {
@@ -442,7 +450,8 @@ QS_INLINE void qs_edge_get(qs_edge_dda *d, const qs_edge_dda *s)
 /* Rows [ja, jb) between edges l and r (local copies: the pixel stores may alias memory, not
  * registers). n planes pl (+ the depth plane when depth), constants of one instantiation. */
 QS_INLINE void qs_walk_rows(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
-                            qs_start_fn start, qs_colour_fn colour, qs_advance_fn advance, qs_edge_dda *l,
+                            qs_start_fn start, qs_colour_fn colour, qs_advance_fn advance,
+                            qs_span_simd_fn simd, qs_edge_dda *l,
                             qs_edge_dda *r,
                             int32_t ja, int32_t jb, bool depth, bool wcount, qs_format fmt, bool dither,
                             bool raw)
@@ -492,7 +501,10 @@ QS_INLINE void qs_walk_rows(const qs_tri_job *job, const qs_plane *pl, int n, co
                 dr.d += zdx * off;
             }
             start(&run);
-            qs_span_loop(row + (size_t)x0 * bpp, x0, x1, (uint32_t)j, &run, colour, advance,
+            /* the SIMD head's blocks first (only in the loops of one format), the loop the rest */
+            const int32_t xs = simd && !dither && !wcount
+                                   ? simd(row + (size_t)x0 * bpp, x0, x1, &run, depth ? &dr : 0, fmt) : x0;
+            qs_span_loop(row + (size_t)xs * bpp, xs, x1, (uint32_t)j, &run, colour, advance,
                          depth ? &dr : 0, wrow, fmt, dither, raw, 1, 0); /* any alignment */
             keep_s[0] = run.s[0], keep_s[1] = run.s[1];
 #if QS_CFG_SHADE_WRITE_COUNT
@@ -516,7 +528,8 @@ QS_INLINE void qs_walk_rows(const qs_tri_job *job, const qs_plane *pl, int n, co
 
 /* Both parts of the triangle through one instantiation. */
 QS_INLINE void qs_walk_parts(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
-                             qs_start_fn start, qs_colour_fn colour, qs_advance_fn advance, qs_raster_edges *e,
+                             qs_start_fn start, qs_colour_fn colour, qs_advance_fn advance,
+                             qs_span_simd_fn simd, qs_raster_edges *e,
                              bool depth,
                              bool wcount, qs_format fmt, bool dither, bool raw)
 {
@@ -524,19 +537,19 @@ QS_INLINE void qs_walk_parts(const qs_tri_job *job, const qs_plane *pl, int n, c
         const int32_t ja = part ? e->jm : e->j0, jb = part ? e->j1 : e->jm;
         if (ja >= jb) continue;
         qs_edge_dda *s = part ? &e->bot : &e->top;
-        qs_walk_rows(job, pl, n, k, start, colour, advance, e->long_left ? &e->lng : s, e->long_left ? s : &e->lng,
+        qs_walk_rows(job, pl, n, k, start, colour, advance, simd, e->long_left ? &e->lng : s, e->long_left ? s : &e->lng,
                      ja, jb, depth, wcount, fmt, dither, raw);
     }
 }
 
 /* The loop of one format (constant) for job's depth test. */
 QS_INLINE void qs_walk_fmt(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
-                           qs_start_fn start, qs_colour_fn colour, qs_advance_fn advance, qs_raster_edges *e,
-                           qs_format fmt, bool raw)
+                           qs_start_fn start, qs_colour_fn colour, qs_advance_fn advance,
+                           qs_span_simd_fn simd, qs_raster_edges *e, qs_format fmt, bool raw)
 {
     if (QS_CFG_SHADE_ZBUF && job->zbuf)
-        qs_walk_parts(job, pl, n, k, start, colour, advance, e, true, false, fmt, false, raw);
-    else qs_walk_parts(job, pl, n, k, start, colour, advance, e, false, false, fmt, false, raw);
+        qs_walk_parts(job, pl, n, k, start, colour, advance, simd, e, true, false, fmt, false, raw);
+    else qs_walk_parts(job, pl, n, k, start, colour, advance, simd, e, false, false, fmt, false, raw);
 }
 
 /* Format classes of a qs_tri_walk call site: which formats it draws (mask) and which of them
@@ -568,10 +581,12 @@ QS_INLINE unsigned qs_walk_class(const qs_fb *fb)
  * classes of fast with loops of their own (both constants; an fb of another class draws
  * nothing). colour() gives biased Q8.8 channels (qs_span_emit's), or, raw, the finished
  * values of qs_store_px (bytes for RGB888, the pixel in c[0] for RGB565: raw needs a mask
- * without the dither and GRAY8). */
-QS_INLINE void qs_tri_walk_k(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
-                             qs_start_fn start, qs_colour_fn colour, qs_advance_fn advance, unsigned mask,
-                             unsigned fast, bool raw)
+ * without the dither and GRAY8). simd: the kernel's SIMD head (qs_span_simd_fn) for its own
+ * loops of one format, or NULL; a constant in its caller's body (span_simd.h's wrappers: a head
+ * passed on as a parameter is folded only after inlining, and gcc lays out the loops differently). */
+QS_INLINE void qs_tri_walk_body(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
+                             qs_start_fn start, qs_colour_fn colour, qs_advance_fn advance,
+                             qs_span_simd_fn simd, unsigned mask, unsigned fast, bool raw)
 {
     const qs_fb *fb = job->fb;
     if (mask != QS_WALK_ALL && !(qs_walk_class(fb) & mask)) return;
@@ -581,21 +596,29 @@ QS_INLINE void qs_tri_walk_k(const qs_tri_job *job, const qs_plane *pl, int n, c
     if (fast && !wc && (qs_walk_class(fb) & fast & mask)) {
         switch (fb->format) {
 #if QS_CFG_FB_RGB888
-        case QS_FMT_RGB888: qs_walk_fmt(job, pl, n, k, start, colour, advance, &e, QS_FMT_RGB888, raw); return;
+        case QS_FMT_RGB888: qs_walk_fmt(job, pl, n, k, start, colour, advance, simd, &e, QS_FMT_RGB888, raw); return;
 #endif
 #if QS_CFG_FB_RGB565
-        case QS_FMT_RGB565_LE: qs_walk_fmt(job, pl, n, k, start, colour, advance, &e, QS_FMT_RGB565_LE, raw); return;
-        case QS_FMT_RGB565_BE: qs_walk_fmt(job, pl, n, k, start, colour, advance, &e, QS_FMT_RGB565_BE, raw); return;
+        case QS_FMT_RGB565_LE: qs_walk_fmt(job, pl, n, k, start, colour, advance, simd, &e, QS_FMT_RGB565_LE, raw); return;
+        case QS_FMT_RGB565_BE: qs_walk_fmt(job, pl, n, k, start, colour, advance, simd, &e, QS_FMT_RGB565_BE, raw); return;
 #endif
 #if QS_CFG_FB_GRAY8
-        case QS_FMT_GRAY8: qs_walk_fmt(job, pl, n, k, start, colour, advance, &e, QS_FMT_GRAY8, false); return;
+        case QS_FMT_GRAY8: qs_walk_fmt(job, pl, n, k, start, colour, advance, simd, &e, QS_FMT_GRAY8, false); return;
 #endif
         default: return;
         }
     }
     /* the shared loop: format, dither, depth test and write counter per pixel */
-    qs_walk_parts(job, pl, n, k, start, colour, advance, &e, QS_CFG_SHADE_ZBUF && job->zbuf, wc, fb->format,
+    qs_walk_parts(job, pl, n, k, start, colour, advance, 0, &e, QS_CFG_SHADE_ZBUF && job->zbuf, wc, fb->format,
                   QS_CFG_FB_DITHER && fb->dither, raw);
+}
+
+/* qs_tri_walk_body without a SIMD head: the portable loops alone. */
+QS_INLINE void qs_tri_walk_k(const qs_tri_job *job, const qs_plane *pl, int n, const void *k,
+                             qs_start_fn start, qs_colour_fn colour, qs_advance_fn advance, unsigned mask,
+                             unsigned fast, bool raw)
+{
+    qs_tri_walk_body(job, pl, n, k, start, colour, advance, 0, mask, fast, raw);
 }
 
 /* qs_tri_walk_k for the kernels of v and d alone (no start()). */
