@@ -38,6 +38,9 @@ $(A64)/fw/%.o: %.c $(FW_HDR)
 $(A64)/fw-small/%.o: %.c $(FW_HDR)
 	@mkdir -p $(dir $@)
 	$(A64_CC) $(A64_FW_CFLAGS) -DQS_CFG_SHADE_FUSED_LOOPS=0 -c $< -o $@
+$(A64)/fw-portable/%.o: %.c $(FW_HDR)
+	@mkdir -p $(dir $@)
+	$(A64_CC) $(A64_FW_CFLAGS) -DQS_CFG_SHADE_SIMD=0 -c $< -o $@
 $(A64)/obj/%.o: %.c $(FW_HDR) $(SIM_HDR)
 	@mkdir -p $(dir $@)
 	$(A64_CC) $(A64_CFLAGS) -c $< -o $@
@@ -48,6 +51,8 @@ $(A64)/obj/$(FWT_DIR)/%.o: $(FWT_DIR)/%.c $(FWT_HDRS) $(SIM_HDR)
 $(A64)/libqshade.a: $(patsubst %.c,$(A64)/fw/%.o,$(FW_SRC))
 	@rm -f $@; $(A64_TC)ar rcs $@ $^
 $(A64)/libqshade-small.a: $(patsubst %.c,$(A64)/fw-small/%.o,$(FW_SRC))
+	@rm -f $@; $(A64_TC)ar rcs $@ $^
+$(A64)/libqshade-portable.a: $(patsubst %.c,$(A64)/fw-portable/%.o,$(FW_SRC))
 	@rm -f $@; $(A64_TC)ar rcs $@ $^
 $(A64)/libqshade_linux.a: $(patsubst %.c,$(A64)/obj/%.o,$(A64_LINUX_SRC))
 	@rm -f $@; $(A64_TC)ar rcs $@ $^
@@ -68,13 +73,20 @@ $(A64)/qshade-fwt-host: $(patsubst %.c,$(A64)/obj/%.o,$(A64_FWT_SRC)) $(A64)/lib
 	$(A64_CC) -o $@ $^ -lm
 $(A64)/qshade-fwt-host-small: $(patsubst %.c,$(A64)/obj/%.o,$(A64_FWT_SRC)) $(A64)/libqshade_sim.a $(A64)/libqshade-small.a
 	$(A64_CC) -o $@ $^ -lm
+# the same with QS_CFG_SHADE_SIMD 0 (no NEON head: the portable loops of every other target)
+$(A64)/qshade-fwt-host-portable: $(patsubst %.c,$(A64)/obj/%.o,$(A64_FWT_SRC)) $(A64)/libqshade_sim.a $(A64)/libqshade-portable.a
+	$(A64_CC) -o $@ $^ -lm
+# the NEON head against the portable loop, span by span (tests/arm64/simd_exact.c)
+$(A64)/simd-exact: tests/arm64/simd_exact.c $(FW_HDR)
+	@mkdir -p $(dir $@)
+	$(A64_CC) $(A64_CFLAGS) -Ifirmware/src/shade/kernel -o $@ $<
 # qshade-panel as `make panel-tools WITH_PNG=0 WITH_ASSIMP=0` links it, GPIO from gpio_none.c
 $(A64)/qshade-panel: $(A64)/obj/sim/tools/qshade_panel.o $(A64)/libqshade_host.a $(A64)/obj/tests/arm64/gpio_none.o \
                      $(A64)/libqshade_linux.a $(A64)/libqshade.a
 	$(A64_CC) -o $@ $^ -lm
 
 A64_ALL := $(A64)/libqshade.a $(A64)/libqshade_linux.a $(A64)/gpio_gpiod.o $(A64)/qshade-fwt-host \
-           $(A64)/qshade-fwt-host-small $(A64)/qshade-panel
+           $(A64)/qshade-fwt-host-small $(A64)/qshade-fwt-host-portable $(A64)/simd-exact $(A64)/qshade-panel
 .PHONY: arm64 test-arm64
 arm64: $(A64_ALL)
 	@true

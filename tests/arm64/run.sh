@@ -4,12 +4,15 @@
 # build, every output compared byte for byte.
 #   run.sh A64_DIR X86_FWT_HOST X86_PANEL X86_MESH
 # env: A64_RUNNER (the emulator command, e.g. "qemu-aarch64 -L /usr/aarch64-linux-gnu"), A64_CC, A64_NM;
-# A64_PARTS (default "lib fwt panel"), A64_FWT_MODES (default "--check --small"; "list": no option) and
+# A64_PARTS (default "lib simd fwt panel"), A64_FWT_MODES (default "--check --small"; "list": no option) and
 # A64_METHODS (default every method of qshade/methods.def) narrow the run (plant_test.sh);
 # A64_OUT: where the outputs go (default A64_DIR/run, emptied first).
 #  1. libqshade.a (aarch64, -ffreestanding) needs no symbol from outside at all; libqshade_linux.a
 #     links whole with libqshade.a and libc alone (no libgpiod: see gpio_none.c).
-#  2. qshade-fwt-host and qshade-fwt-host-small (QS_CFG_SHADE_FUSED_LOOPS 0) under qemu: --check
+#  1b. simd-exact (simd_exact.c): the NEON span head + the portable loop equal the portable loop
+#     alone, span by span (every format, depth test on and off, 1..64 px, unaligned starts).
+#  2. qshade-fwt-host (NEON heads), qshade-fwt-host-small (QS_CFG_SHADE_FUSED_LOOPS 0) and
+#     qshade-fwt-host-portable (QS_CFG_SHADE_SIMD 0) under qemu: --check
 #     (the whole list, and the host checks of sphere-bench) and --small (the micro:bit list) equal
 #     the x86 qshade-fwt-host's line for line, exit status 0 both.
 #  3. qshade-panel under qemu and on x86, the same commands: the simulated panel (--sim PPM with
@@ -28,7 +31,7 @@ fail=0
 t_all=$(date +%s%N)
 bad() { echo "test-arm64: FAIL $*"; fail=1; }
 
-parts=" ${A64_PARTS:-lib fwt panel} "
+parts=" ${A64_PARTS:-lib simd fwt panel} "
 lib=$a64/libqshade.a
 # ---- 1. libraries ---------------------------------------------------------------------------
 if [[ $parts == *" lib "* ]]; then
@@ -45,13 +48,22 @@ else
 fi
 fi
 
+# ---- 1b. the SIMD head against the portable loop -----------------------------------------------
+if [[ $parts == *" simd "* ]]; then
+  if timeout 120 $Q "${A64_SIMD_EXACT:-$a64/simd-exact}" >"$out/simd-exact.txt" 2>&1; then
+    cat "$out/simd-exact.txt"
+  else
+    bad "simd-exact: $(head -3 "$out/simd-exact.txt")"
+  fi
+fi
+
 # ---- 2. the firmware test set's host program ---------------------------------------------------
 [[ $parts == *" fwt "* ]] || A64_FWT_MODES=" "
 for mode in ${A64_FWT_MODES:---check --small}; do
   args=(); [ $mode = list ] || args=("$mode")
   "$x_fwt" "${args[@]}" >"$out/fwt-x86$mode.txt"; rc_x=$?
   n=$(grep -vc '^end ' "$out/fwt-x86$mode.txt")
-  for prog in qshade-fwt-host qshade-fwt-host-small; do
+  for prog in qshade-fwt-host qshade-fwt-host-small qshade-fwt-host-portable; do
     t0=$(date +%s%N)
     timeout 120 $Q "$a64/$prog" "${args[@]}" >"$out/fwt-a64-$prog$mode.txt" 2>"$out/fwt-a64-$prog$mode.err"; rc=$?
     ms=$((($(date +%s%N) - t0) / 1000000))
