@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # test-arm64's comparison catches planted faults: one changed checksum line of the x86 host
-# program's list, one changed byte of the x86 qshade-panel's PPM, and an aarch64 libqshade.a
-# that calls malloc. Each narrowed run of run.sh (A64_PARTS) must fail and name the fault.
+# program's list, one changed byte of the x86 qshade-panel's PPM, an aarch64 libqshade.a
+# that calls malloc, and a NEON head with a wrong rounding constant in one lane (simd-exact). Each narrowed run of run.sh (A64_PARTS) must fail and name the fault.
 #   plant_test.sh A64_DIR X86_FWT_HOST X86_PANEL X86_MESH   (env as run.sh's, and A64_AR)
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -42,5 +42,17 @@ printf '#include <stdlib.h>\nvoid *qs_planted(void);\nvoid *qs_planted(void) { r
 "${A64_CC:-aarch64-linux-gnu-gcc}" -c "$tmp/planted.c" -o "$tmp/planted.o" && "${A64_AR:-aarch64-linux-gnu-ar}" rs "$tmp/a64/libqshade.a" "$tmp/planted.o" 2>/dev/null
 expect lib-malloc 'libqshade.a \(aarch64\) needs: malloc' -- \
   env A64_PARTS=lib A64_OUT="$tmp/o3" bash "$here/run.sh" "$tmp/a64" "$x_fwt" "$x_panel" "$x_mesh"
-echo "test-arm64 plant: $pass of 3 planted faults caught"
+# 4. the NEON head's RGB565 red rounding off by half a level in lane 3 (a copy of firmware/src)
+cp -r "$here/../../firmware/src" "$tmp/src"
+sed -i 's/vmlaq_n_u32(vdupq_n_u32(k5), r, QS_K5_Q17)/vmlaq_n_u32(vsetq_lane_u32(k5 + (1u << 23), vdupq_n_u32(k5), 3), r, QS_K5_Q17)/' \
+  "$tmp/src/shade/kernel/neon/span_neon.h"
+if cmp -s "$tmp/src/shade/kernel/neon/span_neon.h" "$here/../../firmware/src/shade/kernel/neon/span_neon.h"; then
+  fail=$((fail + 1)); echo "test-arm64 plant: FAIL simd-rounding: the sed found nothing to change in span_neon.h"
+else
+  "${A64_CC:-aarch64-linux-gnu-gcc}" -std=c11 -O2 -I"$here/../../firmware/include" -I"$here/../../firmware/config" \
+    -I"$tmp/src/shade/kernel" -o "$tmp/simd-exact" "$here/simd_exact.c"
+  expect simd-rounding 'FAIL simd-exact: simd-exact: FAIL RGB565-LE' -- \
+    env A64_PARTS=simd A64_SIMD_EXACT="$tmp/simd-exact" A64_OUT="$tmp/o4" bash "$here/run.sh" "$a64" "$x_fwt" "$x_panel" "$x_mesh"
+fi
+echo "test-arm64 plant: $pass of 4 planted faults caught"
 [ $fail = 0 ]
