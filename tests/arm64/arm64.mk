@@ -7,6 +7,9 @@
 #                     HAL libqshade_linux.a (spidev, SocketCAN, CAN_ISOTP, time: every backend but
 #                     libgpiod's), libqshade_host.a and libqshade_sim.a (no libpng, no assimp),
 #                     qshade-fwt-host, qshade-fwt-host-small and qshade-panel
+#   make count-arm64  instructions per covered px of sphere-bench (gouraud-incr) under qemu-aarch64
+#                     with the count plugin, NEON heads vs QS_CFG_SHADE_SIMD 0 (tests/arm64/count.sh):
+#                     build/arm64/count/count-table.md
 #   make test-arm64   runs them under qemu-aarch64 and compares with the x86 build (part of `make
 #                     test`; skipped, saying why, without the cross compiler or qemu-aarch64):
 #                     tests/arm64/run.sh, then tests/arm64/plant_test.sh (planted faults it catches)
@@ -80,6 +83,17 @@ $(A64)/qshade-fwt-host-portable: $(patsubst %.c,$(A64)/obj/%.o,$(A64_FWT_SRC)) $
 $(A64)/simd-exact: tests/arm64/simd_exact.c $(FW_HDR)
 	@mkdir -p $(dir $@)
 	$(A64_CC) $(A64_CFLAGS) -Ifirmware/src/shade/kernel -o $@ $<
+# the count program (count_a64.c), with the NEON heads and with QS_CFG_SHADE_SIMD 0; not PIE, so
+# the plugin's addresses are nm's
+$(A64)/count-neon: $(A64)/obj/tests/arm64/count_a64.o $(patsubst %.c,$(A64)/obj/%.o,$(FWT_DIR)/fwt.c $(FWT_DIR)/sb_mesh.c) \
+                   $(A64)/libqshade_sim.a $(A64)/libqshade.a
+	$(A64_CC) -no-pie -o $@ $^ -lm
+$(A64)/count-portable: $(A64)/obj/tests/arm64/count_a64.o $(patsubst %.c,$(A64)/obj/%.o,$(FWT_DIR)/fwt.c $(FWT_DIR)/sb_mesh.c) \
+                       $(A64)/libqshade_sim.a $(A64)/libqshade-portable.a
+	$(A64_CC) -no-pie -o $@ $^ -lm
+$(A64)/obj/tests/arm64/count_a64.o: tests/arm64/count_a64.c $(FWT_HDRS) $(SIM_HDR)
+	@mkdir -p $(dir $@)
+	$(A64_CC) $(A64_CFLAGS) $(FWT_IMG_INC) -c $< -o $@
 # qshade-panel as `make panel-tools WITH_PNG=0 WITH_ASSIMP=0` links it, GPIO from gpio_none.c
 $(A64)/qshade-panel: $(A64)/obj/sim/tools/qshade_panel.o $(A64)/libqshade_host.a $(A64)/obj/tests/arm64/gpio_none.o \
                      $(A64)/libqshade_linux.a $(A64)/libqshade.a
@@ -87,7 +101,10 @@ $(A64)/qshade-panel: $(A64)/obj/sim/tools/qshade_panel.o $(A64)/libqshade_host.a
 
 A64_ALL := $(A64)/libqshade.a $(A64)/libqshade_linux.a $(A64)/gpio_gpiod.o $(A64)/qshade-fwt-host \
            $(A64)/qshade-fwt-host-small $(A64)/qshade-fwt-host-portable $(A64)/simd-exact $(A64)/qshade-panel
-.PHONY: arm64 test-arm64
+.PHONY: arm64 test-arm64 count-arm64
+count-arm64: $(A64)/count-neon $(A64)/count-portable $(FWT)/qshade-count.so
+	@A64_RUNNER="$(A64_QEMU) -L $(A64_SYSROOT)" A64_NM=$(A64_TC)nm bash tests/arm64/count.sh $(A64)/count \
+	  $(FWT)/qshade-count.so $(A64)/count-neon $(A64)/count-portable
 arm64: $(A64_ALL)
 	@true
 A64_HAVE = command -v $(A64_CC) >/dev/null 2>&1 && command -v $(A64_QEMU) >/dev/null 2>&1 && \

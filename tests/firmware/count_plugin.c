@@ -6,14 +6,15 @@
  * include/qemu/qemu-plugin.h; the symbols are exported by qemu-system-*).
  *
  *   qemu-system-arm ... -plugin build/fw/qshade-count.so,begin=0xADDR,end=0xADDR,\
- *                               out=FILE[,hit=0xADDR]...
+ *                               out=FILE[,hit=0xADDR]...[,range=0xLO:0xHI]
  *
  * Every executed guest instruction adds 1 to a 64-bit counter (an inline add per instruction:
  * exact, and repeatable since TCG is deterministic for a single core without interrupts).
  * Each execution of the instruction at `begin` snapshots the counters; each execution of the
  * one at `end` writes a line "INSNS HIT0 HIT1 ..." to FILE: the instructions executed since
  * the snapshot and how often each `hit` address was executed in between (e.g. the entry of a
- * span function = spans drawn). The counted range includes the marker calls themselves: the
+ * span function = spans drawn), and with range= a last column: the instructions executed at
+ * addresses in [LO, HI) (one function's body, e.g. a kernel inlined into it). The counted range includes the marker calls themselves: the
  * caller measures an empty region and subtracts it. Addresses: Thumb bit ignored. */
 #include <inttypes.h>
 #include <stdbool.h>
@@ -55,6 +56,7 @@ __attribute__((visibility("default"))) int qemu_plugin_install(qemu_plugin_id_t 
 #define MAX_HITS 16
 static uint64_t insns, hits[MAX_HITS], snap_insns, snap_hits[MAX_HITS];
 static uint64_t begin_addr = UINT64_MAX, end_addr = UINT64_MAX, hit_addr[MAX_HITS];
+static uint64_t range_lo, range_hi, range_insns, snap_range; /* range=: [lo, hi), lo < hi when set */
 static int n_hits;
 static FILE *out;
 static bool armed;
@@ -64,6 +66,7 @@ static void on_begin(unsigned int vcpu, void *u)
     (void)vcpu, (void)u;
     snap_insns = insns;
     memcpy(snap_hits, hits, sizeof hits);
+    snap_range = range_insns;
     armed = true;
 }
 
@@ -76,6 +79,7 @@ static void on_end(unsigned int vcpu, void *u)
     }
     fprintf(out, "%" PRIu64, insns - snap_insns);
     for (int i = 0; i < n_hits; i++) fprintf(out, " %" PRIu64, hits[i] - snap_hits[i]);
+    if (range_lo < range_hi) fprintf(out, " %" PRIu64, range_insns - snap_range);
     fputc('\n', out);
     armed = false;
 }
@@ -96,6 +100,8 @@ static void on_tb(qemu_plugin_id_t id, struct qemu_plugin_tb *tb)
         for (int h = 0; h < n_hits; h++)
             if (a == hit_addr[h])
                 qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &hits[h], 1);
+        if (a >= range_lo && a < range_hi)
+            qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &range_insns, 1);
     }
 }
 
@@ -119,7 +125,11 @@ int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_t *info, int argc, 
             end_addr = strtoull(a + 4, NULL, 0) & ~(uint64_t)1;
         else if (strncmp(a, "hit=", 4) == 0 && n_hits < MAX_HITS)
             hit_addr[n_hits++] = strtoull(a + 4, NULL, 0) & ~(uint64_t)1;
-        else if (strncmp(a, "out=", 4) == 0)
+        else if (strncmp(a, "range=", 6) == 0) {
+            char *e;
+            range_lo = strtoull(a + 6, &e, 0) & ~(uint64_t)1;
+            range_hi = *e == ':' ? strtoull(e + 1, NULL, 0) & ~(uint64_t)1 : 0;
+        } else if (strncmp(a, "out=", 4) == 0)
             path = a + 4;
         else {
             fprintf(stderr, "qshade-count: unknown argument '%s'\n", a);
