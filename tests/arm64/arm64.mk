@@ -6,7 +6,8 @@
 #   make arm64        cross-build into build/arm64/: libqshade.a (freestanding flags), the Linux
 #                     HAL libqshade_linux.a (spidev, SocketCAN, CAN_ISOTP, time: every backend but
 #                     libgpiod's), libqshade_host.a and libqshade_sim.a (no libpng, no assimp),
-#                     qshade-fwt-host, qshade-fwt-host-small and qshade-panel
+#                     qshade-fwt-host, qshade-fwt-host-small, qshade-fwt-host-portable
+#                     (QS_CFG_SHADE_SIMD 0: no NEON head), simd-exact and qshade-panel
 #   make count-arm64  instructions per covered px of sphere-bench (gouraud-incr) under qemu-aarch64
 #                     with the count plugin, NEON heads vs QS_CFG_SHADE_SIMD 0 (tests/arm64/count.sh):
 #                     build/arm64/count/count-table.md
