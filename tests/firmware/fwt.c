@@ -57,6 +57,36 @@ void fwt_line_hex(fwt_line *l, uint32_t v)
 
 void fwt_line_emit(fwt_line *l) { fwt_out(l->buf); }
 
+
+/* ---- checks of a self-checking image ------------------------------------------------------- */
+
+static unsigned n_checks, n_check_fail;
+
+void fwt_check(bool ok, const char *what, uint32_t a, uint32_t b)
+{
+    n_checks++;
+    fwt_line l;
+    fwt_line_start(&l, ok ? "ok   " : "FAIL ");
+    fwt_line_str(&l, what);
+    fwt_line_str(&l, " ");
+    fwt_line_dec(&l, a);
+    fwt_line_str(&l, " ");
+    fwt_line_dec(&l, b);
+    fwt_line_emit(&l);
+    if (!ok) n_check_fail++;
+}
+
+int fwt_check_end(void)
+{
+    fwt_line l;
+    fwt_line_start(&l, "end ");
+    fwt_line_dec(&l, n_checks);
+    fwt_line_str(&l, " ");
+    fwt_line_dec(&l, n_check_fail);
+    fwt_line_emit(&l);
+    return n_check_fail ? 1 : 0;
+}
+
 /* ---- CRC-32 (qs_crc32's polynomial, streamed) ---------------------------------------------- */
 
 uint32_t fwt_crc_begin(void) { return 0xffffffffu; }

@@ -29,6 +29,12 @@ void fwt_line_dec(fwt_line *l, uint32_t v);
 void fwt_line_hex(fwt_line *l, uint32_t v); /* 8 lower-case hex digits */
 void fwt_line_emit(fwt_line *l);
 
+/* The checks of a self-checking image (the HAL and panel images): one line "ok   WHAT A B" or
+ * "FAIL WHAT A B" per check, counted; fwt_check_end prints "end CHECKS FAILURES" and returns 1
+ * if any failed, else 0. */
+void fwt_check(bool ok, const char *what, uint32_t a, uint32_t b);
+int fwt_check_end(void);
+
 /* Streaming CRC-32 with qs_crc32's definition: crc = fwt_crc_begin(); crc = fwt_crc_add(crc,
  * p, n) ...; fwt_crc_end(crc) equals qs_crc32 over the concatenated bytes. */
 uint32_t fwt_crc_begin(void);

@@ -46,21 +46,6 @@ static qs_err render(void *user, const qs_fb *fb)
 #define SR_BSY 0x80u
 static volatile uint32_t *spi1(uint32_t off) { return (volatile uint32_t *)(QS_STM32_SPI1_BASE + off); }
 
-static unsigned n_checks, n_fail;
-
-static void check(bool ok, const char *what, uint32_t a, uint32_t b)
-{
-    n_checks++;
-    fwt_line l;
-    fwt_line_start(&l, ok ? "ok   " : "FAIL ");
-    fwt_line_str(&l, what);
-    fwt_line_str(&l, " ");
-    fwt_line_dec(&l, a);
-    fwt_line_str(&l, " ");
-    fwt_line_dec(&l, b);
-    fwt_line_emit(&l);
-    if (!ok) n_fail++;
-}
 
 /* what the driver hands to the HAL, then the real backends */
 static qs_hal_spi real_spi;
@@ -118,7 +103,7 @@ int main(void)
     g.pin[QS_GPIO_DC] = 0, g.pin[QS_GPIO_RESET] = 1, g.pin[QS_GPIO_BACKLIGHT] = 2;
 #ifdef FWT_PANEL_RUN
     uint32_t sr0 = *spi1(0x08);
-    check((sr0 & (SR_TXE | SR_BSY | SR_RXNE)) == SR_TXE, "spi model: reset SR has TXE, not BSY, not RXNE", sr0, SR_TXE);
+    fwt_check((sr0 & (SR_TXE | SR_BSY | SR_RXNE)) == SR_TXE, "spi model: reset SR has TXE, not BSY, not RXNE", sr0, SR_TXE);
 #endif
     const qs_panel_module *mod = qs_panel_module_find("st7789:240x320");
     if (!mod || qs_mcu_time_init(&st, QS_MCU_SYSTICK_BASE, CORE_HZ, &tm) != QS_OK ||
@@ -142,23 +127,23 @@ int main(void)
     b.frame = QS_PANEL_BANDS_PANEL, b.dither = false;
 #ifdef FWT_PANEL_RUN
     /* SPI1 at 8 MHz from 16 MHz: BR 0, master, SSM + SSI, mode 0, SPE */
-    check(*spi1(0x00) == 0x344u && s.hz == 8000000u, "spi model: CR1 as configure() wrote it (8 MHz mode 0)", *spi1(0x00), 0x344u);
-    check(tee.bad_writes == 0 && tee.writes > 0, "panel: init: every HAL write QS_OK (writes, failed)", tee.writes, tee.bad_writes);
+    fwt_check(*spi1(0x00) == 0x344u && s.hz == 8000000u, "spi model: CR1 as configure() wrote it (8 MHz mode 0)", *spi1(0x00), 0x344u);
+    fwt_check(tee.bad_writes == 0 && tee.writes > 0, "panel: init: every HAL write QS_OK (writes, failed)", tee.writes, tee.bad_writes);
     uint32_t before = tee.bytes, init_crc = fwt_crc_end(tee.crc);
     uint32_t frame = 0;
     qs_err e = qs_panel_stream(&p, 0, &b, render, &frame);
-    check(e == QS_OK && tee.bad_writes == 0, "panel: frame streamed, every HAL write QS_OK", (uint32_t)e, tee.bad_writes);
-    check(tee.bytes - before == 11u + 240u * 320u * 2u, "panel: frame bytes (11 + W H 2)", tee.bytes - before, 11u + 240u * 320u * 2u);
-    check(tee.bytes == p.stats.bytes && tee.writes == p.stats.writes, "panel: bytes and calls at the HAL = the driver's counters", tee.bytes, p.stats.bytes);
-    check(tee.dc_low_bytes == p.stats.commands, "panel: DC low for exactly the command bytes", tee.dc_low_bytes, p.stats.commands);
-    check(tee.bad_status == 0, "spi model: after every write TXE, not BSY, RXNE cleared (writes, bad)", tee.writes, tee.bad_status);
+    fwt_check(e == QS_OK && tee.bad_writes == 0, "panel: frame streamed, every HAL write QS_OK", (uint32_t)e, tee.bad_writes);
+    fwt_check(tee.bytes - before == 11u + 240u * 320u * 2u, "panel: frame bytes (11 + W H 2)", tee.bytes - before, 11u + 240u * 320u * 2u);
+    fwt_check(tee.bytes == p.stats.bytes && tee.writes == p.stats.writes, "panel: bytes and calls at the HAL = the driver's counters", tee.bytes, p.stats.bytes);
+    fwt_check(tee.dc_low_bytes == p.stats.commands, "panel: DC low for exactly the command bytes", tee.dc_low_bytes, p.stats.commands);
+    fwt_check(tee.bad_status == 0, "spi model: after every write TXE, not BSY, RXNE cleared (writes, bad)", tee.writes, tee.bad_status);
     /* one bare frame: the model transfers on the DR store and sets RXNE; nothing on its bus */
     *(volatile uint8_t *)spi1(0x0C) = 0xA5u;
     uint32_t sr1 = *spi1(0x08);
     uint32_t dr = *spi1(0x0C);
     uint32_t sr2 = *spi1(0x08);
-    check((sr1 & SR_RXNE) != 0, "spi model: a DR store sets RXNE (one frame shifted)", sr1, SR_RXNE);
-    check(dr == 0 && !(sr2 & SR_RXNE), "spi model: DR reads 0 (no device on the bus), RXNE cleared", dr, sr2);
+    fwt_check((sr1 & SR_RXNE) != 0, "spi model: a DR store sets RXNE (one frame shifted)", sr1, SR_RXNE);
+    fwt_check(dr == 0 && !(sr2 & SR_RXNE), "spi model: DR reads 0 (no device on the bus), RXNE cleared", dr, sr2);
     fwt_line l;
     fwt_line_start(&l, "info crc-32 init ");
     fwt_line_hex(&l, init_crc);
@@ -171,12 +156,7 @@ int main(void)
     fwt_line_str(&l, " us ");
     fwt_line_dec(&l, (uint32_t)tm.now_us(tm.ctx));
     fwt_line_emit(&l);
-    fwt_line_start(&l, "end ");
-    fwt_line_dec(&l, n_checks);
-    fwt_line_str(&l, " ");
-    fwt_line_dec(&l, n_fail);
-    fwt_line_emit(&l);
-    return n_fail ? 1 : 0;
+    return fwt_check_end();
 #else
     for (uint32_t frame = 0;; frame++)
         if (qs_panel_stream(&p, 0, &b, render, &frame) != QS_OK) return 3;

@@ -3,7 +3,8 @@
 # Layering check for firmware/: every #include must stay within its own module or go down the
 # order declared in modules.txt, form no cycle, and name a file that exists in the tree; the
 # umbrella header (firmware/include/qshade.h, module "umbrella") includes every public header
-# but those declared umbrella-skip.
+# but those declared umbrella-skip. System headers: stdint, stddef, stdbool, limits; a compiler's
+# ISA intrinsics header only inside its per-ISA folder (<arm_neon.h> under .../neon/).
 # Usage: check.sh [ROOT]   (default: this checkout). Exit 0 and a summary line, or 1 and one
 # line per offence. The order comes from ROOT/tests/layering/modules.txt (or the one beside this
 # script), so a planted tree is judged by its own declaration.
@@ -17,6 +18,8 @@ import os, re, sys
 
 root, mods_file = sys.argv[1:]
 SYSTEM = {"stdint.h", "stddef.h", "stdbool.h", "limits.h"}  # all firmware may use (README)
+# the compiler's ISA intrinsics, each only in the per-ISA folder of its vector kernels
+ISA = {"arm_neon.h": "neon"}
 FW, SRC, PUB, CFG = "firmware", "firmware/src", "firmware/include/qshade", "firmware/config"
 TOP = "firmware/include"  # the umbrella header's folder
 SEARCH = ["firmware/include", CFG]  # the compiler's -I paths, after the includer's folder
@@ -64,6 +67,7 @@ for f in files:  # grows: an included fragment (such as an X-macro .def) is scan
         quoted, name = m.group(1) == '"', m.group(2)
         shown = name if quoted else f"<{name}>"
         if not quoted and name in SYSTEM: continue
+        if not quoted and name in ISA and f"/{ISA[name]}/" in f: continue
         t = resolve(f, name, quoted)
         if t is None:
             why = "" if quoted else " and is not an allowed system header"

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # Shows check.sh can fail: on a copy of the tree it must pass clean, then reject each planted
-# fault (an upward include, an include cycle, an undeclared folder, an umbrella header that
-# misses a public header) and name the planted file.
+# fault (an upward include, an include cycle, an undeclared folder, an ISA intrinsics header
+# outside its per-ISA folder, an umbrella header that misses a public header) and name the
+# planted file.
 set -uo pipefail
 cd "$(dirname "$0")/../.." || exit 1
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -29,12 +30,17 @@ plant_folder() {  # a module folder modules.txt does not declare
   printf '#include "qshade/err.h"\n' >"$1/firmware/src/plantmod/plant.c"; echo firmware/src/plantmod/plant.c
 }
 
+plant_intrinsics() {  # an ISA intrinsics header outside its per-ISA folder
+  local f=firmware/src/shade/kernel/plant_simd.h
+  printf '#include <arm_neon.h>\n' >"$1/$f"; echo "$f"
+}
+
 plant_umbrella() {  # the umbrella loses one public header
   local f=firmware/include/qshade.h
   grep -v '"qshade/panel.h"' "$1/$f" >"$1/$f.new" && mv "$1/$f.new" "$1/$f"; echo "$f"
 }
 
-for p in upward cycle folder umbrella; do
+for p in upward cycle folder intrinsics umbrella; do
   cp -r "$tmp/clean" "$tmp/$p"
   f=$(plant_$p "$tmp/$p")
   if bash "$tmp/$p/tests/layering/check.sh" "$tmp/$p" >"$tmp/$p.log" 2>&1; then
@@ -45,5 +51,5 @@ for p in upward cycle folder umbrella; do
     echo "plant-test: planted $p rejected: $(grep -m1 -F "$f" "$tmp/$p.log")"
   fi
 done
-[ $fail = 0 ] && echo "plant-test: clean tree passed, 4 plants caught"
+[ $fail = 0 ] && echo "plant-test: clean tree passed, 5 plants caught"
 exit $fail
