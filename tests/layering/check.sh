@@ -4,7 +4,8 @@
 # order declared in modules.txt, form no cycle, and name a file that exists in the tree; the
 # umbrella header (firmware/include/qshade.h, module "umbrella") includes every public header
 # but those declared umbrella-skip. System headers: stdint, stddef, stdbool, limits; a compiler's
-# ISA intrinsics header only inside its per-ISA folder (<arm_neon.h> under .../neon/).
+# ISA intrinsics header only inside its per-ISA folder (<arm_neon.h> under .../neon/,
+# <arm_mve.h> under .../helium/).
 # Usage: check.sh [ROOT]   (default: this checkout). Exit 0 and a summary line, or 1 and one
 # line per offence. The order comes from ROOT/tests/layering/modules.txt (or the one beside this
 # script), so a planted tree is judged by its own declaration.
@@ -19,7 +20,7 @@ import os, re, sys
 root, mods_file = sys.argv[1:]
 SYSTEM = {"stdint.h", "stddef.h", "stdbool.h", "limits.h"}  # all firmware may use (README)
 # the compiler's ISA intrinsics, each only in the per-ISA folder of its vector kernels
-ISA = {"arm_neon.h": "neon"}
+ISA = {"arm_neon.h": "neon", "arm_mve.h": "helium"}
 FW, SRC, PUB, CFG = "firmware", "firmware/src", "firmware/include/qshade", "firmware/config"
 TOP = "firmware/include"  # the umbrella header's folder
 SEARCH = ["firmware/include", CFG]  # the compiler's -I paths, after the includer's folder

@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: MIT
 # Shows check.sh can fail: on a copy of the tree it must pass clean, then reject each planted
 # fault (an upward include, an include cycle, an undeclared folder, an ISA intrinsics header
-# outside its per-ISA folder, an umbrella header that misses a public header) and name the
+# outside its per-ISA folder, <arm_mve.h> in
+# the NEON folder, an umbrella header that misses a public header) and name the
 # planted file.
 set -uo pipefail
 cd "$(dirname "$0")/../.." || exit 1
@@ -35,12 +36,17 @@ plant_intrinsics() {  # an ISA intrinsics header outside its per-ISA folder
   printf '#include <arm_neon.h>\n' >"$1/$f"; echo "$f"
 }
 
+plant_intrinsics_mve() {  # the Helium intrinsics header outside its helium/ folder (in neon/)
+  local f=firmware/src/shade/kernel/neon/plant_mve.h
+  printf '#include <arm_mve.h>\n' >"$1/$f"; echo "$f"
+}
+
 plant_umbrella() {  # the umbrella loses one public header
   local f=firmware/include/qshade.h
   grep -v '"qshade/panel.h"' "$1/$f" >"$1/$f.new" && mv "$1/$f.new" "$1/$f"; echo "$f"
 }
 
-for p in upward cycle folder intrinsics umbrella; do
+for p in upward cycle folder intrinsics intrinsics_mve umbrella; do
   cp -r "$tmp/clean" "$tmp/$p"
   f=$(plant_$p "$tmp/$p")
   if bash "$tmp/$p/tests/layering/check.sh" "$tmp/$p" >"$tmp/$p.log" 2>&1; then
@@ -51,5 +57,5 @@ for p in upward cycle folder intrinsics umbrella; do
     echo "plant-test: planted $p rejected: $(grep -m1 -F "$f" "$tmp/$p.log")"
   fi
 done
-[ $fail = 0 ] && echo "plant-test: clean tree passed, 5 plants caught"
+[ $fail = 0 ] && echo "plant-test: clean tree passed, 6 plants caught"
 exit $fail

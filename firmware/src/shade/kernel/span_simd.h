@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /* Internal: the SIMD heads of the fused walker's span loops (qs_span_simd_fn, span.h), one
- * folder per ISA (neon/), chosen at compile time. Each ISA header defines the heads it has;
+ * folder per ISA (neon/, helium/), chosen at compile time. Each ISA header defines the heads it has;
  * a head it does not define is NULL here, so the walker keeps the portable loop, which stays
  * the reference (an ISA head draws bit-identical pixels and depth values).
  *   QS_SPAN_SIMD_RGB3  three planes to RGB888 or RGB565 without dither (gouraud-incr's
@@ -12,6 +12,7 @@
 
 #include "span.h"
 #include "neon/span_neon.h"
+#include "helium/span_helium.h"
 
 #ifndef QS_SPAN_SIMD_RGB3
 #define QS_SPAN_SIMD_RGB3 0
