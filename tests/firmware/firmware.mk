@@ -126,6 +126,15 @@ $(FWT)/$(1)/lib-$(2)$(3)/libqshade.a: $(patsubst %.c,$(FWT)/$(1)/lib-$(2)$(3)/%.
 endef
 $(foreach c,$(FWT_CPUS),$(foreach p,$(FWT_PROFILES),$(eval $(call FWT_LIB,$(c),$(p),-O2))$(eval $(call FWT_LIB,$(c),$(p),-Os))))
 $(eval $(call FWT_LIB,m55mve,all,-O2))
+# m55mve-nosimd: the same flags with the portable loops only (QS_CFG_SHADE_SIMD=0), the Helium
+# head's baseline for count-arm (FWT_COUNT_TARGETS="m55mve m55mve-nosimd")
+FWT_m55mve-nosimd_TC := $(FWT_m55mve_TC)
+FWT_m55mve-nosimd_ARCH := $(FWT_m55mve_ARCH) -DQS_CFG_SHADE_SIMD=0
+FWT_m55mve-nosimd_START = $(FWT_ARM_START)
+FWT_m55mve-nosimd_LIBGCC = $(FWT_ARM_LIBGCC)
+FWT_m55mve-nosimd_LDDIR = $(FWT_ARM_LDDIR)
+FWT_m55mve-nosimd_LD := $(FWT_m55mve_LD)
+$(eval $(call FWT_LIB,m55mve-nosimd,all,-O2))
 
 # ---- images --------------------------------------------------------------------------------
 # $(1) image path, $(2) cpu, $(3) link script, $(4) sources, $(5) extra flags, $(6) library
@@ -140,8 +149,10 @@ FWT_LIB_O2 = $(FWT)/$(1)/lib-all-O2/libqshade.a
 $(foreach c,$(FWT_CPUS) m55mve,$(eval $(call FWT_IMAGE,$(FWT)/$(c)/test.elf,$(c),$(FWT_$(c)_LD),$(FWT_COMMON_SRC) $(FWT_DIR)/image_test.c,,$(call FWT_LIB_O2,$(c)))))
 $(eval $(call FWT_IMAGE,$(FWT)/m0plus/test-microbit.elf,m0plus,linker/cortex-m/microbit.ld,$(FWT_COMMON_SRC) $(FWT_DIR)/image_test.c,-DFWT_NO_SPHERE_BENCH -DFWT_IMAGE_FLAGS=FWT_SET_SMALL,$(call FWT_LIB_O2,m0plus)))
 $(eval $(call FWT_IMAGE,$(FWT)/stm32f411/test.elf,m4,linker/cortex-m/stm32f411.ld,$(FWT_COMMON_SRC) $(FWT_DIR)/image_test.c,,$(call FWT_LIB_O2,m4)))
+# the Helium head's span-level exactness image (m55mve; the library's internal span_simd.h)
+$(eval $(call FWT_IMAGE,$(FWT)/m55mve/simd-exact.elf,m55mve,$(FWT_m55mve_LD),$(FWT_COMMON_SRC) $(FWT_DIR)/image_simd_exact.c,-Ifirmware/src/shade/kernel,$(call FWT_LIB_O2,m55mve)))
 # count images and fault images
-$(foreach c,$(FWT_CPUS),$(eval $(call FWT_IMAGE,$(FWT)/$(c)/count.elf,$(c),$(FWT_$(c)_LD),$(FWT_COMMON_SRC) $(FWT_DIR)/image_count.c,,$(call FWT_LIB_O2,$(c)))))
+$(foreach c,$(FWT_CPUS) m55mve m55mve-nosimd,$(eval $(call FWT_IMAGE,$(FWT)/$(c)/count.elf,$(c),$(FWT_$(c)_LD),$(FWT_COMMON_SRC) $(FWT_DIR)/image_count.c,,$(call FWT_LIB_O2,$(c)))))
 FWT_FAULT_LD_m0plus := linker/cortex-m/microbit.ld
 FWT_FAULT_CPUS := m0plus m3 m33 m55 rv32
 $(foreach c,$(FWT_FAULT_CPUS),$(eval $(call FWT_IMAGE,$(FWT)/$(c)/fault.elf,$(c),$(or $(FWT_FAULT_LD_$(c)),$(FWT_$(c)_LD)),$(FWT_COMMON_SRC) $(FWT_DIR)/image_fault.c,-DFWT_NO_SPHERE_BENCH,$(call FWT_LIB_O2,$(c)))))
@@ -195,7 +206,7 @@ $(FWT)/qshade-mmio.so: $(FWT_DIR)/mmio_plugin.c
 	@mkdir -p $(dir $@)
 	$(CC) -std=c11 -O2 -Wall -Wextra -fPIC -shared -o $@ $<
 
-FWT_TEST_IMAGES := $(foreach c,$(FWT_CPUS) m55mve,$(FWT)/$(c)/test.elf) $(FWT)/m0plus/test-microbit.elf \
+FWT_TEST_IMAGES := $(foreach c,$(FWT_CPUS) m55mve,$(FWT)/$(c)/test.elf) $(FWT)/m55mve/simd-exact.elf $(FWT)/m0plus/test-microbit.elf \
                    $(FWT)/stm32f411/test.elf $(foreach c,$(FWT_HAL_CPUS),$(FWT)/$(c)/hal.elf) \
                    $(FWT)/stm32f411/panel.elf $(FWT)/stm32f411/panel-run.elf
 FWT_HAL_LIBS := $(foreach c,$(FWT_HAL_LIB_CPUS),$(FWT)/$(c)/hal/libqshade_mcu.a)
@@ -219,6 +230,7 @@ FWT_RUNS := m0plus:$(FWT)/m0plus/test.elf:qemu-system-arm:mps2-an385:full \
             m33:$(FWT)/m33/test.elf:qemu-system-arm:mps2-an505:full \
             m55:$(FWT)/m55/test.elf:qemu-system-arm:mps3-an547:full \
             m55mve:$(FWT)/m55mve/test.elf:qemu-system-arm:mps3-an547:full \
+            m55mve-simd-exact:$(FWT)/m55mve/simd-exact.elf:qemu-system-arm:mps3-an547:self \
             rv32:$(FWT)/rv32/test.elf:qemu-system-riscv32:virt:full \
             m0plus-microbit-fault:$(FWT)/m0plus/fault.elf:qemu-system-arm:microbit:fault \
             m3-fault:$(FWT)/m3/fault.elf:qemu-system-arm:mps2-an385:fault \
@@ -252,7 +264,9 @@ FWT_QEMU_m4 := qemu-system-arm:mps2-an386
 FWT_QEMU_m7 := qemu-system-arm:mps2-an500
 FWT_QEMU_m33 := qemu-system-arm:mps2-an505
 FWT_QEMU_m55 := qemu-system-arm:mps3-an547
+FWT_QEMU_m55mve := qemu-system-arm:mps3-an547
+FWT_QEMU_m55mve-nosimd := qemu-system-arm:mps3-an547
 FWT_QEMU_rv32 := qemu-system-riscv32:virt
-count-arm: firmware
+count-arm: firmware $(foreach t,$(FWT_COUNT_TARGETS),$(FWT)/$(t)/count.elf)
 	@bash $(FWT_DIR)/count.sh $(FWT)/count $(FWT)/qshade-count.so \
 	  $(foreach t,$(FWT_COUNT_TARGETS),$(t):$(FWT)/$(t)/count.elf:$(FWT_QEMU_$(t)))
