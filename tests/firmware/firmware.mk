@@ -16,7 +16,8 @@
 # (mps2-an385), m4 (mps2-an386), m7 (mps2-an500), m33 (Cortex-M33, Armv8-M mainline + DSP:
 # mps2-an505, Secure state, linker/cortex-m/mps2-an505.ld), m55 (Cortex-M55, Armv8.1-M, soft
 # float, MVE off: mps3-an547, ITCM + DTCM, mps3-an547.ld), m55mve (the M55 with integer MVE:
-# library and test image only), rv32 (virt), stm32f411 (Cortex-M4 board memory map: the test
+# library, test image, the Helium head's simd-exact image, count images with and without the
+# head: m55mve, m55mve-nosimd), rv32 (virt), stm32f411 (Cortex-M4 board memory map: the test
 # image is linked, not run; the panel image's run build, panel-run.elf, runs on QEMU's
 # netduinoplus2, an STM32F405 with the same SPI1 block modelled, and qshade-mmio.so counts its
 # stores to SPI1 DR). HAL images on mps2-an385/an386/an500/an505. Outputs under build/fw/. Uses
@@ -42,8 +43,8 @@ FWT_m33_TC := arm-none-eabi-
 FWT_m33_ARCH := -mcpu=cortex-m33 -mthumb -mfloat-abi=soft
 FWT_m55_TC := arm-none-eabi-
 FWT_m55_ARCH := -mcpu=cortex-m55 -mthumb -mfloat-abi=soft
-# m55mve: the M55 with integer MVE (__ARM_FEATURE_MVE 1, no FP: __ARM_FP undefined); library and
-# test image only (no size, count or fault image): the startup enables CP10/CP11 for it (`=`:
+# m55mve: the M55 with integer MVE (__ARM_FEATURE_MVE 1, no FP: __ARM_FP undefined); library,
+# test, simd-exact and count images (no size or fault image): the startup enables CP10/CP11 for it (`=`:
 # the FWT_ARM_* values are set below)
 FWT_m55mve_TC := arm-none-eabi-
 FWT_m55mve_ARCH := -mcpu=cortex-m55+nofp -mthumb -mfloat-abi=softfp

@@ -141,12 +141,12 @@ extern "C" {
 #ifndef QS_CFG_SHADE_FUSED_LOOPS
 #define QS_CFG_SHADE_FUSED_LOOPS 1
 #endif
-/* SIMD span kernels where the compiler targets an ISA that has them (today: NEON on aarch64,
- * gouraud-incr's fused loops for RGB888 and RGB565 without dither, firmware/src/shade/kernel/
- * neon/): 1 = the ISA kernel draws a span's whole 4-px blocks and the portable loop the rest
- * (bit-identical pixels and depth values), 0 = the portable loops only. No effect on a target
- * without such an ISA (x86 builds, every Cortex-M and RISC-V target compile no SIMD code);
- * 0 or 1 */
+/* SIMD span kernels where the compiler targets an ISA that has them (today: NEON on aarch64 and
+ * Helium (MVE, __ARM_FEATURE_MVE) on Cortex-M55, gouraud-incr's fused loops for RGB888 and RGB565
+ * without dither, firmware/src/shade/kernel/neon/ and helium/): 1 = the ISA kernel draws a span's
+ * whole 4-px blocks and the portable loop the rest (bit-identical pixels and depth values), 0 =
+ * the portable loops only. No effect on a target without such an ISA (x86 builds, Cortex-M
+ * without MVE, RISC-V compile no SIMD code); 0 or 1 */
 #ifndef QS_CFG_SHADE_SIMD
 #define QS_CFG_SHADE_SIMD 1
 #endif
