@@ -6,8 +6,8 @@
  * spans of 1..64 px starting at x = 0..7 in rows at byte offsets 0..3 (odd and even pixel
  * addresses), each with FWT_SIMD_CASES random plane states (even cases: full 32-bit values and
  * steps; odd: values in the quantizers' range, small steps), random framebuffer bytes and z.
- * The head takes the span's whole 4-px blocks and the portable loop the rest, as qs_walk_rows
- * does; the portable loop alone is the reference. Every byte of the row (and 16 guard bytes
+ * The head takes what it takes (Helium: the whole span, its last block tail-predicated) and the
+ * portable loop the rest, as qs_walk_rows does; the portable loop alone is the reference. Every byte of the row (and 16 guard bytes
  * each side), every z value and the run's final plane and depth values must be equal. One
  * check line per (format, depth): "ok   simd-exact FORMAT depth D SPANS FAILED" (run.sh's
  * self set); a build without a SIMD head fails (nothing would be tested). */

@@ -429,7 +429,7 @@ typedef struct {
 } qs_prun;
 
 /* A SIMD head (kernel/span_simd.h): draws the pixels of [x, x1) from x on that it takes (its
- * whole blocks), p at x, fmt a constant, depth NULL without a depth test; advances run's v and
+ * whole blocks, or the whole span with a tail-predicated last block), p at x, fmt a constant, depth NULL without a depth test; advances run's v and
  * depth's d past them and returns the first pixel it left to the portable loop (x: none). The
  * fused walker's own loops (a format, no dither, no write counter) call it at each span's start
  * when a kernel gives one (NULL: the portable loop draws the whole span). */

@@ -6,12 +6,13 @@
  * loop's adds are, so every lane holds exactly the value the portable loop has at that pixel; the
  * quantizers are the portable ones lane by lane (the same shifts, the same 32-bit products of
  * qs_pack_565_round, the same truncating stores), and the depth test is qs_depth_pass's (z = d >>
- * 8, written where z > stored, z stored as 16 bits). A head takes a span's whole 4-px blocks and
- * leaves the rest (0..3 px) to the portable loop, with the run and depth advanced to it. The
- * depth test is a lane predicate: the z and pixel stores are predicated (VSTRH/VSTRB with VPT),
- * so a pixel that fails it is not touched. RGB565 at a 2-byte aligned pixel: one narrowing
- * halfword store (MVE needs element alignment); at an odd address and for RGB888: byte scatter
- * stores (VSTRB with offsets, no alignment). Compiled only where __ARM_FEATURE_MVE (integer MVE
+ * 8, written where z > stored, z stored as 16 bits). Unlike the NEON head it takes the whole
+ * span: the last block is tail-predicated (VCTP: only its first x1 - x lanes load z or store),
+ * and the run and depth are advanced by len d (modulo 2^32), so the portable loop draws nothing.
+ * The depth test is a lane predicate too: the z and pixel stores are predicated (VSTRH/VSTRB
+ * under VPT), so a pixel that fails it, or lies past x1, is not touched. RGB565 at a 2-byte
+ * aligned pixel: one narrowing halfword store (MVE needs element alignment); at an odd address
+ * and for RGB888: byte scatter stores (VSTRB with offsets, no alignment). Compiled only where __ARM_FEATURE_MVE (integer MVE
  * suffices) is defined, little-endian, and QS_CFG_SHADE_SIMD is 1: <arm_mve.h> is the
  * compiler's own header (no library), and no other target sees this code. */
 #ifndef QSHADE_SRC_SHADE_HELIUM_SPAN_HELIUM_H
@@ -29,12 +30,12 @@ QS_INLINE uint32x4_t qs_mve_lanes(uint32_t v, uint32_t d)
     return vaddq_n_u32(vmulq_n_u32(vidupq_n_u32(0u, 1), d), v);
 }
 
-/* The depth test of the 4 pixels at zp (qs_depth_pass per lane): stores the passing lanes'
- * z = d >> 8 (the low 16 bits, as (uint16_t)z) and returns them as a lane predicate. */
-QS_INLINE mve_pred16_t qs_mve_depth4(uint32x4_t d, uint16_t *zp)
+/* The depth test of the lanes in of the 4 pixels at zp (qs_depth_pass per lane): stores the
+ * passing lanes' z = d >> 8 (the low 16 bits, as (uint16_t)z) and returns them as a predicate. */
+QS_INLINE mve_pred16_t qs_mve_depth4(uint32x4_t d, uint16_t *zp, mve_pred16_t in)
 {
-    const uint32x4_t z = vshrq_n_u32(d, 8), stored = vldrhq_u32(zp);
-    const mve_pred16_t pass = vcmphiq_u32(z, stored);
+    const uint32x4_t z = vshrq_n_u32(d, 8), stored = vldrhq_z_u32(zp, in); /* lanes past x1: not read */
+    const mve_pred16_t pass = vcmphiq_m_u32(z, stored, in);
     vstrhq_p_u32(zp, z, pass);
     return pass;
 }
@@ -80,7 +81,8 @@ QS_INLINE int32_t qs_mve_span_rgb3(uint8_t *p, int32_t x, int32_t x1, qs_prun *r
                                    qs_format fmt)
 {
     const bool f888 = fmt == QS_FMT_RGB888, f565 = fmt == QS_FMT_RGB565_LE || fmt == QS_FMT_RGB565_BE;
-    if (!(f888 || f565) || x1 - x < 4) return x;
+    if (!(f888 || f565) || x1 <= x) return x;
+    const uint32_t len = (uint32_t)(x1 - x);
     const uint32_t bpp = f888 ? 3u : 2u;
     uint32x4_t r = qs_mve_lanes(run->v[0], run->d[0]), g = qs_mve_lanes(run->v[1], run->d[1]),
                b = qs_mve_lanes(run->v[2], run->d[2]);
@@ -88,16 +90,17 @@ QS_INLINE int32_t qs_mve_span_rgb3(uint8_t *p, int32_t x, int32_t x1, qs_prun *r
     uint32x4_t z = vdupq_n_u32(0u);
     uint32_t dz = 0;
     if (depth) z = qs_mve_lanes(depth->d, depth->dd), dz = depth->dd << 2;
-    for (; x1 - x >= 4; x += 4, p += 4u * bpp) {
-        const mve_pred16_t pass = depth ? qs_mve_depth4(z, depth->zrow + x) : (mve_pred16_t)0xFFFFu;
+    for (; x < x1; x += 4, p += 4u * bpp) {
+        const mve_pred16_t in = vctp32q((uint32_t)(x1 - x)); /* the last block: its first x1 - x lanes */
+        const mve_pred16_t pass = depth ? qs_mve_depth4(z, depth->zrow + x, in) : in;
         if (f888) qs_mve_put888(p, vshrq_n_u32(r, 16), vshrq_n_u32(g, 16), vshrq_n_u32(b, 16), pass);
         else qs_mve_put565(fmt, p, qs_mve_pack565(vshrq_n_u32(r, 8), vshrq_n_u32(g, 8), vshrq_n_u32(b, 8)), pass);
         r = vaddq_n_u32(r, dr), g = vaddq_n_u32(g, dg), b = vaddq_n_u32(b, db);
         if (depth) z = vaddq_n_u32(z, dz);
     }
-    run->v[0] = vgetq_lane_u32(r, 0), run->v[1] = vgetq_lane_u32(g, 0), run->v[2] = vgetq_lane_u32(b, 0);
-    if (depth) depth->d = vgetq_lane_u32(z, 0);
-    return x;
+    run->v[0] += run->d[0] * len, run->v[1] += run->d[1] * len, run->v[2] += run->d[2] * len; /* mod 2^32 */
+    if (depth) depth->d += depth->dd * len;
+    return x1;
 }
 #define QS_SPAN_SIMD_RGB3 qs_mve_span_rgb3
 
