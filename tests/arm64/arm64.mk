@@ -81,9 +81,9 @@ $(A64)/qshade-fwt-host-small: $(patsubst %.c,$(A64)/obj/%.o,$(A64_FWT_SRC)) $(A6
 $(A64)/qshade-fwt-host-portable: $(patsubst %.c,$(A64)/obj/%.o,$(A64_FWT_SRC)) $(A64)/libqshade_sim.a $(A64)/libqshade-portable.a
 	$(A64_CC) -o $@ $^ -lm
 # the NEON head against the portable loop, span by span (tests/arm64/simd_exact.c)
-$(A64)/simd-exact: tests/arm64/simd_exact.c $(FW_HDR)
+$(A64)/simd-exact: tests/arm64/simd_exact.c tests/firmware/simd_exact.h $(FW_HDR)
 	@mkdir -p $(dir $@)
-	$(A64_CC) $(A64_CFLAGS) -Ifirmware/src/shade/kernel -o $@ $<
+	$(A64_CC) $(A64_CFLAGS) -Ifirmware/src/shade/kernel -Itests/firmware -o $@ $<
 # the count program (count_a64.c), with the NEON heads and with QS_CFG_SHADE_SIMD 0; not PIE, so
 # the plugin's addresses are nm's
 $(A64)/count-neon: $(A64)/obj/tests/arm64/count_a64.o $(patsubst %.c,$(A64)/obj/%.o,$(FWT_DIR)/fwt.c $(FWT_DIR)/sb_mesh.c) \

@@ -50,7 +50,7 @@ if cmp -s "$tmp/src/shade/kernel/neon/span_neon.h" "$here/../../firmware/src/sha
   fail=$((fail + 1)); echo "test-arm64 plant: FAIL simd-rounding: the sed found nothing to change in span_neon.h"
 else
   "${A64_CC:-aarch64-linux-gnu-gcc}" -std=c11 -O2 -I"$here/../../firmware/include" -I"$here/../../firmware/config" \
-    -I"$tmp/src/shade/kernel" -o "$tmp/simd-exact" "$here/simd_exact.c"
+    -I"$tmp/src/shade/kernel" -I"$here/../firmware" -o "$tmp/simd-exact" "$here/simd_exact.c"
   expect simd-rounding 'FAIL simd-exact: simd-exact: FAIL RGB565-LE' -- \
     env A64_PARTS=simd A64_SIMD_EXACT="$tmp/simd-exact" A64_OUT="$tmp/o4" bash "$here/run.sh" "$a64" "$x_fwt" "$x_panel" "$x_mesh"
 fi
